@@ -5,7 +5,7 @@
 use super::tape::Op;
 
 /// Calls `f` on each operand register of `op` (`args` holds the n-ary operand lists).
-fn operands(op: &mut Op, args: &mut [u32], f: &mut dyn FnMut(&mut u32)) {
+pub(crate) fn operands(op: &mut Op, args: &mut [u32], f: &mut dyn FnMut(&mut u32)) {
     let mut range = |(s, n): (u32, u32), f: &mut dyn FnMut(&mut u32)| {
         for r in &mut args[s as usize..(s + n) as usize] {
             f(r);

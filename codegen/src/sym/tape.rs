@@ -2,7 +2,7 @@
 //! evaluated without allocation. Registers are reused once dead (see `regalloc.rs`);
 //! symbols are read from a caller-supplied slot array.
 
-use super::eval::pow_f64;
+use super::exec::Code;
 use super::hash::FxMap;
 use super::num::Num;
 use super::pool::{Id, Node, Pool, Sym};
@@ -57,10 +57,10 @@ impl std::error::Error for TapeError {}
 /// Compiled, allocation-free evaluator of a list of root expressions.
 #[derive(Clone, Debug)]
 pub struct Tape {
+    /// The instructions before lowering (what operation counts are taken over).
     pub(crate) ops: Vec<Op>,
-    /// Destination register of each instruction.
-    dst: Vec<u32>,
-    args: Vec<u32>,
+    /// The executable form: `ops` scheduled, register-allocated and batched.
+    code: Code,
     roots: Vec<u32>,
     n_regs: usize,
     n_slots: usize,
@@ -314,6 +314,17 @@ impl Tape {
         roots: &[Id],
         slot_of: &dyn Fn(Sym) -> Option<usize>,
     ) -> Result<(Tape, Vec<Span>), TapeError> {
+        Tape::build(pool, roots, slot_of, true)
+    }
+
+    /// Compiles; `schedule` groups instructions by kind (off only to test that the
+    /// order does not change any result).
+    fn build(
+        pool: &Pool,
+        roots: &[Id],
+        slot_of: &dyn Fn(Sym) -> Option<usize>,
+        schedule: bool,
+    ) -> Result<(Tape, Vec<Span>), TapeError> {
         let mut c = Compiler {
             pool,
             ops: Vec::new(),
@@ -330,13 +341,16 @@ impl Tape {
             spans.push((n, start, c.ops.len()));
         }
         let roots = roots.iter().map(|r| c.reg[r]).collect();
-        let (mut ops, mut args) = (c.ops, c.args);
+        let (mut ops, mut args) = (c.ops.clone(), c.args);
         let mut roots: Vec<u32> = roots;
+        if schedule {
+            super::schedule::by_kind(&mut ops, &mut args, &mut roots);
+        }
         let (dst, n_regs) = super::regalloc::allocate(&mut ops, &mut args, &mut roots);
+        let code = Code::lower(&ops, &dst, &args);
         let tape = Tape {
-            ops,
-            dst,
-            args,
+            ops: c.ops,
+            code,
             roots,
             n_regs,
             n_slots: c.n_slots,
@@ -373,31 +387,7 @@ impl Tape {
     /// (`scratch.len() >= scratch_len()`) and reading symbols from `slots`.
     /// Panics if the arrays are too short (a caller bug, not a data error).
     pub fn eval(&self, slots: &[f64], scratch: &mut [f64], out: &mut [f64]) {
-        let a = &self.args;
-        let range = |(s, n): (u32, u32)| &a[s as usize..(s + n) as usize];
-        for (op, &dst) in self.ops.iter().zip(&self.dst) {
-            let v = match *op {
-                Op::Const(x) => x,
-                Op::Load(s) => slots[s as usize],
-                Op::Add { pos, neg } => {
-                    let p: f64 = range(pos).iter().map(|&r| scratch[r as usize]).sum();
-                    let m: f64 = range(neg).iter().map(|&r| scratch[r as usize]).sum();
-                    if neg.1 == 0 { p } else { p - m }
-                }
-                Op::Mul { coef, args } => {
-                    let prod: f64 = range(args).iter().map(|&r| scratch[r as usize]).product();
-                    if coef == 1.0 { prod } else { coef * prod }
-                }
-                Op::Div(x, y) => scratch[x as usize] / scratch[y as usize],
-                Op::Neg(x) => -scratch[x as usize],
-                Op::PowI(x, n) => scratch[x as usize].powi(n),
-                Op::PowF(x, y) => pow_f64(scratch[x as usize], scratch[y as usize]),
-                Op::Sqrt(x) => scratch[x as usize].sqrt(),
-                Op::Call1(f, x) => f.apply(&[scratch[x as usize]]),
-                Op::Call2(f, x, y) => f.apply(&[scratch[x as usize], scratch[y as usize]]),
-            };
-            scratch[dst as usize] = v;
-        }
+        self.code.run(slots, scratch);
         for (o, &r) in out.iter_mut().zip(&self.roots) {
             *o = scratch[r as usize];
         }
@@ -443,6 +433,30 @@ mod tests {
             }
         }
         assert!(worst <= 1e-14);
+    }
+
+    #[test]
+    fn scheduling_changes_no_bit_of_any_result() {
+        // The batched order evaluates every instruction exactly as the needs order
+        // does, so the results are identical, not merely close.
+        let mut rng = ChaCha8Rng::seed_from_u64(33);
+        let mut p = Pool::new();
+        for _ in 0..50 {
+            let roots: Vec<Id> = (0..8)
+                .map(|_| T::random(&mut rng, 6).build(&mut p))
+                .collect();
+            let (batched, _) = Tape::build(&p, &roots, &slot, true).unwrap();
+            let (plain, _) = Tape::build(&p, &roots, &slot, false).unwrap();
+            assert!(batched.code.batches() <= plain.code.batches());
+            let pt = point(&mut rng);
+            let mut out = [vec![0.0; roots.len()], vec![0.0; roots.len()]];
+            for (t, o) in [&batched, &plain].into_iter().zip(&mut out) {
+                let mut scratch = vec![0.0; t.scratch_len()];
+                t.eval(&pt, &mut scratch, o);
+            }
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&out[0]), bits(&out[1]));
+        }
     }
 
     #[test]
