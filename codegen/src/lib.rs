@@ -10,6 +10,7 @@ pub mod emit;
 pub mod kane;
 pub mod linear;
 pub mod program;
+pub mod solve_plan;
 pub mod sym;
 
 mod generate;

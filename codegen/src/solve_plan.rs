@@ -1,0 +1,665 @@
+//! A sparse LDLᵀ plan for the mass matrix: the solve of `M u' = f` specialised to the
+//! structural nonzero pattern of the symmetric `M`.
+//!
+//! [`SolvePlan`] picks an elimination order that keeps the factor sparse (greedy minimum
+//! degree, ties broken by the smaller speed index), computes the pattern of the factor
+//! `L` after fill (the symbolic factorisation), and lists the arithmetic of the numeric
+//! factorisation and of the three triangular/diagonal solves. The emitter turns the lists
+//! into straight-line Rust; the simulator's interpreted engine executes them.
+//!
+//! The arithmetic, with every index a *speed* index and "earlier" meaning earlier in the
+//! elimination order: for each speed `a` in order, for each earlier `b` with `L_ab ≠ 0`,
+//!
+//! * `U_ab = M_ab − Σ_k U_ak L_bk` and `L_ab = U_ab · (1 / d_b)`, where `U_ab = L_ab d_b`
+//!   and `k` runs over the earlier speeds of [`FactorOp::OffDiagonal::terms`];
+//! * then `d_a = M_aa − Σ_k U_ak L_ak`, which must be `> 0` (see [`SolvePlan`] on the pivot
+//!   contract).
+//!
+//! The solves: `w_a = b_a − Σ_k L_ak w_k` in order ([`SolvePlan::forward`]),
+//! `y_a = w_a · (1 / d_a)`, and `x_a = y_a − Σ_k L_ka x_k` in reverse order
+//! ([`SolvePlan::backward`]); `x` is `u'` in speed order.
+
+use crate::kane::Equations;
+
+/// One step of the numeric factorisation, in speed indices.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum FactorOp {
+    /// An entry of the factor below the diagonal (in elimination order):
+    /// `U_row,col = M_row,col − Σ_k U_row,k L_col,k` (the `M` term only if `from_mass`),
+    /// then `L_row,col = U_row,col / d_col`.
+    OffDiagonal {
+        /// The speed whose row of `L` this entry is in (eliminated after `col`).
+        row: usize,
+        /// The speed whose column of `L` this entry is in (eliminated before `row`).
+        col: usize,
+        /// False if `M_row,col` is a structural zero (the entry is fill).
+        from_mass: bool,
+        /// The speeds `k` eliminated before `col` with `L_row,k ≠ 0` and `L_col,k ≠ 0`,
+        /// in elimination order.
+        terms: Vec<usize>,
+    },
+    /// A pivot: `d_row = M_row,row − Σ_k U_row,k L_row,k`, checked to be `> 0`.
+    Pivot {
+        /// The speed whose pivot this is.
+        row: usize,
+        /// False if `M_row,row` is a structural zero.
+        from_mass: bool,
+        /// The speeds `k` eliminated before `row` with `L_row,k ≠ 0`, in elimination order.
+        terms: Vec<usize>,
+    },
+}
+
+/// One step of the forward or backward solve, in speed indices.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct SolveStep {
+    /// The speed whose component this step computes.
+    pub target: usize,
+    /// The speeds `k` of the factor entries it subtracts (`L_target,k w_k` forward,
+    /// `L_k,target x_k` backward), in elimination order.
+    pub terms: Vec<usize>,
+}
+
+/// How much arithmetic a plan does (each count is of floating-point operations).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct OpCount {
+    /// Products subtracted in the factorisation (`U_ak L_bk` and `U_ak L_ak` terms).
+    pub factor_terms: usize,
+    /// Entries of `L` below the diagonal (one multiplication by `1 / d` each).
+    pub factor_entries: usize,
+    /// Pivots (one reciprocal each).
+    pub pivots: usize,
+    /// Products subtracted in the forward solve.
+    pub forward_terms: usize,
+    /// Products subtracted in the backward solve.
+    pub backward_terms: usize,
+}
+
+impl OpCount {
+    /// The total number of floating-point operations: each subtracted product counts
+    /// two, each multiplication by a reciprocal one, each pivot two (its reciprocal and
+    /// the diagonal solve's multiplication).
+    pub fn flops(&self) -> usize {
+        2 * (self.factor_terms + self.forward_terms + self.backward_terms)
+            + self.factor_entries
+            + 2 * self.pivots
+    }
+}
+
+/// The sparse LDLᵀ solve of one symmetric positive definite matrix pattern.
+///
+/// Pivot contract: the factorisation visits the speeds in [`SolvePlan::order`]; the first
+/// pivot that is not `> 0` (zero, negative or NaN) stops it, and the solve reports that
+/// pivot's speed index `k`. It means the principal submatrix of `M` on the speeds
+/// eliminated so far, `k` included, is not positive definite (while the one without `k`
+/// is), so `M` is not positive definite at this state. With the identity order this is
+/// the pivot index of the dense LDLᵀ.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct SolvePlan {
+    n: usize,
+    order: Vec<usize>,
+    /// `lower[a][b]`: `L_ab ≠ 0` for `b` eliminated before `a` (speed indices).
+    lower: Vec<Vec<bool>>,
+    fill: usize,
+    factor: Vec<FactorOp>,
+    forward: Vec<SolveStep>,
+    backward: Vec<SolveStep>,
+}
+
+impl SolvePlan {
+    /// The plan for the mass matrix of `eq`: its structural nonzeros are the entries that
+    /// are not the pool's zero node (read from the upper triangle, as the emitter does).
+    pub fn of(eq: &Equations) -> SolvePlan {
+        let n = eq.mass.len();
+        let pattern = |r: usize, s: usize| !eq.pool.is_zero(eq.mass[r.min(s)][r.max(s)]);
+        SolvePlan::from_pattern(n, &pattern)
+    }
+
+    /// The plan for an `n × n` symmetric matrix whose entry `(r, s)` may be nonzero when
+    /// `pattern(r, s)` or `pattern(s, r)` is true, eliminated in minimum-degree order.
+    pub fn from_pattern(n: usize, pattern: &dyn Fn(usize, usize) -> bool) -> SolvePlan {
+        let adj = symmetric(n, pattern);
+        let order = minimum_degree(&adj);
+        SolvePlan::build(adj, order)
+    }
+
+    /// The plan for the same kind of pattern eliminated in a given `order` (a permutation
+    /// of `0..n`, first eliminated first); `Err` if `order` is not one.
+    pub fn with_order(
+        n: usize,
+        pattern: &dyn Fn(usize, usize) -> bool,
+        order: &[usize],
+    ) -> Result<SolvePlan, String> {
+        let mut seen = vec![false; n];
+        if order.len() != n {
+            return Err(format!("an order of {} speeds for {n}", order.len()));
+        }
+        for &k in order {
+            if k >= n || seen[k] {
+                return Err(format!("{order:?} is not a permutation of 0..{n}"));
+            }
+            seen[k] = true;
+        }
+        Ok(SolvePlan::build(symmetric(n, pattern), order.to_vec()))
+    }
+
+    fn build(adj: Vec<Vec<bool>>, order: Vec<usize>) -> SolvePlan {
+        let n = adj.len();
+        let (lower, fill) = symbolic(&adj, &order);
+        let mut pos = vec![0; n];
+        for (i, &a) in order.iter().enumerate() {
+            pos[a] = i;
+        }
+        // Speeds of row `a` of L, in elimination order.
+        let row_of = |a: usize| -> Vec<usize> {
+            order[..pos[a]]
+                .iter()
+                .copied()
+                .filter(|&b| lower[a][b])
+                .collect()
+        };
+        let mut factor = Vec::new();
+        let mut forward = Vec::with_capacity(n);
+        for &a in &order {
+            let row = row_of(a);
+            for &b in &row {
+                let terms = row
+                    .iter()
+                    .copied()
+                    .take_while(|&k| pos[k] < pos[b])
+                    .filter(|&k| lower[b][k])
+                    .collect();
+                factor.push(FactorOp::OffDiagonal {
+                    row: a,
+                    col: b,
+                    from_mass: adj[a][b],
+                    terms,
+                });
+            }
+            factor.push(FactorOp::Pivot {
+                row: a,
+                from_mass: adj[a][a],
+                terms: row.clone(),
+            });
+            forward.push(SolveStep {
+                target: a,
+                terms: row,
+            });
+        }
+        let backward = order
+            .iter()
+            .rev()
+            .map(|&a| SolveStep {
+                target: a,
+                terms: order[pos[a] + 1..]
+                    .iter()
+                    .copied()
+                    .filter(|&k| lower[k][a])
+                    .collect(),
+            })
+            .collect();
+        SolvePlan {
+            n,
+            order,
+            lower,
+            fill,
+            factor,
+            forward,
+            backward,
+        }
+    }
+
+    /// The size of the matrix (the number of speeds).
+    pub fn n(&self) -> usize {
+        self.n
+    }
+
+    /// The elimination order: `order()[i]` is the speed eliminated `i`-th.
+    pub fn order(&self) -> &[usize] {
+        &self.order
+    }
+
+    /// True if the factor has a (structurally) nonzero entry coupling speeds `r` and `s`:
+    /// `L_rs` or `L_sr` below the diagonal in elimination order; true on the diagonal.
+    pub fn factor_nonzero(&self, r: usize, s: usize) -> bool {
+        r == s || self.lower[r][s] || self.lower[s][r]
+    }
+
+    /// The number of entries of `L` that are structural zeros of `M` (the fill).
+    pub fn fill(&self) -> usize {
+        self.fill
+    }
+
+    /// The numeric factorisation, step by step; each pivot comes after the entries of its
+    /// row, and every value a step reads is computed by an earlier step.
+    pub fn factor(&self) -> &[FactorOp] {
+        &self.factor
+    }
+
+    /// The forward solve `L w = b`, in elimination order.
+    pub fn forward(&self) -> &[SolveStep] {
+        &self.forward
+    }
+
+    /// The backward solve `Lᵀ x = y`, in reverse elimination order (the diagonal solve
+    /// `y = D⁻¹ w` in between takes one multiplication per speed).
+    pub fn backward(&self) -> &[SolveStep] {
+        &self.backward
+    }
+
+    /// How much arithmetic the plan does.
+    pub fn op_count(&self) -> OpCount {
+        let mut c = OpCount {
+            factor_terms: 0,
+            factor_entries: 0,
+            pivots: 0,
+            forward_terms: 0,
+            backward_terms: 0,
+        };
+        for op in &self.factor {
+            match op {
+                FactorOp::OffDiagonal { terms, .. } => {
+                    c.factor_entries += 1;
+                    c.factor_terms += terms.len();
+                }
+                FactorOp::Pivot { terms, .. } => {
+                    c.pivots += 1;
+                    c.factor_terms += terms.len();
+                }
+            }
+        }
+        c.forward_terms = self.forward.iter().map(|s| s.terms.len()).sum();
+        c.backward_terms = self.backward.iter().map(|s| s.terms.len()).sum();
+        c
+    }
+}
+
+/// The symmetric adjacency of `pattern`, diagonal included.
+fn symmetric(n: usize, pattern: &dyn Fn(usize, usize) -> bool) -> Vec<Vec<bool>> {
+    (0..n)
+        .map(|r| {
+            (0..n)
+                .map(|s| r == s || pattern(r, s) || pattern(s, r))
+                .collect()
+        })
+        .collect()
+}
+
+/// Greedy minimum degree on the elimination graph: repeatedly eliminate the remaining
+/// vertex with the fewest remaining neighbours (the smallest index among equals), joining
+/// its neighbours into a clique.
+fn minimum_degree(adj: &[Vec<bool>]) -> Vec<usize> {
+    let n = adj.len();
+    let mut g = adj.to_vec();
+    let mut done = vec![false; n];
+    let mut order = Vec::with_capacity(n);
+    for _ in 0..n {
+        let degree = |v: usize| (0..n).filter(|&w| w != v && !done[w] && g[v][w]).count();
+        let Some(v) = (0..n).filter(|&v| !done[v]).min_by_key(|&v| (degree(v), v)) else {
+            break;
+        };
+        eliminate(&mut g, &done, v);
+        done[v] = true;
+        order.push(v);
+    }
+    order
+}
+
+/// Joins the remaining neighbours of `v` into a clique.
+fn eliminate(g: &mut [Vec<bool>], done: &[bool], v: usize) {
+    let n = g.len();
+    let nbrs: Vec<usize> = (0..n).filter(|&w| w != v && !done[w] && g[v][w]).collect();
+    for &a in &nbrs {
+        for &b in &nbrs {
+            g[a][b] = true;
+        }
+    }
+}
+
+/// The symbolic factorisation in `order`: `lower[a][b]` for `b` eliminated before `a`, and
+/// the number of those entries that are zero in `adj`.
+fn symbolic(adj: &[Vec<bool>], order: &[usize]) -> (Vec<Vec<bool>>, usize) {
+    let n = adj.len();
+    let mut g = adj.to_vec();
+    let mut done = vec![false; n];
+    let mut lower = vec![vec![false; n]; n];
+    let mut fill = 0;
+    for &v in order {
+        for w in 0..n {
+            if w != v && !done[w] && g[v][w] {
+                lower[w][v] = true;
+                if !adj[w][v] {
+                    fill += 1;
+                }
+            }
+        }
+        eliminate(&mut g, &done, v);
+        done[v] = true;
+    }
+    (lower, fill)
+}
+
+// Index loops read like the matrix algebra; `!(d > 0.0)` is the NaN-catching pivot test
+// of the emitted code.
+#[cfg(test)]
+#[allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// Executes `plan` with dense scratch storage: `u'` for `m u' = b`, or `Err(k)`.
+    fn run(plan: &SolvePlan, m: &[Vec<f64>], b: &[f64]) -> Result<Vec<f64>, usize> {
+        let n = plan.n();
+        let (mut u, mut l) = (vec![vec![0.0; n]; n], vec![vec![0.0; n]; n]);
+        let mut inv_d = vec![0.0; n];
+        for op in plan.factor() {
+            match op {
+                FactorOp::OffDiagonal {
+                    row,
+                    col,
+                    from_mass,
+                    terms,
+                } => {
+                    let mut s = if *from_mass { m[*row][*col] } else { 0.0 };
+                    for &k in terms {
+                        s -= u[*row][k] * l[*col][k];
+                    }
+                    u[*row][*col] = s;
+                    l[*row][*col] = s * inv_d[*col];
+                }
+                FactorOp::Pivot {
+                    row,
+                    from_mass,
+                    terms,
+                } => {
+                    let mut d = if *from_mass { m[*row][*row] } else { 0.0 };
+                    for &k in terms {
+                        d -= u[*row][k] * l[*row][k];
+                    }
+                    if !(d > 0.0) {
+                        return Err(*row);
+                    }
+                    inv_d[*row] = 1.0 / d;
+                }
+            }
+        }
+        let mut w = b.to_vec();
+        for st in plan.forward() {
+            for &k in &st.terms {
+                w[st.target] -= l[st.target][k] * w[k];
+            }
+        }
+        for a in 0..n {
+            w[a] *= inv_d[a];
+        }
+        for st in plan.backward() {
+            for &k in &st.terms {
+                w[st.target] -= l[k][st.target] * w[k];
+            }
+        }
+        Ok(w)
+    }
+
+    /// Dense LDLᵀ in natural order: the factor (L below the diagonal, D on it), the
+    /// solution, and the number of products it subtracts in the factorisation.
+    fn dense(m: &[Vec<f64>], b: &[f64]) -> (Result<Vec<f64>, usize>, Vec<Vec<f64>>, usize) {
+        let n = m.len();
+        let mut a = m.to_vec();
+        let mut products = 0;
+        for j in 0..n {
+            let mut d = a[j][j];
+            for k in 0..j {
+                d -= a[j][k] * a[j][k] * a[k][k];
+                products += 1;
+            }
+            if !(d > 0.0) {
+                return (Err(j), a, products);
+            }
+            a[j][j] = d;
+            for i in j + 1..n {
+                let mut s = a[i][j];
+                for k in 0..j {
+                    s -= a[i][k] * a[j][k] * a[k][k];
+                    products += 1;
+                }
+                a[i][j] = s / d;
+            }
+        }
+        let mut y = b.to_vec();
+        for i in 0..n {
+            for k in 0..i {
+                y[i] -= a[i][k] * y[k];
+            }
+        }
+        for i in 0..n {
+            y[i] /= a[i][i];
+        }
+        for i in (0..n).rev() {
+            for k in i + 1..n {
+                y[i] -= a[k][i] * y[k];
+            }
+        }
+        (Ok(y), a, products)
+    }
+
+    /// A random symmetric pattern (diagonal set) with off-diagonal density `p`.
+    fn random_pattern(rng: &mut ChaCha8Rng, n: usize, p: f64) -> Vec<Vec<bool>> {
+        let mut s = vec![vec![false; n]; n];
+        for r in 0..n {
+            s[r][r] = true;
+            for c in 0..r {
+                let nz = rng.random_bool(p);
+                s[r][c] = nz;
+                s[c][r] = nz;
+            }
+        }
+        s
+    }
+
+    /// Random values on `pattern`, symmetric; diagonally dominant (so SPD) if `spd`.
+    fn random_matrix(rng: &mut ChaCha8Rng, pattern: &[Vec<bool>], spd: bool) -> Vec<Vec<f64>> {
+        let n = pattern.len();
+        let mut m = vec![vec![0.0f64; n]; n];
+        for r in 0..n {
+            for c in 0..r {
+                if pattern[r][c] {
+                    let v = rng.random_range(-1.0..1.0);
+                    m[r][c] = v;
+                    m[c][r] = v;
+                }
+            }
+        }
+        for r in 0..n {
+            let off: f64 = (0..n).filter(|&c| c != r).map(|c| m[r][c].abs()).sum();
+            m[r][r] = if spd {
+                off + rng.random_range(0.1..1.0)
+            } else {
+                rng.random_range(0.2..2.0)
+            };
+        }
+        m
+    }
+
+    fn plan_of(pattern: &[Vec<bool>]) -> SolvePlan {
+        SolvePlan::from_pattern(pattern.len(), &|r, c| pattern[r][c])
+    }
+
+    #[test]
+    fn matches_dense_ldlt_on_random_sparse_spd_matrices() {
+        let mut rng = ChaCha8Rng::seed_from_u64(0x5eed_0001);
+        for trial in 0..200 {
+            let n = rng.random_range(1..16);
+            let density = rng.random_range(0.0..0.6);
+            let pattern = random_pattern(&mut rng, n, density);
+            let m = random_matrix(&mut rng, &pattern, true);
+            let b: Vec<f64> = (0..n).map(|_| rng.random_range(-2.0..2.0)).collect();
+            let plan = plan_of(&pattern);
+            let x = run(&plan, &m, &b).expect("SPD");
+            let y = dense(&m, &b).0.expect("SPD");
+            let scale = y.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            for i in 0..n {
+                assert!(
+                    (x[i] - y[i]).abs() <= 1e-12 * scale,
+                    "trial {trial}: component {i}: plan {} vs dense {}",
+                    x[i],
+                    y[i]
+                );
+                let r: f64 = (0..n).map(|j| m[i][j] * x[j]).sum::<f64>() - b[i];
+                assert!(
+                    r.abs() <= 1e-12 * (1.0 + b[i].abs()),
+                    "trial {trial}: residual {r}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn symbolic_factor_is_the_numeric_factor_pattern() {
+        // The dense LDLᵀ of the reordered matrix: exact zeros exactly off the plan's pattern.
+        let mut rng = ChaCha8Rng::seed_from_u64(0x5eed_0002);
+        for _ in 0..100 {
+            let n = rng.random_range(2..14);
+            let pattern = random_pattern(&mut rng, n, 0.3);
+            let m = random_matrix(&mut rng, &pattern, true);
+            let plan = plan_of(&pattern);
+            let ord = plan.order();
+            let pm: Vec<Vec<f64>> = (0..n)
+                .map(|i| (0..n).map(|j| m[ord[i]][ord[j]]).collect())
+                .collect();
+            let (res, f, _) = dense(&pm, &vec![0.0; n]);
+            assert!(res.is_ok());
+            let mut fill = 0;
+            for i in 0..n {
+                for j in 0..i {
+                    let structural = plan.factor_nonzero(ord[i], ord[j]);
+                    assert_eq!(structural, f[i][j] != 0.0, "L({i},{j}) of {n}×{n}");
+                    fill += usize::from(structural && !pattern[ord[i]][ord[j]]);
+                }
+            }
+            assert_eq!(fill, plan.fill());
+        }
+    }
+
+    /// True if the principal submatrix of `m` on `rows` is positive definite (Cholesky).
+    fn positive_definite(m: &[Vec<f64>], rows: &[usize]) -> bool {
+        let sub: Vec<Vec<f64>> = rows
+            .iter()
+            .map(|&r| rows.iter().map(|&c| m[r][c]).collect())
+            .collect();
+        dense(&sub, &vec![0.0; rows.len()]).0.is_ok()
+    }
+
+    #[test]
+    fn pivot_error_is_the_first_speed_whose_principal_submatrix_is_not_definite() {
+        let mut rng = ChaCha8Rng::seed_from_u64(0x5eed_0003);
+        let (mut failures, mut successes) = (0, 0);
+        for _ in 0..300 {
+            let n = rng.random_range(1..10);
+            let pattern = random_pattern(&mut rng, n, 0.4);
+            let m = random_matrix(&mut rng, &pattern, false);
+            let plan = plan_of(&pattern);
+            let ord = plan.order();
+            let expected = (0..n)
+                .find(|&i| !positive_definite(&m, &ord[..=i]))
+                .map(|i| ord[i]);
+            match run(&plan, &m, &vec![1.0; n]) {
+                Err(k) => {
+                    assert_eq!(Some(k), expected);
+                    failures += 1;
+                }
+                Ok(_) => {
+                    assert_eq!(expected, None);
+                    successes += 1;
+                }
+            }
+            // With the identity order the index is the dense LDLᵀ's.
+            let ident: Vec<usize> = (0..n).collect();
+            let natural = SolvePlan::with_order(n, &|r, c| pattern[r][c], &ident).unwrap();
+            assert_eq!(
+                run(&natural, &m, &vec![1.0; n]).err(),
+                dense(&m, &vec![1.0; n]).0.err()
+            );
+        }
+        assert!(failures > 30 && successes > 30, "{failures} / {successes}");
+    }
+
+    #[test]
+    fn nan_and_zero_pivots_are_errors() {
+        let plan = SolvePlan::from_pattern(3, &|_, _| false);
+        assert_eq!(plan.order(), &[0, 1, 2]);
+        let mut m = vec![vec![2.0, 0.0, 0.0], vec![0.0, f64::NAN, 0.0], vec![0.0; 3]];
+        m[2][2] = 1.0;
+        assert_eq!(run(&plan, &m, &[1.0; 3]), Err(1));
+        m[1][1] = 3.0;
+        m[2][2] = 0.0;
+        assert_eq!(run(&plan, &m, &[1.0; 3]), Err(2));
+        m[2][2] = 4.0;
+        assert_eq!(run(&plan, &m, &[2.0, 3.0, 2.0]), Ok(vec![1.0, 1.0, 0.5]));
+    }
+
+    #[test]
+    fn arrowhead_patterns_have_no_fill_in_minimum_degree_order() {
+        // Leaves go first; once one leaf is left, it and the hub tie.
+        for n in 2..12 {
+            for hub in [0, n / 2, n - 1] {
+                let arrow = |r: usize, c: usize| r == c || r == hub || c == hub;
+                let plan = SolvePlan::from_pattern(n, &arrow);
+                assert_eq!(plan.fill(), 0, "n = {n}, hub = {hub}");
+                assert!(plan.order()[n - 2..].contains(&hub), "n = {n}");
+                // The hub first fills the whole factor: (n-1)(n-2)/2 entries.
+                let mut first: Vec<usize> = vec![hub];
+                first.extend((0..n).filter(|&k| k != hub));
+                let bad = SolvePlan::with_order(n, &arrow, &first).unwrap();
+                assert_eq!(bad.fill(), (n - 1) * (n - 2) / 2);
+                // Fill-free: n - 1 entries of L, which take no products; the hub's pivot
+                // subtracts n - 1.
+                let c = plan.op_count();
+                assert_eq!(c.factor_entries, n - 1);
+                assert_eq!(c.factor_terms, n - 1);
+            }
+        }
+    }
+
+    #[test]
+    fn dense_patterns_cost_what_the_dense_ldlt_costs() {
+        for n in 1..16 {
+            let plan = SolvePlan::from_pattern(n, &|_, _| true);
+            assert_eq!(plan.order(), (0..n).collect::<Vec<_>>().as_slice());
+            assert_eq!(plan.fill(), 0);
+            let c = plan.op_count();
+            let eye: Vec<Vec<f64>> = (0..n)
+                .map(|i| (0..n).map(|j| f64::from(u8::from(i == j))).collect())
+                .collect();
+            let (_, _, dense_products) = dense(&eye, &vec![0.0; n]);
+            assert_eq!(c.factor_terms, dense_products);
+            assert_eq!(c.factor_terms, (n - 1) * n * (n + 1) / 6);
+            assert_eq!(c.factor_entries, n * (n - 1) / 2);
+            assert_eq!(c.forward_terms, n * (n - 1) / 2);
+            assert_eq!(c.backward_terms, n * (n - 1) / 2);
+            assert_eq!(c.pivots, n);
+        }
+    }
+
+    #[test]
+    fn tridiagonal_and_block_patterns() {
+        // A path graph has no fill in minimum-degree order (an end is always of degree 1).
+        let tri = |r: usize, c: usize| r.abs_diff(c) <= 1;
+        let plan = SolvePlan::from_pattern(9, &tri);
+        assert_eq!(plan.fill(), 0);
+        assert_eq!(plan.order()[0], 0);
+        // Two decoupled 2×2 blocks: nothing couples them in the factor.
+        let blocks = |r: usize, c: usize| r / 2 == c / 2;
+        let plan = SolvePlan::from_pattern(4, &blocks);
+        assert!(!plan.factor_nonzero(0, 2) && !plan.factor_nonzero(1, 3));
+        assert!(plan.factor_nonzero(0, 1) && plan.factor_nonzero(2, 3));
+    }
+
+    #[test]
+    fn orders_that_are_not_permutations_are_refused() {
+        let all = |_: usize, _: usize| true;
+        assert!(SolvePlan::with_order(3, &all, &[0, 1]).is_err());
+        assert!(SolvePlan::with_order(3, &all, &[0, 1, 1]).is_err());
+        assert!(SolvePlan::with_order(3, &all, &[0, 1, 3]).is_err());
+        assert!(SolvePlan::with_order(3, &all, &[2, 0, 1]).is_ok());
+    }
+}
