@@ -3,15 +3,21 @@
 //! The module depends on nothing but `core`: constants naming the state, parameters,
 //! inputs and outputs; a `Params` struct with the model's defaults; `terms` (kinematical
 //! equations, mass matrix, forcing, with the common subexpressions as `let` bindings);
-//! `rhs` (the state derivative, solving `M u' = f` with an LDLᵀ factorisation unrolled for
-//! the model's fixed size); `outputs`; and slice adapters for the registry.
+//! `solve` (`M u' = f` by an LDLᵀ factorisation unrolled for the model's mass-matrix
+//! pattern, see [`crate::solve_plan`]); `rhs` (the state derivative); `outputs`; and slice
+//! adapters for the registry.
 
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{ToTokens, format_ident, quote};
 
 use super::names::{Names, intermediate};
 use crate::kane::Equations;
+use crate::solve_plan::SolvePlan;
 use crate::sym::{Id, Pool, Sym, cse, rust_tokens};
+
+// The straight-line solve, in `emit/solve.rs` beside this file.
+#[path = "solve.rs"]
+mod solve;
 
 /// Options for the Rust emitter.
 #[derive(Clone, Debug)]
@@ -293,6 +299,8 @@ pub fn emit_rust(eq: &Equations, opts: &RustOptions) -> Result<String, String> {
         })
         .collect();
 
+    let solve_fn = solve::emit_solve(&SolvePlan::of(eq), &speed_names);
+
     let tokens = quote! {
         /// The model's name, from its `model` line.
         pub const NAME: &str = #name;
@@ -385,12 +393,12 @@ pub fn emit_rust(eq: &Equations, opts: &RustOptions) -> Result<String, String> {
         }
 
         /// The state derivative `[q', u']`; `Err(k)` if the mass matrix is not positive
-        /// definite (pivot `k` vanished).
+        /// definite (the pivot of speed `k` was not positive, see `solve`).
         pub fn rhs(t: f64, x: &[f64; N_STATES], p: &[f64; N_PARAMS], inputs: &[f64; N_INPUTS], dx: &mut [f64; N_STATES]) -> Result<(), usize> {
-            let mut terms = terms(t, x, p, inputs);
-            solve_spd(&mut terms.mass, &mut terms.forcing)?;
+            let terms = terms(t, x, p, inputs);
+            let udot = solve(&terms.mass, &terms.forcing)?;
             dx[..N_SPEEDS].copy_from_slice(&terms.qdot);
-            dx[N_SPEEDS..].copy_from_slice(&terms.forcing);
+            dx[N_SPEEDS..].copy_from_slice(&udot);
             Ok(())
         }
 
@@ -405,41 +413,7 @@ pub fn emit_rust(eq: &Equations, opts: &RustOptions) -> Result<String, String> {
             [#(#out_vals),*]
         }
 
-        /// Solves `m · y = b` in place for a symmetric positive definite `m` by an LDLᵀ
-        /// factorisation (`b` becomes `y`); `Err(k)` if pivot `k` is not positive.
-        fn solve_spd<const K: usize>(m: &mut [[f64; K]; K], b: &mut [f64; K]) -> Result<(), usize> {
-            for j in 0..K {
-                let mut d = m[j][j];
-                for k in 0..j {
-                    d -= m[j][k] * m[j][k] * m[k][k];
-                }
-                if !(d > 0.0) {
-                    return Err(j);
-                }
-                m[j][j] = d;
-                for i in j + 1..K {
-                    let mut s = m[i][j];
-                    for k in 0..j {
-                        s -= m[i][k] * m[j][k] * m[k][k];
-                    }
-                    m[i][j] = s / d;
-                }
-            }
-            for i in 0..K {
-                for k in 0..i {
-                    b[i] -= m[i][k] * b[k];
-                }
-            }
-            for i in 0..K {
-                b[i] /= m[i][i];
-            }
-            for i in (0..K).rev() {
-                for k in i + 1..K {
-                    b[i] -= m[k][i] * b[k];
-                }
-            }
-            Ok(())
-        }
+        #solve_fn
 
         /// `rhs` over slices (for the registry); `Err` on a size mismatch or a singular
         /// mass matrix.
