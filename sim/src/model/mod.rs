@@ -14,7 +14,7 @@ mod values;
 pub use generated::GeneratedModel;
 pub use interpreted::InterpretedModel;
 pub use load::{EngineChoice, LoadError, load, load_source};
-pub use solve::solve_spd;
+pub use solve::{solve_planned, solve_spd};
 pub use values::Values;
 
 /// Which engine evaluates a model.
