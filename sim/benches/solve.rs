@@ -1,111 +1,50 @@
-//! The solve of `M u' = f` (issue 4): the LDLᵀ that the generated code emits (the
-//! const-generic `solve_spd` in `codegen/src/emit/rust.rs`, reproduced below line for
-//! line, as it is private to each generated module) against nalgebra's fixed-size
-//! Cholesky (`SMatrix::cholesky` + `solve_mut`), on 1×1 to 4×4 matrices and on the
-//! 14×14 mass matrix of calibre3 at a state; plus a variant of the LDLᵀ that computes
-//! each row's `L_jk D_k` once (`ldlt_cached`), a candidate for the emitter.
+//! The solve of `M u' = f` (issue 4), four ways on the same matrices:
 //!
-//! Both sides start from the same `[[f64; K]; K]` and right-hand side each iteration
-//! (the factorisation overwrites its input), so the copy is in both timings; the
-//! nalgebra side also converts to `SMatrix` (a plain copy), as generated code using it
-//! would. Before timing, both solutions are checked to agree with each other and to
-//! satisfy `M y = b`.
+//! * `dense_ldlt`: the dense const-generic LDLᵀ that the generated code used before the
+//!   sparse plan (kept here as the reference point);
+//! * `dense_runtime`: [`sim::model::solve_spd`], the same dense LDLᵀ for a size known
+//!   only at run time, which the interpreted engine uses;
+//! * `plan_executed`: [`sim::model::solve_planned`], the sparse plan of the matrix's
+//!   pattern (`codegen::solve_plan::SolvePlan`) executed from its op lists, as the
+//!   interpreted engine does;
+//! * `emitted`: the straight-line solve that codegen emits for calibre3, called as
+//!   `generated::calibre3::solve` (only for calibre3: it exists per model);
+//! * `nalgebra_cholesky`: nalgebra's fixed-size Cholesky (`SMatrix::cholesky` +
+//!   `solve_mut`).
+//!
+//! Matrices: calibre3's 14×14 mass matrix at a state (48 of its 196 entries are
+//! structural zeros), and dense synthetic SPD matrices of 4×4 and 14×14 (where the plan
+//! has nothing to skip). Every in-place solve starts each iteration from a copy of the
+//! matrix and right-hand side, which is in its timing; the emitted solve reads its
+//! arguments and needs none. Before timing, all solutions are checked to satisfy
+//! `M y = b` and to agree with each other.
 
 use std::hint::black_box;
 use std::time::Duration;
 
+use codegen::solve_plan::SolvePlan;
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use nalgebra::{SMatrix, SVector};
-use sim::model::{EngineChoice, load};
+use sim::model::{EngineChoice, load, solve_planned, solve_spd};
 
-/// Defines the items it is given and keeps their text, to check against the emitter.
-macro_rules! with_text {
-    ($text:ident, $($item:tt)*) => {
-        $($item)*
-        const $text: &str = stringify!($($item)*);
-    };
-}
-
-with_text! {
-    EMITTED_SOLVE,
-    /// The emitted LDLᵀ solve (a copy of the template in `codegen/src/emit/rust.rs`;
-    /// [`check_copy`] fails the bench if the emitter's text differs).
-    #[allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
-    fn solve_spd<const K: usize>(m: &mut [[f64; K]; K], b: &mut [f64; K]) -> Result<(), usize> {
-        for j in 0..K {
-            let mut d = m[j][j];
-            for k in 0..j {
-                d -= m[j][k] * m[j][k] * m[k][k];
-            }
-            if !(d > 0.0) {
-                return Err(j);
-            }
-            m[j][j] = d;
-            for i in j + 1..K {
-                let mut s = m[i][j];
-                for k in 0..j {
-                    s -= m[i][k] * m[j][k] * m[k][k];
-                }
-                m[i][j] = s / d;
-            }
-        }
-        for i in 0..K {
-            for k in 0..i {
-                b[i] -= m[i][k] * b[k];
-            }
-        }
-        for i in 0..K {
-            b[i] /= m[i][i];
-        }
-        for i in (0..K).rev() {
-            for k in i + 1..K {
-                b[i] -= m[k][i] * b[k];
-            }
-        }
-        Ok(())
-    }
-}
-
-/// Fails if the `solve_spd` that codegen emits (for calibre3) is not this file's copy.
-fn check_copy() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/calibre3.mdl");
-    let src = std::fs::read_to_string(path).expect("models/calibre3.mdl is readable");
-    let code = codegen::generate(&src, "calibre3.mdl")
-        .expect("calibre3 generates")
-        .rust;
-    let squash = |s: &str| s.split_whitespace().collect::<String>().replace(",)", ")");
-    let mine = squash(EMITTED_SOLVE);
-    let from = mine
-        .find("fnsolve_spd")
-        .expect("the copy defines solve_spd");
-    assert!(
-        squash(&code).contains(&mine[from..]),
-        "the emitted solve_spd differs from the copy in sim/benches/solve.rs: update the copy"
-    );
-}
-
-/// The same LDLᵀ with the products `L_jk D_k` of row `j` computed once per row and one
-/// division per pivot: a candidate replacement for the emitted one, measured beside it.
+/// The dense LDLᵀ the generated code emitted before the sparse plan (for comparison).
 #[allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
-fn solve_spd_cached<const K: usize>(m: &mut [[f64; K]; K], b: &mut [f64; K]) -> Result<(), usize> {
-    let mut w = [0.0; K];
+fn dense_ldlt<const K: usize>(m: &mut [[f64; K]; K], b: &mut [f64; K]) -> Result<(), usize> {
     for j in 0..K {
         let mut d = m[j][j];
         for k in 0..j {
-            w[k] = m[j][k] * m[k][k];
-            d -= w[k] * m[j][k];
+            d -= m[j][k] * m[j][k] * m[k][k];
         }
         if !(d > 0.0) {
             return Err(j);
         }
         m[j][j] = d;
-        let inv = 1.0 / d;
         for i in j + 1..K {
             let mut s = m[i][j];
             for k in 0..j {
-                s -= m[i][k] * w[k];
+                s -= m[i][k] * m[j][k] * m[k][k];
             }
-            m[i][j] = s * inv;
+            m[i][j] = s / d;
         }
     }
     for i in 0..K {
@@ -134,6 +73,14 @@ fn solve_nalgebra<const K: usize>(m: &[[f64; K]; K], b: &[f64; K]) -> Option<SVe
     })
 }
 
+/// The plan executed on a row-major copy of `m`.
+fn solve_plan<const K: usize>(plan: &SolvePlan, m: &[[f64; K]; K], b: &[f64; K]) -> [f64; K] {
+    let mut f: Vec<f64> = m.iter().flatten().copied().collect();
+    let mut y = *b;
+    solve_planned(plan, &mut f, &mut y).expect("SPD");
+    y
+}
+
 /// A fixed symmetric positive definite matrix `B Bᵀ + K I` and a right-hand side.
 fn synthetic<const K: usize>() -> ([[f64; K]; K], [f64; K]) {
     let bm = |i: usize, j: usize| ((i * 7 + j * 3 + 1) as f64 * 0.37).sin();
@@ -148,9 +95,15 @@ fn synthetic<const K: usize>() -> ([[f64; K]; K], [f64; K]) {
     (m, b)
 }
 
-/// calibre3's mass matrix and forcing at its initial state moved by a small offset.
-fn calibre3() -> ([[f64; 14]; 14], [f64; 14]) {
+/// calibre3's mass matrix and forcing at its initial state moved by a small offset, and
+/// the plan of its derived mass matrix (as the emitter computes it).
+fn calibre3() -> ([[f64; 14]; 14], [f64; 14], SolvePlan) {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/calibre3.mdl");
+    let src = std::fs::read_to_string(path).expect("models/calibre3.mdl is readable");
+    let eq = codegen::generate(&src, "models/calibre3.mdl")
+        .expect("calibre3 generates")
+        .equations;
+    let plan = SolvePlan::of(&eq);
     let mut model =
         load(std::path::Path::new(path), EngineChoice::Generated).expect("calibre3 loads");
     let n = model.n_speeds();
@@ -168,51 +121,95 @@ fn calibre3() -> ([[f64; 14]; 14], [f64; 14]) {
         .expect("calibre3 terms");
     let m = std::array::from_fn(|i| std::array::from_fn(|j| mass[i * n + j]));
     let b = std::array::from_fn(|i| forcing[i]);
-    (m, b)
+    (m, b, plan)
 }
 
-/// Both solutions satisfy `M y = b` to 1e-12 of the size of the terms of each row, and
-/// agree with each other to 1e-8 of the largest component.
-fn check<const K: usize>(m: &[[f64; K]; K], b: &[f64; K]) {
-    let (mut f, mut y) = (*m, *b);
-    solve_spd(&mut f, &mut y).expect("SPD");
-    let z = solve_nalgebra(m, b).expect("SPD");
-    let (mut f2, mut x) = (*m, *b);
-    solve_spd_cached(&mut f2, &mut x).expect("SPD");
-    let y_max = y.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+/// `y` satisfies `M y = b` to 1e-12 of the size of the terms of each row and agrees with
+/// `reference` to 1e-8 of its largest component.
+fn check<const K: usize>(
+    what: &str,
+    m: &[[f64; K]; K],
+    b: &[f64; K],
+    y: &[f64],
+    reference: &[f64],
+) {
+    let y_max = reference.iter().fold(0.0f64, |a, v| a.max(v.abs()));
     for i in 0..K {
         let r: f64 = (0..K).map(|j| m[i][j] * y[j]).sum::<f64>() - b[i];
         let size: f64 = (0..K).map(|j| (m[i][j] * y[j]).abs()).sum::<f64>() + b[i].abs();
         assert!(
             r.abs() <= 1e-12 * size,
-            "LDLᵀ residual {r} in row {i} ({K}×{K})"
+            "{what}: residual {r} in row {i} ({K}×{K})"
         );
         assert!(
-            (y[i] - z[i]).abs() <= 1e-8 * y_max,
-            "LDLᵀ and Cholesky differ ({K}×{K})"
-        );
-        assert!(
-            (y[i] - x[i]).abs() <= 1e-8 * y_max,
-            "the two LDLᵀ differ ({K}×{K})"
+            (y[i] - reference[i]).abs() <= 1e-8 * y_max,
+            "{what} differs from nalgebra's Cholesky ({K}×{K})"
         );
     }
 }
 
-fn pair<const K: usize>(c: &mut Criterion, label: &str, m: [[f64; K]; K], b: [f64; K]) {
-    check(&m, &b);
+/// Benchmarks the dense LDLᵀ, the executed plan, nalgebra and, if given, the emitted
+/// solve, after checking them.
+fn group<const K: usize>(
+    c: &mut Criterion,
+    label: &str,
+    m: [[f64; K]; K],
+    b: [f64; K],
+    plan: &SolvePlan,
+    emitted: Option<fn(&[[f64; K]; K], &[f64; K]) -> Result<[f64; K], usize>>,
+) {
+    let reference = solve_nalgebra(&m, &b).expect("SPD");
+    let (mut f, mut y) = (m, b);
+    dense_ldlt(&mut f, &mut y).expect("SPD");
+    check("dense LDLᵀ", &m, &b, &y, reference.as_slice());
+    let mut f: Vec<f64> = m.iter().flatten().copied().collect();
+    let mut y = b;
+    solve_spd(K, &mut f, &mut y).expect("SPD");
+    check(
+        "dense LDLᵀ (run-time size)",
+        &m,
+        &b,
+        &y,
+        reference.as_slice(),
+    );
+    let y = solve_plan(plan, &m, &b);
+    check("the executed plan", &m, &b, &y, reference.as_slice());
+    if let Some(solve) = emitted {
+        let y = solve(&m, &b).expect("SPD");
+        check("the emitted solve", &m, &b, &y, reference.as_slice());
+    }
+
     let mut g = c.benchmark_group("solve");
-    g.bench_function(BenchmarkId::new("ldlt_emitted", label), |bch| {
+    g.bench_function(BenchmarkId::new("dense_ldlt", label), |bch| {
         bch.iter(|| {
             let (mut f, mut y) = (*black_box(&m), *black_box(&b));
-            solve_spd(&mut f, &mut y).map(|()| y)
+            dense_ldlt(&mut f, &mut y).map(|()| y)
         })
     });
-    g.bench_function(BenchmarkId::new("ldlt_cached", label), |bch| {
+    let mut f = vec![0.0; K * K];
+    g.bench_function(BenchmarkId::new("dense_runtime", label), |bch| {
         bch.iter(|| {
-            let (mut f, mut y) = (*black_box(&m), *black_box(&b));
-            solve_spd_cached(&mut f, &mut y).map(|()| y)
+            for (dst, row) in f.chunks_exact_mut(K).zip(black_box(&m)) {
+                dst.copy_from_slice(row);
+            }
+            let mut y = *black_box(&b);
+            solve_spd(K, &mut f, &mut y).map(|()| y)
         })
     });
+    g.bench_function(BenchmarkId::new("plan_executed", label), |bch| {
+        bch.iter(|| {
+            for (dst, row) in f.chunks_exact_mut(K).zip(black_box(&m)) {
+                dst.copy_from_slice(row);
+            }
+            let mut y = *black_box(&b);
+            solve_planned(plan, &mut f, &mut y).map(|()| y)
+        })
+    });
+    if let Some(solve) = emitted {
+        g.bench_function(BenchmarkId::new("emitted", label), |bch| {
+            bch.iter(|| solve(black_box(&m), black_box(&b)))
+        });
+    }
     g.bench_function(BenchmarkId::new("nalgebra_cholesky", label), |bch| {
         bch.iter(|| solve_nalgebra(black_box(&m), black_box(&b)))
     });
@@ -220,19 +217,22 @@ fn pair<const K: usize>(c: &mut Criterion, label: &str, m: [[f64; K]; K], b: [f6
 }
 
 fn bench_solve(c: &mut Criterion) {
-    check_copy();
-    let (m, b) = synthetic::<1>();
-    pair(c, "1x1", m, b);
-    let (m, b) = synthetic::<2>();
-    pair(c, "2x2", m, b);
-    let (m, b) = synthetic::<3>();
-    pair(c, "3x3", m, b);
+    let (m, b, plan) = calibre3();
+    assert_eq!(plan.n(), generated::calibre3::N_SPEEDS);
+    group(
+        c,
+        "14x14_calibre3",
+        m,
+        b,
+        &plan,
+        Some(generated::calibre3::solve),
+    );
+    let dense = SolvePlan::from_pattern(4, &|_, _| true);
     let (m, b) = synthetic::<4>();
-    pair(c, "4x4", m, b);
+    group(c, "4x4_dense", m, b, &dense, None);
+    let dense = SolvePlan::from_pattern(14, &|_, _| true);
     let (m, b) = synthetic::<14>();
-    pair(c, "14x14_synthetic", m, b);
-    let (m, b) = calibre3();
-    pair(c, "14x14_calibre3", m, b);
+    group(c, "14x14_dense", m, b, &dense, None);
 }
 
 criterion_group! {
