@@ -148,6 +148,9 @@ fn check<const K: usize>(
     }
 }
 
+/// The signature of a generated module's `solve`.
+type EmittedSolve<const K: usize> = fn(&[[f64; K]; K], &[f64; K]) -> Result<[f64; K], usize>;
+
 /// Benchmarks the dense LDLᵀ, the executed plan, nalgebra and, if given, the emitted
 /// solve, after checking them.
 fn group<const K: usize>(
@@ -156,7 +159,7 @@ fn group<const K: usize>(
     m: [[f64; K]; K],
     b: [f64; K],
     plan: &SolvePlan,
-    emitted: Option<fn(&[[f64; K]; K], &[f64; K]) -> Result<[f64; K], usize>>,
+    emitted: Option<EmittedSolve<K>>,
 ) {
     let reference = solve_nalgebra(&m, &b).expect("SPD");
     let (mut f, mut y) = (m, b);
