@@ -273,14 +273,10 @@ impl SolvePlan {
     }
 }
 
-/// The symmetric adjacency of `pattern`, diagonal included.
+/// The symmetric adjacency of `pattern` (the diagonal as `pattern` says).
 fn symmetric(n: usize, pattern: &dyn Fn(usize, usize) -> bool) -> Vec<Vec<bool>> {
     (0..n)
-        .map(|r| {
-            (0..n)
-                .map(|s| r == s || pattern(r, s) || pattern(s, r))
-                .collect()
-        })
+        .map(|r| (0..n).map(|s| pattern(r, s) || pattern(s, r)).collect())
         .collect()
 }
 
@@ -585,7 +581,13 @@ mod tests {
 
     #[test]
     fn nan_and_zero_pivots_are_errors() {
-        let plan = SolvePlan::from_pattern(3, &|_, _| false);
+        // A structurally zero diagonal entry is a zero pivot, whatever `m` holds there.
+        let empty = SolvePlan::from_pattern(2, &|_, _| false);
+        assert_eq!(
+            run(&empty, &[vec![1.0, 0.0], vec![0.0, 1.0]], &[1.0; 2]),
+            Err(0)
+        );
+        let plan = SolvePlan::from_pattern(3, &|r, c| r == c);
         assert_eq!(plan.order(), &[0, 1, 2]);
         let mut m = vec![vec![2.0, 0.0, 0.0], vec![0.0, f64::NAN, 0.0], vec![0.0; 3]];
         m[2][2] = 1.0;
