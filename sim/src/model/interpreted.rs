@@ -1,14 +1,18 @@
 //! The interpreted engine: equations derived at run time and evaluated from tapes.
 
+use codegen::solve_plan::SolvePlan;
 use codegen::{Equations, Program, Workspace};
 
-use super::{EngineKind, EvalError, Model, Values, solve_spd};
+use super::{EngineKind, EvalError, Model, Values, solve_planned};
 
 /// A model evaluated by instruction tapes compiled from its equations at load time.
 #[derive(Debug)]
 pub struct InterpretedModel {
     equations: Equations,
     program: Program,
+    /// The sparse LDLᵀ of the mass matrix's pattern (the generated code's solve, run
+    /// from a plan).
+    plan: SolvePlan,
     ws: Workspace,
     values: Values,
     mass: Vec<f64>,
@@ -22,6 +26,7 @@ impl InterpretedModel {
         let n = equations.model.speeds.len();
         Ok(InterpretedModel {
             values: Values::defaults(&equations.model),
+            plan: SolvePlan::of(&equations),
             equations,
             program,
             ws,
@@ -108,7 +113,7 @@ impl Model for InterpretedModel {
         self.load(t, x);
         let (qdot, udot) = dx.split_at_mut(n);
         self.fill(qdot, udot);
-        solve_spd(n, &mut self.mass, udot).map_err(EvalError::SingularMass)
+        solve_planned(&self.plan, &mut self.mass, udot).map_err(EvalError::SingularMass)
     }
 
     fn outputs(
