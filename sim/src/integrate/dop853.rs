@@ -8,8 +8,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::OdeSystem;
-use super::Stats;
-use super::stepper::{ControlParams, Failure, Stepper, Tolerances, eval};
+use super::stepper::{ControlParams, Fallible, Rhs, Step, Stepper, Tolerances, dense_base};
 
 /// Nodes: stages 0..=11 of the step, 12 is the derivative at the new point, 13..=15 the
 /// extra stages of the dense output.
@@ -399,8 +398,9 @@ pub(crate) const D: [[f64; 16]; 4] = [
     ],
 ];
 
-/// Stage and dense-output storage for DOP853.
+/// Stage and dense-output storage for DOP853, and the tolerances of its error test.
 pub(crate) struct Dop853 {
+    tol: Tolerances,
     /// `k[j]` is the derivative of stage `j` (`k[0]` the one at the step's start, `k[12]`
     /// the one at its end).
     k: Vec<Vec<f64>>,
@@ -409,9 +409,22 @@ pub(crate) struct Dop853 {
     r: [Vec<f64>; 8],
 }
 
+/// Adds `h a[j] k[j]` to `out` for each stage `j` with a non-zero weight, in order of `j`
+/// (one stage at a time, as in Hairer's code, so the rounding is the code's).
+fn add_stages(out: &mut [f64], h: f64, a: &[f64], k: &[Vec<f64>]) {
+    for (&aj, kj) in a.iter().zip(k) {
+        if aj != 0.0 {
+            for (o, kc) in out.iter_mut().zip(kj) {
+                *o += h * aj * kc;
+            }
+        }
+    }
+}
+
 impl Dop853 {
-    pub fn new(n: usize) -> Self {
+    pub fn new(n: usize, tol: Tolerances) -> Self {
         Self {
+            tol,
             k: vec![vec![0.0; n]; 16],
             stage: vec![0.0; n],
             r: std::array::from_fn(|_| vec![0.0; n]),
@@ -421,24 +434,14 @@ impl Dop853 {
     /// Evaluates stage `i` from the stages before it.
     fn stage<S: OdeSystem>(
         &mut self,
-        sys: &mut S,
+        rhs: &mut Rhs<'_, S>,
         i: usize,
-        t: f64,
-        h: f64,
-        x: &[f64],
-        stats: &mut Stats,
-    ) -> Result<(), Failure> {
+        step: &Step<'_>,
+    ) -> Fallible<()> {
         let (done, rest) = self.k.split_at_mut(i);
-        self.stage.copy_from_slice(x);
-        for (j, kj) in done.iter().enumerate() {
-            let a = A[i][j];
-            if a != 0.0 {
-                for (s, k) in self.stage.iter_mut().zip(kj) {
-                    *s += h * a * k;
-                }
-            }
-        }
-        eval(sys, t + C[i] * h, &self.stage, &mut rest[0], stats)
+        self.stage.copy_from_slice(step.x);
+        add_stages(&mut self.stage, step.h, &A[i], done);
+        rhs.eval(step.t + C[i] * step.h, &self.stage, &mut rest[0])
     }
 }
 
@@ -453,32 +456,17 @@ impl Stepper for Dop853 {
         max_ratio: 6.0,
     };
 
-    fn attempt<S: OdeSystem>(
-        &mut self,
-        sys: &mut S,
-        t: f64,
-        h: f64,
-        x: &[f64],
-        f: &[f64],
-        y: &mut [f64],
-        fy: &mut [f64],
-        tol: &Tolerances,
-        stats: &mut Stats,
-    ) -> Result<f64, Failure> {
-        let n = x.len();
-        self.k[0].copy_from_slice(f);
+    fn attempt<S: OdeSystem>(&mut self, rhs: &mut Rhs<'_, S>, step: Step<'_>) -> Fallible<f64> {
+        self.k[0].copy_from_slice(step.f);
         for i in 1..12 {
-            self.stage(sys, i, t, h, x, stats)?;
+            self.stage(rhs, i, &step)?;
         }
+        let Step { t, h, x, y, fy, .. } = step;
         y.copy_from_slice(x);
-        for (j, kj) in self.k[..12].iter().enumerate() {
-            if B[j] != 0.0 {
-                for (yc, k) in y.iter_mut().zip(kj) {
-                    *yc += h * B[j] * k;
-                }
-            }
-        }
-        eval(sys, t + h, y, fy, stats)?;
+        add_stages(y, h, &B, &self.k[..12]);
+        rhs.eval(t + h, y, fy)?;
+        let n = x.len();
+        let tol = &self.tol;
         let (mut err5, mut err3) = (0.0, 0.0);
         for c in 0..n {
             let sc = tol.atol + tol.rtol * x[c].abs().max(y[c].abs());
@@ -502,39 +490,20 @@ impl Stepper for Dop853 {
 
     fn prepare_dense<S: OdeSystem>(
         &mut self,
-        sys: &mut S,
-        t: f64,
-        h: f64,
-        x: &[f64],
-        f: &[f64],
-        y: &[f64],
-        fy: &[f64],
-        stats: &mut Stats,
-    ) -> Result<(), Failure> {
-        self.k[12].copy_from_slice(fy);
+        rhs: &mut Rhs<'_, S>,
+        step: &Step<'_>,
+    ) -> Fallible<()> {
+        self.k[12].copy_from_slice(step.fy);
         for i in 13..16 {
-            self.stage(sys, i, t, h, x, stats)?;
+            self.stage(rhs, i, step)?;
         }
         let [r0, r1, r2, r3, rest @ ..] = &mut self.r;
-        for c in 0..x.len() {
-            let dy = y[c] - x[c];
-            let bspl = h * f[c] - dy;
-            r0[c] = x[c];
-            r1[c] = dy;
-            r2[c] = bspl;
-            r3[c] = dy - h * fy[c] - bspl;
-        }
+        dense_base([r0, r1, r2, r3], step);
         for (r, d) in rest.iter_mut().zip(&D) {
             r.fill(0.0);
-            for (j, kj) in self.k.iter().enumerate() {
-                if d[j] != 0.0 {
-                    for (rc, k) in r.iter_mut().zip(kj) {
-                        *rc += d[j] * k;
-                    }
-                }
-            }
+            add_stages(r, 1.0, d, &self.k);
             for rc in r.iter_mut() {
-                *rc *= h;
+                *rc *= step.h;
             }
         }
         Ok(())

@@ -7,8 +7,9 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::OdeSystem;
-use super::Stats;
-use super::stepper::{ControlParams, Failure, Stepper, Tolerances, eval};
+use super::stepper::{
+    ControlParams, Fallible, Rhs, Step, Stepper, Tolerances, combine, dense_base, weighted,
+};
 
 pub(crate) const C2: f64 = 1.0 / 5.0;
 pub(crate) const C3: f64 = 3.0 / 10.0;
@@ -51,8 +52,9 @@ pub(crate) const D5: f64 = 701980252875.0 / 199316789632.0;
 pub(crate) const D6: f64 = -1453857185.0 / 822651844.0;
 pub(crate) const D7: f64 = 69997945.0 / 29380423.0;
 
-/// Stage and dense-output storage for DOPRI5.
+/// Stage and dense-output storage for DOPRI5, and the tolerances of its error test.
 pub(crate) struct Dopri5 {
+    tol: Tolerances,
     k2: Vec<f64>,
     k3: Vec<f64>,
     k4: Vec<f64>,
@@ -64,8 +66,9 @@ pub(crate) struct Dopri5 {
 }
 
 impl Dopri5 {
-    pub fn new(n: usize) -> Self {
+    pub fn new(n: usize, tol: Tolerances) -> Self {
         Self {
+            tol,
             k2: vec![0.0; n],
             k3: vec![0.0; n],
             k4: vec![0.0; n],
@@ -88,88 +91,39 @@ impl Stepper for Dopri5 {
         max_ratio: 10.0,
     };
 
-    fn attempt<S: OdeSystem>(
-        &mut self,
-        sys: &mut S,
-        t: f64,
-        h: f64,
-        x: &[f64],
-        f: &[f64],
-        y: &mut [f64],
-        fy: &mut [f64],
-        tol: &Tolerances,
-        stats: &mut Stats,
-    ) -> Result<f64, Failure> {
-        let n = x.len();
+    fn attempt<S: OdeSystem>(&mut self, rhs: &mut Rhs<'_, S>, step: Step<'_>) -> Fallible<f64> {
+        let Step { t, h, x, f, y, fy } = step;
         let k1 = f;
         let s = &mut self.stage;
-        for i in 0..n {
-            s[i] = x[i] + h * A21 * k1[i];
-        }
-        eval(sys, t + C2 * h, s, &mut self.k2, stats)?;
-        for i in 0..n {
-            s[i] = x[i] + h * (A31 * k1[i] + A32 * self.k2[i]);
-        }
-        eval(sys, t + C3 * h, s, &mut self.k3, stats)?;
-        for i in 0..n {
-            s[i] = x[i] + h * (A41 * k1[i] + A42 * self.k2[i] + A43 * self.k3[i]);
-        }
-        eval(sys, t + C4 * h, s, &mut self.k4, stats)?;
-        for i in 0..n {
-            s[i] =
-                x[i] + h * (A51 * k1[i] + A52 * self.k2[i] + A53 * self.k3[i] + A54 * self.k4[i]);
-        }
-        eval(sys, t + C5 * h, s, &mut self.k5, stats)?;
-        for i in 0..n {
-            s[i] = x[i]
-                + h * (A61 * k1[i]
-                    + A62 * self.k2[i]
-                    + A63 * self.k3[i]
-                    + A64 * self.k4[i]
-                    + A65 * self.k5[i]);
-        }
-        eval(sys, t + h, s, &mut self.k6, stats)?;
-        for i in 0..n {
-            y[i] = x[i]
-                + h * (B1 * k1[i]
-                    + B3 * self.k3[i]
-                    + B4 * self.k4[i]
-                    + B5 * self.k5[i]
-                    + B6 * self.k6[i]);
-        }
-        eval(sys, t + h, y, fy, stats)?;
-        let (k3, k4, k5, k6) = (&self.k3, &self.k4, &self.k5, &self.k6);
-        Ok(tol.error_norm(x, y, |i| {
-            h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * fy[i])
-        }))
+        // (h a21) k1, rounded as in Hairer's code.
+        combine(s, x, h * A21, [1.0], [k1]);
+        rhs.eval(t + C2 * h, s, &mut self.k2)?;
+        combine(s, x, h, [A31, A32], [k1, &self.k2]);
+        rhs.eval(t + C3 * h, s, &mut self.k3)?;
+        combine(s, x, h, [A41, A42, A43], [k1, &self.k2, &self.k3]);
+        rhs.eval(t + C4 * h, s, &mut self.k4)?;
+        let k = [k1, &self.k2, &self.k3, &self.k4];
+        combine(s, x, h, [A51, A52, A53, A54], k);
+        rhs.eval(t + C5 * h, s, &mut self.k5)?;
+        let k = [k1, &self.k2, &self.k3, &self.k4, &self.k5];
+        combine(s, x, h, [A61, A62, A63, A64, A65], k);
+        rhs.eval(t + h, s, &mut self.k6)?;
+        let k = [k1, &self.k3, &self.k4, &self.k5, &self.k6];
+        combine(y, x, h, [B1, B3, B4, B5, B6], k);
+        rhs.eval(t + h, y, fy)?;
+        let [_, k3, k4, k5, k6] = k;
+        let k = [k1, k3, k4, k5, k6, &*fy];
+        let e = |i| h * weighted([E1, E3, E4, E5, E6, E7], k, i);
+        Ok(self.tol.error_norm(x, y, e))
     }
 
-    fn prepare_dense<S: OdeSystem>(
-        &mut self,
-        _sys: &mut S,
-        _t: f64,
-        h: f64,
-        x: &[f64],
-        f: &[f64],
-        y: &[f64],
-        fy: &[f64],
-        _stats: &mut Stats,
-    ) -> Result<(), Failure> {
+    fn prepare_dense<S: OdeSystem>(&mut self, _: &mut Rhs<'_, S>, step: &Step<'_>) -> Fallible<()> {
         let [r1, r2, r3, r4, r5] = &mut self.r;
-        for i in 0..x.len() {
-            let dy = y[i] - x[i];
-            let bspl = h * f[i] - dy;
-            r1[i] = x[i];
-            r2[i] = dy;
-            r3[i] = bspl;
-            r4[i] = dy - h * fy[i] - bspl;
-            r5[i] = h
-                * (D1 * f[i]
-                    + D3 * self.k3[i]
-                    + D4 * self.k4[i]
-                    + D5 * self.k5[i]
-                    + D6 * self.k6[i]
-                    + D7 * fy[i]);
+        dense_base([r1, r2, r3, r4], step);
+        let k = [step.f, &self.k3, &self.k4, &self.k5, &self.k6, &*step.fy];
+        let d = [D1, D3, D4, D5, D6, D7];
+        for i in 0..r5.len() {
+            r5[i] = step.h * weighted(d, k, i);
         }
         Ok(())
     }

@@ -1,7 +1,7 @@
 //! The run driver shared by all methods: argument checks, the even sample grid, the
 //! step loop with step-size control, breakpoint restarts and dense-output sampling.
 
-use super::stepper::{self, Controller, Failure, Stepper, Tolerances};
+use super::stepper::{self, Controller, Failure, Rhs, Step, Stepper, Tolerances};
 use super::{Method, OdeSystem, Options, Stats};
 
 /// Checks the arguments of a run; the message says which one is wrong.
@@ -119,7 +119,7 @@ impl Run {
     #[allow(clippy::too_many_arguments)] // internal: mirrors the public entry point
     pub fn drive<S: OdeSystem, M: Stepper>(
         &mut self,
-        sys: &mut S,
+        rhs: &mut Rhs<'_, S>,
         stepper: &mut M,
         t0: f64,
         breakpoints: &[f64],
@@ -130,7 +130,7 @@ impl Run {
         on_break: &mut impl FnMut(f64, &mut S, &mut [f64]),
     ) -> Result<(), Failure> {
         let mut t = t0;
-        stepper::eval(sys, t, &self.x, &mut self.f, &mut self.stats)?;
+        rhs.eval(t, &self.x, &mut self.f)?;
         if self.grid.peek().is_some_and(|ts| ts <= t0) {
             on_sample(t0, &self.x);
             self.grid.next += 1;
@@ -138,19 +138,17 @@ impl Run {
         let mut control = Controller::new(M::CONTROL);
         let mut h = match opts.dt {
             Some(dt) => dt,
-            None if M::ADAPTIVE => stepper::initial_step(
-                sys,
-                t,
-                t_end,
-                &self.x,
-                &self.f,
-                M::ORDER,
-                opts.h_max,
-                tol,
-                &mut self.y,
-                &mut self.fy,
-                &mut self.stats,
-            )?,
+            None if M::ADAPTIVE => {
+                let probe = Step {
+                    t,
+                    h: t_end - t,
+                    x: &self.x,
+                    f: &self.f,
+                    y: &mut self.y,
+                    fy: &mut self.fy,
+                };
+                stepper::initial_step(rhs, probe, M::ORDER, opts.h_max, tol)?
+            }
             None => return Err(self.stopped(t, "a fixed-step method needs dt".to_string())),
         };
         let ends = breakpoints
@@ -160,18 +158,17 @@ impl Run {
             .chain(std::iter::once(t_end));
         for seg_end in ends {
             self.segment(
-                sys,
+                rhs,
                 stepper,
                 &mut t,
                 &mut h,
                 seg_end,
                 opts,
-                tol,
                 &mut control,
                 on_sample,
             )?;
             if seg_end < t_end {
-                on_break(seg_end, sys, &mut self.x);
+                on_break(seg_end, rhs.sys, &mut self.x);
                 if let Some(i) = self.x.iter().position(|v| !v.is_finite()) {
                     return Err(Failure {
                         t: seg_end,
@@ -182,7 +179,7 @@ impl Run {
                         ),
                     });
                 }
-                stepper::eval(sys, t, &self.x, &mut self.f, &mut self.stats)?;
+                rhs.eval(t, &self.x, &mut self.f)?;
                 control = Controller::new(M::CONTROL);
             }
         }
@@ -193,13 +190,12 @@ impl Run {
     #[allow(clippy::too_many_arguments)] // internal
     fn segment<S: OdeSystem, M: Stepper>(
         &mut self,
-        sys: &mut S,
+        rhs: &mut Rhs<'_, S>,
         stepper: &mut M,
         t: &mut f64,
         h: &mut f64,
         seg_end: f64,
         opts: &Options,
-        tol: &Tolerances,
         control: &mut Controller,
         on_sample: &mut impl FnMut(f64, &[f64]),
     ) -> Result<(), Failure> {
@@ -240,17 +236,15 @@ impl Run {
             if step <= 16.0 * f64::EPSILON * t.abs().max(1.0) {
                 return Err(self.stopped(*t, format!("step size underflow (h = {step:e})")));
             }
-            let err = stepper.attempt(
-                sys,
-                *t,
-                step,
-                &self.x,
-                &self.f,
-                &mut self.y,
-                &mut self.fy,
-                tol,
-                &mut self.stats,
-            )?;
+            let attempt = Step {
+                t: *t,
+                h: step,
+                x: &self.x,
+                f: &self.f,
+                y: &mut self.y,
+                fy: &mut self.fy,
+            };
+            let err = stepper.attempt(rhs, attempt)?;
             if !err.is_finite() {
                 return Err(Failure {
                     t: *t + step,
@@ -265,7 +259,7 @@ impl Run {
                 } else {
                     *t + step
                 };
-                self.deliver(sys, stepper, *t, t_new, on_sample)?;
+                self.deliver(rhs, stepper, *t, t_new, on_sample)?;
                 std::mem::swap(&mut self.x, &mut self.y);
                 std::mem::swap(&mut self.f, &mut self.fy);
                 *t = t_new;
@@ -285,7 +279,7 @@ impl Run {
     /// Emits every pending sample in `(t, t_new]` from the accepted step's dense output.
     fn deliver<S: OdeSystem, M: Stepper>(
         &mut self,
-        sys: &mut S,
+        rhs: &mut Rhs<'_, S>,
         stepper: &mut M,
         t: f64,
         t_new: f64,
@@ -301,16 +295,15 @@ impl Run {
                 on_sample(ts, &self.y);
             } else {
                 if !prepared {
-                    stepper.prepare_dense(
-                        sys,
+                    let accepted = Step {
                         t,
                         h,
-                        &self.x,
-                        &self.f,
-                        &self.y,
-                        &self.fy,
-                        &mut self.stats,
-                    )?;
+                        x: &self.x,
+                        f: &self.f,
+                        y: &mut self.y,
+                        fy: &mut self.fy,
+                    };
+                    stepper.prepare_dense(rhs, &accepted)?;
                     prepared = true;
                 }
                 stepper.interpolate((ts - t) / h, &mut self.buf);

@@ -53,7 +53,7 @@ mod tests;
 use std::fmt;
 
 use driver::{Run, SampleGrid, validate};
-use stepper::{Failure, Tolerances};
+use stepper::{Failure, Rhs, Tolerances};
 
 /// A system of first-order ordinary differential equations `x' = f(t, x)`.
 pub trait OdeSystem {
@@ -279,11 +279,12 @@ pub fn integrate_segments<S: OdeSystem>(
         fy: vec![0.0; n],
         buf: vec![0.0; n],
     };
+    let mut rhs = Rhs { sys, evals: 0 };
     // The three methods share one driver; only the stepper differs.
     macro_rules! drive_with {
         ($stepper:expr) => {
             run.drive(
-                sys,
+                &mut rhs,
                 &mut $stepper,
                 t0,
                 breakpoints,
@@ -296,11 +297,14 @@ pub fn integrate_segments<S: OdeSystem>(
         };
     }
     let result = match opts.method {
-        Method::Dopri5 => drive_with!(dopri5::Dopri5::new(n)),
-        Method::Dop853 => drive_with!(dop853::Dop853::new(n)),
+        Method::Dopri5 => drive_with!(dopri5::Dopri5::new(n, tol)),
+        Method::Dop853 => drive_with!(dop853::Dop853::new(n, tol)),
         Method::Rk4 => drive_with!(rk4::Rk4::new(n)),
     };
-    let stats = run.stats;
+    let stats = Stats {
+        rhs_evals: rhs.evals,
+        ..run.stats
+    };
     result
         .map(|()| stats)
         .map_err(|Failure { t, state, message }| IntegrationError {

@@ -7,8 +7,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::OdeSystem;
-use super::Stats;
-use super::stepper::{ControlParams, Failure, Stepper, Tolerances, eval};
+use super::stepper::{ControlParams, Fallible, Rhs, Step, Stepper, combine};
 
 /// Stage and dense-output storage for RK4.
 pub(crate) struct Rk4 {
@@ -50,55 +49,31 @@ impl Stepper for Rk4 {
         max_ratio: 1.0,
     };
 
-    fn attempt<S: OdeSystem>(
-        &mut self,
-        sys: &mut S,
-        t: f64,
-        h: f64,
-        x: &[f64],
-        f: &[f64],
-        y: &mut [f64],
-        fy: &mut [f64],
-        _tol: &Tolerances,
-        stats: &mut Stats,
-    ) -> Result<f64, Failure> {
-        let n = x.len();
+    fn attempt<S: OdeSystem>(&mut self, rhs: &mut Rhs<'_, S>, step: Step<'_>) -> Fallible<f64> {
+        let Step { t, h, x, f, y, fy } = step;
         let s = &mut self.stage;
-        for i in 0..n {
-            s[i] = x[i] + 0.5 * h * f[i];
-        }
-        eval(sys, t + 0.5 * h, s, &mut self.k2, stats)?;
-        for i in 0..n {
-            s[i] = x[i] + 0.5 * h * self.k2[i];
-        }
-        eval(sys, t + 0.5 * h, s, &mut self.k3, stats)?;
-        for i in 0..n {
-            s[i] = x[i] + h * self.k3[i];
-        }
-        eval(sys, t + h, s, &mut self.k4, stats)?;
-        for i in 0..n {
+        combine(s, x, 0.5 * h, [1.0], [f]);
+        rhs.eval(t + 0.5 * h, s, &mut self.k2)?;
+        combine(s, x, 0.5 * h, [1.0], [&self.k2]);
+        rhs.eval(t + 0.5 * h, s, &mut self.k3)?;
+        combine(s, x, h, [1.0], [&self.k3]);
+        rhs.eval(t + h, s, &mut self.k4)?;
+        for i in 0..x.len() {
             y[i] = x[i] + h / 6.0 * (f[i] + 2.0 * (self.k2[i] + self.k3[i]) + self.k4[i]);
         }
-        eval(sys, t + h, y, fy, stats)?;
+        rhs.eval(t + h, y, fy)?;
         Ok(0.0)
     }
 
-    fn prepare_dense<S: OdeSystem>(
-        &mut self,
-        _sys: &mut S,
-        _t: f64,
-        h: f64,
-        x: &[f64],
-        f: &[f64],
-        y: &[f64],
-        fy: &[f64],
-        _stats: &mut Stats,
-    ) -> Result<(), Failure> {
-        for i in 0..x.len() {
-            self.x0[i] = x[i];
-            self.x1[i] = y[i];
-            self.hf0[i] = h * f[i];
-            self.hf1[i] = h * fy[i];
+    fn prepare_dense<S: OdeSystem>(&mut self, _: &mut Rhs<'_, S>, step: &Step<'_>) -> Fallible<()> {
+        let h = step.h;
+        self.x0.copy_from_slice(step.x);
+        self.x1.copy_from_slice(step.y);
+        for (hf0, f) in self.hf0.iter_mut().zip(step.f) {
+            *hf0 = h * f;
+        }
+        for (hf1, fy) in self.hf1.iter_mut().zip(&*step.fy) {
+            *hf1 = h * fy;
         }
         Ok(())
     }

@@ -1,10 +1,11 @@
 //! What the run driver needs from a one-step method, and the pieces the methods share:
-//! checked right-hand-side evaluation, error norm, step-size controller and starting step.
+//! checked right-hand-side evaluation, stage combinations, the low-order part of the
+//! Dormand–Prince dense output, error norm, step-size controller and starting step.
 
 // Component loops over several same-length slices read best with an index.
 #![allow(clippy::needless_range_loop)]
 
-use super::{OdeSystem, Stats};
+use super::OdeSystem;
 
 /// A failure inside the run; the driver adds the work counters.
 #[derive(Debug)]
@@ -15,6 +16,7 @@ pub(crate) struct Failure {
 }
 
 /// Relative and absolute tolerance of the local error.
+#[derive(Debug, Clone, Copy)]
 pub(crate) struct Tolerances {
     pub rtol: f64,
     pub atol: f64,
@@ -93,6 +95,17 @@ impl Controller {
     }
 }
 
+/// One step from `(t, x)`, where `f = f(t, x)`, to `t + h`, with the slots for its end:
+/// the new state `y` and `fy = f(t + h, y)`.
+pub(crate) struct Step<'a> {
+    pub t: f64,
+    pub h: f64,
+    pub x: &'a [f64],
+    pub f: &'a [f64],
+    pub y: &'a mut [f64],
+    pub fy: &'a mut [f64],
+}
+
 /// A one-step method as the run driver uses it.
 pub(crate) trait Stepper {
     /// Whether the method estimates its error (otherwise every step is accepted).
@@ -102,91 +115,117 @@ pub(crate) trait Stepper {
     /// Step-size controller constants.
     const CONTROL: ControlParams;
 
-    /// Attempts a step of size `h` from `(t, x)` with `f = f(t, x)`; writes the new state
-    /// to `y` and `f(t + h, y)` to `fy`; returns the error norm (0 for fixed-step methods).
-    #[allow(clippy::too_many_arguments)]
-    fn attempt<S: OdeSystem>(
-        &mut self,
-        sys: &mut S,
-        t: f64,
-        h: f64,
-        x: &[f64],
-        f: &[f64],
-        y: &mut [f64],
-        fy: &mut [f64],
-        tol: &Tolerances,
-        stats: &mut Stats,
-    ) -> Result<f64, Failure>;
+    /// Attempts `step`: writes the new state to `step.y` and its derivative to `step.fy`;
+    /// returns the error norm (0 for fixed-step methods).
+    fn attempt<S: OdeSystem>(&mut self, rhs: &mut Rhs<'_, S>, step: Step<'_>) -> Fallible<f64>;
 
-    /// Builds the dense output of the step just accepted (from `(t, x, f)` to
-    /// `(t + h, y, fy)`); called at most once per step, only if a sample falls inside it.
-    #[allow(clippy::too_many_arguments)]
+    /// Builds the dense output of the step just accepted; called at most once per step,
+    /// only if a sample falls inside it.
     fn prepare_dense<S: OdeSystem>(
         &mut self,
-        sys: &mut S,
-        t: f64,
-        h: f64,
-        x: &[f64],
-        f: &[f64],
-        y: &[f64],
-        fy: &[f64],
-        stats: &mut Stats,
-    ) -> Result<(), Failure>;
+        rhs: &mut Rhs<'_, S>,
+        step: &Step<'_>,
+    ) -> Fallible<()>;
 
     /// Writes the dense-output state at `t + theta h`, `0 <= theta <= 1`.
     fn interpolate(&self, theta: f64, out: &mut [f64]);
 }
 
-/// Evaluates the right-hand side, counting it and turning an error or a non-finite
-/// component into a [`Failure`] at `(t, x)`.
-pub(crate) fn eval<S: OdeSystem>(
-    sys: &mut S,
-    t: f64,
-    x: &[f64],
+/// The result of a part of the run that can stop it.
+pub(crate) type Fallible<T> = Result<T, Failure>;
+
+/// The right-hand side as the methods call it: each evaluation is counted and checked.
+pub(crate) struct Rhs<'a, S> {
+    pub sys: &'a mut S,
+    /// Evaluations so far.
+    pub evals: u64,
+}
+
+impl<S: OdeSystem> Rhs<'_, S> {
+    /// Evaluates `f(t, x)` into `out`, turning an error or a non-finite component into a
+    /// [`Failure`] at `(t, x)`.
+    pub fn eval(&mut self, t: f64, x: &[f64], out: &mut [f64]) -> Fallible<()> {
+        self.evals += 1;
+        let fail = |message: String| Failure {
+            t,
+            state: x.to_vec(),
+            message,
+        };
+        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+            return Err(fail(format!("state component {i} is {}", x[i])));
+        }
+        if let Err(e) = self.sys.rhs(t, x, out) {
+            return Err(fail(format!("right-hand side failed: {e}")));
+        }
+        if let Some(i) = out.iter().position(|v| !v.is_finite()) {
+            return Err(fail(format!("derivative component {i} is {}", out[i])));
+        }
+        Ok(())
+    }
+}
+
+/// `a[0] k[0][i] + a[1] k[1][i] + …`, summed from the left (as the methods' published codes
+/// do, so the rounding is theirs).
+#[inline(always)]
+pub(crate) fn weighted<const N: usize>(a: [f64; N], k: [&[f64]; N], i: usize) -> f64 {
+    let mut sum = a[0] * k[0][i];
+    for j in 1..N {
+        sum += a[j] * k[j][i];
+    }
+    sum
+}
+
+/// `out[i] = x[i] + h (a[0] k[0][i] + a[1] k[1][i] + …)` for every component: a stage or
+/// solution of an explicit Runge–Kutta method.
+#[inline(always)]
+pub(crate) fn combine<const N: usize>(
     out: &mut [f64],
-    stats: &mut Stats,
-) -> Result<(), Failure> {
-    stats.rhs_evals += 1;
-    if let Some(i) = x.iter().position(|v| !v.is_finite()) {
-        return Err(Failure {
-            t,
-            state: x.to_vec(),
-            message: format!("state component {i} is {}", x[i]),
-        });
+    x: &[f64],
+    h: f64,
+    a: [f64; N],
+    k: [&[f64]; N],
+) {
+    for i in 0..out.len() {
+        out[i] = x[i] + h * weighted(a, k, i);
     }
-    if let Err(e) = sys.rhs(t, x, out) {
-        return Err(Failure {
-            t,
-            state: x.to_vec(),
-            message: format!("right-hand side failed: {e}"),
-        });
+}
+
+/// The four low-order coefficients of the continuous extension both Dormand–Prince
+/// methods use (Hairer's `rcont1..4`): `x`, `y - x`, `h f - (y - x)` and
+/// `(y - x) - h fy - (h f - (y - x))`.
+pub(crate) fn dense_base(r: [&mut [f64]; 4], step: &Step<'_>) {
+    let [r0, r1, r2, r3] = r;
+    let Step { h, x, f, .. } = *step;
+    let (y, fy) = (&*step.y, &*step.fy);
+    for i in 0..x.len() {
+        let dy = y[i] - x[i];
+        let bspl = h * f[i] - dy;
+        r0[i] = x[i];
+        r1[i] = dy;
+        r2[i] = bspl;
+        r3[i] = dy - h * fy[i] - bspl;
     }
-    if let Some(i) = out.iter().position(|v| !v.is_finite()) {
-        return Err(Failure {
-            t,
-            state: x.to_vec(),
-            message: format!("derivative component {i} is {}", out[i]),
-        });
-    }
-    Ok(())
 }
 
 /// Hairer's starting step (HNW I, §II.4): an explicit Euler probe estimates the second
 /// derivative, and the step makes the local error of a method of order `order` about 0.01.
-#[allow(clippy::too_many_arguments)]
+/// `probe.h` is the time left to the end of the run (the first step is not longer), and
+/// `probe.y`, `probe.fy` are scratch for the probe.
 pub(crate) fn initial_step<S: OdeSystem>(
-    sys: &mut S,
-    t: f64,
-    t_end: f64,
-    x: &[f64],
-    f: &[f64],
+    rhs: &mut Rhs<'_, S>,
+    probe: Step<'_>,
     order: i32,
     h_max: f64,
     tol: &Tolerances,
-    y: &mut [f64],
-    fy: &mut [f64],
-    stats: &mut Stats,
-) -> Result<f64, Failure> {
+) -> Fallible<f64> {
+    let Step {
+        t,
+        h: span,
+        x,
+        f,
+        y,
+        fy,
+    } = probe;
     let sc = |i: usize| tol.atol + tol.rtol * x[i].abs();
     let dnf: f64 = (0..x.len()).map(|i| (f[i] / sc(i)).powi(2)).sum();
     let dny: f64 = (0..x.len()).map(|i| (x[i] / sc(i)).powi(2)).sum();
@@ -196,13 +235,13 @@ pub(crate) fn initial_step<S: OdeSystem>(
         0.01 * (dny / dnf).sqrt()
     };
     h = h.min(h_max);
-    if t_end > t {
-        h = h.min(t_end - t);
+    if span > 0.0 {
+        h = h.min(span);
     }
     for i in 0..x.len() {
         y[i] = x[i] + h * f[i];
     }
-    eval(sys, t + h, y, fy, stats)?;
+    rhs.eval(t + h, y, fy)?;
     let der2 = (0..x.len())
         .map(|i| ((fy[i] - f[i]) / sc(i)).powi(2))
         .sum::<f64>()
