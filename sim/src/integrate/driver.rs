@@ -4,16 +4,25 @@
 use super::stepper::{self, Controller, Failure, Rhs, Step, Stepper, Tolerances};
 use super::{Method, OdeSystem, Options, Stats};
 
+/// What a run covers: the initial time and state, the breakpoints, the end time and the
+/// sample interval (as the caller gave them).
+pub(crate) struct Span<'a> {
+    pub t0: f64,
+    pub x0: &'a [f64],
+    pub breakpoints: &'a [f64],
+    pub t_end: f64,
+    pub dt_out: f64,
+}
+
 /// Checks the arguments of a run; the message says which one is wrong.
-pub(crate) fn validate(
-    dim: usize,
-    t0: f64,
-    x0: &[f64],
-    breakpoints: &[f64],
-    t_end: f64,
-    dt_out: f64,
-    opts: &Options,
-) -> Result<(), String> {
+pub(crate) fn validate(dim: usize, span: &Span<'_>, opts: &Options) -> Result<(), String> {
+    let Span {
+        t0,
+        x0,
+        breakpoints,
+        t_end,
+        dt_out,
+    } = *span;
     if x0.len() != dim {
         return Err(format!(
             "initial state has {} components but the system has {dim}",
@@ -99,6 +108,14 @@ impl SampleGrid {
     }
 }
 
+/// Where a run is: the current time, the size of the next step, and the step-size
+/// controller that proposes it.
+struct Clock {
+    t: f64,
+    h: f64,
+    control: Controller,
+}
+
 /// The mutable state of one run: counters, sample grid and work vectors.
 pub(crate) struct Run {
     pub stats: Stats,
@@ -116,27 +133,44 @@ pub(crate) struct Run {
 }
 
 impl Run {
-    #[allow(clippy::too_many_arguments)] // internal: mirrors the public entry point
+    /// A run at the start of `span`, before any evaluation.
+    pub fn new(span: &Span<'_>) -> Self {
+        let n = span.x0.len();
+        Self {
+            stats: Stats::default(),
+            grid: SampleGrid::new(span.t0, span.t_end, span.dt_out),
+            x: span.x0.to_vec(),
+            f: vec![0.0; n],
+            y: vec![0.0; n],
+            fy: vec![0.0; n],
+            buf: vec![0.0; n],
+        }
+    }
+
+    /// Integrates over `span` with `stepper`, delivering samples and calling `on_break` at
+    /// each breakpoint.
     pub fn drive<S: OdeSystem, M: Stepper>(
         &mut self,
         rhs: &mut Rhs<'_, S>,
         stepper: &mut M,
-        t0: f64,
-        breakpoints: &[f64],
-        t_end: f64,
+        span: &Span<'_>,
         opts: &Options,
-        tol: &Tolerances,
         on_sample: &mut impl FnMut(f64, &[f64]),
         on_break: &mut impl FnMut(f64, &mut S, &mut [f64]),
     ) -> Result<(), Failure> {
-        let mut t = t0;
+        let Span {
+            t0,
+            breakpoints,
+            t_end,
+            ..
+        } = *span;
+        let t = t0;
         rhs.eval(t, &self.x, &mut self.f)?;
         if self.grid.peek().is_some_and(|ts| ts <= t0) {
             on_sample(t0, &self.x);
             self.grid.next += 1;
         }
-        let mut control = Controller::new(M::CONTROL);
-        let mut h = match opts.dt {
+        let h = match opts.dt {
             Some(dt) => dt,
             None if M::ADAPTIVE => {
                 let probe = Step {
@@ -147,9 +181,15 @@ impl Run {
                     y: &mut self.y,
                     fy: &mut self.fy,
                 };
-                stepper::initial_step(rhs, probe, M::ORDER, opts.h_max, tol)?
+                let tol = Tolerances::of(opts);
+                stepper::initial_step(rhs, probe, M::ORDER, opts.h_max, &tol)?
             }
             None => return Err(self.stopped(t, "a fixed-step method needs dt".to_string())),
+        };
+        let mut clock = Clock {
+            t,
+            h,
+            control: Controller::new(M::CONTROL),
         };
         let ends = breakpoints
             .iter()
@@ -157,16 +197,7 @@ impl Run {
             .filter(|&b| b > t0 && b < t_end)
             .chain(std::iter::once(t_end));
         for seg_end in ends {
-            self.segment(
-                rhs,
-                stepper,
-                &mut t,
-                &mut h,
-                seg_end,
-                opts,
-                &mut control,
-                on_sample,
-            )?;
+            self.segment(rhs, stepper, &mut clock, seg_end, opts, on_sample)?;
             if seg_end < t_end {
                 on_break(seg_end, rhs.sys, &mut self.x);
                 if let Some(i) = self.x.iter().position(|v| !v.is_finite()) {
@@ -179,26 +210,24 @@ impl Run {
                         ),
                     });
                 }
-                rhs.eval(t, &self.x, &mut self.f)?;
-                control = Controller::new(M::CONTROL);
+                rhs.eval(clock.t, &self.x, &mut self.f)?;
+                clock.control = Controller::new(M::CONTROL);
             }
         }
         Ok(())
     }
 
-    /// Integrates from `*t` exactly to `seg_end`, delivering samples.
-    #[allow(clippy::too_many_arguments)] // internal
+    /// Integrates from `clock.t` exactly to `seg_end`, delivering samples.
     fn segment<S: OdeSystem, M: Stepper>(
         &mut self,
         rhs: &mut Rhs<'_, S>,
         stepper: &mut M,
-        t: &mut f64,
-        h: &mut f64,
+        clock: &mut Clock,
         seg_end: f64,
         opts: &Options,
-        control: &mut Controller,
         on_sample: &mut impl FnMut(f64, &[f64]),
     ) -> Result<(), Failure> {
+        let Clock { t, h, control } = clock;
         if seg_end - *t <= 16.0 * f64::EPSILON * t.abs().max(1.0) {
             // Two breakpoints closer than the time resolution: nothing to integrate.
             while let Some(ts) = self.grid.peek().filter(|&ts| ts <= seg_end) {

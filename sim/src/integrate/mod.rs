@@ -52,7 +52,7 @@ mod tests;
 
 use std::fmt;
 
-use driver::{Run, SampleGrid, validate};
+use driver::{Run, Span, validate};
 use stepper::{Failure, Rhs, Tolerances};
 
 /// A system of first-order ordinary differential equations `x' = f(t, x)`.
@@ -264,21 +264,16 @@ pub fn integrate_segments<S: OdeSystem>(
         message,
         stats: Stats::default(),
     };
-    validate(sys.dim(), t0, x0, breakpoints, t_end, dt_out, opts).map_err(fail)?;
-    let n = x0.len();
-    let tol = Tolerances {
-        rtol: opts.rtol,
-        atol: opts.atol,
+    let span = Span {
+        t0,
+        x0,
+        breakpoints,
+        t_end,
+        dt_out,
     };
-    let mut run = Run {
-        stats: Stats::default(),
-        grid: SampleGrid::new(t0, t_end, dt_out),
-        x: x0.to_vec(),
-        f: vec![0.0; n],
-        y: vec![0.0; n],
-        fy: vec![0.0; n],
-        buf: vec![0.0; n],
-    };
+    validate(sys.dim(), &span, opts).map_err(fail)?;
+    let (n, tol) = (x0.len(), Tolerances::of(opts));
+    let mut run = Run::new(&span);
     let mut rhs = Rhs { sys, evals: 0 };
     // The three methods share one driver; only the stepper differs.
     macro_rules! drive_with {
@@ -286,11 +281,8 @@ pub fn integrate_segments<S: OdeSystem>(
             run.drive(
                 &mut rhs,
                 &mut $stepper,
-                t0,
-                breakpoints,
-                t_end,
+                &span,
                 opts,
-                &tol,
                 &mut on_sample,
                 &mut on_break,
             )

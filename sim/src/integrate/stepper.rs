@@ -5,7 +5,7 @@
 // Component loops over several same-length slices read best with an index.
 #![allow(clippy::needless_range_loop)]
 
-use super::OdeSystem;
+use super::{OdeSystem, Options};
 
 /// A failure inside the run; the driver adds the work counters.
 #[derive(Debug)]
@@ -23,6 +23,14 @@ pub(crate) struct Tolerances {
 }
 
 impl Tolerances {
+    /// The tolerances of a run's options.
+    pub fn of(opts: &Options) -> Self {
+        Self {
+            rtol: opts.rtol,
+            atol: opts.atol,
+        }
+    }
+
     /// Hairer's weighted RMS norm of the error estimate `e` of a step from `x` to `y`:
     /// `sqrt(mean((e_i / (atol + rtol max(|x_i|, |y_i|)))^2))`; a step is accepted when it
     /// is at most 1.
