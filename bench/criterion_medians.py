@@ -138,18 +138,17 @@ def rhs_table(crit):
 
 
 def solve_table(crit):
-    sizes = []
-    for k in crit:
-        if k.startswith("solve/ldlt_emitted/"):
-            sizes.append(k.split("/")[2])
-    print("| matrix | emitted LDLᵀ | LDLᵀ, row products cached | nalgebra Cholesky | nalgebra / emitted |")
-    print("|---|---|---|---|---|")
-    for s in sorted(sizes, key=lambda x: (int(x.split("x")[0]), x)):
-        a = crit.get(f"solve/ldlt_emitted/{s}")
-        c = crit.get(f"solve/ldlt_cached/{s}")
-        b = crit.get(f"solve/nalgebra_cholesky/{s}")
-        ratio = f"{b[0] / a[0]:.2f}" if (a and b) else "—"
-        print(f"| {s} | {fmt_ci(a)} | {fmt_ci(c) if c else '—'} | {fmt_ci(b) if b else '—'} | {ratio} |")
+    labels = sorted({k.split("/")[2] for k in crit if k.startswith("solve/")},
+                    key=lambda x: (int(x.split("x")[0]), x))
+    print("| matrix | emitted straight-line LDLᵀ | plan executed (interpreter) | dense LDLᵀ, const size "
+          "| dense LDLᵀ, run-time size | nalgebra Cholesky | dense const / emitted |")
+    print("|---|---|---|---|---|---|---|")
+    for s in labels:
+        e, p, d, r, n = (crit.get(f"solve/{k}/{s}") for k in
+                         ("emitted", "plan_executed", "dense_ldlt", "dense_runtime", "nalgebra_cholesky"))
+        ratio = f"{d[0] / e[0]:.2f}" if (d and e) else "—"
+        cells = [s] + [fmt_ci(x) if x else "—" for x in (e, p, d, r, n)] + [ratio]
+        print("| " + " | ".join(cells) + " |")
 
 
 def main():
