@@ -4,6 +4,7 @@ mod markdown;
 mod names;
 mod registry;
 mod rust;
+mod solve;
 mod tex;
 
 pub use markdown::emit_markdown;

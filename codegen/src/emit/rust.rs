@@ -11,13 +11,10 @@ use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{ToTokens, format_ident, quote};
 
 use super::names::{Names, intermediate};
+use super::solve;
 use crate::kane::Equations;
 use crate::solve_plan::SolvePlan;
 use crate::sym::{Id, Pool, Sym, cse, rust_tokens};
-
-// The straight-line solve, in `emit/solve.rs` beside this file.
-#[path = "solve.rs"]
-mod solve;
 
 /// Options for the Rust emitter.
 #[derive(Clone, Debug)]

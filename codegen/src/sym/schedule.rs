@@ -86,11 +86,23 @@ mod tests {
         let ops = vec![
             Op::Load(0),
             Op::Load(1),
-            Op::Mul { coef: 1.0, args: (0, 2) },
+            Op::Mul {
+                coef: 1.0,
+                args: (0, 2),
+            },
             Op::Load(2),
-            Op::Mul { coef: 1.0, args: (2, 2) },
-            Op::Mul { coef: 1.0, args: (4, 2) },
-            Op::Add { pos: (6, 3), neg: (9, 0) },
+            Op::Mul {
+                coef: 1.0,
+                args: (2, 2),
+            },
+            Op::Mul {
+                coef: 1.0,
+                args: (4, 2),
+            },
+            Op::Add {
+                pos: (6, 3),
+                neg: (9, 0),
+            },
             Op::Sqrt(6),
         ];
         let args = vec![0, 1, 0, 3, 1, 3, 2, 4, 5];
@@ -104,7 +116,10 @@ mod tests {
         by_kind(&mut ops, &mut args, &mut roots);
         for (i, op) in ops.iter().enumerate() {
             for r in reads(op, &args) {
-                assert!((r as usize) < i, "instruction {i} reads {r} before it is computed");
+                assert!(
+                    (r as usize) < i,
+                    "instruction {i} reads {r} before it is computed"
+                );
             }
         }
         let kinds: Vec<Kind> = ops.iter().map(kind_of).collect();

@@ -38,7 +38,8 @@ impl std::fmt::Display for EngineKind {
 /// Why an evaluation failed.
 #[derive(Clone, Debug, PartialEq)]
 pub enum EvalError {
-    /// The mass matrix is not positive definite (pivot `0` based) at this state.
+    /// The mass matrix is not positive definite at this state: the LDLᵀ pivot of this
+    /// speed (0-based index into the model's speeds) is zero, negative or NaN.
     SingularMass(usize),
     /// Argument sizes do not match the model.
     Size,
@@ -48,7 +49,12 @@ impl std::fmt::Display for EvalError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             EvalError::SingularMass(k) => {
-                write!(f, "the mass matrix is singular (pivot {} vanished)", k + 1)
+                write!(
+                    f,
+                    "the mass matrix is singular: the LDLᵀ pivot of speed {} (of the model's \
+                     speeds, counted from 1) is not positive",
+                    k + 1
+                )
             }
             EvalError::Size => f.write_str("argument sizes do not match the model"),
         }
