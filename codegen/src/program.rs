@@ -3,7 +3,9 @@
 //! compiled into the binary, and the reference the generated code is tested against.
 
 use crate::kane::Equations;
-use crate::sym::{Sym, Tape};
+use std::collections::HashMap;
+
+use crate::sym::{Id, Sym, Tape};
 
 /// Where each symbol lives in the slot vector a [`Program`] evaluates over.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -120,7 +122,10 @@ pub struct Terms<'a> {
 }
 
 impl Program {
-    /// Compiles the tapes for `eq`.
+    /// Compiles the tapes for `eq`. The dynamics and output tapes read only time,
+    /// parameters, inputs, free coordinates, speeds (and speed derivatives): the driven
+    /// and dependent coordinates are replaced by their values, so that an evaluation
+    /// runs one tape and no separate coordinate pass.
     pub fn compile(eq: &Equations) -> Result<Program, String> {
         let layout = Layout::of(eq);
         let slot = |s: Sym| layout.slot_of(s);
@@ -132,8 +137,16 @@ impl Program {
             roots.extend_from_slice(&eq.mass[r][r..]);
         }
         roots.extend_from_slice(&eq.forcing);
-        let dynamics = Tape::compile(&eq.pool, &roots, &slot).map_err(|e| format!("{e:?}"))?;
-        let outputs = Tape::compile(&eq.pool, &eq.outputs, &slot).map_err(|e| format!("{e:?}"))?;
+        let mut pool = eq.pool.clone();
+        let values: HashMap<Sym, Id> = eq
+            .coord_values
+            .iter()
+            .map(|&(j, e)| (Sym::Coord(j as u32), e))
+            .collect();
+        let roots = pool.subs_many(&roots, &values);
+        let outputs = pool.subs_many(&eq.outputs, &values);
+        let dynamics = Tape::compile(&pool, &roots, &slot).map_err(|e| format!("{e:?}"))?;
+        let outputs = Tape::compile(&pool, &outputs, &slot).map_err(|e| format!("{e:?}"))?;
         Ok(Program {
             free_coords: eq.model.speeds.iter().map(|s| s.coord).collect(),
             dependent: eq.coord_values.iter().map(|&(j, _)| j).collect(),
@@ -160,8 +173,8 @@ impl Program {
         }
     }
 
-    /// Loads time, parameters, inputs and the state `x = [free q, u]` into the slots and
-    /// computes the driven and dependent coordinates.
+    /// Loads time, parameters, inputs and the state `x = [free q, u]` into the slots
+    /// (what [`Program::dynamics`] and [`Program::outputs`] read).
     pub fn load(&self, ws: &mut Workspace, t: f64, x: &[f64], params: &[f64], inputs: &[f64]) {
         let l = &self.layout;
         ws.slots[l.time()] = t;
@@ -172,11 +185,6 @@ impl Program {
         }
         let n = l.n_speeds;
         ws.slots[l.speed(0)..l.speed(0) + n].copy_from_slice(&x[n..2 * n]);
-        self.coords
-            .eval(&ws.slots, &mut ws.scratch, &mut ws.coord_out);
-        for (k, &j) in self.dependent.iter().enumerate() {
-            ws.slots[l.coord(j)] = ws.coord_out[k];
-        }
     }
 
     /// Evaluates the kinematical equations, mass matrix and forcing at the loaded state.
@@ -201,9 +209,15 @@ impl Program {
         self.outputs.eval(&ws.slots, &mut ws.scratch, out);
     }
 
-    /// The value of every coordinate (free and not) at the loaded state.
-    pub fn all_coords<'a>(&self, ws: &'a Workspace) -> &'a [f64] {
+    /// The value of every coordinate (free and not) at the loaded state: computes the
+    /// driven and dependent coordinates into their slots.
+    pub fn all_coords<'a>(&self, ws: &'a mut Workspace) -> &'a [f64] {
         let l = &self.layout;
+        self.coords
+            .eval(&ws.slots, &mut ws.scratch, &mut ws.coord_out);
+        for (k, &j) in self.dependent.iter().enumerate() {
+            ws.slots[l.coord(j)] = ws.coord_out[k];
+        }
         &ws.slots[l.coord(0)..l.coord(0) + l.n_coords]
     }
 }
