@@ -93,12 +93,13 @@ impl std::fmt::Display for SimError {
 
 impl std::error::Error for SimError {}
 
-/// A model seen as an ODE system `x' = f(t, x)`.
-struct System<'a> {
-    model: &'a mut dyn Model,
+/// A model seen as an ODE system `x' = f(t, x)` (what the integrators take).
+pub struct ModelOde<'a> {
+    /// The model whose right-hand side is integrated.
+    pub model: &'a mut dyn Model,
 }
 
-impl OdeSystem for System<'_> {
+impl OdeSystem for ModelOde<'_> {
     fn dim(&self) -> usize {
         self.model.n_states()
     }
@@ -138,7 +139,7 @@ pub fn simulate_with(
     let n_out = model.ir().outputs.len();
     let bar = progress_bar(opts);
     let mut sample_error: Option<IntegrationError> = None;
-    let mut sys = System { model };
+    let mut sys = ModelOde { model };
     let pending = std::cell::RefCell::new(Vec::<(f64, Vec<f64>)>::new());
     let mut dx = vec![0.0; 2 * n];
     let mut out = vec![0.0; n_out];
@@ -156,7 +157,7 @@ pub fn simulate_with(
                 bar.set_position(progress_pos(opts, t));
             }
         },
-        |t, s: &mut System<'_>, _x| {
+        |t, s: &mut ModelOde<'_>, _x| {
             flush(
                 s,
                 &mut traj,
@@ -207,7 +208,7 @@ pub fn simulate_with(
 
 /// Turns buffered state samples into trajectory rows (state, then outputs).
 fn flush(
-    s: &mut System<'_>,
+    s: &mut ModelOde<'_>,
     traj: &mut Trajectory,
     pending: &mut Vec<(f64, Vec<f64>)>,
     dx: &mut [f64],

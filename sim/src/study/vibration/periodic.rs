@@ -10,8 +10,9 @@
 
 use nalgebra::{DMatrix, DVector, SVD};
 
-use crate::integrate::{OdeSystem, Options, RhsError, integrate};
+use crate::integrate::{Options, integrate};
 use crate::model::Model;
+use crate::simulate::ModelOde;
 
 /// A periodic orbit of the driven model.
 #[derive(Clone, Debug)]
@@ -63,23 +64,6 @@ impl PeriodicOrbit {
     }
 }
 
-/// A model seen as an ODE system.
-struct Ode<'a> {
-    model: &'a mut dyn Model,
-}
-
-impl OdeSystem for Ode<'_> {
-    fn dim(&self) -> usize {
-        self.model.n_states()
-    }
-
-    fn rhs(&mut self, t: f64, x: &[f64], dxdt: &mut [f64]) -> Result<(), RhsError> {
-        self.model
-            .rhs(t, x, dxdt)
-            .map_err(|e| RhsError::new(e.to_string()))
-    }
-}
-
 /// The state after one period from `x0` at `t = 0`.
 pub fn period_map(
     model: &mut dyn Model,
@@ -88,7 +72,7 @@ pub fn period_map(
     opts: &Options,
 ) -> Result<Vec<f64>, String> {
     let mut last = x0.to_vec();
-    let mut sys = Ode { model };
+    let mut sys = ModelOde { model };
     integrate(&mut sys, 0.0, x0, period, period, opts, |_, x| {
         last.copy_from_slice(x)
     })
@@ -105,7 +89,7 @@ pub fn sample_period(
     opts: &Options,
 ) -> Result<Vec<Vec<f64>>, String> {
     let mut out = Vec::with_capacity(n + 1);
-    let mut sys = Ode { model };
+    let mut sys = ModelOde { model };
     integrate(
         &mut sys,
         0.0,
