@@ -121,38 +121,53 @@ impl Code {
         let list = |(s, n): (u32, u32)| &args[s as usize..(s + n) as usize];
         let mut code = Code::default();
         for (op, &d) in ops.iter().zip(dst) {
-            let at = |a, b, c, k| Ins { d, a, b, c, k };
-            let ins = match *op {
-                Op::Const(x) => at(0, 0, 0, x),
-                Op::Load(s) => at(s, 0, 0, 0.0),
-                Op::Add { pos, neg } => match (list(pos), list(neg)) {
-                    (&[a, b], &[]) => at(a, b, 0, 0.0),
-                    (&[a, b, c], &[]) => at(a, b, c, 0.0),
-                    (&[a], &[b]) => at(a, b, 0, 0.0),
-                    (&[a, b], &[c]) => at(a, b, c, 0.0),
-                    (p, m) => {
-                        let start = code.args.len() as u32;
-                        code.args.extend_from_slice(p);
-                        code.args.extend_from_slice(m);
-                        at(start, pos.1, neg.1, 0.0)
-                    }
-                },
-                Op::Mul { coef, args: r } => match (list(r), coef == 1.0) {
-                    (&[a, b], true) => at(a, b, 0, 0.0),
-                    (&[a, b, c], true) => at(a, b, c, 0.0),
-                    (&[a], false) => at(a, 0, 0, coef),
-                    (&[a, b], false) => at(a, b, 0, coef),
-                    (l, _) => {
-                        let start = code.args.len() as u32;
-                        code.args.extend_from_slice(l);
-                        at(start, r.1, 0, coef)
-                    }
-                },
-                Op::Div(a, b) | Op::PowF(a, b) | Op::Call2(_, a, b) => at(a, b, 0, 0.0),
-                Op::PowI(a, n) => at(a, 0, n as u32, 0.0),
-                Op::Neg(a) | Op::Sqrt(a) | Op::Call1(_, a) => at(a, 0, 0, 0.0),
-            };
             let kind = kind_of(op);
+            // the operand registers, in order (a sum's negated terms after its others)
+            let (regs, k): (Vec<u32>, f64) = match *op {
+                Op::Const(x) => (Vec::new(), x),
+                Op::Load(s) => (vec![s], 0.0),
+                Op::Add { pos, neg } => ([list(pos), list(neg)].concat(), 0.0),
+                Op::Mul { coef, args: r } => (list(r).to_vec(), coef),
+                Op::Div(a, b) | Op::PowF(a, b) | Op::Call2(_, a, b) => (vec![a, b], 0.0),
+                Op::PowI(a, n) => (vec![a, 0, n as u32], 0.0),
+                Op::Neg(a) | Op::Sqrt(a) | Op::Call1(_, a) => (vec![a], 0.0),
+            };
+            let ins = match (kind, op) {
+                // n-ary kinds: the operands go to the argument list; `a` is its start,
+                // `b` the number of (positive) terms, `c` the number of negated ones
+                (Kind::AddN, &Op::Add { pos, neg }) => {
+                    let start = code.args.len() as u32;
+                    code.args.extend_from_slice(&regs);
+                    Ins {
+                        d,
+                        a: start,
+                        b: pos.1,
+                        c: neg.1,
+                        k,
+                    }
+                }
+                (Kind::MulN, &Op::Mul { args: r, .. }) => {
+                    let start = code.args.len() as u32;
+                    code.args.extend_from_slice(&regs);
+                    Ins {
+                        d,
+                        a: start,
+                        b: r.1,
+                        c: 0,
+                        k,
+                    }
+                }
+                _ => {
+                    let at = |i: usize| regs.get(i).copied().unwrap_or(0);
+                    Ins {
+                        d,
+                        a: at(0),
+                        b: at(1),
+                        c: at(2),
+                        k,
+                    }
+                }
+            };
             let end = code.ins.len() as u32;
             match code.batches.last_mut() {
                 Some(b) if b.kind == kind => b.end = end + 1,
