@@ -92,9 +92,6 @@ pub struct Program {
     pub layout: Layout,
     /// Coordinate index of each free coordinate, in speed order (the state's first half).
     pub free_coords: Vec<usize>,
-    /// Coordinate indices written by `coords`.
-    dependent: Vec<usize>,
-    coords: Tape,
     /// qdot (n), upper-triangular M row by row (n(n+1)/2), forcing (n).
     dynamics: Tape,
     outputs: Tape,
@@ -107,7 +104,6 @@ pub struct Workspace {
     pub slots: Vec<f64>,
     scratch: Vec<f64>,
     dyn_out: Vec<f64>,
-    coord_out: Vec<f64>,
 }
 
 /// Results of one dynamics evaluation, borrowed from a [`Workspace`].
@@ -129,8 +125,6 @@ impl Program {
     pub fn compile(eq: &Equations) -> Result<Program, String> {
         let layout = Layout::of(eq);
         let slot = |s: Sym| layout.slot_of(s);
-        let dep_roots: Vec<_> = eq.coord_values.iter().map(|&(_, e)| e).collect();
-        let coords = Tape::compile(&eq.pool, &dep_roots, &slot).map_err(|e| format!("{e:?}"))?;
         let n = eq.model.speeds.len();
         let mut roots = eq.qdot.clone();
         for r in 0..n {
@@ -149,9 +143,7 @@ impl Program {
         let outputs = Tape::compile(&pool, &outputs, &slot).map_err(|e| format!("{e:?}"))?;
         Ok(Program {
             free_coords: eq.model.speeds.iter().map(|s| s.coord).collect(),
-            dependent: eq.coord_values.iter().map(|&(j, _)| j).collect(),
             layout,
-            coords,
             dynamics,
             outputs,
         })
@@ -160,16 +152,11 @@ impl Program {
     /// Buffers sized for this program.
     pub fn workspace(&self) -> Workspace {
         let n = self.layout.n_speeds;
-        let scratch = self
-            .coords
-            .scratch_len()
-            .max(self.dynamics.scratch_len())
-            .max(self.outputs.scratch_len());
+        let scratch = self.dynamics.scratch_len().max(self.outputs.scratch_len());
         Workspace {
             slots: vec![0.0; self.layout.len()],
             scratch: vec![0.0; scratch],
             dyn_out: vec![0.0; 2 * n + n * (n + 1) / 2],
-            coord_out: vec![0.0; self.dependent.len()],
         }
     }
 
@@ -207,17 +194,5 @@ impl Program {
         let l = &self.layout;
         ws.slots[l.speed_dot(0)..l.speed_dot(0) + l.n_speeds].copy_from_slice(udot);
         self.outputs.eval(&ws.slots, &mut ws.scratch, out);
-    }
-
-    /// The value of every coordinate (free and not) at the loaded state: computes the
-    /// driven and dependent coordinates into their slots.
-    pub fn all_coords<'a>(&self, ws: &'a mut Workspace) -> &'a [f64] {
-        let l = &self.layout;
-        self.coords
-            .eval(&ws.slots, &mut ws.scratch, &mut ws.coord_out);
-        for (k, &j) in self.dependent.iter().enumerate() {
-            ws.slots[l.coord(j)] = ws.coord_out[k];
-        }
-        &ws.slots[l.coord(0)..l.coord(0) + l.n_coords]
     }
 }
