@@ -207,6 +207,16 @@ impl Samples {
     /// Shuffles the samples with a ChaCha8 generator seeded by `seed` and returns the
     /// first `round(train_fraction * len)` as training data and the rest as checking data.
     pub fn split(&self, train_fraction: f64, seed: u64) -> Result<(Samples, Samples)> {
+        let (train, check) = self.split_indices(train_fraction, seed)?;
+        Ok((self.subset(&train), self.subset(&check)))
+    }
+
+    /// The sample indices of [`Samples::split`]: training indices, then checking ones.
+    pub fn split_indices(
+        &self,
+        train_fraction: f64,
+        seed: u64,
+    ) -> Result<(Vec<usize>, Vec<usize>)> {
         if !(train_fraction > 0.0 && train_fraction <= 1.0) {
             return Err(AnfisError::Data(format!(
                 "the training fraction must be in (0, 1], got {train_fraction}"
@@ -221,7 +231,8 @@ impl Samples {
         }
         let mut idx: Vec<usize> = (0..self.len()).collect();
         idx.shuffle(&mut ChaCha8Rng::seed_from_u64(seed));
-        Ok((self.subset(&idx[..n_train]), self.subset(&idx[n_train..])))
+        let check = idx.split_off(n_train);
+        Ok((idx, check))
     }
 }
 

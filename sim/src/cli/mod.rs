@@ -7,6 +7,7 @@ mod common;
 mod equations;
 mod eval;
 mod floquet;
+mod isolation;
 mod linearize;
 mod modes;
 mod simulate;
@@ -56,6 +57,12 @@ pub enum Command {
         #[command(subcommand)]
         command: study::StudyCommand,
     },
+    /// The isolation study's reference table: compute (whole or a share) and merge.
+    Isolation {
+        /// The isolation subcommand.
+        #[command(subcommand)]
+        command: isolation::IsolationCommand,
+    },
     /// Adaptive neuro-fuzzy inference (ANFIS): train and evaluate.
     Anfis {
         /// The ANFIS subcommand.
@@ -93,6 +100,7 @@ pub fn main() -> ExitCode {
         Command::Campbell(a) => campbell::run(a),
         Command::Floquet(a) => floquet::run(a),
         Command::Study { command } => study::run(command),
+        Command::Isolation { command } => isolation::run(command),
         Command::Anfis { command } => match command {
             AnfisCommand::Train(a) => {
                 crate::anfis::cli::run_train(a).map_err(|e| format!("error: {e}"))

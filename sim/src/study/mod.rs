@@ -1,4 +1,5 @@
 //! Studies: complete analyses that simulate a model, analyse the results and write a
 //! report with its tables, data and pictures.
 
+pub mod isolation;
 pub mod vibration;

@@ -1,0 +1,318 @@
+//! Checks of the isolation study against independent truth: the closed-form
+//! transmissibility of a base-excited spring-damper, the energy balance of the platform,
+//! shards and threads that change no byte, and the schedule's timing and range.
+
+use std::f64::consts::PI;
+
+use super::closed_loop::{self, LoopSettings, Plant, Strategy};
+use super::oracle::oracle;
+use super::plants::SinePlant;
+use super::platform::{self, Damping, PlatformSource, SineMotion, names};
+use super::table::{self, Shard, TableJob, TableSettings};
+
+/// The mount's sinusoid and the camera's response, projected on `e^{i w t}` over the
+/// samples with `t >= from` (a whole number of periods): `(amplitude ratio, phase lag)`.
+fn lock_in(t: &[f64], mount: &[f64], camera: &[f64], w: f64, from: f64) -> (f64, f64) {
+    let project = |x: &[f64]| {
+        let (mut re, mut im) = (0.0, 0.0);
+        let mut n = 0.0;
+        for (k, &tk) in t.iter().enumerate() {
+            if tk >= from - 1e-9 && k + 1 < t.len() {
+                re += x[k] * (w * tk).cos();
+                im += x[k] * (w * tk).sin();
+                n += 1.0;
+            }
+        }
+        (re / n, im / n)
+    };
+    let (mr, mi) = project(mount);
+    let (cr, ci) = project(camera);
+    let ratio = cr.hypot(ci) / mr.hypot(mi);
+    // x = a sin(w t + phi) projects to (a sin(phi), a cos(phi)) / 2: atan2 gives pi/2 - phi.
+    let lag = (ci.atan2(cr) - mi.atan2(mr)).rem_euclid(2.0 * PI);
+    (ratio, lag)
+}
+
+#[test]
+fn the_isolator_alone_has_the_closed_form_transmissibility() {
+    // With the camera's mass centre on both servo axes nothing turns, and each axis is the
+    // base-excited spring-damper m x'' + C (x' - y') + k (x - y) = 0 with m = 0.40 kg:
+    // X/Y = (k + i C w) / (k - m w^2 + i C w).
+    for &(c, f) in &[
+        (4.0, 2.0),
+        (4.0, 13.0),
+        (16.0, 5.0),
+        (32.0, 40.0),
+        (16.0, 60.0),
+    ] {
+        let plant = SinePlant {
+            source: PlatformSource::Builtin,
+            motion: SineMotion {
+                y: (1e-3, f),
+                z: (1e-3, f),
+            },
+            overrides: vec![("x_cam".into(), 0.0)],
+            t_end: 7.0,
+        };
+        let mut model = plant.open().unwrap();
+        let m = platform::param(model.as_ref(), names::PAYLOAD_MASS).unwrap();
+        let opts = plant.options(0.0, plant.t_end, 1e-3);
+        let traj =
+            platform::run_scheduled(model.as_mut(), &opts, Damping::both(c), &[], |_, _| None)
+                .unwrap();
+        let w = 2.0 * PI * f;
+        for axis in 0..2 {
+            let k = platform::param(model.as_ref(), names::STIFFNESS[axis]).unwrap();
+            let mount = traj.series(names::MOUNT[axis]).unwrap();
+            let camera = traj.series(names::CAMERA[axis]).unwrap();
+            let (ratio, lag) = lock_in(&traj.t, &mount, &camera, w, 6.0);
+            let (nr, ni) = (k, c * w);
+            let (dr, di) = (k - m * w * w, c * w);
+            let exact_ratio = nr.hypot(ni) / dr.hypot(di);
+            let exact_lag = (di.atan2(dr) - ni.atan2(nr)).rem_euclid(2.0 * PI);
+            assert!(
+                (ratio / exact_ratio - 1.0).abs() < 1e-6,
+                "C = {c}, f = {f}, axis {axis}: |T| = {ratio}, closed form {exact_ratio}"
+            );
+            assert!(
+                (lag - exact_lag).abs() < 1e-6,
+                "C = {c}, f = {f}, axis {axis}: phase lag {lag}, closed form {exact_lag}"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_damper_and_servo_work_equals_the_energy_lost() {
+    // Mount still, every degree of freedom displaced and moving, the camera nose-heavy (the
+    // servos carry a gravity moment): E = ½ uᵀ M u + V must fall by exactly the work of the
+    // dampers, ∫ (C_y v_y² + C_z v_z² + c_pan w_pan² + c_tilt w_tilt²) dt.
+    let plant = SinePlant {
+        source: PlatformSource::Builtin,
+        motion: SineMotion::default(),
+        overrides: vec![
+            ("s_y".into(), 4e-3),
+            ("s_z".into(), -3e-3),
+            ("psi_c".into(), 0.05),
+            ("theta_c".into(), -0.04),
+            ("w_pan".into(), 0.3),
+            ("w_tilt".into(), -0.2),
+        ],
+        t_end: 1.0,
+    };
+    let mut model = plant.open().unwrap();
+    // The motion's apply() set the stroke rates to -A w = 0; give them a value now.
+    platform::set(model.as_mut(), "v_sy", 0.05).unwrap();
+    platform::set(model.as_mut(), "v_sz", -0.02).unwrap();
+    let dt = 1e-4;
+    let c = 3.0;
+    let traj = platform::run_scheduled(
+        model.as_mut(),
+        &plant.options(0.0, 1.0, dt),
+        Damping::both(c),
+        &[],
+        |_, _| None,
+    )
+    .unwrap();
+    let n = model.n_speeds();
+    let pe = traj.column("energy_potential").unwrap();
+    let c_pan = platform::param(model.as_ref(), "c_pan").unwrap();
+    let c_tilt = platform::param(model.as_ref(), "c_tilt").unwrap();
+    let dampers = [c, c, c_pan, c_tilt];
+    let mut energy = Vec::new();
+    let mut power = Vec::new();
+    let (mut qdot, mut mass, mut forcing) = (vec![0.0; n], vec![0.0; n * n], vec![0.0; n]);
+    for (t, row) in traj.t.iter().zip(&traj.rows) {
+        model
+            .terms(*t, &row[..2 * n], &mut qdot, &mut mass, &mut forcing)
+            .unwrap();
+        let u = &row[n..2 * n];
+        let mut ke = 0.0;
+        for i in 0..n {
+            for j in 0..n {
+                ke += 0.5 * u[i] * mass[i * n + j] * u[j];
+            }
+        }
+        energy.push(ke + row[pe]);
+        power.push((0..n).map(|i| dampers[i] * u[i] * u[i]).sum::<f64>());
+    }
+    // Simpson's rule over the 10,000 intervals.
+    let mut work = 0.0;
+    for k in (0..power.len() - 2).step_by(2) {
+        work += dt / 3.0 * (power[k] + 4.0 * power[k + 1] + power[k + 2]);
+    }
+    let lost = energy[0] - energy[energy.len() - 1];
+    assert!(lost > 0.0);
+    assert!(
+        (work - lost).abs() < 1e-6 * lost,
+        "damper work {work} J, energy lost {lost} J"
+    );
+}
+
+fn tiny_table() -> TableSettings {
+    TableSettings {
+        f_min_hz: 2.0,
+        f_max_hz: 14.0,
+        f_step_hz: 4.0,
+        duration_s: 0.5,
+        n_candidates: 5,
+        refine_iterations: 3,
+        ..TableSettings::default()
+    }
+}
+
+#[test]
+fn shards_merged_and_thread_counts_change_no_byte() {
+    let job = |shard: Option<Shard>, threads: usize| TableJob {
+        source: PlatformSource::Builtin,
+        settings: tiny_table(),
+        shard,
+        threads,
+        progress: false,
+    };
+    let whole = table::compute(&job(None, 1)).unwrap();
+    let two = table::compute(&job(None, 2)).unwrap();
+    assert_eq!(whole.to_json(), two.to_json());
+    let parts: Vec<(String, table::Table)> = (1..=3)
+        .map(|k| {
+            let shard = Shard { index: k, count: 3 };
+            (
+                format!("part{k}"),
+                table::compute(&job(Some(shard), 2)).unwrap(),
+            )
+        })
+        .collect();
+    let merged = table::merge(&parts).unwrap();
+    assert_eq!(merged.to_json(), whole.to_json());
+    // A part missing, or given twice, is refused by name.
+    let err = table::merge(&parts[..2]).unwrap_err();
+    assert!(err.contains("no value"), "{err}");
+    let twice = vec![parts[0].clone(), parts[0].clone()];
+    assert!(table::merge(&twice).unwrap_err().contains("part1"));
+    // Every best damping is within the range, and a candidate or between candidates.
+    for row in whole.complete_best_c().unwrap() {
+        for c in row {
+            assert!((0.5..=32.0).contains(&c), "{c}");
+        }
+    }
+}
+
+#[test]
+fn shard_specs_parse_and_cover_every_cell_once() {
+    assert_eq!(
+        "3/8".parse::<Shard>().unwrap(),
+        Shard { index: 3, count: 8 }
+    );
+    for bad in ["0/3", "4/3", "3", "a/b", "1/0"] {
+        assert!(bad.parse::<Shard>().is_err(), "{bad}");
+    }
+    let mut seen = vec![0; 900];
+    for k in 1..=7 {
+        for c in (Shard { index: k, count: 7 }).cells(900) {
+            seen[c] += 1;
+        }
+    }
+    assert!(seen.iter().all(|&n| n == 1));
+}
+
+#[test]
+fn the_schedule_switches_every_half_second_within_the_range() {
+    let plant = SinePlant {
+        source: PlatformSource::Builtin,
+        motion: SineMotion {
+            y: (1e-3, 12.0),
+            z: (1e-3, 28.0),
+        },
+        overrides: Vec::new(),
+        t_end: 2.2,
+    };
+    let settings = LoopSettings::new(TableSettings::default().candidates());
+    // A controller that asks for more than the damper can give: the loop must clip it.
+    let wild = |fy: f64, fz: f64| 10.0 * (fy + fz);
+    let run = closed_loop::scheduled(&plant, &settings, Strategy::Anfis, &wild).unwrap();
+    let times: Vec<f64> = run.schedule.iter().map(|d| d.t_s).collect();
+    assert_eq!(times, vec![0.0, 0.5, 1.0, 1.5, 2.0]);
+    assert_eq!(run.schedule[0].c, settings.c_nominal);
+    for d in &run.schedule[1..] {
+        assert!((d.f_y_hz.unwrap() - 12.0).abs() < 0.1, "{d:?}");
+        assert!((d.f_z_hz.unwrap() - 28.0).abs() < 0.1, "{d:?}");
+        assert_eq!(d.c, 32.0);
+    }
+    // The damping in force follows the schedule: the damper force over the stroke rate.
+    let force = run.trajectory.column(names::DAMPER_FORCE[1]).unwrap();
+    let rate = run.trajectory.column(names::STROKE_RATE[1]).unwrap();
+    for (t, row) in run.trajectory.t.iter().zip(&run.trajectory.rows) {
+        let on_switch = (2.0 * t - (2.0 * t).round()).abs() < 1e-6;
+        if row[rate].abs() > 1e-6 && !on_switch {
+            let expected = if *t < 0.5 { settings.c_nominal } else { 32.0 };
+            assert!((row[force] / row[rate] - expected).abs() < 1e-9, "t = {t}");
+        }
+    }
+}
+
+#[test]
+fn the_oracle_is_no_worse_than_any_candidate_from_its_own_states() {
+    let plant = SinePlant {
+        source: PlatformSource::Builtin,
+        motion: SineMotion {
+            y: (1e-3, 6.0),
+            z: (1e-3, 30.0),
+        },
+        overrides: Vec::new(),
+        t_end: 1.5,
+    };
+    let mut settings = LoopSettings::new(vec![0.5, 2.0, 4.0, 16.0]);
+    settings.passive_refine = 0;
+    let found = oracle(&plant, &settings).unwrap();
+    assert_eq!(found.searches.len(), 3);
+    for (w, s) in found.searches.iter().enumerate() {
+        let best = s.criteria_m.iter().cloned().fold(f64::INFINITY, f64::min);
+        assert_eq!(s.criteria_m[s.chosen], best);
+        // The run's own window figure is the chosen candidate's.
+        let own = found.run.metrics.window_criterion_m[w];
+        assert!(
+            (own / best - 1.0).abs() < 1e-12,
+            "window {w}: {own} vs {best}"
+        );
+    }
+    // In the first window every strategy starts from the same state: the passive damper
+    // at a candidate value cannot beat the oracle there.
+    for &c in &settings.c_candidates {
+        let run = closed_loop::passive(&plant, &settings, Strategy::PassiveNominal, c).unwrap();
+        assert!(
+            run.metrics.window_criterion_m[0]
+                >= found.run.metrics.window_criterion_m[0] * (1.0 - 1e-12)
+        );
+    }
+}
+
+#[test]
+fn skyhook_switches_between_the_range_limits() {
+    let plant = SinePlant {
+        source: PlatformSource::Builtin,
+        motion: SineMotion {
+            y: (1e-3, 3.0),
+            z: (1e-3, 5.0),
+        },
+        overrides: Vec::new(),
+        t_end: 0.3,
+    };
+    let settings = LoopSettings::new(TableSettings::default().candidates());
+    let run = closed_loop::skyhook(&plant, &settings).unwrap();
+    let force = run.trajectory.column(names::DAMPER_FORCE[1]).unwrap();
+    let rate = run.trajectory.column(names::STROKE_RATE[1]).unwrap();
+    let mut seen = [false; 2];
+    for row in &run.trajectory.rows[1..] {
+        if row[rate].abs() > 1e-5 {
+            let c = row[force] / row[rate];
+            if (c - 0.5).abs() < 1e-9 {
+                seen[0] = true;
+            } else if (c - 32.0).abs() < 1e-9 {
+                seen[1] = true;
+            } else {
+                panic!("damping {c} is neither limit");
+            }
+        }
+    }
+    assert_eq!(seen, [true, true]);
+}
