@@ -8,7 +8,7 @@
 # Task K (1..=N) runs  KANESIM isolation table --shard K/N --out WORKDIR/parts/part_K.json EXTRA...
 # the merge job runs   KANESIM isolation merge WORKDIR/parts/part_1.json ... part_N.json --out TABLE.json
 # (parts in shard order) under --dependency=afterok:<array job>. The job scripts are
-# written to WORKDIR (table_task.sbatch, merge.sbatch), logs to WORKDIR/logs, each task's
+# written to WORKDIR (table_task.sbatch, merge.sbatch), logs to WORKDIR/logs, each job's
 # exit status to WORKDIR/status. WORKDIR, TABLE.json's folder and KANESIM must be
 # visible to the compute nodes at the same paths (a shared file system).
 #
@@ -150,6 +150,10 @@ fi
 
 # The merge was cancelled (a shard failed) or failed itself. Let the shards still
 # running finish, so that the report below is complete.
+if [[ -n $(squeue -h -j "$array_id" -o %i 2>/dev/null) ]]; then
+    echo "$prog: the merge did not succeed; waiting for the rest of array job $array_id" \
+        "(scancel $array_id to stop it)" >&2
+fi
 while [[ -n $(squeue -h -j "$array_id" -o %i 2>/dev/null) ]]; do sleep 2; done
 
 failed=0
