@@ -6,12 +6,10 @@
 //! Needs root and Debian's `slurm-wlm` (`.ci/run` installs it). Under `CI=true` a missing
 //! `sbatch`/`slurmctld` fails the test; elsewhere the test says loudly that it is skipped.
 //!
-//! For now `--kanesim` points at a fake written by the test (`table` writes
-//! `{"shard": "K/N"}`, `merge` concatenates the parts), since `kanesim isolation table` /
-//! `merge` do not exist yet. This checks the Slurm plumbing only.
-// TODO: once `kanesim isolation table --shard K/N` and `kanesim isolation merge` exist, add
-// a second test that runs isolation_table.sh with `env!("CARGO_BIN_EXE_kanesim")` and
-// checks the merged table is byte-identical to an unsharded `kanesim isolation table`.
+//! The plumbing is checked first with a fake kanesim written by the test (`table` writes
+//! `{"shard": "K/N"}`, `merge` concatenates the parts, a shard can be told to fail); then
+//! the real binary computes a small table in three shards on the cluster, and the merged
+//! table must be byte-identical to an unsharded `kanesim isolation table`.
 
 use std::fs;
 use std::os::unix::fs::PermissionsExt;
@@ -186,11 +184,18 @@ fn write_fake(dir: &Path) -> PathBuf {
     fake
 }
 
-/// `isolation_table.sh --shards N --out OUT --kanesim FAKE --wait -- EXTRA...`.
-fn isolation_table(cluster: &Cluster, tag: &str, shards: u32, extra: &[&str]) -> Finished {
+/// `isolation_table.sh --shards N --out OUT --kanesim KANESIM --wait -- EXTRA...`, with
+/// the fake kanesim unless `kanesim` names one.
+fn isolation_table(
+    cluster: &Cluster,
+    tag: &str,
+    shards: u32,
+    kanesim: Option<&Path>,
+    extra: &[&str],
+) -> Finished {
     let dir = cluster.tmp.path().join(tag);
     fs::create_dir_all(&dir).unwrap();
-    let fake = write_fake(&dir);
+    let fake = kanesim.map_or_else(|| write_fake(&dir), Path::to_path_buf);
     let mut cmd = script("isolation_table.sh", Some(&cluster.conf));
     cmd.arg("--shards")
         .arg(shards.to_string())
@@ -245,7 +250,7 @@ fn isolation_table_runs_as_job_array_then_merge_on_local_cluster() {
 
     // Every shard succeeds: N parts, merged in shard order; the extra argument arrives
     // in one piece.
-    let ok = isolation_table(&cluster, "ok", 3, &["--note", "two words"]);
+    let ok = isolation_table(&cluster, "ok", 3, None, &["--note", "two words"]);
     assert!(
         ok.status.success(),
         "driver failed:\n{}{}",
@@ -270,7 +275,7 @@ fn isolation_table_runs_as_job_array_then_merge_on_local_cluster() {
 
     // Shard 2 of 3 exits 1: the merge never runs, the driver exits non-zero and shows
     // shard 2's log.
-    let bad = isolation_table(&cluster, "bad", 3, &["--fail-shard", "2"]);
+    let bad = isolation_table(&cluster, "bad", 3, None, &["--fail-shard", "2"]);
     assert!(
         !bad.status.success(),
         "driver succeeded with a failing shard:\n{}{}",
@@ -296,4 +301,45 @@ fn isolation_table_runs_as_job_array_then_merge_on_local_cluster() {
         "merge ran despite a failed shard"
     );
     assert!(!bad_dir.join("work/status/merge.rc").exists());
+
+    // The real binary: a 4 x 4 table in three shards, merged on the cluster, against the
+    // same table computed in one piece.
+    let kanesim = Path::new(env!("CARGO_BIN_EXE_kanesim"));
+    let grid = [
+        "--f-min",
+        "2",
+        "--f-max",
+        "14",
+        "--f-step",
+        "4",
+        "--duration",
+        "0.5",
+        "--candidates",
+        "5",
+        "--refine",
+        "3",
+        "--threads",
+        "1",
+    ];
+    let real = isolation_table(&cluster, "real", 3, Some(kanesim), &grid);
+    assert!(
+        real.status.success(),
+        "driver failed with the real kanesim:\n{}{}",
+        real.stdout,
+        real.stderr
+    );
+    let whole = cluster.tmp.path().join("whole.json");
+    let status = Command::new(kanesim)
+        .args(["isolation", "table", "--out"])
+        .arg(&whole)
+        .args(grid)
+        .stderr(Stdio::null())
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let merged = fs::read(cluster.tmp.path().join("real/table.json")).unwrap();
+    assert!(
+        merged == fs::read(&whole).unwrap(),
+        "the shards merged on the cluster differ from the unsharded table"
+    );
 }
