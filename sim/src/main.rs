@@ -1,4 +1,4 @@
-//! The `kanesim` binary: see `sim::cli` and `shared/CLI.md`.
+//! The `kanesim` binary: see `sim::cli` and `docs/CLI.md`.
 
 fn main() -> std::process::ExitCode {
     sim::cli::main()

@@ -1,4 +1,4 @@
-//! The `kanesim` command line against its contract (`shared/CLI.md`): exit statuses,
+//! The `kanesim` command line against its reference (`docs/CLI.md`): exit statuses,
 //! stdout formats, engine selection, `--set`, atomic output, errors with file:line:col.
 //! (These live in `sim/tests` because Cargo gives the binary's path only to the tests of
 //! the package that builds it.)

@@ -1,4 +1,4 @@
-//! The `kanesim anfis train` and `kanesim anfis eval` subcommands (see CLI.md).
+//! The `kanesim anfis train` and `kanesim anfis eval` subcommands (see `docs/CLI.md`).
 
 use std::io::Write;
 use std::path::PathBuf;

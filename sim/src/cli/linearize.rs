@@ -48,7 +48,7 @@ pub fn matrix_json(m: &DMatrix<f64>) -> Value {
     )
 }
 
-/// The JSON document of a linear model (the `linearize --format json` contract).
+/// The JSON document of a linear model (the `linearize --format json` output of `docs/CLI.md`).
 pub fn linear_json(lin: &LinearModel) -> Value {
     json!({
         "states": lin.states,

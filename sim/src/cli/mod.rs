@@ -1,4 +1,4 @@
-//! The `kanesim` command line (contract: `shared/CLI.md`). One module per subcommand;
+//! The `kanesim` command line (reference: `docs/CLI.md`). One module per subcommand;
 //! each returns `Err(message)` for a user error, which `main` prints with exit status 1.
 
 mod campbell;
