@@ -1,4 +1,4 @@
-//! Derivation speed and equation size (issue 3, "Speed").
+//! Derivation speed and equation size (targets of `BENCHMARKS.md`).
 //!
 //! For the n-link pendulum on a cart (n = 1, 2, 4, 8, 16, 32; the same structure as
 //! `models/pendulum_cart.mdl`, generated here for each n) and for `models/calibre3.mdl`:

@@ -1,6 +1,6 @@
-//! Right-hand-side speed (issue 4, "Speed"): nanoseconds per evaluation of `x' = f(t, x)`
-//! for every model in `models/`, through the generated code and through the run-time
-//! interpreter, both behind the `sim::model::Model` trait the integrators call.
+//! Right-hand-side speed (a target of `BENCHMARKS.md`): nanoseconds per evaluation of
+//! `x' = f(t, x)` for every model in `models/`, through the generated code and through the
+//! run-time interpreter, both behind the `sim::model::Model` trait the integrators call.
 //!
 //! `generated_terms_only` times the generated kinematical equations, mass matrix and
 //! forcing without the solve of `M u' = f`, to show what the solve costs.

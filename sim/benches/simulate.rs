@@ -1,4 +1,4 @@
-//! Simulation speed (issue 4, "Speed"): wall time to simulate `models/calibre3.mdl` for
+//! Simulation speed (a target of `BENCHMARKS.md`): wall time to simulate `models/calibre3.mdl` for
 //! 5 s from its initial state with the default parameters (rotors at full speed: the hub
 //! and tail hub are driven at Omega and Omega_t from t = 0), Dormand–Prince 5(4) at the
 //! default tolerances, a sample every 1 ms, on one core, through the generated code.

@@ -1,4 +1,4 @@
-//! The solve of `M u' = f` (issue 4), four ways on the same matrices:
+//! The solve of `M u' = f` (see `BENCHMARKS.md`), four ways on the same matrices:
 //!
 //! * `dense_ldlt`: the dense const-generic LDLᵀ that the generated code used before the
 //!   sparse plan (kept here as the reference point);

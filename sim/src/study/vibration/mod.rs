@@ -1,4 +1,4 @@
-//! The Calibre 3 vibration study (the paper's §4, issue 7): the imbalanced main rotor
+//! The Calibre 3 vibration study (the paper's §4, `docs/STUDY.md`): the imbalanced main rotor
 //! alone, with the tail rotor, and balanced; the spectra of the fuselage's motion; the
 //! explanation of each peak by the rotor's harmonics and blade modes; sweeps of the
 //! imbalance, the rotor speed and the lag hinge; a report with tables, data and plots.

@@ -148,8 +148,8 @@ pub fn summary(study: &VibrationStudy) -> Value {
     })
 }
 
-/// The checks, as computed: the X dominant peak against 1P, the balanced/imbalanced
-/// 1P ratio, and the imbalance sweep's R².
+/// The study's acceptance checks, as computed: the X dominant peak against 1P, the
+/// balanced/imbalanced 1P ratio, and the imbalance sweep's R².
 pub fn checks(study: &VibrationStudy) -> Value {
     let x = SignalId {
         point: 0,

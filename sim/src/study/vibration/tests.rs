@@ -1,6 +1,6 @@
-//! The checks on a shortened study of `models/calibre3.mdl`: the X spectrum's
-//! dominant line at 1P, the balanced rotor's 1P line at least 100 times weaker, and the
-//! 1P amplitude linear in the imbalance.
+//! The study's acceptance checks on a shortened run of `models/calibre3.mdl`: the X
+//! spectrum's dominant line at 1P, the balanced rotor's 1P line at least 100 times weaker,
+//! and the 1P amplitude linear in the imbalance.
 
 use std::f64::consts::PI;
 use std::path::PathBuf;
