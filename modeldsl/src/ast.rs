@@ -275,6 +275,8 @@ pub enum Stmt {
     Param(Ident, Quantity, Option<String>),
     /// `input NAME = EXPR [unit] ["doc"]`
     Input(Ident, Quantity, Option<String>),
+    /// `signal NAME ["doc"]`
+    Signal(Ident, Option<String>),
     /// `body NAME { ... }`
     Body(BodyAst),
     /// `constraint Q = EXPR`

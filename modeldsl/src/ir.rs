@@ -24,8 +24,13 @@ pub struct Model {
     pub gravity_expr: Option<Vec3>,
     /// Parameters in dependency order (a derived parameter comes after what it uses).
     pub params: Vec<Param>,
-    /// Inputs: values the simulation may change while it runs.
+    /// Inputs: values the simulation may change while it runs. The three slots of each
+    /// signal (value, rate, acceleration) come after the inputs declared with `input`.
     pub inputs: Vec<Input>,
+    /// Signals: functions of time supplied at run time (`signal NAME`), each with three
+    /// slots in [`Model::inputs`]. Absent from the serialised IR when there are none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub signals: Vec<Signal>,
     /// Bodies, parents before children. `N` is not listed: it is [`Frame::N`].
     pub bodies: Vec<Body>,
     /// Every joint coordinate of the model, in the order of the bodies that own them.
@@ -66,6 +71,41 @@ pub struct Input {
     pub unit: Option<String>,
     /// The description string, if any.
     pub doc: Option<String>,
+    /// For one of a signal's three slots: which signal and which derivative; `None` for
+    /// an input declared with `input`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub signal: Option<SignalSlot>,
+}
+
+/// Which slot of which signal an input is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct SignalSlot {
+    /// Index into [`Model::signals`].
+    pub signal: usize,
+    /// 0 for the value, 1 for the first and 2 for the second time derivative.
+    pub order: u8,
+}
+
+/// A signal: a function of time `s(t)` supplied at run time (zero when nothing supplies
+/// it), SI units. Expressions use it through three inputs: `NAME` = s, `NAME_dot` = ds/dt
+/// and `NAME_ddot` = d²s/dt².
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Signal {
+    /// The signal's name (that of its value slot).
+    pub name: String,
+    /// The description string, if any.
+    pub doc: Option<String>,
+    /// Indices into [`Model::inputs`] of the value, the rate and the acceleration.
+    pub inputs: [usize; 3],
+}
+
+/// The names of a signal's three slots: `NAME`, `NAME_dot`, `NAME_ddot`.
+pub fn signal_slot_names(name: &str) -> [String; 3] {
+    [
+        name.to_string(),
+        format!("{name}_dot"),
+        format!("{name}_ddot"),
+    ]
 }
 
 /// A frame of reference: the inertial frame or a body's frame.
@@ -455,6 +495,11 @@ impl Model {
     /// Looks up an input by name.
     pub fn input_index(&self, name: &str) -> Option<usize> {
         self.inputs.iter().position(|p| p.name == name)
+    }
+
+    /// Looks up a signal by name (the name of its value slot).
+    pub fn signal_index(&self, name: &str) -> Option<usize> {
+        self.signals.iter().position(|s| s.name == name)
     }
 
     /// Looks up a coordinate by name.

@@ -16,6 +16,7 @@ mod lexer;
 mod lower;
 mod parser;
 mod resolve;
+mod signals;
 mod summary;
 mod tree;
 mod units;

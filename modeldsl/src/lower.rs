@@ -31,8 +31,9 @@ pub fn lower(file: &File) -> Result<Model, Vec<Diagnostic>> {
 pub struct Lowerer {
     /// Problems found so far.
     pub errs: Vec<Diagnostic>,
-    /// Where each name of the shared namespace was declared.
-    declared: HashMap<String, Span>,
+    /// Where each name of the shared namespace was declared, and the signal it is a slot
+    /// of, if it is one.
+    declared: HashMap<String, (Span, Option<String>)>,
     /// The symbol table once every declaration is known.
     pub syms: HashMap<String, Sym>,
     /// Body names to IR indices.
@@ -57,16 +58,39 @@ impl Lowerer {
             );
             return false;
         }
-        if let Some(&first) = self.declared.get(&id.name) {
+        self.declare_name(&id.name, id.span, what, None)
+    }
+
+    /// Declares `name`, written at `span`, as `what`; `signal` names the signal it is a
+    /// slot of, if it is one. False (after reporting) if the name is taken.
+    pub fn declare_name(
+        &mut self,
+        name: &str,
+        span: Span,
+        what: &str,
+        signal: Option<&str>,
+    ) -> bool {
+        if let Some((first, first_signal)) = self.declared.get(name) {
+            let first_label = match first_signal {
+                Some(s) => format!("first defined here, by signal `{s}`"),
+                None => "first defined here".to_string(),
+            };
+            let help = match signal.or(first_signal.as_deref()) {
+                Some(s) => format!(
+                    "signal `{s}` also defines `{s}_dot` and `{s}_ddot` (its first and second time derivatives), in the one namespace of parameters, inputs, coordinates and speeds: rename the signal or the other name"
+                ),
+                None => "parameters, inputs, coordinates and speeds share one namespace: rename one of them".to_string(),
+            };
             self.errs.push(
-                Diagnostic::new(format!("`{}` is defined twice", id.name), id.span)
+                Diagnostic::new(format!("`{name}` is defined twice"), span)
                     .label(format!("second definition, as {what}"))
-                    .secondary(first, "first defined here")
-                    .help("parameters, inputs, coordinates and speeds share one namespace: rename one of them"),
+                    .secondary(*first, first_label)
+                    .help(help),
             );
             return false;
         }
-        self.declared.insert(id.name.clone(), id.span);
+        self.declared
+            .insert(name.to_string(), (span, signal.map(str::to_string)));
         true
     }
 
@@ -173,6 +197,7 @@ impl Lowerer {
         for (n, _, _) in &inputs {
             self.declare(n, "an input");
         }
+        let signals = crate::signals::declare(self, file, inputs.len());
         let order = self.param_order(&params);
         for (ir_i, &file_i) in order.iter().enumerate() {
             self.syms
@@ -237,8 +262,10 @@ impl Lowerer {
                 value: v * f,
                 unit: q.unit.as_ref().map(|u| u.0.clone()),
                 doc: (*doc).clone(),
+                signal: None,
             });
         }
+        let ir_signals = crate::signals::lower(&signals, &mut ir_inputs);
         let (gravity, gravity_expr) = self.gravity(file);
         let ir_bodies = bodies::lower_bodies(self, &tree, &coords);
         let ir_coords = coords::lower_coords(self, &mut coords, &constraints);
@@ -256,6 +283,7 @@ impl Lowerer {
             gravity_expr,
             params: ir_params,
             inputs: ir_inputs,
+            signals: ir_signals,
             bodies: ir_bodies,
             coords: ir_coords,
             speeds: ir_speeds,

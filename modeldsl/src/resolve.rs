@@ -13,6 +13,8 @@ pub enum Sym {
     Param(usize),
     /// An input, by IR index.
     Input(usize),
+    /// One of a signal's three slots (value, rate, acceleration), by its input's IR index.
+    Signal(usize),
     /// A coordinate, by IR index.
     Coord(usize),
     /// A generalized speed, by IR index.
@@ -26,6 +28,7 @@ impl Sym {
         match self {
             Sym::Param(_) => "a parameter",
             Sym::Input(_) => "an input",
+            Sym::Signal(_) => "a signal",
             Sym::Coord(_) => "a coordinate",
             Sym::Speed(_) | Sym::NoSpeed => "a generalized speed",
         }
@@ -89,7 +92,7 @@ impl Ctx {
     pub const DRIVEN: Ctx = Ctx {
         inputs: true,
         time: true,
-        allowed: "numbers, `pi`, parameters, inputs and `t`",
+        allowed: "numbers, `pi`, parameters, inputs, signals and `t`",
         ..Ctx::params("a driven expression")
     };
     /// Spring, damper and line-force coefficients.
@@ -114,7 +117,7 @@ impl Ctx {
         time: true,
         kin: true,
         acc: false,
-        allowed: "parameters, inputs, coordinates, speeds, `t`, and pos/vel/angvel terms",
+        allowed: "parameters, inputs, signals, coordinates, speeds, `t`, and pos/vel/angvel terms",
     };
     /// Outputs: everything.
     pub const OUTPUT: Ctx = Ctx {
@@ -327,7 +330,7 @@ impl Scope<'_> {
         };
         let ok = match sym {
             Sym::Param(_) => ctx.params,
-            Sym::Input(_) => ctx.inputs,
+            Sym::Input(_) | Sym::Signal(_) => ctx.inputs,
             Sym::Coord(_) => ctx.coords,
             Sym::Speed(_) | Sym::NoSpeed => ctx.speeds,
         };
@@ -337,7 +340,7 @@ impl Scope<'_> {
         }
         match sym {
             Sym::Param(i) => Expr::Param(i),
-            Sym::Input(i) => Expr::Input(i),
+            Sym::Input(i) | Sym::Signal(i) => Expr::Input(i),
             Sym::Coord(i) => Expr::Coord(i),
             Sym::Speed(i) => Expr::Speed(i),
             Sym::NoSpeed => {

@@ -121,7 +121,8 @@ fn axis_name(a: [f64; 3]) -> String {
 }
 
 /// The text `kanesim check` prints: name and title, bodies with parent and joint,
-/// degrees of freedom, driven coordinates, constraints, inputs, outputs, parameters.
+/// degrees of freedom, driven coordinates, constraints, inputs, signals (if any), forces,
+/// outputs, parameters.
 pub fn summary(model: &Model) -> String {
     let mut s = String::new();
     let _ = write!(s, "model {}", model.name);
@@ -202,9 +203,17 @@ pub fn summary(model: &Model) -> String {
     for (c, e) in deps {
         let _ = writeln!(s, "  {} = {}", c.name, expr_to_string(model, e));
     }
-    let _ = writeln!(s, "inputs ({}):", model.inputs.len());
-    for i in &model.inputs {
+    let plain: Vec<_> = model.inputs.iter().filter(|i| i.signal.is_none()).collect();
+    let _ = writeln!(s, "inputs ({}):", plain.len());
+    for i in plain {
         let _ = writeln!(s, "  {} = {}", i.name, i.value);
+    }
+    if !model.signals.is_empty() {
+        let _ = writeln!(s, "signals ({}):", model.signals.len());
+        for sig in &model.signals {
+            let [v, d, dd] = sig.inputs.map(|k| model.inputs[k].name.as_str());
+            let _ = writeln!(s, "  {} (inputs {v}, {d}, {dd})", sig.name);
+        }
     }
     let _ = writeln!(s, "forces ({}):", model.forces.len());
     for f in &model.forces {

@@ -12,6 +12,7 @@ fn syntax_of(keyword: &str) -> Option<&'static str> {
         "gravity" => "the syntax is `gravity off` or `gravity G [UNIT] along AXIS`",
         "param" => "the syntax is `param NAME = VALUE [UNIT] [\"description\"]`",
         "input" => "the syntax is `input NAME = VALUE [UNIT] [\"description\"]`",
+        "signal" => "the syntax is `signal NAME [\"description\"]`",
         "body" => "the syntax is `body NAME {`, one property per line, then `}`",
         "constraint" => "the syntax is `constraint COORD = EXPR`",
         "init" => "the syntax is `init NAME = VALUE [UNIT]`",

@@ -14,7 +14,7 @@ use help::{GENERIC_HELP, with_syntax};
 
 /// Statement keywords, for the help of "unknown statement".
 const STATEMENTS: &str =
-    "model, gravity, param, input, body, constraint, init, force, moment, output";
+    "model, gravity, param, input, signal, body, constraint, init, force, moment, output";
 /// Body property keywords, for the help of "unknown body property".
 const PROPERTIES: &str =
     "parent, at, orient, joint, mass, cm, inertia, spring, damper, point, speed, init";
@@ -236,6 +236,7 @@ impl<'a> Parser<'a> {
                     Stmt::Input(name, q, doc)
                 }
             }
+            "signal" => Stmt::Signal(self.ident()?, self.string_opt()),
             "body" => return self.body().map(Stmt::Body),
             "constraint" => {
                 let name = self.ident()?;
