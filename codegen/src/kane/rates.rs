@@ -2,6 +2,12 @@
 //! known rates of driven coordinates, and the rates of coordinates made dependent by an
 //! explicit constraint, with their partials with respect to the speeds and the
 //! remainders of their derivatives (the part that does not multiply a speed derivative).
+//!
+//! Time derivatives are total: besides `t`, the coordinates and the speeds, an expression
+//! may depend on the slots of a signal (`y`, `y_dot`, `y_ddot`, inputs of the model), and
+//! `d/dt` takes `y → y_dot → y_ddot`. The third derivative of a signal is not available,
+//! so an expression that depends on `y_ddot` cannot be differentiated: a driven expression
+//! may use a signal's value only, and its rate and acceleration then use the other two.
 
 use std::collections::HashMap;
 
@@ -26,9 +32,14 @@ pub struct Rates {
 
 impl Rates {
     /// The total time derivative of `e`, with the speed derivatives set to zero when
-    /// `with_udot` is false.
-    pub fn dt(&self, p: &mut Pool, model: &Model, e: Id, with_udot: bool) -> Id {
-        dt_with(p, model, &self.rate, e, with_udot)
+    /// `with_udot` is false. An error names the signal whose third derivative it would need.
+    pub fn dt(&self, p: &mut Pool, model: &Model, e: Id, with_udot: bool) -> Result<Id, String> {
+        dt_with(p, model, &self.rate, e, with_udot).map_err(|s| {
+            format!(
+                "the time derivative would need the third time derivative of signal `{}`, which is not available",
+                model.signals[s].name
+            )
+        })
     }
 
     /// Builds the rates of every coordinate of `model`.
@@ -101,13 +112,17 @@ impl Rates {
             }
         }
 
-        // Driven coordinates: known functions of time.
+        // Driven coordinates: known functions of time and of the signals' slots.
         for (j, c) in model.coords.iter().enumerate() {
             if let CoordKind::Driven(f) = &c.kind {
                 let f = lower_plain(p, f);
                 let r = p.diff(f, Sym::Time);
+                let r =
+                    with_signal_rates(p, model, f, r).map_err(|s| driven_error(model, j, s, 1))?;
+                let a = p.diff(r, Sym::Time);
+                accel_rem[j] =
+                    with_signal_rates(p, model, r, a).map_err(|s| driven_error(model, j, s, 2))?;
                 rate[j] = Some(r);
-                accel_rem[j] = p.diff(r, Sym::Time);
                 value[j] = Some(f);
             }
         }
@@ -137,11 +152,13 @@ impl Rates {
                     continue;
                 }
                 let known: Vec<Id> = rate.iter().map(|r| r.unwrap_or(zero)).collect();
-                let r = dt_with(p, model, &known, f, false);
+                let r = dt_with(p, model, &known, f, false)
+                    .map_err(|s| dependent_error(model, j, s))?;
                 rate[j] = Some(r);
                 partials[j] = speed_partials(p, model, r);
                 let known: Vec<Id> = rate.iter().map(|r| r.unwrap_or(zero)).collect();
-                accel_rem[j] = dt_with(p, model, &known, r, false);
+                accel_rem[j] = dt_with(p, model, &known, r, false)
+                    .map_err(|s| dependent_error(model, j, s))?;
                 let map: HashMap<Sym, Id> = value
                     .iter()
                     .enumerate()
@@ -161,7 +178,7 @@ impl Rates {
             }
             pending = still;
         }
-        // Driven rates may use the parameters only, so their remainders are complete;
+        // Driven rates use no coordinates or speeds, so their remainders are complete;
         // free coordinates of free joints need the remainder of W(q) u.
         for j in 0..nc {
             if let CoordKind::Free { speed } = model.coords[j].kind {
@@ -169,7 +186,12 @@ impl Rates {
                 let plain = p.sym(Sym::Speed(speed as u32));
                 if r != plain {
                     let known: Vec<Id> = rate.iter().map(|r| r.unwrap_or(zero)).collect();
-                    accel_rem[j] = dt_with(p, model, &known, r, false);
+                    accel_rem[j] = dt_with(p, model, &known, r, false).map_err(|s| {
+                        format!(
+                            "the rate of free coordinate `{}` depends on signal `{}`",
+                            model.coords[j].name, model.signals[s].name
+                        )
+                    })?;
                 }
             }
         }
@@ -196,7 +218,9 @@ fn speed_partials(p: &mut Pool, model: &Model, r: Id) -> Vec<(usize, Id)> {
     out
 }
 
-fn dt_with(p: &mut Pool, model: &Model, rate: &[Id], e: Id, with_udot: bool) -> Id {
+/// `∂e/∂t + Σ ∂e/∂q_j q_j' (+ Σ ∂e/∂u_i u_i' when `with_udot`) + Σ ∂e/∂s_k s_{k+1}` over
+/// the signal slots; `Err(signal)` if `e` depends on a signal's acceleration slot.
+fn dt_with(p: &mut Pool, model: &Model, rate: &[Id], e: Id, with_udot: bool) -> Result<Id, usize> {
     let mut terms = Vec::new();
     for (j, &r) in rate.iter().enumerate() {
         let s = Sym::Coord(j as u32);
@@ -216,5 +240,70 @@ fn dt_with(p: &mut Pool, model: &Model, rate: &[Id], e: Id, with_udot: bool) -> 
     if p.depends_on(e, Sym::Time) {
         terms.push(p.diff(e, Sym::Time));
     }
-    p.sum(&terms)
+    signal_terms(p, model, e, &mut terms)?;
+    Ok(p.sum(&terms))
 }
+
+/// Pushes `∂e/∂s_k · s_{k+1}` for every signal slot `s_k` of order 0 or 1 that `e`
+/// depends on; `Err(signal)` if it depends on a slot of order 2 (whose derivative, the
+/// signal's third, is not available).
+fn signal_terms(p: &mut Pool, model: &Model, e: Id, terms: &mut Vec<Id>) -> Result<(), usize> {
+    for (i, input) in model.inputs.iter().enumerate() {
+        let Some(slot) = input.signal else { continue };
+        let s = Sym::Input(i as u32);
+        if !p.depends_on(e, s) {
+            continue;
+        }
+        let order = usize::from(slot.order);
+        let Some(&next) = model.signals[slot.signal].inputs.get(order + 1) else {
+            return Err(slot.signal);
+        };
+        let d = p.diff(e, s);
+        let next = p.sym(Sym::Input(next as u32));
+        terms.push(p.mul(d, next));
+    }
+    Ok(())
+}
+
+/// `partial_t` (the time derivative of `e` through `t` alone) plus the signals' terms:
+/// the total derivative of an expression of time, parameters and inputs. Without
+/// signals in `e` it is `partial_t` itself, untouched.
+fn with_signal_rates(p: &mut Pool, model: &Model, e: Id, partial_t: Id) -> Result<Id, usize> {
+    let mut terms = Vec::new();
+    signal_terms(p, model, e, &mut terms)?;
+    if terms.is_empty() {
+        return Ok(partial_t);
+    }
+    terms.insert(0, partial_t);
+    Ok(p.sum(&terms))
+}
+
+/// The error of a driven coordinate whose derivative of order `order` (1 = rate,
+/// 2 = acceleration) would need the third time derivative of signal `s`.
+fn driven_error(model: &Model, coord: usize, s: usize, order: u8) -> String {
+    let c = &model.coords[coord].name;
+    let [y, y_dot, y_ddot] = model.signals[s]
+        .inputs
+        .map(|k| model.inputs[k].name.as_str());
+    let (what, uses) = if order == 1 {
+        ("rate", y_ddot)
+    } else {
+        ("acceleration", y_dot)
+    };
+    format!(
+        "the {what} of driven coordinate `{c}` would need the third time derivative of signal `{y}`, which is not available (the driven expression uses `{uses}`); drive `{c}` with `{y}` itself: its rate and acceleration then use `{y_dot}` and `{y_ddot}`"
+    )
+}
+
+/// The error of a dependent coordinate whose rate or acceleration would need the third
+/// time derivative of signal `s`.
+fn dependent_error(model: &Model, coord: usize, s: usize) -> String {
+    format!(
+        "the acceleration of dependent coordinate `{}` would need the third time derivative of signal `{}`, which is not available",
+        model.coords[coord].name, model.signals[s].name
+    )
+}
+
+#[cfg(test)]
+#[path = "rates_tests.rs"]
+mod tests;
