@@ -46,155 +46,22 @@ impl Rates {
     pub fn build(p: &mut Pool, model: &Model) -> Result<Rates, String> {
         let nc = model.coords.len();
         let zero = p.zero();
-        let mut rate: Vec<Option<Id>> = vec![None; nc];
-        let mut partials = vec![Vec::new(); nc];
-        let mut accel_rem = vec![zero; nc];
-        let mut value: Vec<Option<Id>> = vec![None; nc];
-
-        // Free coordinates: q' = u for one-coordinate joints; free joints follow the
-        // 3-2-1 angle rates of the body-axis angular velocity.
-        for body in &model.bodies {
-            match &body.joint {
-                Joint::Revolute { coord, .. } | Joint::Prismatic { coord, .. } => {
-                    if let CoordKind::Free { speed } = model.coords[*coord].kind {
-                        rate[*coord] = Some(p.sym(Sym::Speed(speed as u32)));
-                        let one = p.one();
-                        partials[*coord] = vec![(speed, one)];
-                    }
-                }
-                Joint::Free { coords } => {
-                    let mut u = [zero; 6];
-                    for (k, &c) in coords.iter().enumerate() {
-                        let CoordKind::Free { speed } = model.coords[c].kind else {
-                            return Err(format!(
-                                "free-joint coordinate `{}` of body `{}` cannot be driven or constrained",
-                                model.coords[c].name, body.name
-                            ));
-                        };
-                        u[k] = p.sym(Sym::Speed(speed as u32));
-                    }
-                    for k in 0..3 {
-                        rate[coords[k]] = Some(u[k]);
-                    }
-                    let pitch = p.sym(Sym::Coord(coords[4] as u32));
-                    let roll = p.sym(Sym::Coord(coords[5] as u32));
-                    let (sr, cr) = (p.sin(roll), p.cos(roll));
-                    let cp = p.cos(pitch);
-                    let tp = p.call(modeldsl::Func::Tan, &[pitch]);
-                    // a = wy sin(roll) + wz cos(roll)
-                    let a1 = p.mul(u[4], sr);
-                    let a2 = p.mul(u[5], cr);
-                    let a = p.add(a1, a2);
-                    let yaw_rate = p.div(a, cp);
-                    let b1 = p.mul(u[4], cr);
-                    let b2 = p.mul(u[5], sr);
-                    let pitch_rate = p.sub(b1, b2);
-                    let at = p.mul(a, tp);
-                    let roll_rate = p.add(u[3], at);
-                    rate[coords[3]] = Some(yaw_rate);
-                    rate[coords[4]] = Some(pitch_rate);
-                    rate[coords[5]] = Some(roll_rate);
-                }
-                Joint::Fixed => {}
-            }
-        }
-        for (j, c) in model.coords.iter().enumerate() {
-            if let (CoordKind::Free { .. }, None) = (&c.kind, rate[j]) {
-                return Err(format!("free coordinate `{}` belongs to no joint", c.name));
-            }
-        }
-        // Partials and remainders of the free coordinates' rates.
-        for j in 0..nc {
-            if let (Some(r), CoordKind::Free { .. }, true) =
-                (rate[j], &model.coords[j].kind, partials[j].is_empty())
-            {
-                partials[j] = speed_partials(p, model, r);
-            }
-        }
-
-        // Driven coordinates: known functions of time and of the signals' slots.
-        for (j, c) in model.coords.iter().enumerate() {
-            if let CoordKind::Driven(f) = &c.kind {
-                let f = lower_plain(p, f);
-                let r = p.diff(f, Sym::Time);
-                let r =
-                    with_signal_rates(p, model, f, r).map_err(|s| driven_error(model, j, s, 1))?;
-                let a = p.diff(r, Sym::Time);
-                accel_rem[j] =
-                    with_signal_rates(p, model, r, a).map_err(|s| driven_error(model, j, s, 2))?;
-                rate[j] = Some(r);
-                value[j] = Some(f);
-            }
-        }
-
-        // Dependent coordinates, in an order where what each uses is known first.
-        let mut pending: Vec<usize> = (0..nc)
-            .filter(|&j| matches!(model.coords[j].kind, CoordKind::Dependent(_)))
-            .collect();
-        let exprs: HashMap<usize, Id> = pending
-            .iter()
-            .map(|&j| {
-                let CoordKind::Dependent(f) = &model.coords[j].kind else {
-                    unreachable!("filtered to dependent coordinates")
-                };
-                (j, lower_plain(p, f))
-            })
-            .collect();
-        while !pending.is_empty() {
-            let before = pending.len();
-            let mut still = Vec::new();
-            for &j in &pending {
-                let f = exprs[&j];
-                let ready =
-                    (0..nc).all(|k| rate[k].is_some() || !p.depends_on(f, Sym::Coord(k as u32)));
-                if !ready {
-                    still.push(j);
-                    continue;
-                }
-                let known: Vec<Id> = rate.iter().map(|r| r.unwrap_or(zero)).collect();
-                let r = dt_with(p, model, &known, f, false)
-                    .map_err(|s| dependent_error(model, j, s))?;
-                rate[j] = Some(r);
-                partials[j] = speed_partials(p, model, r);
-                let known: Vec<Id> = rate.iter().map(|r| r.unwrap_or(zero)).collect();
-                accel_rem[j] = dt_with(p, model, &known, r, false)
-                    .map_err(|s| dependent_error(model, j, s))?;
-                let map: HashMap<Sym, Id> = value
-                    .iter()
-                    .enumerate()
-                    .filter_map(|(k, v)| v.map(|v| (Sym::Coord(k as u32), v)))
-                    .collect();
-                value[j] = Some(p.subs(f, &map));
-            }
-            if still.len() == before {
-                let names: Vec<&str> = still
-                    .iter()
-                    .map(|&j| model.coords[j].name.as_str())
-                    .collect();
-                return Err(format!(
-                    "constraints form a cycle through {}",
-                    names.join(", ")
-                ));
-            }
-            pending = still;
-        }
-        // Driven rates use no coordinates or speeds, so their remainders are complete;
-        // free coordinates of free joints need the remainder of W(q) u.
-        for j in 0..nc {
-            if let CoordKind::Free { speed } = model.coords[j].kind {
-                let r = rate[j].expect("set above");
-                let plain = p.sym(Sym::Speed(speed as u32));
-                if r != plain {
-                    let known: Vec<Id> = rate.iter().map(|r| r.unwrap_or(zero)).collect();
-                    accel_rem[j] = dt_with(p, model, &known, r, false).map_err(|s| {
-                        format!(
-                            "the rate of free coordinate `{}` depends on signal `{}`",
-                            model.coords[j].name, model.signals[s].name
-                        )
-                    })?;
-                }
-            }
-        }
+        let mut w = Work {
+            rate: vec![None; nc],
+            partials: vec![Vec::new(); nc],
+            accel_rem: vec![zero; nc],
+            value: vec![None; nc],
+        };
+        free_rates(p, model, &mut w)?;
+        driven_rates(p, model, &mut w)?;
+        dependent_rates(p, model, &mut w)?;
+        free_remainders(p, model, &mut w)?;
+        let Work {
+            rate,
+            partials,
+            accel_rem,
+            value,
+        } = w;
         Ok(Rates {
             rate: rate.into_iter().map(|r| r.unwrap_or(zero)).collect(),
             partials,
@@ -204,6 +71,196 @@ impl Rates {
     }
 }
 
+/// The rates under construction: one entry per coordinate.
+struct Work {
+    rate: Vec<Option<Id>>,
+    partials: Vec<Vec<(usize, Id)>>,
+    accel_rem: Vec<Id>,
+    value: Vec<Option<Id>>,
+}
+
+/// Free coordinates: q' = u for one-coordinate joints; free joints follow the 3-2-1
+/// angle rates of the body-axis angular velocity.
+fn free_rates(p: &mut Pool, model: &Model, w: &mut Work) -> Result<(), String> {
+    let nc = model.coords.len();
+    let zero = p.zero();
+    let Work { rate, partials, .. } = w;
+    for body in &model.bodies {
+        match &body.joint {
+            Joint::Revolute { coord, .. } | Joint::Prismatic { coord, .. } => {
+                if let CoordKind::Free { speed } = model.coords[*coord].kind {
+                    rate[*coord] = Some(p.sym(Sym::Speed(speed as u32)));
+                    let one = p.one();
+                    partials[*coord] = vec![(speed, one)];
+                }
+            }
+            Joint::Free { coords } => {
+                let mut u = [zero; 6];
+                for (k, &c) in coords.iter().enumerate() {
+                    let CoordKind::Free { speed } = model.coords[c].kind else {
+                        return Err(format!(
+                            "free-joint coordinate `{}` of body `{}` cannot be driven or constrained",
+                            model.coords[c].name, body.name
+                        ));
+                    };
+                    u[k] = p.sym(Sym::Speed(speed as u32));
+                }
+                for k in 0..3 {
+                    rate[coords[k]] = Some(u[k]);
+                }
+                let pitch = p.sym(Sym::Coord(coords[4] as u32));
+                let roll = p.sym(Sym::Coord(coords[5] as u32));
+                let (sr, cr) = (p.sin(roll), p.cos(roll));
+                let cp = p.cos(pitch);
+                let tp = p.call(modeldsl::Func::Tan, &[pitch]);
+                // a = wy sin(roll) + wz cos(roll)
+                let a1 = p.mul(u[4], sr);
+                let a2 = p.mul(u[5], cr);
+                let a = p.add(a1, a2);
+                let yaw_rate = p.div(a, cp);
+                let b1 = p.mul(u[4], cr);
+                let b2 = p.mul(u[5], sr);
+                let pitch_rate = p.sub(b1, b2);
+                let at = p.mul(a, tp);
+                let roll_rate = p.add(u[3], at);
+                rate[coords[3]] = Some(yaw_rate);
+                rate[coords[4]] = Some(pitch_rate);
+                rate[coords[5]] = Some(roll_rate);
+            }
+            Joint::Fixed => {}
+        }
+    }
+    for (j, c) in model.coords.iter().enumerate() {
+        if let (CoordKind::Free { .. }, None) = (&c.kind, rate[j]) {
+            return Err(format!("free coordinate `{}` belongs to no joint", c.name));
+        }
+    }
+    // Partials and remainders of the free coordinates' rates.
+    for j in 0..nc {
+        if let (Some(r), CoordKind::Free { .. }, true) =
+            (rate[j], &model.coords[j].kind, partials[j].is_empty())
+        {
+            partials[j] = speed_partials(p, model, r);
+        }
+    }
+
+    Ok(())
+}
+
+/// Driven coordinates: known functions of time and of the signals' slots.
+fn driven_rates(p: &mut Pool, model: &Model, w: &mut Work) -> Result<(), String> {
+    let Work {
+        rate,
+        accel_rem,
+        value,
+        ..
+    } = w;
+    for (j, c) in model.coords.iter().enumerate() {
+        if let CoordKind::Driven(f) = &c.kind {
+            let f = lower_plain(p, f);
+            let r = p.diff(f, Sym::Time);
+            let r = with_signal_rates(p, model, f, r).map_err(|s| driven_error(model, j, s, 1))?;
+            let a = p.diff(r, Sym::Time);
+            accel_rem[j] =
+                with_signal_rates(p, model, r, a).map_err(|s| driven_error(model, j, s, 2))?;
+            rate[j] = Some(r);
+            value[j] = Some(f);
+        }
+    }
+    Ok(())
+}
+
+/// Dependent coordinates, in an order where what each uses is known first.
+fn dependent_rates(p: &mut Pool, model: &Model, w: &mut Work) -> Result<(), String> {
+    let nc = model.coords.len();
+    let zero = p.zero();
+    let Work {
+        rate,
+        partials,
+        accel_rem,
+        value,
+    } = w;
+    let mut pending: Vec<usize> = (0..nc)
+        .filter(|&j| matches!(model.coords[j].kind, CoordKind::Dependent(_)))
+        .collect();
+    let exprs: HashMap<usize, Id> = pending
+        .iter()
+        .map(|&j| {
+            let CoordKind::Dependent(f) = &model.coords[j].kind else {
+                unreachable!("filtered to dependent coordinates")
+            };
+            (j, lower_plain(p, f))
+        })
+        .collect();
+    while !pending.is_empty() {
+        let before = pending.len();
+        let mut still = Vec::new();
+        for &j in &pending {
+            let f = exprs[&j];
+            let ready =
+                (0..nc).all(|k| rate[k].is_some() || !p.depends_on(f, Sym::Coord(k as u32)));
+            if !ready {
+                still.push(j);
+                continue;
+            }
+            let known: Vec<Id> = rate.iter().map(|r| r.unwrap_or(zero)).collect();
+            let r =
+                dt_with(p, model, &known, f, false).map_err(|s| dependent_error(model, j, s))?;
+            rate[j] = Some(r);
+            partials[j] = speed_partials(p, model, r);
+            let known: Vec<Id> = rate.iter().map(|r| r.unwrap_or(zero)).collect();
+            accel_rem[j] =
+                dt_with(p, model, &known, r, false).map_err(|s| dependent_error(model, j, s))?;
+            let map: HashMap<Sym, Id> = value
+                .iter()
+                .enumerate()
+                .filter_map(|(k, v)| v.map(|v| (Sym::Coord(k as u32), v)))
+                .collect();
+            value[j] = Some(p.subs(f, &map));
+        }
+        if still.len() == before {
+            let names: Vec<&str> = still
+                .iter()
+                .map(|&j| model.coords[j].name.as_str())
+                .collect();
+            return Err(format!(
+                "constraints form a cycle through {}",
+                names.join(", ")
+            ));
+        }
+        pending = still;
+    }
+    Ok(())
+}
+
+/// The acceleration remainders of free coordinates whose rate is not their speed (those of
+/// free joints' angles: the remainder of W(q) u). Driven rates use no coordinates or
+/// speeds, so their remainders are already complete.
+fn free_remainders(p: &mut Pool, model: &Model, w: &mut Work) -> Result<(), String> {
+    let nc = model.coords.len();
+    let zero = p.zero();
+    let Work {
+        rate, accel_rem, ..
+    } = w;
+    for j in 0..nc {
+        if let CoordKind::Free { speed } = model.coords[j].kind {
+            let r = rate[j].expect("set above");
+            let plain = p.sym(Sym::Speed(speed as u32));
+            if r != plain {
+                let known: Vec<Id> = rate.iter().map(|r| r.unwrap_or(zero)).collect();
+                accel_rem[j] = dt_with(p, model, &known, r, false).map_err(|s| {
+                    format!(
+                        "the rate of free coordinate `{}` depends on signal `{}`",
+                        model.coords[j].name, model.signals[s].name
+                    )
+                })?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The non-zero partials of a rate with respect to the speeds.
 fn speed_partials(p: &mut Pool, model: &Model, r: Id) -> Vec<(usize, Id)> {
     let mut out = Vec::new();
     for i in 0..model.speeds.len() {

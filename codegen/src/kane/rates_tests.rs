@@ -49,24 +49,32 @@ fn a_driven_coordinate_follows_the_chain_rule_through_a_signal() {
     assert!(close(got, want), "dependent acceleration {got} vs {want}");
 }
 
+/// `models`'s driven coordinate `zb` with its expression replaced by `f` (the language
+/// refuses a signal's derivatives in a driven expression, so the IR is edited).
+fn with_driven(f: modeldsl::Expr) -> modeldsl::Model {
+    let mut m = model(
+        "model m\nsignal y\nbody b { parent N; joint prismatic z coord zb driven y; mass 1 }\n",
+    );
+    m.coords[0].kind = modeldsl::CoordKind::Driven(f);
+    m
+}
+
 #[test]
 fn a_third_derivative_is_refused_naming_the_signal_and_coordinate() {
-    let src = |driven: &str| {
-        format!(
-            "model m\nsignal y\nbody b {{ parent N; joint prismatic z coord zb driven {driven}; mass 1 }}\n"
-        )
-    };
-    let err = |driven: &str| {
+    use modeldsl::Expr;
+    let b = Box::new;
+    let (y, y_dot, y_ddot) = (Expr::Input(0), Expr::Input(1), Expr::Input(2));
+    let err = |f: Expr| {
         let mut p = Pool::new();
-        Rates::build(&mut p, &model(&src(driven))).unwrap_err()
+        Rates::build(&mut p, &with_driven(f)).unwrap_err()
     };
-    let e = err("2*y_dot");
+    let e = err(Expr::Mul(b(Expr::Num(2.0)), b(y_dot.clone())));
     assert!(
         e.starts_with("the acceleration of driven coordinate `zb` would need the third time derivative of signal `y`"),
         "{e}"
     );
     assert!(e.contains("uses `y_dot`"), "{e}");
-    let e = err("y + y_ddot");
+    let e = err(Expr::Add(b(y.clone()), b(y_ddot)));
     assert!(
         e.starts_with(
             "the rate of driven coordinate `zb` would need the third time derivative of signal `y`"
@@ -75,9 +83,11 @@ fn a_third_derivative_is_refused_naming_the_signal_and_coordinate() {
     );
     assert!(e.contains("uses `y_ddot`"), "{e}");
     // Through derive too, as a DeriveError.
-    let d = crate::derive(&model(&src("sin(y_dot)"))).unwrap_err();
+    let sin = Expr::Call(modeldsl::Func::Sin, vec![y_dot]);
+    let d = crate::derive(&with_driven(sin)).unwrap_err();
     assert!(d.0.contains("signal `y`"), "{d}");
     // The value alone is fine.
     let mut p = Pool::new();
-    assert!(Rates::build(&mut p, &model(&src("sin(y)"))).is_ok());
+    let sin_y = Expr::Call(modeldsl::Func::Sin, vec![y]);
+    assert!(Rates::build(&mut p, &with_driven(sin_y)).is_ok());
 }
