@@ -13,8 +13,9 @@ pub enum Sym {
     Param(usize),
     /// An input, by IR index.
     Input(usize),
-    /// One of a signal's three slots (value, rate, acceleration), by its input's IR index.
-    Signal(usize),
+    /// One of a signal's three slots, by its input's IR index, and which: 0 for the
+    /// value, 1 for the rate, 2 for the acceleration.
+    Signal(usize, u8),
     /// A coordinate, by IR index.
     Coord(usize),
     /// A generalized speed, by IR index.
@@ -28,7 +29,7 @@ impl Sym {
         match self {
             Sym::Param(_) => "a parameter",
             Sym::Input(_) => "an input",
-            Sym::Signal(_) => "a signal",
+            Sym::Signal(..) => "a signal",
             Sym::Coord(_) => "a coordinate",
             Sym::Speed(_) | Sym::NoSpeed => "a generalized speed",
         }
@@ -60,6 +61,9 @@ pub struct Ctx {
     pub kin: bool,
     /// `acc`, `angacc` allowed.
     pub acc: bool,
+    /// A signal's rate and acceleration allowed (all but driven expressions, whose
+    /// derivatives would need the signal's third derivative).
+    pub signal_rates: bool,
     /// What the context may use, for the help line.
     pub allowed: &'static str,
 }
@@ -76,6 +80,7 @@ impl Ctx {
             time: false,
             kin: false,
             acc: false,
+            signal_rates: true,
             allowed: "numbers, `pi` and parameters",
         }
     }
@@ -92,12 +97,14 @@ impl Ctx {
     pub const DRIVEN: Ctx = Ctx {
         inputs: true,
         time: true,
+        signal_rates: false,
         allowed: "numbers, `pi`, parameters, inputs, signals and `t`",
         ..Ctx::params("a driven expression")
     };
     /// Spring, damper and line-force coefficients.
     pub const COEFF: Ctx = Ctx {
         what: "a spring, damper or length coefficient",
+        signal_rates: true,
         ..Ctx::DRIVEN
     };
     /// The right side of a constraint.
@@ -117,6 +124,7 @@ impl Ctx {
         time: true,
         kin: true,
         acc: false,
+        signal_rates: true,
         allowed: "parameters, inputs, signals, coordinates, speeds, `t`, and pos/vel/angvel terms",
     };
     /// Outputs: everything.
@@ -330,7 +338,7 @@ impl Scope<'_> {
         };
         let ok = match sym {
             Sym::Param(_) => ctx.params,
-            Sym::Input(_) | Sym::Signal(_) => ctx.inputs,
+            Sym::Input(_) | Sym::Signal(..) => ctx.inputs,
             Sym::Coord(_) => ctx.coords,
             Sym::Speed(_) | Sym::NoSpeed => ctx.speeds,
         };
@@ -340,7 +348,13 @@ impl Scope<'_> {
         }
         match sym {
             Sym::Param(i) => Expr::Param(i),
-            Sym::Input(i) | Sym::Signal(i) => Expr::Input(i),
+            Sym::Input(i) => Expr::Input(i),
+            Sym::Signal(i, order) => {
+                if order > 0 && !ctx.signal_rates {
+                    errs.push(signal_rate_refused(n, order, span, ctx));
+                }
+                Expr::Input(i)
+            }
             Sym::Coord(i) => Expr::Coord(i),
             Sym::Speed(i) => Expr::Speed(i),
             Sym::NoSpeed => {
@@ -435,6 +449,25 @@ impl Scope<'_> {
             frame,
         }
     }
+}
+
+/// The error for a signal's rate (`order` 1) or acceleration (2) named `n` in a context
+/// that needs its derivatives (a driven expression).
+fn signal_rate_refused(n: &str, order: u8, span: Span, ctx: Ctx) -> Diagnostic {
+    let (what, suffix) = if order == 1 {
+        ("rate", "_dot")
+    } else {
+        ("acceleration", "_ddot")
+    };
+    let y = n.strip_suffix(suffix).unwrap_or(n);
+    Diagnostic::new(
+        format!("`{n}` is the {what} of signal `{y}` and cannot be used in {}", ctx.what),
+        span,
+    )
+    .label("a derivative of a signal")
+    .help(format!(
+        "the coordinate's rate and acceleration are derived from its expression, and would need the third time derivative of `{y}`: drive it with `{y}` itself (its rate and acceleration then use `{y}_dot` and `{y}_ddot`)"
+    ))
 }
 
 /// The names of the built-in functions.

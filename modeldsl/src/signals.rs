@@ -39,7 +39,7 @@ pub fn declare<'f>(
                 lw.declare_name(&slot, name.span, &what, Some(&name.name))
             };
             if ok {
-                lw.syms.insert(slot, Sym::Signal(base + order));
+                lw.syms.insert(slot, Sym::Signal(base + order, order as u8));
             }
         }
         out.push((name, doc));

@@ -124,6 +124,23 @@ fn signals_are_refused_where_inputs_are() {
 }
 
 #[test]
+fn a_driven_expression_takes_a_signal_value_but_not_its_derivatives() {
+    let src = |e: &str| {
+        format!("model m\nsignal y\nbody b {{ parent N; joint prismatic z coord zb driven {e} }}\n")
+    };
+    assert!(compile(&src("2*y + sin(t)"), "s.mdl").is_ok());
+    let (l, c, m) = one_error(&src("y_ddot"));
+    assert_eq!((l, c), (3, 54));
+    assert_eq!(
+        m,
+        "`y_ddot` is the acceleration of signal `y` and cannot be used in a driven expression"
+    );
+    // Elsewhere the derivatives are fine, e.g. in a spring coefficient of the same model.
+    let ok = "model m\nsignal y\nbody b { parent N; joint prismatic z coord q; mass 1; spring 1 + y_dot^2 }\n";
+    assert!(compile(ok, "s.mdl").is_ok());
+}
+
+#[test]
 fn a_malformed_signal_line_shows_the_syntax() {
     let d = compile("model m\nsignal y = 3\n", "s.mdl").unwrap_err();
     assert_eq!(d.line_col(0), Some((2, 10)));
