@@ -248,6 +248,8 @@ pub struct CsvTable {
     pub header: Vec<String>,
     /// The rows, each as long as the header.
     pub rows: Vec<Vec<f64>>,
+    /// The 1-based line number of each row in the text (blank lines are skipped).
+    pub lines: Vec<usize>,
 }
 
 impl CsvTable {
@@ -292,7 +294,7 @@ pub fn parse_csv(text: &str) -> Result<CsvTable, CsvError> {
             return Err(CsvError::Header(format!("column `{name}` appears twice")));
         }
     }
-    let mut rows = Vec::new();
+    let (mut rows, mut line_numbers) = (Vec::new(), Vec::new());
     for (index, line) in lines {
         let line_no = index + 1;
         let fields: Vec<&str> = line.split(',').collect();
@@ -315,8 +317,13 @@ pub fn parse_csv(text: &str) -> Result<CsvTable, CsvError> {
             })
             .collect::<Result<Vec<f64>, CsvError>>()?;
         rows.push(row);
+        line_numbers.push(line_no);
     }
-    Ok(CsvTable { header, rows })
+    Ok(CsvTable {
+        header,
+        rows,
+        lines: line_numbers,
+    })
 }
 
 /// Splits a header row into names, honouring double-quoted fields.
@@ -402,6 +409,8 @@ mod tests {
 
     #[test]
     fn bad_data_names_the_line_and_column() {
+        let ok = parse_csv("t,x\n\n0,1\n\n0.1,2\n").unwrap();
+        assert_eq!(ok.lines, vec![3, 5]);
         let e = parse_csv("t,x\n0,1\n\n0.1,abc\n").unwrap_err();
         assert_eq!(e.to_string(), "line 4, column `x`: `abc` is not a number");
         let e = parse_csv("t,x\n0,1,2\n").unwrap_err();

@@ -9,6 +9,7 @@ pub mod io;
 pub mod linear;
 pub mod model;
 pub mod plot;
+pub mod signal;
 pub mod simulate;
 pub mod spectrum;
 pub mod study;
