@@ -29,6 +29,8 @@ fn options(integrator: Options) -> SimOptions {
         dt_out: 1e-3,
         integrator,
         progress: false,
+        signals: Vec::new(),
+        input_series: Vec::new(),
     }
 }
 

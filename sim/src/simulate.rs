@@ -1,9 +1,11 @@
 //! Simulating a [`Model`]: integration from its initial state with samples of the state
 //! and the outputs on an even time grid, inputs switched at given times (the integrator
-//! restarts there), and a progress bar for long runs.
+//! restarts there) or following recorded series (signals), and a progress bar for long
+//! runs.
 
 use crate::integrate::{IntegrationError, OdeSystem, Options, RhsError, Stats, integrate_segments};
 use crate::model::Model;
+use crate::signal::{Drive, InputBinding, SignalBinding};
 
 /// The sampled result of a simulation.
 #[derive(Clone, Debug, Default)]
@@ -74,6 +76,14 @@ pub struct SimOptions {
     pub integrator: Options,
     /// Show a progress bar on stderr (only drawn when stderr is a terminal).
     pub progress: bool,
+    /// Series driving the model's signals (value, rate and acceleration); each must cover
+    /// `[t0, t_end]`, and the integrator stops at each of its sample times (where the
+    /// interpolant changes polynomial). An unbound signal keeps its input values (zero
+    /// unless set); a bound one gets its values back when the run ends.
+    pub signals: Vec<SignalBinding>,
+    /// Series driving ordinary inputs (value only; they override input switches), with
+    /// the same rules.
+    pub input_series: Vec<InputBinding>,
 }
 
 /// Why a simulation failed, with what was computed before.
@@ -93,10 +103,32 @@ impl std::fmt::Display for SimError {
 
 impl std::error::Error for SimError {}
 
-/// A model seen as an ODE system `x' = f(t, x)` (what the integrators take).
+/// A model seen as an ODE system `x' = f(t, x)` (what the integrators take), with the
+/// series that drive its signals and inputs written into its input values before every
+/// evaluation.
 pub struct ModelOde<'a> {
     /// The model whose right-hand side is integrated.
     pub model: &'a mut dyn Model,
+    /// The bound series (empty: the inputs are left alone, at no cost).
+    pub drive: Drive,
+}
+
+impl<'a> ModelOde<'a> {
+    /// The model with no series bound.
+    pub fn new(model: &'a mut dyn Model) -> Self {
+        ModelOde {
+            model,
+            drive: Drive::default(),
+        }
+    }
+
+    /// Writes the bound series' values at `t` into the model's inputs.
+    pub fn drive_inputs(&mut self, t: f64) -> Result<(), String> {
+        if self.drive.is_empty() {
+            return Ok(());
+        }
+        self.drive.apply(t, &mut self.model.values_mut().inputs)
+    }
 }
 
 impl OdeSystem for ModelOde<'_> {
@@ -105,6 +137,7 @@ impl OdeSystem for ModelOde<'_> {
     }
 
     fn rhs(&mut self, t: f64, x: &[f64], dxdt: &mut [f64]) -> Result<(), RhsError> {
+        self.drive_inputs(t).map_err(RhsError::new)?;
         self.model
             .rhs(t, x, dxdt)
             .map_err(|e| RhsError::new(e.to_string()))
@@ -137,9 +170,25 @@ pub fn simulate_with(
     let x0 = model.values().initial.clone();
     let n = model.n_speeds();
     let n_out = model.ir().outputs.len();
+    let drive = match prepare_drive(&*model, opts) {
+        Ok(d) => d,
+        Err((t, message)) => {
+            let refused = IntegrationError {
+                t,
+                state: x0,
+                message,
+                stats: Stats::default(),
+            };
+            return outcome(traj, Err(refused), None);
+        }
+    };
+    // The integrator restarts at every sample time of a bound series, where the
+    // interpolant changes polynomial, besides the caller's switch times.
+    let breaks = drive.breakpoints(opts.t0, opts.t_end, switch_times);
+    let saved_inputs = model.values().inputs.clone();
     let bar = progress_bar(opts);
     let mut sample_error: Option<IntegrationError> = None;
-    let mut sys = ModelOde { model };
+    let mut sys = ModelOde { model, drive };
     let pending = std::cell::RefCell::new(Vec::<(f64, Vec<f64>)>::new());
     let mut dx = vec![0.0; 2 * n];
     let mut out = vec![0.0; n_out];
@@ -147,7 +196,7 @@ pub fn simulate_with(
         &mut sys,
         opts.t0,
         &x0,
-        switch_times,
+        &breaks,
         opts.t_end,
         opts.dt_out,
         &opts.integrator,
@@ -166,7 +215,10 @@ pub fn simulate_with(
                 &mut out,
                 &mut sample_error,
             );
-            if let Some(changes) = decide(t, &*s.model, &traj) {
+            // Only the caller's switch times are decisions; a series' sample times are not.
+            let switch =
+                s.drive.is_empty() || switch_times.binary_search_by(|b| b.total_cmp(&t)).is_ok();
+            if let Some(changes) = switch.then(|| decide(t, &*s.model, &traj)).flatten() {
                 for (i, v) in changes {
                     s.model.values_mut().inputs[i] = v;
                 }
@@ -184,26 +236,47 @@ pub fn simulate_with(
     if let Some(bar) = bar {
         bar.finish_and_clear();
     }
-    match (result, sample_error) {
+    // The series' last values must not outlive the run (an unbound run after it would
+    // see a frozen base acceleration).
+    sys.drive
+        .restore(&saved_inputs, &mut sys.model.values_mut().inputs);
+    outcome(traj, result, sample_error)
+}
+
+/// The trajectory, or the first failure (of the integration, else of a sample) with the
+/// samples taken before it.
+fn outcome(
+    mut traj: Trajectory,
+    result: Result<Stats, IntegrationError>,
+    sample_error: Option<IntegrationError>,
+) -> Result<Trajectory, Box<SimError>> {
+    let error = match (result, sample_error) {
         (Ok(stats), None) => {
             traj.stats = stats;
-            Ok(traj)
+            return Ok(traj);
         }
         (Ok(stats), Some(error)) => {
             traj.stats = stats;
-            Err(Box::new(SimError {
-                partial: traj,
-                error,
-            }))
+            error
         }
         (Err(error), _) => {
             traj.stats = error.stats;
-            Err(Box::new(SimError {
-                partial: traj,
-                error,
-            }))
+            error
         }
-    }
+    };
+    Err(Box::new(SimError {
+        partial: traj,
+        error,
+    }))
+}
+
+/// The options' bindings checked against the model and the time span; the error gives
+/// the time it concerns.
+fn prepare_drive(model: &dyn Model, opts: &SimOptions) -> Result<Drive, (f64, String)> {
+    let drive = Drive::new(model.ir(), &opts.signals, &opts.input_series)
+        .map_err(|e| (opts.t0, e.to_string()))?;
+    drive.check_span(opts.t0, opts.t_end)?;
+    Ok(drive)
 }
 
 /// Turns buffered state samples into trajectory rows (state, then outputs).
@@ -220,15 +293,17 @@ fn flush(
         if err.is_some() {
             break;
         }
-        let ok = s
-            .model
-            .rhs(t, &x, dx)
-            .and_then(|_| s.model.outputs(t, &x, &dx[n..], out));
-        if let Err(e) = ok {
+        let ok = s.drive_inputs(t).and_then(|()| {
+            s.model
+                .rhs(t, &x, dx)
+                .and_then(|_| s.model.outputs(t, &x, &dx[n..], out))
+                .map_err(|e| e.to_string())
+        });
+        if let Err(message) = ok {
             *err = Some(IntegrationError {
                 t,
                 state: x,
-                message: e.to_string(),
+                message,
                 stats: Stats::default(),
             });
             break;

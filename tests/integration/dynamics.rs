@@ -24,6 +24,8 @@ fn run(model: &mut dyn Model, t_end: f64, dt_out: f64) -> Trajectory {
         dt_out,
         integrator: tight(),
         progress: false,
+        signals: Vec::new(),
+        input_series: Vec::new(),
     };
     simulate(model, &opts).unwrap_or_else(|e| panic!("simulation failed: {e}"))
 }

@@ -162,6 +162,8 @@ pub fn sim_options(t0: f64, t_end: f64, dt_out: f64) -> SimOptions {
         dt_out,
         integrator: integrator(),
         progress: false,
+        signals: Vec::new(),
+        input_series: Vec::new(),
     }
 }
 

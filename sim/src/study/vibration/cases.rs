@@ -315,6 +315,8 @@ pub fn run(model_path: &Path, spec: &RunSpec, skip: f64) -> Result<Run, String> 
         dt_out: spec.dt_out,
         integrator: opts,
         progress: false,
+        signals: Vec::new(),
+        input_series: Vec::new(),
     };
     let traj = simulate(model.as_mut(), &sim)
         .map_err(|e| format!("{}: the simulation failed: {e}", spec.name))?;

@@ -72,7 +72,7 @@ pub fn period_map(
     opts: &Options,
 ) -> Result<Vec<f64>, String> {
     let mut last = x0.to_vec();
-    let mut sys = ModelOde { model };
+    let mut sys = ModelOde::new(model);
     integrate(&mut sys, 0.0, x0, period, period, opts, |_, x| {
         last.copy_from_slice(x)
     })
@@ -89,7 +89,7 @@ pub fn sample_period(
     opts: &Options,
 ) -> Result<Vec<Vec<f64>>, String> {
     let mut out = Vec::with_capacity(n + 1);
-    let mut sys = ModelOde { model };
+    let mut sys = ModelOde::new(model);
     integrate(
         &mut sys,
         0.0,
