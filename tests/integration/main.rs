@@ -7,5 +7,6 @@ mod hand;
 mod invariance;
 mod linear;
 mod reference;
+mod signals;
 mod snapshots;
 mod support;
