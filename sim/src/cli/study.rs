@@ -1,11 +1,13 @@
-//! `kanesim study vibration [--model M] [--out DIR] [...]`: the paper's §4 vibration study
-//! (report, summary, CSV series and plots in DIR).
+//! `kanesim study vibration|isolation|all`: the paper's §4 vibration study and its §5–7
+//! camera isolation study (each writes a report, a summary, CSV series and plots), or both.
 
 use std::path::PathBuf;
 
-use clap::{Args, Subcommand};
+use clap::{Args, Parser, Subcommand};
 
 use crate::spectrum::Window;
+use crate::study::isolation::platform::PlatformSource;
+use crate::study::isolation::{self, IsolationConfig, TableSource};
 use crate::study::vibration::cases::Start;
 use crate::study::vibration::{VibrationConfig, run_study, write_outputs};
 
@@ -16,10 +18,51 @@ pub enum StudyCommand {
     /// imbalanced main rotor, their explanation, sweeps; writes report.md, summary.json,
     /// CSV series and SVG plots.
     Vibration(VibrationArgs),
+    /// The camera isolation study (paper §5-7): the reference table of the best damping,
+    /// the ANFIS trained on it, the closed loop against passive, skyhook and oracle
+    /// strategies; writes report.md, summary.json, table.json, CSV series and SVG plots.
+    Isolation(IsolationArgs),
+    /// Both studies with their defaults: results/vibration and results/isolation.
+    All(AllArgs),
+}
+
+/// Arguments of `kanesim study isolation`.
+#[derive(Debug, Parser)]
+pub struct IsolationArgs {
+    /// The helicopter model whose fuselage motion drives the scenarios.
+    #[arg(long, default_value = "models/calibre3.mdl")]
+    pub helicopter: PathBuf,
+    /// The platform model (default: models/vision_platform.mdl as compiled in).
+    #[arg(long)]
+    pub model: Option<PathBuf>,
+    /// Output folder.
+    #[arg(long, default_value = "results/isolation")]
+    pub out: PathBuf,
+    /// A reference table written by `kanesim isolation table` or `merge`, used instead of
+    /// computing one.
+    #[arg(long)]
+    pub table: Option<PathBuf>,
+    /// Length of each scenario (s).
+    #[arg(long, default_value_t = 5.0, allow_negative_numbers = true)]
+    pub t_end: f64,
+    /// Worker threads (default: the available cores). The results do not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+}
+
+/// Arguments of `kanesim study all`.
+#[derive(Debug, Args)]
+pub struct AllArgs {
+    /// Parent folder of the two studies' folders.
+    #[arg(long, default_value = "results")]
+    pub out: PathBuf,
+    /// Worker threads (default: the available cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
 }
 
 /// Arguments of `kanesim study vibration`.
-#[derive(Debug, Args)]
+#[derive(Debug, Parser)]
 pub struct VibrationArgs {
     /// The helicopter model.
     #[arg(long, default_value = "models/calibre3.mdl")]
@@ -61,6 +104,22 @@ pub struct VibrationArgs {
 pub fn run(cmd: &StudyCommand) -> Result<(), String> {
     match cmd {
         StudyCommand::Vibration(a) => vibration(a),
+        StudyCommand::Isolation(a) => isolation(a),
+        StudyCommand::All(a) => {
+            let threads: Vec<String> = a
+                .threads
+                .map(|t| vec!["--threads".into(), t.to_string()])
+                .unwrap_or_default();
+            let args = |name: &str| {
+                let out = a.out.join(name).display().to_string();
+                [name.to_string(), "--out".into(), out]
+                    .into_iter()
+                    .chain(threads.clone())
+                    .collect::<Vec<String>>()
+            };
+            vibration(&VibrationArgs::parse_from(args("vibration")))?;
+            isolation(&IsolationArgs::parse_from(args("isolation")))
+        }
     }
 }
 
@@ -107,6 +166,43 @@ fn vibration(a: &VibrationArgs) -> Result<(), String> {
         started.elapsed().as_secs_f64()
     );
     println!("{checks}");
+    println!("report: {}", report.display());
+    Ok(())
+}
+
+fn isolation(a: &IsolationArgs) -> Result<(), String> {
+    if !(a.t_end.is_finite() && a.t_end >= 1.0) {
+        return Err(format!(
+            "error: --t-end must be at least 1 s (two scheduling windows), got {}",
+            a.t_end
+        ));
+    }
+    if a.out.exists() && !a.out.is_dir() {
+        return Err(format!(
+            "error: --out {}: exists and is not a folder",
+            a.out.display()
+        ));
+    }
+    let mut config = IsolationConfig::new(&a.helicopter);
+    config.t_end = a.t_end;
+    if let Some(m) = &a.model {
+        config.platform = PlatformSource::File(m.clone());
+    }
+    if let Some(t) = &a.table {
+        config.table = TableSource::File(t.clone());
+    }
+    match a.threads {
+        Some(0) => return Err("error: --threads must be at least 1, got 0".into()),
+        Some(t) => config.threads = t,
+        None => {}
+    }
+    let started = std::time::Instant::now();
+    let study = isolation::run_study(&config).map_err(|e| format!("error: {e}"))?;
+    let report = isolation::write_outputs(&study, &a.out).map_err(|e| format!("error: {e}"))?;
+    eprintln!(
+        "kanesim: isolation study done in {:.1} s",
+        started.elapsed().as_secs_f64()
+    );
     println!("report: {}", report.display());
     Ok(())
 }

@@ -14,7 +14,7 @@ use crate::model::Model;
 use crate::simulate::{SimOptions, Trajectory};
 use crate::spectrum::{PeakOptions, SpectrumOptions, Window, peaks, spectrum};
 
-use super::metrics::{AxisMetrics, Camera, LosMetrics, peak, span, std_dev};
+use super::metrics::{AxisMetrics, Camera, LosMetrics, peak, span, std_about_trend};
 use super::platform::{self, Damping, names};
 
 /// A system the loop drives: the platform (one-way, excited by a recorded or synthetic
@@ -195,7 +195,8 @@ pub struct StrategyMetrics {
     pub stroke_peak_m: [f64; 2],
     /// Largest damper force, lateral and vertical (N).
     pub damper_force_peak_n: [f64; 2],
-    /// The criterion of the table per window: `sqrt(std(y)² + std(z)²)` (m).
+    /// The table's criterion per window, about each window's own trend:
+    /// `sqrt(std(y)² + std(z)²)` (m).
     pub window_criterion_m: Vec<f64>,
     /// The same over the whole run (m).
     pub criterion_m: f64,
@@ -224,7 +225,11 @@ pub fn measure(traj: &Trajectory, settings: &LoopSettings) -> Result<StrategyMet
     let mut from = t.first().copied().unwrap_or(0.0);
     while from < t_end - 1e-9 {
         let to = (from + settings.window_s).min(t_end);
-        windows.push(std_dev(span(t, &y, from, to)).hypot(std_dev(span(t, &z, from, to))));
+        let tw = span(t, t, from, to);
+        windows.push(
+            std_about_trend(tw, span(t, &y, from, to))
+                .hypot(std_about_trend(tw, span(t, &z, from, to))),
+        );
         from = to;
     }
     Ok(StrategyMetrics {
@@ -234,7 +239,7 @@ pub fn measure(traj: &Trajectory, settings: &LoopSettings) -> Result<StrategyMet
         stroke_peak_m: stroke,
         damper_force_peak_n: force,
         window_criterion_m: windows,
-        criterion_m: std_dev(&y).hypot(std_dev(&z)),
+        criterion_m: std_about_trend(t, &y).hypot(std_about_trend(t, &z)),
     })
 }
 

@@ -13,6 +13,30 @@ pub fn std_dev(x: &[f64]) -> f64 {
     (x.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / n).sqrt()
 }
 
+/// `x` less its least-squares line in `t`: the motion about its drift (a free vehicle's
+/// rigid-body drift is no vibration). Fewer than two samples are returned as they are.
+pub fn detrend(t: &[f64], x: &[f64]) -> Vec<f64> {
+    let n = t.len().min(x.len());
+    if n < 2 {
+        return x.to_vec();
+    }
+    let nf = n as f64;
+    let tm = t[..n].iter().sum::<f64>() / nf;
+    let xm = x[..n].iter().sum::<f64>() / nf;
+    let (mut stt, mut stx) = (0.0, 0.0);
+    for k in 0..n {
+        stt += (t[k] - tm) * (t[k] - tm);
+        stx += (t[k] - tm) * (x[k] - xm);
+    }
+    let slope = if stt > 0.0 { stx / stt } else { 0.0 };
+    (0..n).map(|k| x[k] - xm - slope * (t[k] - tm)).collect()
+}
+
+/// The standard deviation of `x` about its least-squares line in `t`.
+pub fn std_about_trend(t: &[f64], x: &[f64]) -> f64 {
+    std_dev(&detrend(t, x))
+}
+
 /// The root mean square of `x` (0 when empty).
 pub fn rms(x: &[f64]) -> f64 {
     if x.is_empty() {
@@ -47,8 +71,9 @@ pub const FIRST_SECOND: (f64, f64) = (0.0, 1.0);
 /// Start of the steady span (s).
 pub const STEADY_FROM: f64 = 1.0;
 
-/// Camera displacement figures on one axis (displacement from the static equilibrium,
-/// which the platform starts in).
+/// Camera displacement figures on one axis: the displacement about the run's
+/// least-squares line (the platform starts in its static equilibrium; the line takes out
+/// the drift of a free vehicle, and is nearly zero for a mount that does not drift).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct AxisMetrics {
     /// Standard deviation over the whole run (m).
@@ -68,10 +93,9 @@ pub struct AxisMetrics {
 }
 
 impl AxisMetrics {
-    /// The figures of `x` sampled at `t`, displacement measured from `x[0]`.
+    /// The figures of `x` sampled at `t`, displacement about the run's least-squares line.
     pub fn of(t: &[f64], x: &[f64]) -> AxisMetrics {
-        let x0 = x.first().copied().unwrap_or(0.0);
-        let d: Vec<f64> = x.iter().map(|v| v - x0).collect();
+        let d = detrend(t, x);
         let t_end = t.last().copied().unwrap_or(0.0);
         AxisMetrics {
             std_m: std_dev(&d),
@@ -156,13 +180,27 @@ mod tests {
         let dt = 1e-3;
         let t: Vec<f64> = (0..=2000).map(|k| k as f64 * dt).collect();
         let w = 2.0 * std::f64::consts::PI * 10.0;
-        let x: Vec<f64> = t.iter().map(|t| 0.3 * (w * t).sin()).collect();
+        let x: Vec<f64> = t.iter().map(|t| 0.3 * (w * t).cos()).collect();
         let m = AxisMetrics::of(&t, &x);
-        // 20 whole periods: the deviation of the samples is A/sqrt(2) up to the end point.
+        // 20 whole periods of a cosine: no trend to take out, and the deviation of the
+        // samples is A/sqrt(2) up to the end point.
         assert!((m.std_m - 0.3 / 2f64.sqrt()).abs() < 0.003, "{}", m.std_m);
-        assert!((m.peak_m - 0.3).abs() < 1e-3);
+        assert!((m.peak_m - 0.3).abs() < 1e-3, "{}", m.peak_m);
         assert_eq!(span(&t, &x, 0.0, 0.5).len(), 500);
         assert_eq!(span(&t, &x, 1.0, 2.0).len(), 1001);
+    }
+
+    #[test]
+    fn a_line_is_all_trend() {
+        let t: Vec<f64> = (0..100).map(|k| k as f64 * 0.01).collect();
+        let x: Vec<f64> = t.iter().map(|t| 3.0 - 2.0 * t).collect();
+        assert!(std_about_trend(&t, &x) < 1e-14);
+        let wiggle: Vec<f64> = t
+            .iter()
+            .zip(&x)
+            .map(|(t, x)| x + (40.0 * t).sin())
+            .collect();
+        assert!(std_about_trend(&t, &wiggle) > 0.5);
     }
 
     #[test]

@@ -2,6 +2,10 @@
 //! isolator, the reference table of the best damping per pair of dominant mount
 //! frequencies, an ANFIS trained on it, and the closed loop that picks the damping every
 //! 0.5 s from the FFT of the fuselage mount's motion, compared with other strategies.
+//!
+//! [`run_study`] computes (the table's cells and the scenarios' strategies in parallel,
+//! results in a fixed order, so reruns are byte-identical); [`write_outputs`] writes
+//! `report.md`, `summary.json`, `table.json`, CSV series and SVG plots.
 
 pub mod closed_loop;
 pub mod learn;
@@ -9,7 +13,336 @@ pub mod metrics;
 pub mod oracle;
 pub mod plants;
 pub mod platform;
+mod plots;
+mod report;
+pub mod scenarios;
+mod summary;
 pub mod table;
 
 #[cfg(test)]
 mod tests;
+
+use std::path::{Path, PathBuf};
+
+use rayon::prelude::*;
+
+use closed_loop::{LoopSettings, Plant, Strategy, StrategyRun};
+use learn::{FitSettings, Learned};
+use oracle::WindowSearch;
+use plants::CoupledPlant;
+use platform::PlatformSource;
+use scenarios::{Drive, MountRecord, RecordedPlant, Scenario};
+use table::{Table, TableJob, TableSettings};
+
+/// Where the reference table comes from.
+#[derive(Clone, Debug, PartialEq)]
+pub enum TableSource {
+    /// Computed by the study with these settings.
+    Compute(TableSettings),
+    /// Read from a file written by `kanesim isolation table` (or `merge`).
+    File(PathBuf),
+}
+
+/// Everything the study needs to know.
+#[derive(Clone, Debug)]
+pub struct IsolationConfig {
+    /// The platform model.
+    pub platform: PlatformSource,
+    /// The helicopter model whose fuselage motion drives the `paper` and `realistic`
+    /// scenarios.
+    pub helicopter: PathBuf,
+    /// The reference table.
+    pub table: TableSource,
+    /// ANFIS training.
+    pub fit: FitSettings,
+    /// Length of each scenario (s).
+    pub t_end: f64,
+    /// The realistic imbalance: mass added to the second blade (kg).
+    pub realistic_imbalance_kg: f64,
+    /// Worker threads (at least 1).
+    pub threads: usize,
+    /// Show progress bars on stderr.
+    pub progress: bool,
+}
+
+impl IsolationConfig {
+    /// The default study: compiled-in platform, `helicopter` for the fuselage motion, the
+    /// default table computed, 5 s scenarios, a 5 g realistic imbalance.
+    pub fn new(helicopter: impl Into<PathBuf>) -> Self {
+        IsolationConfig {
+            platform: PlatformSource::Builtin,
+            helicopter: helicopter.into(),
+            table: TableSource::Compute(TableSettings::default()),
+            fit: FitSettings::default(),
+            t_end: 5.0,
+            realistic_imbalance_kg: 0.005,
+            threads: std::thread::available_parallelism().map_or(1, |n| n.get()),
+            progress: true,
+        }
+    }
+}
+
+/// One scenario's runs.
+#[derive(Clone, Debug)]
+pub struct ScenarioResult {
+    /// The scenario.
+    pub scenario: Scenario,
+    /// The mount's motion about its drift line, from 0 at `t = 0` (for a coupled scenario:
+    /// under the nominal passive damper).
+    pub mount: MountRecord,
+    /// One run per strategy, in [`Strategy::ALL`] order.
+    pub runs: Vec<StrategyRun>,
+    /// The oracle's per-window searches.
+    pub oracle_searches: Vec<WindowSearch>,
+}
+
+impl ScenarioResult {
+    /// The run of one strategy.
+    pub fn run(&self, s: Strategy) -> Option<&StrategyRun> {
+        self.runs.iter().find(|r| r.strategy == s)
+    }
+}
+
+/// Everything the study computed.
+#[derive(Clone, Debug)]
+pub struct IsolationStudy {
+    /// The settings used.
+    pub config: IsolationConfig,
+    /// The reference table.
+    pub table: Table,
+    /// The loop settings.
+    pub loop_settings: LoopSettings,
+    /// The ANFIS and the other predictors.
+    pub learned: Learned,
+    /// The scenarios, in a fixed order.
+    pub scenarios: Vec<ScenarioResult>,
+    /// Platform payload mass and isolator stiffnesses `[m, k_y, k_z]` (kg, N/m).
+    pub isolator: [f64; 3],
+}
+
+impl IsolationStudy {
+    /// A scenario by name.
+    pub fn scenario(&self, name: &str) -> Option<&ScenarioResult> {
+        self.scenarios.iter().find(|s| s.scenario.name == name)
+    }
+}
+
+/// Runs the whole study.
+pub fn run_study(config: &IsolationConfig) -> Result<IsolationStudy, String> {
+    let table = match &config.table {
+        TableSource::Compute(settings) => table::compute(&TableJob {
+            source: config.platform.clone(),
+            settings: settings.clone(),
+            shard: None,
+            threads: config.threads,
+            progress: config.progress,
+        })?,
+        TableSource::File(path) => {
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+            Table::from_json(&text, &path.display().to_string())?
+        }
+    };
+    let best_c = table.complete_best_c()?;
+    let learned = learn::fit(&table, &config.fit)?;
+    let loop_settings = LoopSettings::new(table.c_candidates.clone());
+    let probe = config.platform.open()?;
+    let isolator = [
+        platform::param(probe.as_ref(), platform::names::PAYLOAD_MASS)?,
+        platform::param(probe.as_ref(), platform::names::STIFFNESS[0])?,
+        platform::param(probe.as_ref(), platform::names::STIFFNESS[1])?,
+    ];
+    let scenario_list = build_scenarios(config)?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(config.threads.max(1))
+        .build()
+        .map_err(|e| format!("cannot start {} worker threads: {e}", config.threads))?;
+    let (f_lo, f_hi) = (table.f_y_hz[0], table.f_y_hz[table.f_y_hz.len() - 1]);
+    let anfis = |fy: f64, fz: f64| {
+        learned
+            .anfis
+            .predict(&[fy.clamp(f_lo, f_hi), fz.clamp(f_lo, f_hi)])
+            .unwrap_or(f64::NAN)
+    };
+    let lookup = |fy: f64, fz: f64| learn::table_lookup(&table, &best_c, fy, fz);
+    let mut scenarios = Vec::new();
+    for scenario in scenario_list {
+        let plant: Box<dyn Plant> = match &scenario.drive {
+            Drive::Recorded(m) => Box::new(RecordedPlant::new(config.platform.clone(), m)?),
+            Drive::Coupled(p) => Box::new(p.clone()),
+        };
+        let plant = plant.as_ref();
+        let results: Vec<Result<(StrategyRun, Vec<WindowSearch>), String>> = pool.install(|| {
+            Strategy::ALL
+                .par_iter()
+                .map(|&s| -> Result<(StrategyRun, Vec<WindowSearch>), String> {
+                    let ls = &loop_settings;
+                    let run = match s {
+                        Strategy::Rigid => closed_loop::rigid(plant, ls)?,
+                        Strategy::PassiveNominal => {
+                            closed_loop::passive(plant, ls, s, ls.c_nominal)?
+                        }
+                        Strategy::PassiveBest => closed_loop::best_passive(plant, ls)?,
+                        Strategy::Anfis => closed_loop::scheduled(plant, ls, s, &anfis)?,
+                        Strategy::Table => closed_loop::scheduled(plant, ls, s, &lookup)?,
+                        Strategy::Skyhook => closed_loop::skyhook(plant, ls)?,
+                        Strategy::Oracle => {
+                            let o = oracle::oracle(plant, ls)?;
+                            return Ok((o.run, o.searches));
+                        }
+                    };
+                    Ok((run, Vec::new()))
+                })
+                .collect()
+        });
+        let mut runs = Vec::new();
+        let mut oracle_searches = Vec::new();
+        for r in results {
+            let (run, searches) = r.map_err(|e| format!("scenario {}: {e}", scenario.name))?;
+            if run.strategy == Strategy::Oracle {
+                oracle_searches = searches;
+            }
+            runs.push(run);
+        }
+        let mount = match &scenario.drive {
+            Drive::Recorded(m) => m.clone(),
+            Drive::Coupled(_) => mount_of(&runs, Strategy::PassiveNominal)?,
+        };
+        scenarios.push(ScenarioResult {
+            scenario,
+            mount,
+            runs,
+            oracle_searches,
+        });
+    }
+    Ok(IsolationStudy {
+        config: config.clone(),
+        table,
+        loop_settings,
+        learned,
+        scenarios,
+        isolator,
+    })
+}
+
+/// The mount's motion in one strategy's run, about its drift line, from 0 at `t = 0`.
+fn mount_of(runs: &[StrategyRun], strategy: Strategy) -> Result<MountRecord, String> {
+    let run = runs
+        .iter()
+        .find(|r| r.strategy == strategy)
+        .ok_or("no run to take the mount motion from")?;
+    let axis = |name: &str| -> Result<Vec<f64>, String> {
+        let v = run
+            .trajectory
+            .series(name)
+            .ok_or_else(|| format!("the coupled model has no output `{name}`"))?;
+        let d = metrics::detrend(&run.trajectory.t, &v);
+        let d0 = d.first().copied().unwrap_or(0.0);
+        Ok(d.iter().map(|x| x - d0).collect())
+    };
+    Ok(MountRecord {
+        t: run.trajectory.t.clone(),
+        y: axis(platform::names::MOUNT[0])?,
+        z: axis(platform::names::MOUNT[1])?,
+    })
+}
+
+/// The scenarios' mount motions (the helicopter runs in parallel).
+fn build_scenarios(config: &IsolationConfig) -> Result<Vec<Scenario>, String> {
+    let dt = 1e-3;
+    let heli = crate::model::load(&config.helicopter, crate::model::EngineChoice::Auto)
+        .map_err(|e| e.to_string())?;
+    let mb = crate::study::vibration::cases::param(heli.as_ref(), "Mb")?;
+    let mb2 = crate::study::vibration::cases::param(heli.as_ref(), "Mb2")?;
+    let realistic = mb + config.realistic_imbalance_kg;
+    let (paper, real) = rayon::join(
+        || scenarios::calibre3_mount(&config.helicopter, mb2, config.t_end, dt),
+        || scenarios::calibre3_mount(&config.helicopter, realistic, config.t_end, dt),
+    );
+    let coupled = |overrides: Vec<(String, f64)>| CoupledPlant::new(overrides, config.t_end);
+    let no_tail = ("Omega_t".to_string(), 0.0);
+    Ok(vec![
+        Scenario {
+            name: "paper".into(),
+            title: format!(
+                "Calibre 3 fuselage from rest, the paper's imbalance (Mb2 = {mb2} kg against Mb = {mb} kg), one-way"
+            ),
+            drive: Drive::Recorded(paper?),
+        },
+        Scenario {
+            name: "realistic".into(),
+            title: format!(
+                "Calibre 3 fuselage from rest, a realistic imbalance (Mb2 = Mb + {} g), one-way",
+                config.realistic_imbalance_kg * 1e3
+            ),
+            drive: Drive::Recorded(real?),
+        },
+        Scenario {
+            name: "two_tone".into(),
+            title: "synthetic mount motion, 1 mm per axis: lateral 6 -> 24 Hz, vertical 24 -> 8 Hz at 2.5 s".into(),
+            drive: Drive::Recorded(scenarios::two_tone(1e-3, (6.0, 24.0), (24.0, 8.0), 2.5, config.t_end, dt)),
+        },
+        Scenario {
+            name: "paper_coupled".into(),
+            title: format!(
+                "the paper scenario with the platform riding on the helicopter (coupled, Mb2 = {mb2} kg)"
+            ),
+            drive: Drive::Coupled(coupled(vec![("Mb2".into(), mb2), no_tail.clone()])?),
+        },
+        Scenario {
+            name: "speed_step".into(),
+            title: "coupled, the paper's imbalance, main rotor speed 150 -> 178 rad/s around 2.5 s".into(),
+            drive: Drive::Coupled(coupled(vec![
+                ("Mb2".into(), mb2),
+                no_tail,
+                ("Omega".into(), 150.0),
+                ("Omega_2".into(), 178.0),
+            ])?),
+        },
+    ])
+}
+
+/// Writes `report.md`, `summary.json`, `table.json`, the CSV series and the plots into
+/// `out` (created if needed); returns the report's path.
+pub fn write_outputs(study: &IsolationStudy, out: &Path) -> Result<PathBuf, String> {
+    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let write = |name: &str, text: &str| {
+        crate::io::write_atomic(out.join(name), text.as_bytes())
+            .map_err(|e| format!("cannot write {}: {e}", out.join(name).display()))
+    };
+    write("table.json", &study.table.to_json())?;
+    let figures = plots::write_all(study, out)?;
+    for s in &study.scenarios {
+        write_series(s, &out.join(format!("{}.csv", s.scenario.name)))?;
+    }
+    let json = summary::summary(study);
+    let text = serde_json::to_string_pretty(&json).map_err(|e| e.to_string())?;
+    write("summary.json", &format!("{text}\n"))?;
+    write("report.md", &report::report(study, &figures))?;
+    Ok(out.join("report.md"))
+}
+
+/// The time series of a scenario: time, the mount, and each strategy's camera.
+fn write_series(s: &ScenarioResult, path: &Path) -> Result<(), String> {
+    let mut header: Vec<String> = vec!["t".into(), "y_mount".into(), "z_mount".into()];
+    let mut columns: Vec<Vec<f64>> = vec![s.mount.y.clone(), s.mount.z.clone()];
+    for run in &s.runs {
+        for axis in 0..2 {
+            let name = platform::names::CAMERA[axis];
+            header.push(format!("{name}_{}", run.strategy.name()));
+            columns.push(run.trajectory.series(name).unwrap_or_default());
+        }
+    }
+    let header_refs: Vec<&str> = header.iter().map(String::as_str).collect();
+    let t = &s.mount.t;
+    let rows = (0..t.len()).map(|k| {
+        let mut row = vec![t[k]];
+        row.extend(
+            columns
+                .iter()
+                .map(|c| c.get(k).copied().unwrap_or(f64::NAN)),
+        );
+        row
+    });
+    crate::io::write_csv(path, &header_refs, rows).map_err(|e| e.to_string())
+}

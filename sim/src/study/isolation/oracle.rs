@@ -2,7 +2,7 @@
 //!
 //! Window by window, from the state the oracle itself has reached, each damping
 //! candidate is simulated over the window and the one with the least camera criterion
-//! (`sqrt(std(y)² + std(z)²)` over the window) is kept; the run continues from its end
+//! (`sqrt(std(y)² + std(z)²)` about the window's trend) is kept; the run continues from its end
 //! state. It is greedy: a window's choice does not look at what it leaves to the next
 //! window (the transient carried across a switch), so it is the best constant-per-window
 //! schedule only window by window, not over the whole run. Every strategy starts the
@@ -12,7 +12,7 @@
 use crate::simulate::Trajectory;
 
 use super::closed_loop::{Decision, LoopSettings, Plant, Strategy, StrategyRun, measure};
-use super::metrics::std_dev;
+use super::metrics::std_about_trend;
 use super::platform::{self, Damping, names};
 
 /// One window's search: every candidate's criterion and the one chosen.
@@ -101,20 +101,26 @@ pub fn oracle(plant: &dyn Plant, settings: &LoopSettings) -> Result<OracleRun, S
     })
 }
 
-/// The criterion of a window's run, `sqrt(std(y_cam)² + std(z_cam)²)`, over the samples
+/// The criterion of a window's run, `sqrt(std(y_cam)² + std(z_cam)²)` about the window's
+/// trend, over the samples
 /// the whole run's window figures use: the window's end belongs to the next window, except
 /// at the end of the run (see [`measure`]).
 fn window_criterion(traj: &Trajectory, last: bool) -> Result<f64, String> {
+    let keep = if last {
+        traj.t.len()
+    } else {
+        traj.t.len().saturating_sub(1)
+    };
+    let t = &traj.t[..keep];
     let col = |name: &str| {
         let mut v = traj
             .series(name)
             .ok_or_else(|| format!("the plant model has no output `{name}`"))?;
-        if !last {
-            v.pop();
-        }
+        v.truncate(keep);
         Ok::<_, String>(v)
     };
-    Ok(std_dev(&col(names::CAMERA[0])?).hypot(std_dev(&col(names::CAMERA[1])?)))
+    Ok(std_about_trend(t, &col(names::CAMERA[0])?)
+        .hypot(std_about_trend(t, &col(names::CAMERA[1])?)))
 }
 
 /// Appends `next` (which starts where `all` ends) to `all`, dropping its first sample.

@@ -5,7 +5,7 @@
 //! laterally and `f_z` vertically for [`TableSettings::duration_s`], once for each C
 //! candidate (log-spaced), then refines the best by golden-section search on `ln C`
 //! between its neighbours. The criterion is the camera displacement's standard
-//! deviation, both axes together: `sqrt(std(y)² + std(z)²)`.
+//! deviation about its least-squares line, both axes together: `sqrt(std(y)² + std(z)²)`.
 //!
 //! Cells are independent: they are computed in parallel (rayon, one model per worker),
 //! and a share of them (`--shard K/N`) can be computed on its own; [`merge`] puts the
@@ -18,7 +18,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::model::Model;
 
-use super::metrics::{LosMetrics, rms, std_dev};
+use super::metrics::{LosMetrics, rms, std_about_trend};
 use super::platform::{self, Damping, PlatformSource, SineMotion, names};
 
 /// What a table is computed from.
@@ -169,7 +169,7 @@ impl Shard {
 /// The platform's response to one cell's excitation at one damping.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Response {
-    /// The criterion: `sqrt(std(y_cam)² + std(z_cam)²)` (m).
+    /// The criterion: `sqrt(std(y_cam)² + std(z_cam)²)` about the run's trend (m).
     pub criterion: f64,
     /// RMS camera acceleration, both axes together (m/s²).
     pub rms_acceleration: f64,
@@ -197,7 +197,7 @@ pub fn respond(
     let (pan, tilt) = (col(names::LOS[0])?, col(names::LOS[1])?);
     let los = LosMetrics::of(&pan, &tilt, settings.dt_out_s, &Default::default());
     Ok(Response {
-        criterion: std_dev(&y).hypot(std_dev(&z)),
+        criterion: std_about_trend(&traj.t, &y).hypot(std_about_trend(&traj.t, &z)),
         rms_acceleration: rms(&ay).hypot(rms(&az)),
         los_jitter_rad: los.jitter_rad,
     })
@@ -308,8 +308,8 @@ pub struct Table {
 }
 
 /// The text of [`Table::criterion_definition`].
-pub const CRITERION: &str = "sqrt(std(y_cam)^2 + std(z_cam)^2) of the camera displacement over \
-                             the run from rest (m)";
+pub const CRITERION: &str = "sqrt(std(y_cam)^2 + std(z_cam)^2) of the camera displacement about \
+                             its least-squares line over the run from rest (m)";
 
 impl Table {
     /// An empty table for `provenance` (every cell `null`).

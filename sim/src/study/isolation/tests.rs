@@ -316,3 +316,161 @@ fn skyhook_switches_between_the_range_limits() {
     }
     assert_eq!(seen, [true, true]);
 }
+
+/// A table whose best damping is `f(f_y, f_z)` on the default grid.
+fn synthetic_table(f: impl Fn(f64, f64) -> f64) -> table::Table {
+    let settings = TableSettings::default();
+    let freqs = settings.frequencies();
+    let grid = |g: &dyn Fn(f64, f64) -> f64| -> Vec<Vec<Option<f64>>> {
+        freqs
+            .iter()
+            .map(|&fy| freqs.iter().map(|&fz| Some(g(fy, fz))).collect())
+            .collect()
+    };
+    table::Table {
+        f_y_hz: freqs.clone(),
+        f_z_hz: freqs.clone(),
+        c_candidates: settings.candidates(),
+        best_c: grid(&f),
+        criterion: grid(&|_, _| 1e-3),
+        rms_acceleration: grid(&|_, _| 1.0),
+        los_jitter_rad: grid(&|_, _| 1e-4),
+        criterion_definition: table::CRITERION.into(),
+        provenance: table::Provenance {
+            model: "synthetic".into(),
+            model_hash: "0".into(),
+            settings,
+        },
+        shard: None,
+    }
+}
+
+#[test]
+fn a_first_order_anfis_learns_a_plane_exactly_and_lookup_a_bilinear_surface() {
+    use super::learn::{FitSettings, Target, fit, table_lookup};
+    // First-order consequents (the paper's 8a-8c) hold a plane in every rule: training must
+    // find it to round-off, on the training and the checking cells alike.
+    let plane = synthetic_table(|fy, fz| 2.0 + 0.3 * fy + 0.1 * fz);
+    let learned = fit(
+        &plane,
+        &FitSettings {
+            epochs: 5,
+            ..FitSettings::default()
+        },
+    )
+    .unwrap();
+    let paper = &learned.reports[0];
+    assert_eq!(
+        (paper.name.as_str(), paper.mfs_per_input, paper.rules),
+        ("anfis_3x3", 3, 9)
+    );
+    assert_eq!(paper.order, "first");
+    assert_eq!(paper.target, Target::Damping);
+    assert_eq!((paper.n_train, paper.n_check), (720, 180));
+    assert!(
+        paper.train_rmse < 1e-8 && paper.check_rmse < 1e-8,
+        "{paper:?}"
+    );
+    assert_eq!(learned.anfis.consequent_width(), 3);
+    // Neighbour lookup of a plane is exact inside the grid (the mean of opposite
+    // neighbours), so only edge cells with a one-sided neighbour can miss.
+    let lookup = learned
+        .reports
+        .iter()
+        .find(|r| r.name == "table_neighbours")
+        .unwrap();
+    assert_eq!(lookup.train_rmse, 0.0);
+    assert!(lookup.check_rmse < 1.0, "{lookup:?}");
+    // Bilinear lookup reproduces a bilinear surface between grid points and clamps outside.
+    let bilinear = |fy: f64, fz: f64| 1.0 + 0.2 * fy + 0.05 * fz + 0.01 * fy * fz;
+    let surface = synthetic_table(bilinear);
+    let best = surface.complete_best_c().unwrap();
+    for &(fy, fz) in &[(3.3, 17.9), (2.0, 60.0), (41.0, 5.5)] {
+        let v = table_lookup(&surface, &best, fy, fz);
+        assert!((v - bilinear(fy, fz)).abs() < 1e-12, "{fy}, {fz}: {v}");
+    }
+    assert!((table_lookup(&surface, &best, 70.0, 1.0) - bilinear(60.0, 2.0)).abs() < 1e-12);
+}
+
+#[test]
+fn a_short_study_writes_every_promised_figure() {
+    use super::{IsolationConfig, TableSource, run_study, write_outputs};
+    let helicopter =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/calibre3.mdl");
+    let mut config = IsolationConfig::new(helicopter);
+    config.table = TableSource::Compute(TableSettings {
+        f_step_hz: 29.0,
+        duration_s: 0.5,
+        n_candidates: 4,
+        refine_iterations: 0,
+        ..TableSettings::default()
+    });
+    config.t_end = 1.2;
+    config.progress = false;
+    config.fit.epochs = 3;
+    let study = run_study(&config).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    write_outputs(&study, dir.path()).unwrap();
+    for f in [
+        "report.md",
+        "summary.json",
+        "table.json",
+        "paper.csv",
+        "speed_step.csv",
+        "table_best_c.svg",
+        "fig9_camera_z_rigid.svg",
+        "fig10_dominant_frequency.svg",
+        "fig11_anfis_vs_passive.svg",
+        "transmissibility.svg",
+    ] {
+        assert!(dir.path().join(f).is_file(), "{f} missing");
+    }
+    let text = std::fs::read_to_string(dir.path().join("summary.json")).unwrap();
+    let s: serde_json::Value = serde_json::from_str(&text).unwrap();
+    for key in [
+        "mfs_per_input",
+        "rules",
+        "train_rmse",
+        "check_rmse",
+        "n_train",
+        "n_check",
+    ] {
+        assert!(s["anfis"][key].is_number(), "anfis.{key}");
+    }
+    assert_eq!(s["anfis"]["rules"], 9);
+    for name in [
+        "paper",
+        "realistic",
+        "two_tone",
+        "paper_coupled",
+        "speed_step",
+    ] {
+        let sc = &s["scenarios"][name];
+        let schedule = sc["schedule"]
+            .as_array()
+            .unwrap_or_else(|| panic!("{name}"));
+        assert_eq!(schedule.len(), 3, "{name}: decisions at 0, 0.5 and 1 s");
+        for d in schedule {
+            let c = d["c"].as_f64().unwrap();
+            assert!((0.5..=32.0).contains(&c) && d["t_s"].is_number());
+        }
+        assert!(schedule[1]["f_y_hz"].is_number() && schedule[1]["f_z_hz"].is_number());
+        for strategy in Strategy::ALL {
+            for axis in ["camera_y", "camera_z"] {
+                let m = &sc["strategies"][strategy.name()][axis];
+                for key in [
+                    "std_m",
+                    "peak_m",
+                    "std_0_0p5_m",
+                    "std_0_1_m",
+                    "std_steady_m",
+                ] {
+                    let v = m[key]
+                        .as_f64()
+                        .unwrap_or_else(|| panic!("{name}.{}.{axis}.{key}", strategy.name()));
+                    assert!(v.is_finite() && v >= 0.0);
+                }
+            }
+        }
+    }
+}

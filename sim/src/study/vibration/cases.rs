@@ -239,6 +239,17 @@ fn period(omega: f64, omega_t: f64) -> Result<f64, String> {
     ))
 }
 
+/// Removes the drift of a model with the Calibre 3 fuselage from the initial state `x0`
+/// (see [`remove_drift`]), `period` being one rotor revolution; the study's integrator.
+pub fn remove_drift_of(model: &mut dyn Model, x0: &mut [f64], period: f64) -> Result<(), String> {
+    let vel = [
+        state_index(model, names::FUSELAGE_SPEEDS[0])?,
+        state_index(model, names::FUSELAGE_SPEEDS[1])?,
+        state_index(model, names::FUSELAGE_SPEEDS[2])?,
+    ];
+    remove_drift(model, x0, &vel, period, &integrator())
+}
+
 /// Removes the vehicle's linear momentum: the mean fuselage velocity over the first
 /// period (the velocity of the system's mass centre on a periodic orbit) is subtracted
 /// from the initial fuselage velocity, so that the vehicle hovers in place instead of

@@ -1,0 +1,312 @@
+//! The isolation study's SVG pictures: analogues of the paper's Figs 9–11 (the camera
+//! without isolation, the dominant frequencies per window, ANFIS against passive), the
+//! reference table as a heat map of the best damping, and transmissibility curves.
+
+use std::path::Path;
+
+use plotters::prelude::*;
+
+use crate::plot::{PlotOptions, Series, SeriesStyle, line_plot};
+
+use super::closed_loop::Strategy;
+use super::metrics::detrend;
+use super::platform::names;
+use super::{IsolationStudy, ScenarioResult};
+
+/// A written picture: file name and caption.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Figure {
+    /// File name inside the output folder.
+    pub file: String,
+    /// One-line caption.
+    pub caption: String,
+}
+
+/// Writes every picture; returns their names and captions.
+pub fn write_all(study: &IsolationStudy, out: &Path) -> Result<Vec<Figure>, String> {
+    let mut figures = Vec::new();
+    if let Some(paper) = study.scenario("paper") {
+        figures.push(camera_without_isolation(paper, out)?);
+        figures.push(dominant_frequencies(paper, out)?);
+        figures.push(anfis_against_passive(
+            paper,
+            out,
+            "fig11_anfis_vs_passive.svg",
+        )?);
+    }
+    if let Some(tt) = study.scenario("two_tone") {
+        figures.push(anfis_against_passive(
+            tt,
+            out,
+            "two_tone_anfis_vs_passive.svg",
+        )?);
+    }
+    figures.push(heat_map(study, out)?);
+    figures.push(transmissibility(study, out)?);
+    Ok(figures)
+}
+
+/// Displacement about the least-squares line (as the figures measure it), in mm.
+fn mm(t: &[f64], v: &[f64]) -> Vec<f64> {
+    detrend(t, v).iter().map(|x| x * 1e3).collect()
+}
+
+fn camera_z(s: &ScenarioResult, strategy: Strategy) -> Option<(Vec<f64>, Vec<f64>)> {
+    let run = s.run(strategy)?;
+    let t = run.trajectory.t.clone();
+    let z = mm(&t, &run.trajectory.series(names::CAMERA[1])?);
+    Some((t, z))
+}
+
+fn save(
+    out: &Path,
+    file: &str,
+    title: &str,
+    x: &str,
+    y: &str,
+    series: &[Series],
+    opts: &PlotOptions,
+) -> Result<(), String> {
+    line_plot(out.join(file), title, x, y, series, opts).map_err(|e| format!("{file}: {e}"))
+}
+
+/// Fig. 9: the camera's vertical displacement with the isolator replaced by a rigid mount,
+/// with the mount's own motion.
+fn camera_without_isolation(s: &ScenarioResult, out: &Path) -> Result<Figure, String> {
+    let file = "fig9_camera_z_rigid.svg";
+    let (t, z) = camera_z(s, Strategy::Rigid).ok_or("no rigid-mount run")?;
+    let series = vec![
+        Series::line("mount z", s.mount.t.clone(), mm(&s.mount.t, &s.mount.z)),
+        Series::line("camera z, rigid mount", t, z),
+    ];
+    save(
+        out,
+        file,
+        "Camera vertical displacement without isolation (paper scenario)",
+        "time (s)",
+        "displacement about its trend (mm)",
+        &series,
+        &PlotOptions::default(),
+    )?;
+    Ok(Figure {
+        file: file.into(),
+        caption: "Fig. 9 analogue: camera z without isolation (rigid mount), paper scenario".into(),
+    })
+}
+
+/// Fig. 10: the dominant frequencies the FFT found per window.
+fn dominant_frequencies(s: &ScenarioResult, out: &Path) -> Result<Figure, String> {
+    let file = "fig10_dominant_frequency.svg";
+    let run = s.run(Strategy::Anfis).ok_or("no ANFIS run")?;
+    let pick = |f: fn(&super::closed_loop::Decision) -> Option<f64>| {
+        let (mut ts, mut fs) = (Vec::new(), Vec::new());
+        for d in &run.schedule {
+            if let Some(v) = f(d) {
+                ts.push(d.t_s);
+                fs.push(v);
+            }
+        }
+        (ts, fs)
+    };
+    let (ty, fy) = pick(|d| d.f_y_hz);
+    let (tz, fz) = pick(|d| d.f_z_hz);
+    let series = vec![
+        Series {
+            name: "f_z (vertical)".into(),
+            xs: tz,
+            ys: fz,
+            style: SeriesStyle::LinePoints,
+        },
+        Series {
+            name: "f_y (lateral)".into(),
+            xs: ty,
+            ys: fy,
+            style: SeriesStyle::LinePoints,
+        },
+    ];
+    save(
+        out,
+        file,
+        "Dominant mount frequency of the window before each decision (paper scenario)",
+        "decision time (s)",
+        "frequency (Hz)",
+        &series,
+        &PlotOptions::default(),
+    )?;
+    Ok(Figure {
+        file: file.into(),
+        caption: "Fig. 10 analogue: dominant frequencies from the 0.5 s FFTs, paper scenario"
+            .into(),
+    })
+}
+
+/// Fig. 11: camera z with the ANFIS schedule against the nominal and best passive dampers.
+fn anfis_against_passive(s: &ScenarioResult, out: &Path, file: &str) -> Result<Figure, String> {
+    let mut series = Vec::new();
+    for (strategy, label) in [
+        (Strategy::PassiveNominal, "passive, nominal C"),
+        (Strategy::PassiveBest, "passive, best C"),
+        (Strategy::Anfis, "ANFIS schedule"),
+    ] {
+        if let Some((t, z)) = camera_z(s, strategy) {
+            series.push(Series::line(label, t, z));
+        }
+    }
+    let title = format!(
+        "Camera vertical displacement, ANFIS against passive ({})",
+        s.scenario.name
+    );
+    save(
+        out,
+        file,
+        &title,
+        "time (s)",
+        "displacement about its trend (mm)",
+        &series,
+        &PlotOptions::default(),
+    )?;
+    Ok(Figure {
+        file: file.into(),
+        caption: format!(
+            "Fig. 11 analogue: camera z, ANFIS-scheduled against passive damping, {} scenario",
+            s.scenario.name
+        ),
+    })
+}
+
+/// Transmissibility of the isolator alone, vertical axis, for several dampings (closed
+/// form; the test `the_isolator_alone_has_the_closed_form_transmissibility` checks the
+/// simulated platform against it).
+fn transmissibility(study: &IsolationStudy, out: &Path) -> Result<Figure, String> {
+    let file = "transmissibility.svg";
+    let [m, _, k] = study.isolator;
+    let freqs: Vec<f64> = (0..=600).map(|i| 0.5 + i as f64 * 0.1).collect();
+    let series: Vec<Series> = [0.5, 2.0, 4.0, 8.0, 16.0, 32.0]
+        .iter()
+        .map(|&c| {
+            let ys = freqs
+                .iter()
+                .map(|f| {
+                    let w = 2.0 * std::f64::consts::PI * f;
+                    (k * k + (c * w).powi(2)).sqrt()
+                        / ((k - m * w * w).powi(2) + (c * w).powi(2)).sqrt()
+                })
+                .collect();
+            Series::line(format!("C = {c} N s/m"), freqs.clone(), ys)
+        })
+        .collect();
+    let opts = PlotOptions {
+        log_y: true,
+        ..PlotOptions::default()
+    };
+    save(
+        out,
+        file,
+        "Isolator transmissibility |Z/Z_mount|, vertical axis (closed form)",
+        "frequency (Hz)",
+        "transmissibility",
+        &series,
+        &opts,
+    )?;
+    Ok(Figure {
+        file: file.into(),
+        caption: "Transmissibility of the vertical isolator for several dampings".into(),
+    })
+}
+
+/// A colour for `u` in [0, 1]: dark blue through green to yellow.
+fn colour(u: f64) -> RGBColor {
+    const STOPS: [(f64, [f64; 3]); 4] = [
+        (0.0, [40.0, 20.0, 100.0]),
+        (0.35, [30.0, 110.0, 160.0]),
+        (0.7, [60.0, 180.0, 100.0]),
+        (1.0, [250.0, 230.0, 40.0]),
+    ];
+    let u = u.clamp(0.0, 1.0);
+    let k = STOPS
+        .iter()
+        .rposition(|s| s.0 <= u)
+        .unwrap_or(0)
+        .min(STOPS.len() - 2);
+    let (a, b) = (STOPS[k], STOPS[k + 1]);
+    let v = (u - a.0) / (b.0 - a.0);
+    let mix = |i: usize| (a.1[i] + v * (b.1[i] - a.1[i])).round() as u8;
+    RGBColor(mix(0), mix(1), mix(2))
+}
+
+/// The reference table: best damping per cell, colour on a log scale over the range.
+fn heat_map(study: &IsolationStudy, out: &Path) -> Result<Figure, String> {
+    let file = "table_best_c.svg";
+    let t = &study.table;
+    let best = t.complete_best_c()?;
+    let [lo, hi] = t.provenance.settings.c_range;
+    let step = t.provenance.settings.f_step_hz;
+    let (f0, f1) = (
+        t.f_z_hz[0] - step / 2.0,
+        t.f_z_hz[t.f_z_hz.len() - 1] + step / 2.0,
+    );
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (820, 700)).into_drawing_area();
+        let draw_err = |e: DrawingAreaErrorKind<_>| format!("{file}: {e}");
+        root.fill(&WHITE).map_err(draw_err)?;
+        let (plot, legend) = root.split_horizontally(700);
+        let mut chart = ChartBuilder::on(&plot)
+            .caption(
+                "Reference table: best damping C (N s/m)",
+                ("sans-serif", 18),
+            )
+            .margin(10)
+            .x_label_area_size(40)
+            .y_label_area_size(50)
+            .build_cartesian_2d(f0..f1, f0..f1)
+            .map_err(draw_err)?;
+        chart
+            .configure_mesh()
+            .x_desc("vertical dominant frequency f_z (Hz)")
+            .y_desc("lateral dominant frequency f_y (Hz)")
+            .disable_mesh()
+            .draw()
+            .map_err(draw_err)?;
+        let scale = |c: f64| (c / lo).ln() / (hi / lo).ln();
+        chart
+            .draw_series(t.f_y_hz.iter().enumerate().flat_map(|(i, fy)| {
+                let best = &best;
+                t.f_z_hz.iter().enumerate().map(move |(j, fz)| {
+                    Rectangle::new(
+                        [
+                            (fz - step / 2.0, fy - step / 2.0),
+                            (fz + step / 2.0, fy + step / 2.0),
+                        ],
+                        colour(scale(best[i][j])).filled(),
+                    )
+                })
+            }))
+            .map_err(draw_err)?;
+        for k in 0..=6 {
+            let c = lo * (hi / lo).powf(k as f64 / 6.0);
+            let y = 620 - k * 90;
+            legend
+                .draw(&Rectangle::new(
+                    [(10, y - 30), (40, y + 30)],
+                    colour(scale(c)).filled(),
+                ))
+                .map_err(draw_err)?;
+            legend
+                .draw(&Text::new(
+                    format!("{c:.2}"),
+                    (46, y - 6),
+                    ("sans-serif", 14),
+                ))
+                .map_err(draw_err)?;
+        }
+        root.present().map_err(draw_err)?;
+    }
+    crate::io::write_atomic(out.join(file), svg.as_bytes())
+        .map_err(|e| format!("cannot write {file}: {e}"))?;
+    Ok(Figure {
+        file: file.into(),
+        caption: "The reference table: best C per pair of dominant frequencies (log colour scale)"
+            .into(),
+    })
+}

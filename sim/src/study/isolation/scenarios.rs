@@ -1,0 +1,200 @@
+//! The scenarios of the closed loop: the mount motion each one drives the platform with.
+//!
+//! - `paper`: the Calibre 3 fuselage started from rest with the paper's imbalance
+//!   (Mb2 = 0.282 kg), the motion of its camera mount point, lateral and vertical;
+//! - `realistic`: the same with a realistic imbalance (5 g more on one blade);
+//! - `two_tone`: a synthetic mount motion whose frequencies switch half-way;
+//! - `paper_coupled`: the `paper` case with the platform riding on the helicopter
+//!   (`models/calibre3_camera.mdl`), reacting back on it;
+//! - `speed_step`: coupled, the main rotor's speed changing from 150 to 178 rad/s.
+//!
+//! A one-way motion is sampled at 1 kHz and bound to the platform model's signals
+//! `y_rec`, `z_rec` (cubic spline); the platform starts at rest in space (its isolator's
+//! relative speeds at minus the mount's initial rates), as in the table.
+
+use std::f64::consts::PI;
+use std::path::Path;
+use std::sync::Arc;
+
+use crate::model::Model;
+use crate::signal::{Interp, Series, SignalBinding};
+use crate::simulate::SimOptions;
+use crate::study::vibration::cases::{RunSpec, SignalId, Start, run};
+
+use super::closed_loop::Plant;
+use super::metrics::detrend;
+use super::plants::CoupledPlant;
+use super::platform::{self, PlatformSource, names};
+
+/// A recorded (or synthetic) mount motion.
+#[derive(Clone, Debug)]
+pub struct MountRecord {
+    /// Sample times (s), from 0.
+    pub t: Vec<f64>,
+    /// Lateral displacement (m), 0 at `t = 0`.
+    pub y: Vec<f64>,
+    /// Vertical displacement (m), 0 at `t = 0`.
+    pub z: Vec<f64>,
+}
+
+impl MountRecord {
+    /// The record's length (s).
+    pub fn duration(&self) -> f64 {
+        self.t.last().copied().unwrap_or(0.0)
+    }
+}
+
+/// What moves the platform's mount.
+#[derive(Clone, Debug)]
+pub enum Drive {
+    /// A recorded (or synthetic) motion, one-way.
+    Recorded(MountRecord),
+    /// The helicopter itself, the platform riding on it (coupled).
+    Coupled(CoupledPlant),
+}
+
+/// A scenario: its name in `summary.json`, a title and what drives the mount.
+#[derive(Clone, Debug)]
+pub struct Scenario {
+    /// Identifier (`paper`, `realistic`, `two_tone`, `paper_coupled`, `speed_step`).
+    pub name: String,
+    /// One-line description.
+    pub title: String,
+    /// What moves the mount.
+    pub drive: Drive,
+}
+
+/// The Calibre 3 camera mount's lateral and vertical motion, started from rest with the
+/// second blade's mass `mb2`, over `t_end` seconds at `dt`: the inertial position of the
+/// fuselage's camera point less its least-squares line (the free vehicle drifts: that is
+/// no vibration), shifted to start at 0.
+pub fn calibre3_mount(
+    helicopter: &Path,
+    mb2: f64,
+    t_end: f64,
+    dt: f64,
+) -> Result<MountRecord, String> {
+    let spec = RunSpec {
+        name: format!("Mb2 = {mb2} kg"),
+        overrides: vec![("Mb2".into(), mb2), ("Omega_t".into(), 0.0)],
+        start: Start::Rest,
+        t_end,
+        dt_out: dt,
+    };
+    let r = run(helicopter, &spec, 0.0)?;
+    let axis = |a: usize| {
+        let s = r.signal(SignalId {
+            point: 1,
+            quantity: 0,
+            axis: a,
+        });
+        let d = detrend(&r.t, s);
+        let d0 = d.first().copied().unwrap_or(0.0);
+        d.iter().map(|v| v - d0).collect::<Vec<f64>>()
+    };
+    Ok(MountRecord {
+        t: r.t.clone(),
+        y: axis(1),
+        z: axis(2),
+    })
+}
+
+/// A synthetic two-tone mount motion: lateral `f_y` then `f_y2`, vertical `f_z` then
+/// `f_z2`, switching at `t_switch`, amplitude `a` on both axes, phase-continuous.
+pub fn two_tone(
+    a: f64,
+    (f_y, f_y2): (f64, f64),
+    (f_z, f_z2): (f64, f64),
+    t_switch: f64,
+    t_end: f64,
+    dt: f64,
+) -> MountRecord {
+    let n = (t_end / dt).round() as usize;
+    let t: Vec<f64> = (0..=n).map(|k| k as f64 * dt).collect();
+    let tone = |f1: f64, f2: f64| -> Vec<f64> {
+        t.iter()
+            .map(|&s| {
+                let phase = if s < t_switch {
+                    2.0 * PI * f1 * s
+                } else {
+                    2.0 * PI * (f1 * t_switch + f2 * (s - t_switch))
+                };
+                a * phase.sin()
+            })
+            .collect()
+    };
+    MountRecord {
+        y: tone(f_y, f_y2),
+        z: tone(f_z, f_z2),
+        t,
+    }
+}
+
+/// The platform driven by a recorded mount motion through its signals.
+#[derive(Clone, Debug)]
+pub struct RecordedPlant {
+    /// The platform model.
+    pub source: PlatformSource,
+    /// The motion bound to the signals `y_rec` and `z_rec`.
+    pub bindings: Vec<SignalBinding>,
+    /// The isolator's relative speeds at `t = 0`: minus the mount's rates (m/s).
+    pub initial_rates: [f64; 2],
+    /// Scenario length (s): the record's.
+    pub t_end: f64,
+}
+
+impl RecordedPlant {
+    /// The plant for `mount`, splined.
+    pub fn new(source: PlatformSource, mount: &MountRecord) -> Result<Self, String> {
+        let model = source.open()?;
+        let mut bindings = Vec::new();
+        let mut initial_rates = [0.0; 2];
+        for (axis, v) in [&mount.y, &mount.z].into_iter().enumerate() {
+            let series = Series::new(mount.t.clone(), v.clone(), Interp::Cubic)
+                .map_err(|e| format!("the mount record: {e}"))?;
+            initial_rates[axis] = -series.eval(0.0).map_err(|e| e.to_string())?[1];
+            let name = names::RECORDED[axis];
+            let signal = model
+                .ir()
+                .signals
+                .iter()
+                .position(|s| s.name == name)
+                .ok_or_else(|| format!("the platform model has no signal `{name}`"))?;
+            bindings.push(SignalBinding {
+                signal,
+                series: Arc::new(series),
+            });
+        }
+        Ok(RecordedPlant {
+            source,
+            bindings,
+            initial_rates,
+            t_end: mount.duration(),
+        })
+    }
+}
+
+impl Plant for RecordedPlant {
+    fn open(&self) -> Result<Box<dyn Model>, String> {
+        let mut model = self.source.open()?;
+        for axis in 0..2 {
+            platform::set(model.as_mut(), names::AMPLITUDE[axis], 0.0)?;
+            platform::set(
+                model.as_mut(),
+                names::STROKE_RATE[axis],
+                self.initial_rates[axis],
+            )?;
+        }
+        Ok(model)
+    }
+
+    fn options(&self, t0: f64, t_end: f64, dt_out: f64) -> SimOptions {
+        let mut opts = platform::sim_options(t0, t_end, dt_out);
+        opts.signals = self.bindings.clone();
+        opts
+    }
+
+    fn t_end(&self) -> f64 {
+        self.t_end
+    }
+}
