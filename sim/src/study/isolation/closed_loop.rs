@@ -16,6 +16,7 @@ use crate::spectrum::{PeakOptions, SpectrumOptions, Window, peaks, spectrum};
 
 use super::metrics::{AxisMetrics, Camera, LosMetrics, peak, span, std_about_trend};
 use super::platform::{self, Damping, names};
+use super::search::refine_log;
 
 /// A system the loop drives: the platform (one-way, excited by a recorded or synthetic
 /// mount motion) or the platform riding on the helicopter (coupled).
@@ -367,35 +368,12 @@ pub fn best_passive(plant: &dyn Plant, settings: &LoopSettings) -> Result<Strate
             .unwrap_or(0)
     };
     let k = best(&runs);
-    let cands = &settings.c_candidates;
-    let (mut a, mut b) = (
-        cands[k.saturating_sub(1)].ln(),
-        cands[(k + 1).min(cands.len() - 1)].ln(),
-    );
-    let ratio = (5f64.sqrt() - 1.0) / 2.0;
-    if settings.passive_refine >= 2 {
-        let eval = |u: f64, runs: &mut Vec<StrategyRun>| -> Result<f64, String> {
-            let run = passive(plant, settings, Strategy::PassiveBest, u.exp())?;
-            let f = run.metrics.criterion_m;
-            runs.push(run);
-            Ok(f)
-        };
-        let (mut x1, mut x2) = (b - ratio * (b - a), a + ratio * (b - a));
-        let (mut f1, mut f2) = (eval(x1, &mut runs)?, eval(x2, &mut runs)?);
-        for _ in 2..settings.passive_refine {
-            if f1 <= f2 {
-                b = x2;
-                (x2, f2) = (x1, f1);
-                x1 = b - ratio * (b - a);
-                f1 = eval(x1, &mut runs)?;
-            } else {
-                a = x1;
-                (x1, f1) = (x2, f2);
-                x2 = a + ratio * (b - a);
-                f2 = eval(x2, &mut runs)?;
-            }
-        }
-    }
+    refine_log(&settings.c_candidates, k, settings.passive_refine, |c| {
+        let run = passive(plant, settings, Strategy::PassiveBest, c)?;
+        let f = run.metrics.criterion_m;
+        runs.push(run);
+        Ok(f)
+    })?;
     let k = best(&runs);
     Ok(runs.swap_remove(k))
 }

@@ -16,6 +16,7 @@ pub mod platform;
 mod plots;
 mod report;
 pub mod scenarios;
+pub mod search;
 mod summary;
 pub mod table;
 

@@ -20,6 +20,7 @@ use crate::model::Model;
 
 use super::metrics::{LosMetrics, rms, std_about_trend};
 use super::platform::{self, Damping, PlatformSource, SineMotion, names};
+use super::search::refine_log;
 
 /// What a table is computed from.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -40,7 +41,7 @@ pub struct TableSettings {
     pub c_range: [f64; 2],
     /// Number of log-spaced candidates over `c_range`.
     pub n_candidates: usize,
-    /// Golden-section iterations after the candidate scan.
+    /// Golden-section evaluations after the candidate scan (at least two when not zero).
     pub refine_iterations: usize,
 }
 
@@ -225,35 +226,11 @@ pub fn best_damping(
         evaluated.push((c, respond(model, settings, motion, c)?));
     }
     let k = argmin(&evaluated);
-    let (mut a, mut b) = (
-        candidates[k.saturating_sub(1)].ln(),
-        candidates[(k + 1).min(candidates.len() - 1)].ln(),
-    );
-    let ratio = (5f64.sqrt() - 1.0) / 2.0;
-    let mut eval = |u: f64, evaluated: &mut Vec<(f64, Response)>| -> Result<f64, String> {
-        let r = respond(model, settings, motion, u.exp())?;
-        evaluated.push((u.exp(), r));
+    refine_log(&candidates, k, settings.refine_iterations, |c| {
+        let r = respond(model, settings, motion, c)?;
+        evaluated.push((c, r));
         Ok(r.criterion)
-    };
-    if settings.refine_iterations > 0 {
-        let mut x1 = b - ratio * (b - a);
-        let mut x2 = a + ratio * (b - a);
-        let mut f1 = eval(x1, &mut evaluated)?;
-        let mut f2 = eval(x2, &mut evaluated)?;
-        for _ in 2..settings.refine_iterations {
-            if f1 <= f2 {
-                b = x2;
-                (x2, f2) = (x1, f1);
-                x1 = b - ratio * (b - a);
-                f1 = eval(x1, &mut evaluated)?;
-            } else {
-                a = x1;
-                (x1, f1) = (x2, f2);
-                x2 = a + ratio * (b - a);
-                f2 = eval(x2, &mut evaluated)?;
-            }
-        }
-    }
+    })?;
     let (best_c, best) = evaluated[argmin(&evaluated)];
     Ok(Cell { best_c, best })
 }
