@@ -32,7 +32,9 @@ pub struct IsolationArgs {
     /// The helicopter model whose fuselage motion drives the scenarios.
     #[arg(long, default_value = "models/calibre3.mdl")]
     pub helicopter: PathBuf,
-    /// The platform model (default: models/vision_platform.mdl as compiled in).
+    /// The platform model of the one-way scenarios and the table (default:
+    /// models/vision_platform.mdl as compiled in). The coupled scenarios always use the
+    /// compiled-in models/calibre3_camera.mdl.
     #[arg(long)]
     pub model: Option<PathBuf>,
     /// Output folder.
@@ -42,7 +44,7 @@ pub struct IsolationArgs {
     /// computing one.
     #[arg(long)]
     pub table: Option<PathBuf>,
-    /// Length of each scenario (s).
+    /// Length of each scenario (s), 1 to 60.
     #[arg(long, default_value_t = 5.0, allow_negative_numbers = true)]
     pub t_end: f64,
     /// Worker threads (default: the available cores). The results do not depend on it.
@@ -171,9 +173,9 @@ fn vibration(a: &VibrationArgs) -> Result<(), String> {
 }
 
 fn isolation(a: &IsolationArgs) -> Result<(), String> {
-    if !(a.t_end.is_finite() && a.t_end >= 1.0) {
+    if !(a.t_end.is_finite() && (1.0..=60.0).contains(&a.t_end)) {
         return Err(format!(
-            "error: --t-end must be at least 1 s (two scheduling windows), got {}",
+            "error: --t-end must be from 1 s (two scheduling windows) to 60 s, got {}",
             a.t_end
         ));
     }

@@ -104,6 +104,29 @@ impl ScenarioResult {
     }
 }
 
+/// The platform model's figures, read from it: what the report says of the platform.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlatformFigures {
+    /// The model's file (or `models/vision_platform.mdl` for the compiled-in one).
+    pub file: String,
+    /// Payload mass (kg).
+    pub payload_kg: f64,
+    /// Isolator stiffness, lateral and vertical (N/m).
+    pub stiffness: [f64; 2],
+    /// Servo position-loop bandwidth (Hz).
+    pub servo_hz: f64,
+    /// Camera mass centre ahead of the tilt axis (m).
+    pub x_cam_m: f64,
+}
+
+impl PlatformFigures {
+    /// The isolator's natural frequency on each axis (Hz).
+    pub fn isolator_hz(&self) -> [f64; 2] {
+        self.stiffness
+            .map(|k| (k / self.payload_kg).sqrt() / (2.0 * std::f64::consts::PI))
+    }
+}
+
 /// Everything the study computed.
 #[derive(Clone, Debug)]
 pub struct IsolationStudy {
@@ -117,8 +140,8 @@ pub struct IsolationStudy {
     pub learned: Learned,
     /// The scenarios, in a fixed order.
     pub scenarios: Vec<ScenarioResult>,
-    /// Platform payload mass and isolator stiffnesses `[m, k_y, k_z]` (kg, N/m).
-    pub isolator: [f64; 3],
+    /// The platform's figures the report quotes.
+    pub platform: PlatformFigures,
 }
 
 impl IsolationStudy {
@@ -141,18 +164,39 @@ pub fn run_study(config: &IsolationConfig) -> Result<IsolationStudy, String> {
         TableSource::File(path) => {
             let text = std::fs::read_to_string(path)
                 .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-            Table::from_json(&text, &path.display().to_string())?
+            let table = Table::from_json(&text, &path.display().to_string())?;
+            let hash = format!(
+                "{:016x}",
+                codegen::emit::source_hash(&config.platform.text()?)
+            );
+            if table.provenance.model_hash != hash {
+                return Err(format!(
+                    "{}: the table was computed for another platform model (text hash {}, this one {hash})",
+                    path.display(),
+                    table.provenance.model_hash
+                ));
+            }
+            table
         }
     };
     let best_c = table.complete_best_c()?;
     let learned = learn::fit(&table, &config.fit)?;
     let loop_settings = LoopSettings::new(table.c_candidates.clone());
     let probe = config.platform.open()?;
-    let isolator = [
-        platform::param(probe.as_ref(), platform::names::PAYLOAD_MASS)?,
-        platform::param(probe.as_ref(), platform::names::STIFFNESS[0])?,
-        platform::param(probe.as_ref(), platform::names::STIFFNESS[1])?,
-    ];
+    let p = |name: &str| platform::param(probe.as_ref(), name);
+    let platform_figures = PlatformFigures {
+        file: match &config.platform {
+            PlatformSource::Builtin => platform::MODEL_FILE.to_string(),
+            PlatformSource::File(f) => f.display().to_string(),
+        },
+        payload_kg: p(platform::names::PAYLOAD_MASS)?,
+        stiffness: [
+            p(platform::names::STIFFNESS[0])?,
+            p(platform::names::STIFFNESS[1])?,
+        ],
+        servo_hz: p("f_servo")? / (2.0 * std::f64::consts::PI),
+        x_cam_m: p("x_cam")?,
+    };
     let scenario_list = build_scenarios(config)?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(config.threads.max(1))
@@ -222,7 +266,7 @@ pub fn run_study(config: &IsolationConfig) -> Result<IsolationStudy, String> {
         loop_settings,
         learned,
         scenarios,
-        isolator,
+        platform: platform_figures,
     })
 }
 

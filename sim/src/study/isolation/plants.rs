@@ -7,7 +7,7 @@ use crate::simulate::SimOptions;
 use crate::study::vibration::cases;
 
 use super::closed_loop::Plant;
-use super::platform::{self, PlatformSource, SineMotion};
+use super::platform::{self, PlatformSource, SineMotion, names};
 
 /// The platform, its mount moving sinusoidally from `t = 0` under a payload at rest.
 #[derive(Clone, Debug)]
@@ -16,7 +16,7 @@ pub struct SinePlant {
     pub source: PlatformSource,
     /// The mount motion.
     pub motion: SineMotion,
-    /// Parameter overrides applied after the motion (SI).
+    /// Parameter overrides (SI), applied before the motion.
     pub overrides: Vec<(String, f64)>,
     /// Scenario length (s).
     pub t_end: f64,
@@ -47,9 +47,9 @@ pub const COUPLED_FILE: &str = "models/calibre3_camera.mdl";
 /// The coupled model's text (the platform riding on the Calibre 3), compiled in.
 pub const COUPLED_TEXT: &str = include_str!("../../../../models/calibre3_camera.mdl");
 
-/// The platform riding on the free helicopter (`models/calibre3_camera.mdl`), started
-/// from rest with the rotor at speed, the vehicle's drift removed as in the vibration
-/// study.
+/// The platform riding on the free helicopter (`models/calibre3_camera.mdl`, always the
+/// compiled-in text), started from rest with the rotor at speed, the vehicle's drift
+/// removed as in the vibration study, and the payload at rest in space.
 #[derive(Clone, Debug)]
 pub struct CoupledPlant {
     /// Parameter overrides (SI), e.g. the imbalance or a rotor speed change.
@@ -72,6 +72,25 @@ impl CoupledPlant {
         let omega = platform::param(model.as_ref(), "Omega")?;
         let mut x0 = model.values().initial.clone();
         cases::remove_drift_of(model.as_mut(), &mut x0, 2.0 * std::f64::consts::PI / omega)?;
+        // The payload at rest in space, as in the one-way runs: the isolator's relative
+        // speeds start at minus the mount's velocity (the fuselage's, its rates being 0).
+        let state: Vec<String> = model
+            .coordinate_names()
+            .into_iter()
+            .chain(model.speed_names())
+            .collect();
+        let at = |name: &str| {
+            state
+                .iter()
+                .position(|c| c == name)
+                .ok_or_else(|| format!("the coupled model has no state `{name}`"))
+        };
+        for (stroke, fuselage) in names::STROKE_RATE
+            .iter()
+            .zip(["fuselage_vy", "fuselage_vz"])
+        {
+            x0[at(stroke)?] = -x0[at(fuselage)?];
+        }
         plant.initial = x0;
         Ok(plant)
     }

@@ -179,7 +179,7 @@ fn anfis_against_passive(s: &ScenarioResult, out: &Path, file: &str) -> Result<F
 /// simulated platform against it).
 fn transmissibility(study: &IsolationStudy, out: &Path) -> Result<Figure, String> {
     let file = "transmissibility.svg";
-    let [m, _, k] = study.isolator;
+    let (m, k) = (study.platform.payload_kg, study.platform.stiffness[1]);
     let freqs: Vec<f64> = (0..=600).map(|i| 0.5 + i as f64 * 0.1).collect();
     let series: Vec<Series> = [0.5, 2.0, 4.0, 8.0, 16.0, 32.0]
         .iter()

@@ -41,19 +41,24 @@ pub fn report(study: &IsolationStudy, figures: &[Figure]) -> String {
 }
 
 fn platform_section(s: &mut String, study: &IsolationStudy) {
-    let [m, ky, kz] = study.isolator;
-    let f = |k: f64| (k / m).sqrt() / (2.0 * std::f64::consts::PI);
+    let p = &study.platform;
+    let [fy, fz] = p.isolator_hz();
     let _ = writeln!(s, "## The platform\n");
     let _ = writeln!(
         s,
-        "`models/vision_platform.mdl`: the SPT 200 pan/tilt platform with its camera ({m:.2} kg in all) \
-         on a two-axis isolator, lateral (y) {ky} N/m and vertical (z) {kz} N/m: isolator \
-         frequencies {:.2} Hz and {:.2} Hz. Axes are the fuselage's, z vertical (the paper calls \
-         the gravity axis Y in §5 and Z in §7). The damping C acts on both axes (the clipped \
-         skyhook alone switches them separately). The servos are position loops of 8 Hz \
-         bandwidth; the camera is nose-heavy by 1 cm, so base accelerations turn the line of sight.\n",
-        f(ky),
-        f(kz)
+        "`{}`: the SPT 200 pan/tilt platform with its camera ({:.2} kg in all) on a two-axis \
+         isolator, lateral (y) {} N/m and vertical (z) {} N/m: isolator frequencies {fy:.2} Hz \
+         and {fz:.2} Hz. Axes are the fuselage's, z vertical (the paper calls the gravity axis \
+         Y in §5 and Z in §7). The damping C acts on both axes (the clipped skyhook alone \
+         switches them separately). The servos are position loops of {:.1} Hz bandwidth; the \
+         camera's mass centre is {:.1} cm ahead of the tilt axis, so base accelerations turn \
+         the line of sight.\n",
+        p.file,
+        p.payload_kg,
+        p.stiffness[0],
+        p.stiffness[1],
+        p.servo_hz,
+        p.x_cam_m * 100.0
     );
 }
 
@@ -120,9 +125,12 @@ fn anfis_section(s: &mut String, study: &IsolationStudy) {
     let _ = writeln!(
         s,
         "Seeded split (seed {}): {:.0} % of the cells train, the rest check; {} epochs of Jang's \
-         hybrid rule, the system of least checking error kept. The paper's system: 2 inputs, 3 \
-         generalised-bell membership functions each, 9 grid rules, first-order consequents \
-         z = p f_y + q f_z + r (its equations 8a–8c). Errors are in N s/m on C itself.\n",
+         hybrid rule, the system of least checking error kept (as MATLAB's `anfis` does with \
+         checking data: the checking cells choose the epoch, so their error is not a fully \
+         held-out figure; neighbour lookup does not use them at all). The paper's system: 2 inputs, 3 \
+         generalised-bell membership functions each, first-order consequents \
+         z = p f_y + q f_z + r (its equations 8a–8c, which list three rules; the full grid of \
+         3 × 3 membership functions, used here, has nine). Errors are in N s/m on C itself.\n",
         f.seed,
         f.train_fraction * 100.0,
         f.epochs

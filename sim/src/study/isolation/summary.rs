@@ -23,11 +23,14 @@ pub fn summary(study: &IsolationStudy) -> Value {
     json!({
         "study": "isolation",
         "isolator": {
-            "payload_kg": study.isolator[0],
-            "k_y_n_per_m": study.isolator[1],
-            "k_z_n_per_m": study.isolator[2],
-            "f_y_hz": (study.isolator[1] / study.isolator[0]).sqrt() / (2.0 * std::f64::consts::PI),
-            "f_z_hz": (study.isolator[2] / study.isolator[0]).sqrt() / (2.0 * std::f64::consts::PI),
+            "model": study.platform.file,
+            "payload_kg": study.platform.payload_kg,
+            "k_y_n_per_m": study.platform.stiffness[0],
+            "k_z_n_per_m": study.platform.stiffness[1],
+            "f_y_hz": study.platform.isolator_hz()[0],
+            "f_z_hz": study.platform.isolator_hz()[1],
+            "servo_bandwidth_hz": study.platform.servo_hz,
+            "x_cam_m": study.platform.x_cam_m,
         },
         "table": {
             "cells": study.table.n_cells(),
@@ -115,6 +118,6 @@ fn strategy(run: &StrategyRun) -> Value {
         "stroke_peak_m": m.stroke_peak_m,
         "damper_force_peak_n": m.damper_force_peak_n,
         "fixed_c": run.fixed_c,
-        "rhs_evaluations": run.trajectory.stats.rhs_evals,
+        "rhs_evaluations_of_this_run": run.trajectory.stats.rhs_evals,
     })
 }

@@ -66,10 +66,14 @@ impl Default for TableSettings {
 impl TableSettings {
     /// The grid's frequencies (Hz), the same on both axes.
     pub fn frequencies(&self) -> Vec<f64> {
-        let n = ((self.f_max_hz - self.f_min_hz) / self.f_step_hz + 1e-9).floor() as usize + 1;
-        (0..n)
+        (0..self.grid_len().min(MAX_GRID) as usize)
             .map(|k| self.f_min_hz + k as f64 * self.f_step_hz)
             .collect()
+    }
+
+    /// Number of grid frequencies per axis (as a float, so that no setting overflows it).
+    fn grid_len(&self) -> f64 {
+        ((self.f_max_hz - self.f_min_hz) / self.f_step_hz + 1e-9).floor() + 1.0
     }
 
     /// The damping candidates, log-spaced from `c_range[0]` to `c_range[1]`.
@@ -119,10 +123,10 @@ impl TableSettings {
                 self.n_candidates
             ));
         }
-        let n = self.frequencies().len();
-        if n * n > 1_000_000 {
+        let n = self.grid_len();
+        if n.is_nan() || n > MAX_GRID {
             return Err(format!(
-                "the grid has {n} x {n} cells; at most 1,000,000 (raise --f-step)"
+                "the grid has {n} x {n} cells; at most {MAX_GRID} x {MAX_GRID} (raise --f-step)"
             ));
         }
         if self.duration_s / self.dt_out_s > 1e7 {
@@ -131,6 +135,9 @@ impl TableSettings {
         Ok(())
     }
 }
+
+/// The largest number of grid frequencies per axis (a million cells).
+const MAX_GRID: f64 = 1000.0;
 
 /// Which share of the cells to compute: number `index` (1-based) of `count`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -161,9 +168,8 @@ impl std::str::FromStr for Shard {
 impl Shard {
     /// The cells (row-major indices out of `n_cells`) of this share: a contiguous block.
     pub fn cells(&self, n_cells: usize) -> std::ops::Range<usize> {
-        let start = (self.index - 1) * n_cells / self.count;
-        let end = self.index * n_cells / self.count;
-        start..end
+        let share = |k: usize| (k as u128 * n_cells as u128 / self.count as u128) as usize;
+        share(self.index - 1)..share(self.index)
     }
 }
 
@@ -360,7 +366,52 @@ impl Table {
 
     /// Parses a table, naming `origin` in errors.
     pub fn from_json(text: &str, origin: &str) -> Result<Table, String> {
-        serde_json::from_str(text).map_err(|e| format!("{origin}: not a reference table: {e}"))
+        let table: Table = serde_json::from_str(text)
+            .map_err(|e| format!("{origin}: not a reference table: {e}"))?;
+        table
+            .validate()
+            .map_err(|e| format!("{origin}: not a reference table: {e}"))?;
+        Ok(table)
+    }
+
+    /// Checks that the grids match the settings and each other in shape, and that the
+    /// candidates are at least two, positive and increasing.
+    pub fn validate(&self) -> Result<(), String> {
+        let settings = &self.provenance.settings;
+        settings.validate()?;
+        let f = settings.frequencies();
+        if self.f_y_hz != f || self.f_z_hz != f {
+            return Err("its frequency grids do not match its settings".into());
+        }
+        let c = &self.c_candidates;
+        if c.len() < 2
+            || !c.iter().all(|v| v.is_finite() && *v > 0.0)
+            || c.windows(2).any(|w| w[0] >= w[1])
+        {
+            return Err(
+                "its damping candidates are not at least two increasing positive values".into(),
+            );
+        }
+        for (name, grid) in [
+            ("best_c", &self.best_c),
+            ("criterion", &self.criterion),
+            ("rms_acceleration", &self.rms_acceleration),
+            ("los_jitter_rad", &self.los_jitter_rad),
+        ] {
+            if grid.len() != f.len() || grid.iter().any(|row| row.len() != f.len()) {
+                return Err(format!("`{name}` is not {} x {}", f.len(), f.len()));
+            }
+        }
+        if self
+            .best_c
+            .iter()
+            .flatten()
+            .flatten()
+            .any(|v| !(v.is_finite() && *v > 0.0))
+        {
+            return Err("`best_c` has a value that is not a positive number".into());
+        }
+        Ok(())
     }
 }
 

@@ -189,6 +189,37 @@ fn shards_merged_and_thread_counts_change_no_byte() {
     assert!(err.contains("no value"), "{err}");
     let twice = vec![parts[0].clone(), parts[0].clone()];
     assert!(table::merge(&twice).unwrap_err().contains("part1"));
+    // A table read back is validated: a cut row, a reversed grid or no candidates are refused.
+    let text = whole.to_json();
+    assert_eq!(
+        table::Table::from_json(&text, "t.json").unwrap().to_json(),
+        text
+    );
+    let mut cut = whole.clone();
+    cut.best_c[1].pop();
+    assert!(
+        table::Table::from_json(&cut.to_json(), "t.json")
+            .unwrap_err()
+            .contains("best_c")
+    );
+    let mut reversed = whole.clone();
+    reversed.f_y_hz.reverse();
+    assert!(table::Table::from_json(&reversed.to_json(), "t.json").is_err());
+    let mut none = whole.clone();
+    none.c_candidates.clear();
+    assert!(
+        table::Table::from_json(&none.to_json(), "t.json")
+            .unwrap_err()
+            .contains("candidates")
+    );
+    // Settings that would overflow the grid are refused by name.
+    for step in [1e-300, 1e-9] {
+        let s = TableSettings {
+            f_step_hz: step,
+            ..TableSettings::default()
+        };
+        assert!(s.validate().unwrap_err().contains("--f-step"), "{step}");
+    }
     // Every best damping is within the range, and a candidate or between candidates.
     for row in whole.complete_best_c().unwrap() {
         for c in row {
@@ -206,6 +237,11 @@ fn shard_specs_parse_and_cover_every_cell_once() {
     for bad in ["0/3", "4/3", "3", "a/b", "1/0"] {
         assert!(bad.parse::<Shard>().is_err(), "{bad}");
     }
+    let huge = Shard {
+        index: usize::MAX,
+        count: usize::MAX,
+    };
+    assert_eq!(huge.cells(900), 899..900);
     let mut seen = vec![0; 900];
     for k in 1..=7 {
         for c in (Shard { index: k, count: 7 }).cells(900) {
@@ -473,4 +509,81 @@ fn a_short_study_writes_every_promised_figure() {
             }
         }
     }
+}
+
+#[test]
+fn the_coupled_model_keeps_the_values_of_the_two_it_joins() {
+    // models/calibre3_camera.mdl copies the helicopter and the platform: every parameter
+    // and input they share must have the same value (gravity is off in the coupled model,
+    // so `g` is the one the platform alone has and the coupled one does not).
+    let model = |text: &str, name: &str| modeldsl::compile(text, name).unwrap();
+    let coupled = model(super::plants::COUPLED_TEXT, "calibre3_camera.mdl");
+    let heli_text = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/calibre3.mdl"),
+    )
+    .unwrap();
+    let heli = model(&heli_text, "calibre3.mdl");
+    let platform = model(super::platform::MODEL_TEXT, "vision_platform.mdl");
+    let mut shared = 0;
+    for part in [&heli, &platform] {
+        for p in &part.params {
+            if let Some(q) = coupled.params.iter().find(|q| q.name == p.name) {
+                assert_eq!(p.value, q.value, "parameter {}", p.name);
+                shared += 1;
+            } else {
+                assert!(
+                    ["g", "A_y", "A_z", "w_y", "w_z"].contains(&p.name.as_str()),
+                    "{} missing",
+                    p.name
+                );
+            }
+        }
+        for i in part.inputs.iter().filter(|i| i.signal.is_none()) {
+            let j = coupled.inputs.iter().find(|j| j.name == i.name).unwrap();
+            assert_eq!(i.value, j.value, "input {}", i.name);
+        }
+    }
+    assert!(shared > 60, "{shared}");
+}
+
+#[test]
+fn skyhook_follows_the_karnopp_sign_rule() {
+    // The damping in force between two switches is chosen from the state at the first:
+    // C_max where the base's absolute velocity and the stroke rate have the same sign.
+    let plant = SinePlant {
+        source: PlatformSource::Builtin,
+        motion: SineMotion {
+            y: (1e-3, 7.0),
+            z: (1e-3, 11.0),
+        },
+        overrides: Vec::new(),
+        t_end: 0.4,
+    };
+    let settings = LoopSettings::new(TableSettings::default().candidates());
+    let run = closed_loop::skyhook(&plant, &settings).unwrap();
+    let traj = &run.trajectory;
+    let mut checked = 0;
+    for axis in 0..2 {
+        let force = traj.column(names::DAMPER_FORCE[axis]).unwrap();
+        let rate = traj.column(names::STROKE_RATE[axis]).unwrap();
+        let v_abs = traj.column(names::BASE_VELOCITY[axis]).unwrap();
+        for k in 1..traj.rows.len() - 1 {
+            let (prev, row) = (&traj.rows[k], &traj.rows[k + 1]);
+            if row[rate].abs() < 1e-6 {
+                continue;
+            }
+            let expected = if prev[v_abs] * prev[rate] > 0.0 {
+                32.0
+            } else {
+                0.5
+            };
+            assert!(
+                (row[force] / row[rate] - expected).abs() < 1e-9,
+                "axis {axis}, t = {}",
+                traj.t[k + 1]
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked > 600, "{checked}");
 }
