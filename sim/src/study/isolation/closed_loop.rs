@@ -125,12 +125,17 @@ impl LoopSettings {
 
     /// The window boundaries after the start: `window, 2 window, …` below `t_end`.
     pub fn switch_times(&self, t_end: f64) -> Vec<f64> {
-        let n = (t_end / self.window_s - 1e-9).floor() as usize;
-        (1..=n)
-            .map(|k| k as f64 * self.window_s)
-            .filter(|&t| t < t_end - 1e-9)
-            .collect()
+        multiples(self.window_s, t_end)
     }
+}
+
+/// The whole multiples `period, 2 period, …` of `period` below `t_end`.
+fn multiples(period: f64, t_end: f64) -> Vec<f64> {
+    let n = (t_end / period - 1e-9).floor() as usize;
+    (1..=n)
+        .map(|k| k as f64 * period)
+        .filter(|&t| t < t_end - 1e-9)
+        .collect()
 }
 
 /// One decision of a windowed schedule: from `t_s` on, damping `c`, chosen from the
@@ -407,12 +412,7 @@ pub fn skyhook(plant: &dyn Plant, settings: &LoopSettings) -> Result<StrategyRun
     let mut model = plant.open()?;
     let t_end = plant.t_end();
     let opts = plant.options(0.0, t_end, settings.dt_out_s);
-    let period = 1.0 / settings.skyhook_rate_hz;
-    let n = (t_end / period - 1e-9).floor() as usize;
-    let switches: Vec<f64> = (1..=n)
-        .map(|k| k as f64 * period)
-        .filter(|&t| t < t_end - 1e-9)
-        .collect();
+    let switches = multiples(1.0 / settings.skyhook_rate_hz, t_end);
     let v_abs = [
         index_of(model.as_ref(), names::BASE_VELOCITY[0])?,
         index_of(model.as_ref(), names::BASE_VELOCITY[1])?,
