@@ -153,6 +153,21 @@ pub fn line_plot(
         .map_err(|e| PlotError(format!("{}: {e}", path.display())))
 }
 
+/// [`line_plot`] into the file `file` of the folder `dir`, the error naming the file: how
+/// the studies write their pictures.
+pub fn line_plot_in(
+    dir: &Path,
+    file: &str,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series],
+    opts: &PlotOptions,
+) -> Result<(), String> {
+    line_plot(dir.join(file), title, x_label, y_label, series, opts)
+        .map_err(|e| format!("{file}: {e}"))
+}
+
 struct Labels<'a> {
     title: &'a str,
     x_label: &'a str,

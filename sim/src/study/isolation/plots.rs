@@ -6,7 +6,7 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
-use crate::plot::{PlotOptions, Series, SeriesStyle, line_plot};
+use crate::plot::{PlotOptions, Series, SeriesStyle, line_plot_in};
 
 use super::closed_loop::Strategy;
 use super::metrics::detrend;
@@ -58,18 +58,6 @@ fn camera_z(s: &ScenarioResult, strategy: Strategy) -> Option<(Vec<f64>, Vec<f64
     Some((t, z))
 }
 
-fn save(
-    out: &Path,
-    file: &str,
-    title: &str,
-    x: &str,
-    y: &str,
-    series: &[Series],
-    opts: &PlotOptions,
-) -> Result<(), String> {
-    line_plot(out.join(file), title, x, y, series, opts).map_err(|e| format!("{file}: {e}"))
-}
-
 /// Fig. 9: the camera's vertical displacement with the isolator replaced by a rigid mount,
 /// with the mount's own motion.
 fn camera_without_isolation(s: &ScenarioResult, out: &Path) -> Result<Figure, String> {
@@ -79,7 +67,7 @@ fn camera_without_isolation(s: &ScenarioResult, out: &Path) -> Result<Figure, St
         Series::line("mount z", s.mount.t.clone(), mm(&s.mount.t, &s.mount.z)),
         Series::line("camera z, rigid mount", t, z),
     ];
-    save(
+    line_plot_in(
         out,
         file,
         "Camera vertical displacement without isolation (paper scenario)",
@@ -124,7 +112,7 @@ fn dominant_frequencies(s: &ScenarioResult, out: &Path) -> Result<Figure, String
             style: SeriesStyle::LinePoints,
         },
     ];
-    save(
+    line_plot_in(
         out,
         file,
         "Dominant mount frequency of the window before each decision (paper scenario)",
@@ -156,7 +144,7 @@ fn anfis_against_passive(s: &ScenarioResult, out: &Path, file: &str) -> Result<F
         "Camera vertical displacement, ANFIS against passive ({})",
         s.scenario.name
     );
-    save(
+    line_plot_in(
         out,
         file,
         &title,
@@ -199,7 +187,7 @@ fn transmissibility(study: &IsolationStudy, out: &Path) -> Result<Figure, String
         log_y: true,
         ..PlotOptions::default()
     };
-    save(
+    line_plot_in(
         out,
         file,
         "Isolator transmissibility |Z/Z_mount|, vertical axis (closed form)",

@@ -6,7 +6,7 @@ use std::path::Path;
 use super::VibrationStudy;
 use super::cases::SignalId;
 use super::sweeps::SweepKind;
-use crate::plot::{PlotOptions, Series, SeriesStyle, line_plot};
+use crate::plot::{PlotOptions, Series, SeriesStyle, line_plot_in};
 
 /// A written picture: file name (relative to the output folder) and caption.
 pub type Figure = (String, String);
@@ -29,18 +29,6 @@ pub fn write_all(study: &VibrationStudy, out: &Path) -> Result<Vec<Figure>, Stri
         }
     }
     Ok(figures)
-}
-
-fn save(
-    out: &Path,
-    file: &str,
-    title: &str,
-    x: &str,
-    y: &str,
-    series: &[Series],
-    opts: &PlotOptions,
-) -> Result<(), String> {
-    line_plot(out.join(file), title, x, y, series, opts).map_err(|e| format!("{file}: {e}"))
 }
 
 /// Fuselage mass-centre displacement along one axis, mean removed, in millimetres.
@@ -68,7 +56,7 @@ fn time_history(study: &VibrationStudy, out: &Path, axis: usize) -> Result<Figur
         "Fuselage vibration along {} (mass centre)",
         a.to_uppercase()
     );
-    save(
+    line_plot_in(
         out,
         &file,
         &title,
@@ -112,7 +100,7 @@ fn spectrum(study: &VibrationStudy, out: &Path, axis: usize) -> Result<Figure, S
         x_range: Some((0.0, study.config.analysis.plot_max_hz)),
         ..PlotOptions::default()
     };
-    save(
+    line_plot_in(
         out,
         &file,
         &format!("Spectrum of the fuselage motion along {}", a.to_uppercase()),
@@ -162,7 +150,7 @@ fn imbalance(study: &VibrationStudy, out: &Path) -> Result<Figure, String> {
         ));
     }
     let file = "sweep_imbalance.svg".to_string();
-    save(
+    line_plot_in(
         out,
         &file,
         "1P amplitude against the imbalance",
@@ -198,7 +186,7 @@ fn rotor_speed(study: &VibrationStudy, out: &Path) -> Result<Figure, String> {
         Series::line("1P = Omega / 2 pi", xs.clone(), xs.clone()),
     ];
     let file = "sweep_rotor_speed.svg".to_string();
-    save(
+    line_plot_in(
         out,
         &file,
         "Dominant line against the rotor speed",
