@@ -6,12 +6,13 @@
 //! multiply a speed derivative). Hash-consing in the pool shares every repeated
 //! subexpression, so building body by body never copies a parent's expressions.
 
-use modeldsl::{CoordKind, Frame, Joint, Model, PointKind, PointRef};
+use modeldsl::{Body, Frame, Model, PointKind, PointRef};
 
+use super::joint::JointMotion;
 use super::lower::{cos_sin, lower_plain};
 use super::rates::Rates;
 use super::vec3::{M3, V3, rotation};
-use crate::sym::{Id, Pool, Sym};
+use crate::sym::Pool;
 
 /// Partial (angular) velocities of one body with respect to each generalized speed;
 /// `None` where the speed does not move the body.
@@ -84,6 +85,47 @@ fn add_partial(p: &mut Pool, parts: &mut Partials, i: usize, v: V3) {
     });
 }
 
+impl BodyKin {
+    /// The kinematics of `N` itself, as the parent of the bodies joined to it.
+    fn ground(p: &mut Pool, ns: usize) -> BodyKin {
+        let zero = V3::zero(p);
+        let id = M3::identity(p);
+        BodyKin {
+            to_parent: id,
+            to_n: id,
+            pos: zero,
+            omega: zero,
+            omega_partials: vec![None; ns],
+            alpha_rem: zero,
+            vel: zero,
+            vel_partials: vec![None; ns],
+            acc_rem: zero,
+        }
+    }
+}
+
+/// The fixed rotation before a body's joint (its `orient` list): parent ← `O`.
+fn fixed_orientation(p: &mut Pool, body: &Body) -> Result<M3, String> {
+    let mut r_o = M3::identity(p);
+    for (axis, angle) in &body.orient {
+        let ax = axis_of(p, axis)?;
+        let a = lower_plain(p, angle);
+        let (c, s) = cos_sin(p, a);
+        let r = rotation(p, ax, c, s);
+        r_o = r_o.mul(p, &r);
+    }
+    Ok(r_o)
+}
+
+/// `Σ` of the partials present, per speed.
+fn sum_partials(p: &mut Pool, a: Option<V3>, b: Option<V3>) -> Option<V3> {
+    match (a, b) {
+        (Some(a), Some(b)) => Some(a.add(p, &b)),
+        (a, None) => a,
+        (None, b) => b,
+    }
+}
+
 impl Kinematics {
     /// Builds the kinematics of every body of `model`.
     pub fn build(p: &mut Pool, model: &Model, rates: &Rates) -> Result<Kinematics, String> {
@@ -91,191 +133,12 @@ impl Kinematics {
         let mut bodies: Vec<BodyKin> = Vec::with_capacity(model.bodies.len());
         for body in &model.bodies {
             let parent = match body.parent {
-                Frame::N => None,
-                Frame::Body(i) => Some(bodies[i].clone()),
+                Frame::N => BodyKin::ground(p, ns),
+                Frame::Body(i) => bodies[i].clone(),
             };
-            let zero = V3::zero(p);
-            let (pn, ppos, pw, pwp, palpha, pv, pvp, pacc) = match &parent {
-                None => {
-                    let id = M3::identity(p);
-                    (
-                        id,
-                        zero,
-                        zero,
-                        vec![None; ns],
-                        zero,
-                        zero,
-                        vec![None; ns],
-                        zero,
-                    )
-                }
-                Some(b) => (
-                    b.to_n,
-                    b.pos,
-                    b.omega,
-                    b.omega_partials.clone(),
-                    b.alpha_rem,
-                    b.vel,
-                    b.vel_partials.clone(),
-                    b.acc_rem,
-                ),
-            };
-
-            // Fixed orientation before the joint: parent ← O.
-            let mut r_o = M3::identity(p);
-            for (axis, angle) in &body.orient {
-                let ax = axis_of(p, axis)?;
-                let a = lower_plain(p, angle);
-                let (c, s) = cos_sin(p, a);
-                let r = rotation(p, ax, c, s);
-                r_o = r_o.mul(p, &r);
-            }
-
-            // The joint: O ← body rotation, translation d (O components), its rate and
-            // acceleration remainder, and the relative angular velocity (body components).
-            let mut r_j = M3::identity(p);
-            let mut d = V3::zero(p);
-            let mut d_rate = V3::zero(p);
-            let mut d_rate_partials: Partials = vec![None; ns];
-            let mut d_acc_rem = V3::zero(p);
-            let mut w_rel = V3::zero(p);
-            let mut w_rel_partials: Partials = vec![None; ns];
-            let mut w_rel_dot_rem = V3::zero(p);
-            match &body.joint {
-                Joint::Fixed => {}
-                Joint::Revolute { axis, coord } => {
-                    let q = p.sym(Sym::Coord(*coord as u32));
-                    let (c, s) = cos_sin(p, q);
-                    r_j = rotation(p, *axis, c, s);
-                    let a = V3::num(p, *axis);
-                    w_rel = a.scale(p, rates.rate[*coord]);
-                    for &(i, k) in &rates.partials[*coord] {
-                        w_rel_partials[i] = Some(a.scale(p, k));
-                    }
-                    w_rel_dot_rem = a.scale(p, rates.accel_rem[*coord]);
-                }
-                Joint::Prismatic { axis, coord } => {
-                    let q = p.sym(Sym::Coord(*coord as u32));
-                    let a = V3::num(p, *axis);
-                    d = a.scale(p, q);
-                    d_rate = a.scale(p, rates.rate[*coord]);
-                    for &(i, k) in &rates.partials[*coord] {
-                        d_rate_partials[i] = Some(a.scale(p, k));
-                    }
-                    d_acc_rem = a.scale(p, rates.accel_rem[*coord]);
-                }
-                Joint::Free { coords } => {
-                    let mut speeds = [0usize; 6];
-                    for (k, &c) in coords.iter().enumerate() {
-                        match &model.coords[c].kind {
-                            CoordKind::Free { speed } => speeds[k] = *speed,
-                            _ => {
-                                return Err(format!(
-                                    "coordinate `{}` of the free joint of `{}` must be free \
-                                     (free-joint coordinates cannot be driven or constrained)",
-                                    model.coords[c].name, body.name
-                                ));
-                            }
-                        }
-                    }
-                    let q: Vec<Id> = coords
-                        .iter()
-                        .map(|&c| p.sym(Sym::Coord(c as u32)))
-                        .collect();
-                    d = V3([q[0], q[1], q[2]]);
-                    let u: Vec<Id> = speeds
-                        .iter()
-                        .map(|&s| p.sym(Sym::Speed(s as u32)))
-                        .collect();
-                    d_rate = V3([u[0], u[1], u[2]]);
-                    w_rel = V3([u[3], u[4], u[5]]);
-                    for k in 0..3 {
-                        let mut e = [0.0; 3];
-                        e[k] = 1.0;
-                        d_rate_partials[speeds[k]] = Some(V3::num(p, e));
-                        w_rel_partials[speeds[k + 3]] = Some(V3::num(p, e));
-                    }
-                    // 3-2-1: O ← body = Rz(yaw) Ry(pitch) Rx(roll).
-                    let mut r = M3::identity(p);
-                    for (k, ax) in [
-                        (3, [0.0, 0.0, 1.0]),
-                        (4, [0.0, 1.0, 0.0]),
-                        (5, [1.0, 0.0, 0.0]),
-                    ] {
-                        let (c, s) = cos_sin(p, q[k]);
-                        let rk = rotation(p, ax, c, s);
-                        r = r.mul(p, &rk);
-                    }
-                    r_j = r;
-                }
-            }
-
-            let to_parent = r_o.mul(p, &r_j);
-            let to_n = pn.mul(p, &to_parent);
-            let at = vec3_of(p, &body.at);
-            let od = r_o.mul_vec(p, &d);
-            let r = at.add(p, &od);
-            let rn = pn.mul_vec(p, &r);
-            let pos = ppos.add(p, &rn);
-
-            // ω_B = Cᵀ ω_P + ω_rel
-            let wp_b = to_parent.tr_mul_vec(p, &pw);
-            let omega = wp_b.add(p, &w_rel);
-            let mut omega_partials = map_partials(p, &pwp, &mut |p, v| to_parent.tr_mul_vec(p, v));
-            for (i, wr) in w_rel_partials.iter().enumerate() {
-                if let Some(wr) = wr {
-                    add_partial(p, &mut omega_partials, i, *wr);
-                }
-            }
-            // α_B = Cᵀ α_P + ω̇_rel + (Cᵀ ω_P) × ω_rel
-            let ap_b = to_parent.tr_mul_vec(p, &palpha);
-            let cor = wp_b.cross(p, &w_rel);
-            let alpha_rem = ap_b.add(p, &w_rel_dot_rem).add(p, &cor);
-
-            // v_B = Cᵀ (v_P + ω_P × r + R_o ḋ)
-            let od_rate = r_o.mul_vec(p, &d_rate);
-            let wxr = pw.cross(p, &r);
-            let vel_p = pv.add(p, &wxr).add(p, &od_rate);
-            let vel = to_parent.tr_mul_vec(p, &vel_p);
-            let mut vel_partials = Vec::with_capacity(ns);
-            for i in 0..ns {
-                let mut acc: Option<V3> = pvp[i];
-                if let Some(wi) = &pwp[i] {
-                    let t = wi.cross(p, &r);
-                    acc = Some(match acc {
-                        Some(a) => a.add(p, &t),
-                        None => t,
-                    });
-                }
-                if let Some(di) = &d_rate_partials[i] {
-                    let t = r_o.mul_vec(p, di);
-                    acc = Some(match acc {
-                        Some(a) => a.add(p, &t),
-                        None => t,
-                    });
-                }
-                vel_partials.push(acc.map(|a| to_parent.tr_mul_vec(p, &a)));
-            }
-            // a_B = Cᵀ (a_P + α_P × r + ω_P × (ω_P × r) + 2 ω_P × R_o ḋ + R_o d̈)
-            let t1 = palpha.cross(p, &r);
-            let t2 = pw.cross(p, &wxr);
-            let two = p.int(2);
-            let t3 = pw.cross(p, &od_rate).scale(p, two);
-            let t4 = r_o.mul_vec(p, &d_acc_rem);
-            let acc_p = pacc.add(p, &t1).add(p, &t2).add(p, &t3).add(p, &t4);
-            let acc_rem = to_parent.tr_mul_vec(p, &acc_p);
-
-            bodies.push(BodyKin {
-                to_parent,
-                to_n,
-                pos,
-                omega,
-                omega_partials,
-                alpha_rem,
-                vel,
-                vel_partials,
-                acc_rem,
-            });
+            let r_o = fixed_orientation(p, body)?;
+            let joint = JointMotion::of(p, model, body, rates)?;
+            bodies.push(child(p, body, &parent, &r_o, &joint));
         }
         Ok(Kinematics { bodies })
     }
@@ -341,6 +204,74 @@ impl Kinematics {
             vel_partials,
             acc_rem,
         }
+    }
+}
+
+/// The kinematics of `body` from its parent's, its fixed orientation `r_o` and the
+/// motion of its joint.
+fn child(p: &mut Pool, body: &Body, parent: &BodyKin, r_o: &M3, joint: &JointMotion) -> BodyKin {
+    let ns = parent.omega_partials.len();
+    let to_parent = r_o.mul(p, &joint.rotation);
+    let to_n = parent.to_n.mul(p, &to_parent);
+    let at = vec3_of(p, &body.at);
+    let od = r_o.mul_vec(p, &joint.translation);
+    let r = at.add(p, &od);
+    let rn = parent.to_n.mul_vec(p, &r);
+    let pos = parent.pos.add(p, &rn);
+
+    // ω_B = Cᵀ ω_P + ω_rel
+    let wp_b = to_parent.tr_mul_vec(p, &parent.omega);
+    let omega = wp_b.add(p, &joint.angular_velocity);
+    let mut omega_partials = map_partials(p, &parent.omega_partials, &mut |p, v| {
+        to_parent.tr_mul_vec(p, v)
+    });
+    for (i, wr) in joint.angular_velocity_partials.iter().enumerate() {
+        if let Some(wr) = wr {
+            add_partial(p, &mut omega_partials, i, *wr);
+        }
+    }
+    // α_B = Cᵀ α_P + ω̇_rel + (Cᵀ ω_P) × ω_rel
+    let ap_b = to_parent.tr_mul_vec(p, &parent.alpha_rem);
+    let cor = wp_b.cross(p, &joint.angular_velocity);
+    let alpha_rem = ap_b.add(p, &joint.angular_acc_rem).add(p, &cor);
+
+    // v_B = Cᵀ (v_P + ω_P × r + R_o ḋ)
+    let od_rate = r_o.mul_vec(p, &joint.translation_rate);
+    let wxr = parent.omega.cross(p, &r);
+    let vel_p = parent.vel.add(p, &wxr).add(p, &od_rate);
+    let vel = to_parent.tr_mul_vec(p, &vel_p);
+    let mut vel_partials = Vec::with_capacity(ns);
+    for i in 0..ns {
+        let from_rotation = parent.omega_partials[i].map(|wi| wi.cross(p, &r));
+        let mut acc = sum_partials(p, parent.vel_partials[i], from_rotation);
+        let from_joint = joint.translation_rate_partials[i].map(|di| r_o.mul_vec(p, &di));
+        acc = sum_partials(p, acc, from_joint);
+        vel_partials.push(acc.map(|a| to_parent.tr_mul_vec(p, &a)));
+    }
+    // a_B = Cᵀ (a_P + α_P × r + ω_P × (ω_P × r) + 2 ω_P × R_o ḋ + R_o d̈)
+    let t1 = parent.alpha_rem.cross(p, &r);
+    let t2 = parent.omega.cross(p, &wxr);
+    let two = p.int(2);
+    let t3 = parent.omega.cross(p, &od_rate).scale(p, two);
+    let t4 = r_o.mul_vec(p, &joint.translation_acc_rem);
+    let acc_p = parent
+        .acc_rem
+        .add(p, &t1)
+        .add(p, &t2)
+        .add(p, &t3)
+        .add(p, &t4);
+    let acc_rem = to_parent.tr_mul_vec(p, &acc_p);
+
+    BodyKin {
+        to_parent,
+        to_n,
+        pos,
+        omega,
+        omega_partials,
+        alpha_rem,
+        vel,
+        vel_partials,
+        acc_rem,
     }
 }
 

@@ -3,16 +3,19 @@
 //! The pipeline is [`Rates`] (kinematical equations and the rates of driven and dependent
 //! coordinates) → [`Kinematics`] (rotations, angular velocities, velocities, their
 //! partials, and remainder accelerations, body by body) → generalized active forces `F_r`
-//! ([`forces`]) and generalized inertia forces `F_r*` → `F_r + F_r* = 0`, split into the
+//! ([`forces`]) and generalized inertia forces `F_r*` ([`inertia`]) → `F_r + F_r* = 0`, split into the
 //! mass matrix (`M_rs = Σ m v_r·v_s + ω_r·I·ω_s`, symmetric by construction) and the
 //! forcing vector (everything that does not multiply a speed derivative).
 
 mod forces;
+mod inertia;
+mod joint;
 mod kinematics;
 mod lower;
 mod rates;
 mod vec3;
 
+pub use joint::JointMotion;
 pub use kinematics::{BodyKin, Kinematics, Partials, PointKin};
 pub use lower::{KinResolver, NoKin, lower, lower_plain};
 pub use rates::Rates;
@@ -132,63 +135,10 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
         None => V3::num(&mut p, model.gravity),
     };
 
-    // Generalized inertia forces, accumulated as lists of terms and summed once.
+    // Generalized inertia and active forces, accumulated as lists of terms, summed once.
     let mut m_terms: Vec<Vec<Vec<Id>>> = vec![vec![Vec::new(); n]; n];
     let mut f_terms: Vec<Vec<Id>> = vec![Vec::new(); n];
-    for (b, body) in model.bodies.iter().enumerate() {
-        let mass = lower_plain(&mut p, &body.mass);
-        let inertia: [[Id; 3]; 3] = std::array::from_fn(|i| {
-            std::array::from_fn(|j| lower_plain(&mut p, &body.inertia[i][j]))
-        });
-        let inertia = M3(inertia);
-        let no_mass = p.is_zero(mass);
-        let no_inertia = inertia.0.iter().flatten().all(|&e| p.is_zero(e));
-        if no_mass && no_inertia {
-            continue;
-        }
-        let cm_pt = PointRef {
-            frame: Frame::Body(b),
-            which: modeldsl::PointKind::Cm,
-        };
-        let cm = kin.point(&mut p, model, &cm_pt);
-        let k = &kin.bodies[b];
-        // Translational part.
-        if !no_mass {
-            let g_b = k.to_n.tr_mul_vec(&mut p, &gravity);
-            let grav = g_b.scale(&mut p, mass);
-            let inertial = cm.acc_rem.scale(&mut p, mass);
-            let net = grav.sub(&mut p, &inertial);
-            for r in 0..n {
-                let Some(vr) = cm.vel_partials[r] else {
-                    continue;
-                };
-                f_terms[r].push(vr.dot(&mut p, &net));
-                for (s, vs) in cm.vel_partials.iter().enumerate().skip(r) {
-                    let Some(vs) = vs else { continue };
-                    let d = vr.dot(&mut p, vs);
-                    m_terms[r][s].push(p.mul(mass, d));
-                }
-            }
-        }
-        // Rotational part: T* = −(I α + ω × I ω).
-        if !no_inertia {
-            let iw = inertia.mul_vec(&mut p, &k.omega);
-            let ia = inertia.mul_vec(&mut p, &k.alpha_rem);
-            let gyro = k.omega.cross(&mut p, &iw);
-            let torque = ia.add(&mut p, &gyro).neg(&mut p);
-            for r in 0..n {
-                let Some(wr) = k.omega_partials[r] else {
-                    continue;
-                };
-                f_terms[r].push(wr.dot(&mut p, &torque));
-                let iwr = inertia.mul_vec(&mut p, &wr);
-                for (s, ws) in k.omega_partials.iter().enumerate().skip(r) {
-                    let Some(ws) = ws else { continue };
-                    m_terms[r][s].push(ws.dot(&mut p, &iwr));
-                }
-            }
-        }
-    }
+    inertia::inertia_forces(&mut p, model, &kin, &gravity, &mut m_terms, &mut f_terms);
     forces::active_forces(&mut p, model, &rates, &kin, &mut f_terms);
 
     let zero = p.zero();

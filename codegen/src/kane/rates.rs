@@ -13,6 +13,7 @@ use std::collections::HashMap;
 
 use modeldsl::{CoordKind, Joint, Model};
 
+use super::joint::free_joint_speeds;
 use super::lower::lower_plain;
 use crate::sym::{Id, Pool, Sym};
 
@@ -95,14 +96,9 @@ fn free_rates(p: &mut Pool, model: &Model, w: &mut Work) -> Result<(), String> {
                 }
             }
             Joint::Free { coords } => {
+                let speeds = free_joint_speeds(model, body, coords)?;
                 let mut u = [zero; 6];
-                for (k, &c) in coords.iter().enumerate() {
-                    let CoordKind::Free { speed } = model.coords[c].kind else {
-                        return Err(format!(
-                            "free-joint coordinate `{}` of body `{}` cannot be driven or constrained",
-                            model.coords[c].name, body.name
-                        ));
-                    };
+                for (k, &speed) in speeds.iter().enumerate() {
                     u[k] = p.sym(Sym::Speed(speed as u32));
                 }
                 for k in 0..3 {

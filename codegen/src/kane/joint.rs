@@ -1,0 +1,158 @@
+//! What each joint kind contributes to its body's kinematics: the rotation across the
+//! joint, the translation, and the relative angular velocity, with their rates, partials
+//! and acceleration remainders. One function per joint kind.
+
+use modeldsl::{Body, CoordKind, Joint, Model};
+
+use super::kinematics::Partials;
+use super::lower::cos_sin;
+use super::rates::Rates;
+use super::vec3::{M3, V3, rotation};
+use crate::sym::{Id, Pool, Sym};
+
+/// The motion a joint allows, from the frame `O` (the parent's frame after the body's
+/// fixed `orient` rotations) to the body.
+#[derive(Clone, Debug)]
+pub struct JointMotion {
+    /// Rotation taking body components to `O` components.
+    pub rotation: M3,
+    /// Translation of the body's origin, `O` components.
+    pub translation: V3,
+    /// Rate of the translation, `O` components.
+    pub translation_rate: V3,
+    /// Partials of the translation rate with respect to each speed.
+    pub translation_rate_partials: Partials,
+    /// Acceleration of the translation with speed derivatives set to zero.
+    pub translation_acc_rem: V3,
+    /// Angular velocity of the body relative to `O`, body components.
+    pub angular_velocity: V3,
+    /// Partials of the relative angular velocity with respect to each speed.
+    pub angular_velocity_partials: Partials,
+    /// Relative angular acceleration with speed derivatives set to zero.
+    pub angular_acc_rem: V3,
+}
+
+impl JointMotion {
+    /// A joint that allows no motion (also the starting point of every other kind).
+    fn fixed(p: &mut Pool, ns: usize) -> JointMotion {
+        let rotation = M3::identity(p);
+        let translation = V3::zero(p);
+        let translation_rate = V3::zero(p);
+        let translation_acc_rem = V3::zero(p);
+        let angular_velocity = V3::zero(p);
+        let angular_acc_rem = V3::zero(p);
+        JointMotion {
+            rotation,
+            translation,
+            translation_rate,
+            translation_rate_partials: vec![None; ns],
+            translation_acc_rem,
+            angular_velocity,
+            angular_velocity_partials: vec![None; ns],
+            angular_acc_rem,
+        }
+    }
+
+    /// The motion of `body`'s joint.
+    pub fn of(
+        p: &mut Pool,
+        model: &Model,
+        body: &Body,
+        rates: &Rates,
+    ) -> Result<JointMotion, String> {
+        let mut m = JointMotion::fixed(p, model.speeds.len());
+        match &body.joint {
+            Joint::Fixed => {}
+            Joint::Revolute { axis, coord } => m.revolute(p, rates, *axis, *coord),
+            Joint::Prismatic { axis, coord } => m.prismatic(p, rates, *axis, *coord),
+            Joint::Free { coords } => {
+                let speeds = free_joint_speeds(model, body, coords)?;
+                m.free(p, coords, &speeds);
+            }
+        }
+        Ok(m)
+    }
+
+    /// A rotation about the unit `axis` by coordinate `coord`.
+    fn revolute(&mut self, p: &mut Pool, rates: &Rates, axis: [f64; 3], coord: usize) {
+        let q = p.sym(Sym::Coord(coord as u32));
+        let (c, s) = cos_sin(p, q);
+        self.rotation = rotation(p, axis, c, s);
+        let a = V3::num(p, axis);
+        self.angular_velocity = a.scale(p, rates.rate[coord]);
+        for &(i, k) in &rates.partials[coord] {
+            self.angular_velocity_partials[i] = Some(a.scale(p, k));
+        }
+        self.angular_acc_rem = a.scale(p, rates.accel_rem[coord]);
+    }
+
+    /// A translation along the unit `axis` by coordinate `coord`.
+    fn prismatic(&mut self, p: &mut Pool, rates: &Rates, axis: [f64; 3], coord: usize) {
+        let q = p.sym(Sym::Coord(coord as u32));
+        let a = V3::num(p, axis);
+        self.translation = a.scale(p, q);
+        self.translation_rate = a.scale(p, rates.rate[coord]);
+        for &(i, k) in &rates.partials[coord] {
+            self.translation_rate_partials[i] = Some(a.scale(p, k));
+        }
+        self.translation_acc_rem = a.scale(p, rates.accel_rem[coord]);
+    }
+
+    /// Six coordinates `(x, y, z, yaw, pitch, roll)`: a translation in `O` and the 3-2-1
+    /// rotation `O ← body = Rz(yaw) Ry(pitch) Rx(roll)`; the speeds are the translation
+    /// rates (`O` components) and the body-axis angular velocity.
+    fn free(&mut self, p: &mut Pool, coords: &[usize; 6], speeds: &[usize; 6]) {
+        let q: Vec<Id> = coords
+            .iter()
+            .map(|&c| p.sym(Sym::Coord(c as u32)))
+            .collect();
+        self.translation = V3([q[0], q[1], q[2]]);
+        let u: Vec<Id> = speeds
+            .iter()
+            .map(|&s| p.sym(Sym::Speed(s as u32)))
+            .collect();
+        self.translation_rate = V3([u[0], u[1], u[2]]);
+        self.angular_velocity = V3([u[3], u[4], u[5]]);
+        for k in 0..3 {
+            let mut e = [0.0; 3];
+            e[k] = 1.0;
+            self.translation_rate_partials[speeds[k]] = Some(V3::num(p, e));
+            self.angular_velocity_partials[speeds[k + 3]] = Some(V3::num(p, e));
+        }
+        let mut r = M3::identity(p);
+        for (k, ax) in [
+            (3, [0.0, 0.0, 1.0]),
+            (4, [0.0, 1.0, 0.0]),
+            (5, [1.0, 0.0, 0.0]),
+        ] {
+            let (c, s) = cos_sin(p, q[k]);
+            let rk = rotation(p, ax, c, s);
+            r = r.mul(p, &rk);
+        }
+        self.rotation = r;
+    }
+}
+
+/// The speeds of a free joint's six coordinates. The language already refuses to drive
+/// or constrain a free-joint coordinate (with the file position); this is the one place
+/// the derivation relies on it, so a model built otherwise gets an error, not a panic.
+pub fn free_joint_speeds(
+    model: &Model,
+    body: &Body,
+    coords: &[usize; 6],
+) -> Result<[usize; 6], String> {
+    let mut speeds = [0usize; 6];
+    for (k, &c) in coords.iter().enumerate() {
+        match &model.coords[c].kind {
+            CoordKind::Free { speed } => speeds[k] = *speed,
+            _ => {
+                return Err(format!(
+                    "coordinate `{}` of the free joint of `{}` must be free \
+                     (free-joint coordinates cannot be driven or constrained)",
+                    model.coords[c].name, body.name
+                ));
+            }
+        }
+    }
+    Ok(speeds)
+}
