@@ -16,7 +16,9 @@ use std::fmt::Write as _;
 use std::hint::black_box;
 use std::time::Duration;
 
-use codegen::sym::{Id, OpCount, Sym, cse, op_count, op_count_tree, text};
+use codegen::emit::text;
+use codegen::sym::{Id, Sym, cse};
+use codegen::tape::{OpCount, op_count, op_count_tree};
 use codegen::{Equations, derive};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 

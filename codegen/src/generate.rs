@@ -1,7 +1,7 @@
 //! One call per model file, for `generated/build.rs` and the CLI: text → checked model →
-//! equations → Rust source and Markdown document.
+//! equations → their intermediates → Rust source and Markdown document.
 
-use crate::emit::{RustOptions, emit_markdown, emit_rust, source_hash};
+use crate::emit::{Intermediates, RustOptions, emit_markdown, emit_rust, source_hash};
 use crate::kane::{Equations, derive};
 
 /// What codegen makes of one model file.
@@ -44,15 +44,17 @@ pub fn generate(source: &str, file_name: &str) -> Result<Generated, GenerateErro
     let equations =
         derive(&model).map_err(|e| GenerateError::Derive(format!("{file_name}: {e}")))?;
     let hash = source_hash(source);
+    let intermediates = Intermediates::of(&equations);
     let rust = emit_rust(
         &equations,
+        &intermediates,
         &RustOptions {
             source_file: file_name.to_string(),
             source_hash: hash,
         },
     )
     .map_err(GenerateError::Derive)?;
-    let markdown = emit_markdown(&equations, file_name);
+    let markdown = emit_markdown(&equations, &intermediates, file_name);
     Ok(Generated {
         equations,
         rust,

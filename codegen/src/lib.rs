@@ -1,21 +1,22 @@
-//! kanesim's generator: the symbolic engine ([`sym`]), Kane's method ([`kane`]), the
-//! run-time evaluation tapes ([`program`]) and the emitters ([`emit`]).
+//! kanesim's generator, in layers: the symbolic engine ([`sym`], the algebra only),
+//! Kane's method ([`kane`]), the symbolic Jacobians of the linear model ([`jacobian`]),
+//! every printer and emitter ([`emit`]) and the run-time evaluator ([`tape`]: tapes,
+//! their schedule, register allocation and execution, and the sparse solve).
 //!
 //! Data flows one way: a checked `modeldsl::Model` → [`kane::derive`] →
-//! [`kane::Equations`] → emitted Rust / Markdown, or a [`program::Program`] evaluated at
+//! [`kane::Equations`] → emitted Rust / Markdown, or a [`tape::Program`] evaluated at
 //! run time.
 #![warn(missing_docs)]
 
 pub mod emit;
+pub mod jacobian;
 pub mod kane;
-pub mod linear;
-pub mod program;
-pub mod solve_plan;
 pub mod sym;
+pub mod tape;
 
 mod generate;
 
 pub use generate::{GenerateError, Generated, generate};
 pub use kane::{DeriveError, Equations, derive};
-pub use program::{Layout, Program, Workspace};
 pub use sym::{Id, Node, Pool, Sym};
+pub use tape::{Layout, Program, Workspace};

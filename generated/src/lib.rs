@@ -2,8 +2,8 @@
 //!
 //! Each model becomes a module named after its file (`generated::pendulum`, …) with
 //! stand-alone functions (`terms`, `rhs`, `outputs`, and `solve`, the model's sparse LDLᵀ
-//! of `M u' = f` in straight-line code) and a `Params` struct; [`REGISTRY`]
-//! lists them with their source hashes so the simulator can match a model file to its
+//! of `M u' = f` in straight-line code) and constants naming its state, parameters,
+//! inputs and outputs with their defaults; [`REGISTRY`] lists them with their source hashes so the simulator can match a model file to its
 //! compiled code. The generated code depends on nothing but `core`.
 #![warn(missing_docs)]
 

@@ -5,7 +5,7 @@
 //! * `dense_runtime`: [`sim::model::solve_spd`], the same dense LDLᵀ for a size known
 //!   only at run time, which the interpreted engine uses;
 //! * `plan_executed`: [`sim::model::solve_planned`], the sparse plan of the matrix's
-//!   pattern (`codegen::solve_plan::SolvePlan`) executed from its op lists, as the
+//!   pattern (`codegen::tape::SolvePlan`) executed from its op lists, as the
 //!   interpreted engine does;
 //! * `emitted`: the straight-line solve that codegen emits for calibre3, called as
 //!   `generated::calibre3::solve` (only for calibre3: it exists per model);
@@ -22,7 +22,7 @@
 use std::hint::black_box;
 use std::time::Duration;
 
-use codegen::solve_plan::SolvePlan;
+use codegen::tape::SolvePlan;
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use nalgebra::{SMatrix, SVector};
 use sim::model::{EngineChoice, load, solve_planned, solve_spd};

@@ -71,16 +71,16 @@ fn matlab_file_reproduces_the_json_numbers_in_octave() {
         m.values_mut().initial[1] += 0.2;
         let lin = sim::linear::linearize(&*m, 0.3).unwrap();
         let eq = codegen::derive(&ir).unwrap();
-        let jac = codegen::linear::jacobians(&eq).unwrap();
+        let jac = codegen::jacobian::jacobians(&eq).unwrap();
         let v = m.values();
-        let defaults = codegen::linear::Defaults {
+        let defaults = codegen::emit::Defaults {
             params: &v.params,
             inputs: &v.inputs,
             state: &v.initial,
             time: 0.3,
         };
         let src =
-            codegen::linear::emit_matlab(&jac, &defaults, &model_path(name).display().to_string())
+            codegen::emit::emit_matlab(&jac, &defaults, &model_path(name).display().to_string())
                 .unwrap();
         std::fs::write(dir.path().join(format!("{name}_linear.m")), src).unwrap();
         let script = format!(

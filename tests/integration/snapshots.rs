@@ -10,14 +10,14 @@ fn generate(name: &str) -> codegen::Generated {
 
 #[test]
 fn markdown_equations() {
-    for name in ["pendulum", "rotor_lag", "vision_platform"] {
+    for name in ["pendulum", "rotor_lag", "vision_platform", "calibre3"] {
         insta::assert_snapshot!(format!("{name}_markdown"), generate(name).markdown);
     }
 }
 
 #[test]
 fn generated_rust() {
-    for name in ["pendulum", "rotor_lag", "vision_platform"] {
+    for name in ["pendulum", "rotor_lag", "vision_platform", "calibre3"] {
         insta::assert_snapshot!(format!("{name}_rust"), generate(name).rust);
     }
 }

@@ -1,205 +1,287 @@
 //! The Markdown emitter: a document a person reads (the analogue of Autosim's RTF
-//! output), with LaTeX math that renders on GitHub.
+//! output), with LaTeX math that renders on GitHub (`$…$`, `$$…$$`).
+//!
+//! It leads with the physics — the coordinates and speeds with their indices, the
+//! kinematical equations, the mass matrix by rows and the forcing, each labelled with its
+//! speed, the outputs — then defines the intermediate variables they use (the same
+//! [`Intermediates`], with the same numbers, as the generated Rust), then lists the
+//! body-frame kinematics and the model's data. Every name is printed by
+//! [`super::names::tex_name`].
 
 use std::fmt::Write;
 
 use modeldsl::{CoordKind, Joint, Model};
 
-use super::tex::{tex_name, tex_sym};
+use super::Intermediates;
+use super::expr::latex;
+use super::names::{tex_name, tex_sym};
 use crate::kane::Equations;
-use crate::sym::{Id, Pool, cse, latex, op_count};
+use crate::sym::{Id, Sym};
+use crate::tape::op_count;
 
+/// A displayed equation `lhs = rhs`.
 fn math(out: &mut String, lhs: &str, rhs: &str) {
     let _ = writeln!(out, "$$\n{lhs} = {rhs}\n$$\n");
 }
 
+/// `1 intermediate variable`, `2 intermediate variables`.
+fn count(n: usize, what: &str) -> String {
+    if n == 1 {
+        format!("1 {what}")
+    } else {
+        format!("{n} {what}s")
+    }
+}
+
+/// The document under construction: the equations, their intermediates, the text.
+struct Doc<'a> {
+    eq: &'a Equations,
+    z: Intermediates,
+    out: String,
+}
+
+impl Doc<'_> {
+    fn model(&self) -> &Model {
+        &self.eq.model
+    }
+
+    /// LaTeX of an expression of the intermediates' pool.
+    fn tex(&self, e: Id) -> String {
+        let m = &self.eq.model;
+        latex(&self.z.pool, e, &|s: Sym| tex_sym(m, s))
+    }
+
+    /// The LaTeX name of speed `i`.
+    fn speed(&self, i: usize) -> String {
+        tex_name(&self.model().speeds[i].name)
+    }
+
+    fn header(&mut self, source_file: &str) {
+        let m = &self.eq.model;
+        let _ = writeln!(self.out, "# Equations of motion: `{}`\n", m.name);
+        if let Some(title) = m.title.as_deref().filter(|t| !t.is_empty()) {
+            let _ = writeln!(self.out, "{title}\n");
+        }
+        let _ = writeln!(
+            self.out,
+            "Derived by kanesim with Kane's method from `{source_file}`. Every quantity is in SI \
+             units. The equations of motion are $\\dot q = W(q)\\,u$ (the kinematical equations) and \
+             $M(q, t)\\,\\dot u = f(q, u, t)$; row and column $r$ of $M$ and entry $r$ of $f$ belong \
+             to speed $r$ of the table below. The symbols $z_{{k}}$ are intermediate variables, \
+             defined after the equations (the generated Rust names $z_{{k}}$ `z<k>`).\n"
+        );
+    }
+
+    fn coordinates(&mut self) {
+        let mut rows = String::new();
+        let m = self.model();
+        for (i, s) in m.speeds.iter().enumerate() {
+            let q = &m.coords[s.coord].name;
+            let _ = writeln!(
+                rows,
+                "| {} | ${}$ (`{}`) | ${}$ (`{q}`) |",
+                i + 1,
+                tex_name(&s.name),
+                s.name,
+                tex_name(q)
+            );
+        }
+        let _ = writeln!(
+            self.out,
+            "## Coordinates and speeds\n\n| $r$ | speed $u_r$ | free coordinate |\n|---|---|---|\n{rows}"
+        );
+        if self.eq.coord_values.is_empty() {
+            return;
+        }
+        let _ = writeln!(
+            self.out,
+            "### Driven and dependent coordinates\n\nComputed from the free coordinates, time, \
+             parameters and inputs before everything else.\n"
+        );
+        for &(j, e) in &self.eq.coord_values {
+            let m = &self.eq.model;
+            let kind = match m.coords[j].kind {
+                CoordKind::Dependent(_) => "dependent (constraint)",
+                _ => "driven",
+            };
+            let _ = writeln!(self.out, "`{}`, {kind}:\n", m.coords[j].name);
+            let rhs = latex(&self.eq.pool, e, &|s: Sym| tex_sym(m, s));
+            math(&mut self.out, &tex_name(&m.coords[j].name), &rhs);
+        }
+    }
+
+    fn kinematical_equations(&mut self) {
+        let ops = op_count(&self.eq.pool, &self.eq.qdot);
+        let _ = writeln!(
+            self.out,
+            "## Kinematical equations\n\nOperation count: {ops}.\n"
+        );
+        for i in 0..self.model().speeds.len() {
+            let q = &self.model().coords[self.model().speeds[i].coord].name;
+            let lhs = format!("\\dot{{{}}}", tex_name(q));
+            let rhs = self.tex(self.z.qdot()[i]);
+            math(&mut self.out, &lhs, &rhs);
+        }
+    }
+
+    fn mass_and_forcing(&mut self) {
+        let n = self.model().speeds.len();
+        let mut roots = Vec::new();
+        for r in 0..n {
+            roots.extend_from_slice(&self.eq.mass[r][r..]);
+        }
+        roots.extend_from_slice(&self.eq.forcing);
+        let ops = op_count(&self.eq.pool, &roots);
+        let _ = writeln!(
+            self.out,
+            "## Mass matrix\n\n$M$ is symmetric; its entries on and above the diagonal, row by \
+             row. Entries not listed are zero. Operation count of the mass matrix and the forcing \
+             over the shared expression graph: {ops}.\n"
+        );
+        for r in 0..n {
+            let _ = writeln!(self.out, "### Row {}: ${}$\n", r + 1, self.speed(r));
+            for s in r..n {
+                let e = self.z.mass(r, s);
+                if self.z.pool.is_zero(e) {
+                    continue;
+                }
+                let lhs = format!("M_{{{},{}}}", r + 1, s + 1);
+                let rhs = self.tex(e);
+                math(&mut self.out, &lhs, &rhs);
+            }
+        }
+        let _ = writeln!(self.out, "## Forcing\n");
+        for r in 0..n {
+            let _ = writeln!(self.out, "Speed {}, ${}$:\n", r + 1, self.speed(r));
+            let rhs = self.tex(self.z.forcing()[r]);
+            math(&mut self.out, &format!("f_{{{}}}", r + 1), &rhs);
+        }
+    }
+
+    fn outputs(&mut self) {
+        if self.model().outputs.is_empty() {
+            return;
+        }
+        let ops = op_count(&self.eq.pool, &self.eq.outputs);
+        let _ = writeln!(self.out, "## Outputs\n\nOperation count: {ops}.\n");
+        for (o, &e) in self.eq.model.outputs.iter().zip(self.z.outputs()) {
+            let rhs = self.tex(e);
+            math(&mut self.out, &tex_name(&o.name), &rhs);
+        }
+    }
+
+    fn intermediates(&mut self) {
+        let (dynamics, outputs) = (self.z.dynamics_defs(), self.z.output_defs());
+        let _ = writeln!(
+            self.out,
+            "## Intermediate variables\n\n{} of the kinematical equations, mass matrix and \
+             forcing{}, in the order they are computed.\n",
+            count(dynamics.len(), "intermediate variable"),
+            if outputs.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    ", then {} of the outputs",
+                    count(outputs.len(), "intermediate variable")
+                )
+            }
+        );
+        let defs: Vec<(u32, Id)> = dynamics.iter().chain(outputs).copied().collect();
+        for (k, e) in defs {
+            let rhs = self.tex(e);
+            math(&mut self.out, &format!("z_{{{k}}}"), &rhs);
+        }
+    }
+
+    fn kinematics(&mut self) {
+        let _ = writeln!(
+            self.out,
+            "## Kinematics\n\nBody-frame components: $\\omega$ is the angular velocity, $v$ the \
+             velocity of the mass centre, $\\omega_{{r,\\cdot}}$ and $v_{{r,\\cdot}}$ their partials \
+             with respect to speed $r$ (only non-zero ones are listed), written with the \
+             intermediate variables above.\n"
+        );
+        let rows = kinematics_rows(self.eq, &mut self.z.pool);
+        let mut current = usize::MAX;
+        for row in rows {
+            if row.body != current {
+                current = row.body;
+                let body = &self.eq.model.bodies[row.body].name;
+                let _ = writeln!(self.out, "### Body `{body}`\n");
+            }
+            let e = self.z.rewrite(row.expr);
+            let rhs = self.tex(e);
+            math(&mut self.out, &row.label, &rhs);
+        }
+    }
+
+    fn model_data(&mut self) {
+        let mut s = String::from(
+            "## Parameters\n\n| name | value (SI) | given as | description |\n|---|---|---|---|\n",
+        );
+        for p in &self.eq.model.params {
+            let given = match (&p.expr, &p.unit) {
+                (Some(_), _) => "derived".to_string(),
+                (None, Some(u)) => u.clone(),
+                (None, None) => String::new(),
+            };
+            let doc = p.doc.as_deref().unwrap_or("");
+            let _ = writeln!(s, "| `{}` | {} | {given} | {doc} |", p.name, p.value);
+        }
+        if !self.eq.model.inputs.is_empty() {
+            s.push_str("\n## Inputs\n\n| name | default (SI) | description |\n|---|---|---|\n");
+            for p in &self.eq.model.inputs {
+                let doc = p.doc.as_deref().unwrap_or("");
+                let _ = writeln!(s, "| `{}` | {} | {doc} |", p.name, p.value);
+            }
+        }
+        s.push_str("\n## Bodies\n\n| body | parent | joint |\n|---|---|---|\n");
+        let m = &self.eq.model;
+        for b in &m.bodies {
+            let parent = m.frame_name(b.parent);
+            let _ = writeln!(
+                s,
+                "| `{}` | `{parent}` | {} |",
+                b.name,
+                joint_text(m, &b.joint)
+            );
+        }
+        self.out.push_str(&s);
+    }
+}
+
 fn joint_text(m: &Model, j: &Joint) -> String {
     let c = |k: usize| m.coords[k].name.as_str();
+    let axis = |a: &[f64; 3]| format!("({}, {}, {})", a[0], a[1], a[2]);
     match j {
-        Joint::Revolute { axis, coord } => format!(
-            "revolute about ({}, {}, {}), `{}`",
-            axis[0],
-            axis[1],
-            axis[2],
-            c(*coord)
-        ),
-        Joint::Prismatic { axis, coord } => format!(
-            "prismatic along ({}, {}, {}), `{}`",
-            axis[0],
-            axis[1],
-            axis[2],
-            c(*coord)
-        ),
+        Joint::Revolute { axis: a, coord } => {
+            format!("revolute about {}, `{}`", axis(a), c(*coord))
+        }
+        Joint::Prismatic { axis: a, coord } => {
+            format!("prismatic along {}, `{}`", axis(a), c(*coord))
+        }
         Joint::Free { coords } => format!("free, `{}`", coords.map(c).join("`, `")),
         Joint::Fixed => "fixed".into(),
     }
 }
 
-/// Emits the Markdown equations document of `eq`. `source_file` is named in the header.
-pub fn emit_markdown(eq: &Equations, source_file: &str) -> String {
-    let m = &eq.model;
-    let mut pool: Pool = eq.pool.clone();
-    let name = |s| tex_sym(m, s);
-    let mut out = String::new();
-    let title = m.title.as_deref().unwrap_or("");
-    let _ = writeln!(out, "# Equations of motion: `{}`\n", m.name);
-    if !title.is_empty() {
-        let _ = writeln!(out, "{title}\n");
-    }
-    let _ = writeln!(
-        out,
-        "Derived by kanesim with Kane's method from `{source_file}`. Every quantity is in SI units.\n"
-    );
-
-    let _ = writeln!(
-        out,
-        "## Parameters\n\n| name | value (SI) | given as | description |\n|---|---|---|---|"
-    );
-    for p in &m.params {
-        let given = match (&p.expr, &p.unit) {
-            (Some(_), _) => "derived".to_string(),
-            (None, Some(u)) => u.clone(),
-            (None, None) => String::new(),
-        };
-        let _ = writeln!(
-            out,
-            "| `{}` | {} | {} | {} |",
-            p.name,
-            p.value,
-            given,
-            p.doc.as_deref().unwrap_or("")
-        );
-    }
-    if !m.inputs.is_empty() {
-        let _ = writeln!(
-            out,
-            "\n## Inputs\n\n| name | default (SI) | description |\n|---|---|---|"
-        );
-        for p in &m.inputs {
-            let _ = writeln!(
-                out,
-                "| `{}` | {} | {} |",
-                p.name,
-                p.value,
-                p.doc.as_deref().unwrap_or("")
-            );
-        }
-    }
-
-    let _ = writeln!(
-        out,
-        "\n## Bodies\n\n| body | parent | joint |\n|---|---|---|"
-    );
-    for b in &m.bodies {
-        let _ = writeln!(
-            out,
-            "| `{}` | `{}` | {} |",
-            b.name,
-            m.frame_name(b.parent),
-            joint_text(m, &b.joint)
-        );
-    }
-
-    let _ = writeln!(
-        out,
-        "\n## Coordinates and speeds\n\n| coordinate | kind | speed |\n|---|---|---|"
-    );
-    for c in &m.coords {
-        let (kind, speed) = match &c.kind {
-            CoordKind::Free { speed } => ("free", format!("`{}`", m.speeds[*speed].name)),
-            CoordKind::Driven(_) => ("driven", "—".into()),
-            CoordKind::Dependent(_) => ("dependent (constraint)", "—".into()),
-        };
-        let _ = writeln!(out, "| `{}` | {} | {} |", c.name, kind, speed);
-    }
-    if !eq.coord_values.is_empty() {
-        let _ = writeln!(out, "\n### Driven and dependent coordinates\n");
-        for &(j, e) in &eq.coord_values {
-            math(
-                &mut out,
-                &tex_name(&m.coords[j].name),
-                &latex(&pool, e, &name),
-            );
-        }
-    }
-
-    let _ = writeln!(out, "\n## Kinematical equations\n");
-    let ops = op_count(&pool, &eq.qdot);
-    let _ = writeln!(out, "Operation count: {ops}.\n");
-    for (i, s) in m.speeds.iter().enumerate() {
-        let lhs = format!("\\dot{{{}}}", tex_name(&m.coords[s.coord].name));
-        math(&mut out, &lhs, &latex(&pool, eq.qdot[i], &name));
-    }
-
-    // Kinematics, mass matrix and forcing with one set of shared intermediates.
-    let n = m.speeds.len();
-    let kin = kinematics_roots(eq, &mut pool);
-    let mut roots: Vec<Id> = kin.iter().map(|r| r.expr).collect();
-    let n_kin = roots.len();
-    for r in 0..n {
-        roots.extend_from_slice(&eq.mass[r][r..]);
-    }
-    roots.extend_from_slice(&eq.forcing);
-    let tree_ops = op_count(&pool, &roots[n_kin..]);
-    let c = cse(&mut pool, &roots, 1);
-    let _ = writeln!(out, "## Intermediate variables\n");
-    let _ = writeln!(
-        out,
-        "Kinematics, mass matrix and forcing together: {} intermediate variables; operation count of the mass matrix and forcing over the shared expression graph: {tree_ops}.\n",
-        c.defs.len()
-    );
-    for &(v, e) in &c.defs {
-        math(&mut out, &format!("z_{{{v}}}"), &latex(&pool, e, &name));
-    }
-    let _ = writeln!(
-        out,
-        "## Kinematics\n\nBody-frame components: $\\omega$ is the angular velocity, $v$ the velocity of the mass centre, \
-         $\\omega_r$ and $v_r$ their partials with respect to speed $r$ (only non-zero ones are listed).\n"
-    );
-    let mut current = usize::MAX;
-    for (row, &e) in kin.iter().zip(&c.roots[..n_kin]) {
-        if row.body != current {
-            current = row.body;
-            let _ = writeln!(out, "### Body `{}`\n", m.bodies[row.body].name);
-        }
-        math(&mut out, &row.label, &latex(&pool, e, &name));
-    }
-    let mut k = n_kin;
-    let _ = writeln!(
-        out,
-        "## Mass matrix\n\n$M \\dot u = f$, $M$ symmetric; entries on and above the diagonal.\n"
-    );
-    for r in 0..n {
-        for s in r..n {
-            let lhs = format!("M_{{{},{}}}", r + 1, s + 1);
-            math(&mut out, &lhs, &latex(&pool, c.roots[k], &name));
-            k += 1;
-        }
-    }
-    let _ = writeln!(out, "## Forcing\n");
-    for r in 0..n {
-        let lhs = format!("f_{{{}}}", r + 1);
-        math(&mut out, &lhs, &latex(&pool, c.roots[k], &name));
-        k += 1;
-    }
-
-    if !m.outputs.is_empty() {
-        let _ = writeln!(out, "## Outputs\n");
-        let ops = op_count(&pool, &eq.outputs);
-        let _ = writeln!(out, "Operation count: {ops}.\n");
-        let oc = cse(&mut pool, &eq.outputs, c.defs.len() as u32 + 1);
-        for &(v, e) in &oc.defs {
-            math(&mut out, &format!("z_{{{v}}}"), &latex(&pool, e, &name));
-        }
-        for (o, &e) in m.outputs.iter().zip(&oc.roots) {
-            math(
-                &mut out,
-                &format!("\\mathrm{{{}}}", o.name.replace('_', "\\_")),
-                &latex(&pool, e, &name),
-            );
-        }
-    }
-    out
+/// Emits the Markdown equations document of `eq`, whose intermediates are `z`;
+/// `source_file` is named in the header.
+pub fn emit_markdown(eq: &Equations, z: &Intermediates, source_file: &str) -> String {
+    let mut doc = Doc {
+        eq,
+        z: z.clone(),
+        out: String::new(),
+    };
+    doc.header(source_file);
+    doc.coordinates();
+    doc.kinematical_equations();
+    doc.mass_and_forcing();
+    doc.outputs();
+    doc.intermediates();
+    doc.kinematics();
+    doc.model_data();
+    doc.out
 }
 
 /// One kinematic quantity listed in the document.
@@ -210,7 +292,7 @@ struct KinRow {
 }
 
 /// Angular velocity, mass-centre velocity and their non-zero partials, per body.
-fn kinematics_roots(eq: &Equations, pool: &mut Pool) -> Vec<KinRow> {
+fn kinematics_rows(eq: &Equations, pool: &mut crate::sym::Pool) -> Vec<KinRow> {
     let m = &eq.model;
     let axes = ["x", "y", "z"];
     let mut rows = Vec::new();
@@ -224,7 +306,7 @@ fn kinematics_roots(eq: &Equations, pool: &mut Pool) -> Vec<KinRow> {
                 which: modeldsl::PointKind::Cm,
             },
         );
-        let mut push = |label: String, expr: Id, pool: &Pool| {
+        let mut push = |label: String, expr: Id, pool: &crate::sym::Pool| {
             if !pool.is_zero(expr) {
                 rows.push(KinRow {
                     body: b,

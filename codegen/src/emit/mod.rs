@@ -1,14 +1,24 @@
-//! Emitters: derived equations → Rust source, Markdown documents, linear models.
+//! Every printer and emitter: derived equations → the generated Rust module, the Markdown
+//! equations document, the registry; symbolic Jacobians → the linear model's M-file and
+//! Markdown document.
+//!
+//! - [`expr`]: expression printers (text, LaTeX, Rust tokens) over one printing engine;
+//! - [`names`]: the one naming module — every model symbol's Rust, LaTeX and MATLAB name;
+//! - [`rust`], [`markdown`], [`registry`]: the documents of a model;
+//! - [`linear_model`]: the documents of its linear model.
 
-mod markdown;
-mod names;
-mod registry;
-mod rust;
-mod solve;
-mod tex;
+pub mod expr;
+pub mod intermediates;
+pub mod linear_model;
+pub mod markdown;
+pub mod names;
+pub mod registry;
+pub mod rust;
 
+pub use expr::{latex, rust_tokens, text};
+pub use intermediates::Intermediates;
+pub use linear_model::{Defaults, emit_linear_markdown, emit_matlab};
 pub use markdown::emit_markdown;
-pub use names::{Names, intermediate};
+pub use names::{Names, intermediate, tex_name, tex_sym};
 pub use registry::{RegistryEntry, emit_registry};
 pub use rust::{RustOptions, emit_rust, source_hash};
-pub use tex::{tex_name, tex_sym};

@@ -1,13 +1,34 @@
-//! Rust identifiers for the names that come from a model file.
+//! Every printed name of a model's symbols, for every document: Rust identifiers for the
+//! generated module, LaTeX for the Markdown documents, MATLAB identifiers for the M-file.
 //!
-//! A model's names are validated by the language's lexer, but the emitter does not rely
+//! The conventions are shared: intermediate variable `k` of a model's
+//! [`Intermediates`](super::Intermediates) is `z<k>` in Rust and MATLAB and `z_{k}` in
+//! LaTeX; the derivative of speed `u` is `u_dot` (Rust, MATLAB) and `\dot{u}` (LaTeX).
+//!
+//! A model's names are validated by the language's lexer, but the emitters do not rely
 //! on that: every name is checked again here, keywords and names that would collide with
-//! the generated code's own locals get a trailing underscore, and the result is parsed as
-//! a Rust identifier. Nothing a model file says can inject code into the build.
+//! a document's own variables get a trailing underscore, and a Rust name is parsed as a
+//! Rust identifier. Nothing a model file says can inject code into the build.
 
 use std::collections::HashSet;
 
-use proc_macro2::{Ident, Span};
+use modeldsl::Model;
+use proc_macro2::{Ident, Span, TokenStream};
+use quote::{ToTokens, quote};
+
+use crate::sym::Sym;
+
+/// The name of intermediate variable `k` in Rust and MATLAB.
+pub fn intermediate_name(k: u32) -> String {
+    format!("z{k}")
+}
+
+/// The name of the derivative of the speed named `speed` in Rust and MATLAB.
+pub fn speed_dot_name(speed: &str) -> String {
+    format!("{speed}_dot")
+}
+
+// ---- Rust ----
 
 /// Names the generated function bodies use for themselves.
 const RESERVED: &[&str] = &["t", "x", "p", "inputs", "dx", "udot"];
@@ -65,9 +86,273 @@ impl Names {
     }
 }
 
-/// The identifier of intermediate variable `k`.
+/// The Rust identifier of intermediate variable `k`.
 pub fn intermediate(k: u32) -> Ident {
-    Ident::new(&format!("z{k}"), Span::call_site())
+    Ident::new(&intermediate_name(k), Span::call_site())
+}
+
+/// Rust identifiers for every symbol of a model, allocated once per emitted module.
+#[derive(Debug)]
+pub struct RustNames {
+    params: Vec<Ident>,
+    inputs: Vec<Ident>,
+    coords: Vec<Ident>,
+    speeds: Vec<Ident>,
+    speed_dots: Vec<Ident>,
+    /// The allocator, for the module's further locals (e.g. the forcing entries).
+    pub alloc: Names,
+}
+
+impl RustNames {
+    /// Allocates the identifiers of `m`'s symbols.
+    pub fn new(m: &Model) -> Result<RustNames, String> {
+        let mut n = Names::new();
+        let mut all = |names: Vec<String>| -> Result<Vec<Ident>, String> {
+            names.iter().map(|x| n.ident(x)).collect()
+        };
+        let params = all(m.params.iter().map(|x| x.name.clone()).collect())?;
+        let inputs = all(m.inputs.iter().map(|x| x.name.clone()).collect())?;
+        let coords = all(m.coords.iter().map(|x| x.name.clone()).collect())?;
+        let speeds = all(m.speeds.iter().map(|x| x.name.clone()).collect())?;
+        let speed_dots = all(m.speeds.iter().map(|x| speed_dot_name(&x.name)).collect())?;
+        Ok(RustNames {
+            params,
+            inputs,
+            coords,
+            speeds,
+            speed_dots,
+            alloc: n,
+        })
+    }
+
+    /// The identifier of parameter `i`.
+    pub fn param(&self, i: usize) -> &Ident {
+        &self.params[i]
+    }
+
+    /// The identifier of input `i`.
+    pub fn input(&self, i: usize) -> &Ident {
+        &self.inputs[i]
+    }
+
+    /// The identifier of coordinate `j`.
+    pub fn coord(&self, j: usize) -> &Ident {
+        &self.coords[j]
+    }
+
+    /// The identifier of speed `i`.
+    pub fn speed(&self, i: usize) -> &Ident {
+        &self.speeds[i]
+    }
+
+    /// The identifier of the derivative of speed `i`.
+    pub fn speed_dot(&self, i: usize) -> &Ident {
+        &self.speed_dots[i]
+    }
+
+    /// The tokens of a symbol in an emitted expression.
+    pub fn sym(&self, s: Sym) -> TokenStream {
+        match s {
+            Sym::Time => quote!(t),
+            Sym::Param(i) => self.params[i as usize].to_token_stream(),
+            Sym::Input(i) => self.inputs[i as usize].to_token_stream(),
+            Sym::Coord(i) => self.coords[i as usize].to_token_stream(),
+            Sym::Speed(i) => self.speeds[i as usize].to_token_stream(),
+            Sym::SpeedDot(i) => self.speed_dots[i as usize].to_token_stream(),
+            Sym::Var(k) => intermediate(k).to_token_stream(),
+        }
+    }
+}
+
+// ---- LaTeX ----
+
+/// LaTeX for a name: `u_x` becomes `u_{x}`, Greek names (also in subscripts) become
+/// letters, longer names go in `\mathrm`.
+pub fn tex_name(name: &str) -> String {
+    let (head, sub) = match name.split_once('_') {
+        Some((h, s)) if !h.is_empty() && !s.is_empty() => (h, Some(s)),
+        _ => (name, None),
+    };
+    let head = greek(head).unwrap_or_else(|| {
+        if head.chars().count() == 1 {
+            head.to_string()
+        } else {
+            format!("\\mathrm{{{head}}}")
+        }
+    });
+    match sub {
+        Some(s) => {
+            let sub: Vec<String> = s
+                .split('_')
+                .map(|p| greek(p).unwrap_or_else(|| p.to_string()))
+                .collect();
+            format!("{head}_{{{}}}", sub.join(","))
+        }
+        None => head,
+    }
+}
+
+fn greek(s: &str) -> Option<String> {
+    const G: &[&str] = &[
+        "alpha", "beta", "gamma", "delta", "epsilon", "zeta", "eta", "theta", "iota", "kappa",
+        "lambda", "mu", "nu", "xi", "pi", "rho", "sigma", "tau", "phi", "chi", "psi", "omega",
+        "Gamma", "Delta", "Theta", "Lambda", "Xi", "Pi", "Sigma", "Phi", "Psi", "Omega",
+    ];
+    G.contains(&s).then(|| format!("\\{s}"))
+}
+
+/// The LaTeX name of a symbol of `m`; `Var(k)` prints as `z_{k}`. Every model name goes
+/// through [`tex_name`], so one name is written one way in every formula.
+pub fn tex_sym(m: &Model, s: Sym) -> String {
+    match s {
+        Sym::Time => "t".into(),
+        Sym::Param(i) => tex_name(&m.params[i as usize].name),
+        Sym::Input(i) => tex_name(&m.inputs[i as usize].name),
+        Sym::Coord(i) => tex_name(&m.coords[i as usize].name),
+        Sym::Speed(i) => tex_name(&m.speeds[i as usize].name),
+        Sym::SpeedDot(i) => format!("\\dot{{{}}}", tex_name(&m.speeds[i as usize].name)),
+        Sym::Var(k) => format!("z_{{{k}}}"),
+    }
+}
+
+// ---- MATLAB ----
+
+/// MATLAB keywords and the names the M-file uses for itself.
+const MATLAB_RESERVED: &[&str] = &[
+    "break",
+    "case",
+    "catch",
+    "classdef",
+    "continue",
+    "else",
+    "elseif",
+    "end",
+    "for",
+    "function",
+    "global",
+    "if",
+    "otherwise",
+    "parfor",
+    "persistent",
+    "return",
+    "spmd",
+    "switch",
+    "try",
+    "while",
+    "A",
+    "B",
+    "C",
+    "D",
+    "M",
+    "f",
+    "x",
+    "t",
+    "w",
+    "p",
+    "n",
+    "ud",
+    "Qx",
+    "Qw",
+    "Rx",
+    "Rw",
+    "Yx",
+    "Yw",
+    "Yud",
+    "pdef",
+    "ln",
+    "nargin",
+    "isfield",
+    "zeros",
+    "sin",
+    "cos",
+    "tan",
+    "asin",
+    "acos",
+    "atan",
+    "atan2",
+    "sqrt",
+    "exp",
+    "log",
+    "abs",
+];
+
+/// MATLAB identifiers for every symbol of a model, unique, never a keyword or one of the
+/// M-file's own variables (a clash gets a trailing `_`), and never an intermediate `z<k>`.
+#[derive(Clone, Debug)]
+pub struct MatlabNames {
+    params: Vec<String>,
+    inputs: Vec<String>,
+    coords: Vec<String>,
+    speeds: Vec<String>,
+}
+
+impl MatlabNames {
+    /// Allocates the names of `m`'s symbols.
+    pub fn new(m: &Model) -> Result<MatlabNames, String> {
+        let mut taken: HashSet<String> = HashSet::new();
+        let mut alloc = |name: &str| -> Result<String, String> {
+            let ok = name.chars().next().is_some_and(|c| c.is_ascii_alphabetic())
+                && name.chars().all(|c| c == '_' || c.is_ascii_alphanumeric());
+            if !ok {
+                return Err(format!("`{name}` is not a valid MATLAB identifier"));
+            }
+            let is_var = name
+                .strip_prefix('z')
+                .is_some_and(|d| !d.is_empty() && d.bytes().all(|b| b.is_ascii_digit()));
+            let mut s = name.to_string();
+            if is_var {
+                s.push('_');
+            }
+            while MATLAB_RESERVED.contains(&s.as_str()) || taken.contains(&s) {
+                s.push('_');
+            }
+            taken.insert(s.clone());
+            Ok(s)
+        };
+        let params = m
+            .params
+            .iter()
+            .map(|p| alloc(&p.name))
+            .collect::<Result<_, _>>()?;
+        let inputs = m
+            .inputs
+            .iter()
+            .map(|p| alloc(&p.name))
+            .collect::<Result<_, _>>()?;
+        let coords = m
+            .coords
+            .iter()
+            .map(|c| alloc(&c.name))
+            .collect::<Result<_, _>>()?;
+        let speeds = m
+            .speeds
+            .iter()
+            .map(|s| alloc(&s.name))
+            .collect::<Result<Vec<_>, _>>()?;
+        let speed_dots_clash = speeds.iter().any(|s| taken.contains(&format!("{s}_dot")));
+        if speed_dots_clash {
+            return Err("a model name ends in `_dot` and clashes with a speed derivative".into());
+        }
+        Ok(MatlabNames {
+            params,
+            inputs,
+            coords,
+            speeds,
+        })
+    }
+
+    /// The identifier of a symbol; `Var(k)` is `z<k>`, `SpeedDot(i)` is `<speed>_dot`.
+    pub fn sym(&self, s: Sym) -> String {
+        match s {
+            Sym::Time => "t".into(),
+            Sym::Param(i) => self.params[i as usize].clone(),
+            Sym::Input(i) => self.inputs[i as usize].clone(),
+            Sym::Coord(i) => self.coords[i as usize].clone(),
+            Sym::Speed(i) => self.speeds[i as usize].clone(),
+            Sym::SpeedDot(i) => speed_dot_name(&self.speeds[i as usize]),
+            Sym::Var(k) => intermediate_name(k),
+        }
+    }
 }
 
 #[cfg(test)]
@@ -92,5 +377,14 @@ mod tests {
         assert!(n.ident("a; std::process::exit(1)").is_err());
         assert!(n.ident("").is_err());
         assert!(n.ident("9lives").is_err());
+    }
+
+    #[test]
+    fn tex_names() {
+        assert_eq!(tex_name("theta"), "\\theta");
+        assert_eq!(tex_name("u_x"), "u_{x}");
+        assert_eq!(tex_name("Omega_t"), "\\Omega_{t}");
+        assert_eq!(tex_name("k_lag"), "k_{lag}");
+        assert_eq!(tex_name("Mb2"), "\\mathrm{Mb2}");
     }
 }

@@ -11,19 +11,9 @@ pub struct Cse {
     pub defs: Vec<(u32, Id)>,
     /// The roots rewritten in terms of the `Var`s.
     pub roots: Vec<Id>,
-}
-
-impl Cse {
-    /// Operation count of evaluating the definitions and then the roots.
-    pub fn op_count(&self, pool: &Pool) -> super::OpCount {
-        let all: Vec<Id> = self
-            .defs
-            .iter()
-            .map(|d| d.1)
-            .chain(self.roots.iter().copied())
-            .collect();
-        super::op_count(pool, &all)
-    }
+    /// The node each definition names, as it was before the rewriting (parallel to
+    /// `defs`), so that further expressions can be written with the same names.
+    pub named: Vec<Id>,
 }
 
 /// True for `c * x` with a number `c` (a "cheap" multiple, never named on its own).
@@ -56,6 +46,7 @@ pub fn cse(pool: &mut Pool, roots: &[Id], first_var: u32) -> Cse {
     };
     let mut new: FxMap<Id, Id> = FxMap::default();
     let mut defs = Vec::new();
+    let mut originals = Vec::new();
     let mut next = first_var;
     for &n in &order {
         let node = pool.node(n).clone();
@@ -67,6 +58,7 @@ pub fn cse(pool: &mut Pool, roots: &[Id], first_var: u32) -> Cse {
         };
         if named(pool, n) {
             defs.push((next, e));
+            originals.push(n);
             let v = pool.sym(Sym::Var(next));
             next += 1;
             new.insert(n, v);
@@ -77,14 +69,15 @@ pub fn cse(pool: &mut Pool, roots: &[Id], first_var: u32) -> Cse {
     Cse {
         defs,
         roots: roots.iter().map(|r| new[r]).collect(),
+        named: originals,
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::super::testutil::{T, close, env, point};
-    use super::super::{op_count, op_count_tree};
     use super::*;
+    use crate::tape::{op_count, op_count_tree};
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
 
@@ -190,9 +183,9 @@ mod tests {
             let mut out: Vec<String> = c
                 .defs
                 .iter()
-                .map(|&(v, e)| format!("v{v} = {}", super::super::text(&p, e, &name)))
+                .map(|&(v, e)| format!("v{v} = {}", crate::emit::text(&p, e, &name)))
                 .collect();
-            out.extend(c.roots.iter().map(|&r| super::super::text(&p, r, &name)));
+            out.extend(c.roots.iter().map(|&r| crate::emit::text(&p, r, &name)));
             out
         };
         let (a, b) = (build(), build());

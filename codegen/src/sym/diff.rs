@@ -298,9 +298,9 @@ mod tests {
         // the other whole-DAG passes are iterative too
         let c = super::super::cse(&mut p, &[e, d], 0);
         assert!(c.defs.len() >= 5000);
-        let t = super::super::text(&p, e, &|s| format!("{s:?}"));
+        let t = crate::emit::text(&p, e, &|s| format!("{s:?}"));
         assert_eq!(t.matches("sin(").count(), 5000);
-        let tape = super::super::Tape::compile(&p, &[e, d], &|s| match s {
+        let tape = crate::tape::Tape::compile(&p, &[e, d], &|s| match s {
             Sym::Coord(i) => Some(i as usize),
             _ => None,
         })

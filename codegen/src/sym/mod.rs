@@ -1,6 +1,7 @@
-//! kanesim's symbolic engine: a hash-consed pool of canonical expressions with exact
-//! rational arithmetic, differentiation, substitution, evaluation, common-subexpression
-//! elimination, an allocation-free evaluation tape and printers (text, LaTeX, Rust).
+//! kanesim's symbolic engine, the algebra only: a hash-consed pool of canonical
+//! expressions with exact rational arithmetic, differentiation, substitution, expansion,
+//! reference evaluation and common-subexpression elimination. Printing lives in
+//! [`crate::emit`], run-time evaluation in [`crate::tape`].
 //!
 //! Every constructor on [`Pool`] returns the canonical simplified node, so structurally
 //! equal expressions share one [`Id`]. Each simplification rule lives in one place, with
@@ -22,7 +23,7 @@
 //! evaluation, CSE, tape compilation, printing) is iterative, so depth is unbounded.
 //!
 //! ```
-//! use codegen::sym::{Pool, Sym, Tape, text};
+//! use codegen::sym::{Pool, Sym};
 //! let mut p = Pool::new();
 //! let q = p.sym(Sym::Coord(0));
 //! let (s, c) = (p.sin(q), p.cos(q));
@@ -31,48 +32,31 @@
 //! let one = p.add(s2, c2);
 //! assert_eq!(p.as_f64(one), Some(1.0));
 //! let d = p.diff(s2, Sym::Coord(0)); // 2 sin(q) cos(q)
-//! let tape = Tape::compile(&p, &[d], &|s| (s == Sym::Coord(0)).then_some(0)).unwrap();
-//! let (mut scratch, mut out) = (vec![0.0; tape.scratch_len()], [0.0]);
-//! tape.eval(&[0.3], &mut scratch, &mut out);
-//! assert!((out[0] - (0.6f64).sin()).abs() < 1e-15);
-//! assert_eq!(text(&p, q, &|_| "q".into()), "q");
+//! let x = p.eval(d, &|_| 0.3);
+//! assert!((x - (0.6f64).sin()).abs() < 1e-15);
 //! ```
 
-mod count;
 mod cse;
 mod diff;
 mod eval;
-mod exec;
 mod expand;
 mod func;
 mod hash;
-mod latex;
 mod num;
 mod pool;
-mod print;
 mod product;
-mod regalloc;
-mod rust;
-mod schedule;
 mod subs;
 mod sum;
-mod tape;
-mod text;
 pub mod walk;
 
 #[cfg(test)]
 mod canon_tests;
 #[cfg(test)]
-mod perf_tests;
-#[cfg(test)]
-mod testutil;
+pub(crate) mod testutil;
 
-pub use count::{OpCount, op_count, op_count_tree};
 pub use cse::{Cse, cse};
-pub use latex::latex;
+pub(crate) use eval::pow_f64;
+pub(crate) use hash::{FxMap, FxSet};
 pub use modeldsl::Func;
 pub use num::Num;
 pub use pool::{Id, Kids, Node, Pool, Sym};
-pub use rust::rust_tokens;
-pub use tape::{Tape, TapeError};
-pub use text::text;

@@ -79,18 +79,18 @@ pub fn run(args: &LinearizeArgs) -> Result<(), String> {
         LinearFormat::Matlab => {
             let l = linearizer_for(model.ir())?;
             let v = model.values();
-            let defaults = codegen::linear::Defaults {
+            let defaults = codegen::emit::Defaults {
                 params: &v.params,
                 inputs: &v.inputs,
                 state: &v.initial,
                 time: args.time,
             };
-            codegen::linear::emit_matlab(l.jacobians(), &defaults, &source)
+            codegen::emit::emit_matlab(l.jacobians(), &defaults, &source)
                 .map_err(|e| format!("error: {e}"))?
         }
         LinearFormat::Markdown => {
             let l = linearizer_for(model.ir())?;
-            codegen::linear::emit_markdown(l.jacobians(), &source)
+            codegen::emit::emit_linear_markdown(l.jacobians(), &source)
         }
     };
     write_output(args.out.as_deref(), &text)

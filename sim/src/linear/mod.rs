@@ -1,6 +1,6 @@
 //! Linear models and what is done with them: the state-space matrices of a model about an
 //! operating point ([`linearize`], from the symbolic Jacobians of
-//! [`codegen::linear`] evaluated by tapes), its modes ([`modes`]), Campbell diagrams
+//! [`codegen::jacobian`] evaluated by tapes), its modes ([`modes`]), Campbell diagrams
 //! ([`campbell`]) and the Floquet stability of time-periodic models ([`floquet`]).
 
 mod campbell;
@@ -14,8 +14,8 @@ mod tests;
 
 use std::sync::{Arc, Mutex};
 
-use codegen::linear::Jacobians;
-use codegen::sym::Tape;
+use codegen::jacobian::Jacobians;
+use codegen::tape::Tape;
 use codegen::{Layout, Sym};
 use nalgebra::DMatrix;
 
@@ -68,7 +68,7 @@ impl Linearizer {
     /// Derives the equations and the symbolic Jacobians of `ir` and compiles their tapes.
     pub fn new(ir: &modeldsl::Model) -> Result<Linearizer, String> {
         let eq = codegen::derive(ir).map_err(|e| format!("error: {e}"))?;
-        let jac = codegen::linear::jacobians(&eq).map_err(|e| format!("error: {e}"))?;
+        let jac = codegen::jacobian::jacobians(&eq).map_err(|e| format!("error: {e}"))?;
         Linearizer::from_jacobians(jac)
     }
 

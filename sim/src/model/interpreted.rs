@@ -1,7 +1,7 @@
 //! The interpreted engine: equations derived at run time and evaluated from tapes.
 
-use codegen::solve_plan::SolvePlan;
-use codegen::{Equations, Program, Workspace};
+use codegen::Equations;
+use codegen::tape::{Program, SolvePlan, Workspace};
 
 use super::{EngineKind, EvalError, Model, Values, solve_planned};
 

@@ -8,13 +8,12 @@
 mod generated;
 mod interpreted;
 mod load;
-mod solve;
 mod values;
 
+pub use codegen::tape::{solve_planned, solve_spd};
 pub use generated::GeneratedModel;
 pub use interpreted::InterpretedModel;
 pub use load::{EngineChoice, LoadError, load, load_source};
-pub use solve::{solve_planned, solve_spd};
 pub use values::Values;
 
 /// Which engine evaluates a model.

@@ -61,7 +61,7 @@ pub struct SolveStep {
 
 /// How much arithmetic a plan does (each count is of floating-point operations).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct OpCount {
+pub struct PlanOpCount {
     /// Products subtracted in the factorisation (`U_ak L_bk` and `U_ak L_ak` terms).
     pub factor_terms: usize,
     /// Entries of `L` below the diagonal (one multiplication by `1 / d` each).
@@ -74,7 +74,7 @@ pub struct OpCount {
     pub backward_terms: usize,
 }
 
-impl OpCount {
+impl PlanOpCount {
     /// The total number of floating-point operations: each subtracted product counts
     /// two, each multiplication by a reciprocal one, each pivot two (its reciprocal and
     /// the diagonal solve's multiplication).
@@ -247,8 +247,8 @@ impl SolvePlan {
     }
 
     /// How much arithmetic the plan does.
-    pub fn op_count(&self) -> OpCount {
-        let mut c = OpCount {
+    pub fn op_count(&self) -> PlanOpCount {
+        let mut c = PlanOpCount {
             factor_terms: 0,
             factor_entries: 0,
             pivots: 0,
@@ -335,4 +335,5 @@ fn symbolic(adj: &[Vec<bool>], order: &[usize]) -> (Vec<Vec<bool>>, usize) {
 }
 
 #[cfg(test)]
+#[path = "plan_tests.rs"]
 mod tests;

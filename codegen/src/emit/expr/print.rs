@@ -2,10 +2,8 @@
 //! bottom-up (no recursion) and asks a [`Style`] to format each construct, tracking
 //! precedence so styles know when to parenthesise.
 
-use super::hash::FxMap;
-use super::num::Num;
-use super::pool::{Id, Node, Pool, Sym};
-use super::walk::postorder;
+use crate::sym::walk::postorder;
+use crate::sym::{FxMap, Id, Node, Num, Pool, Sym};
 use modeldsl::Func;
 use std::ops::Neg as _;
 

@@ -1,6 +1,6 @@
 //! Symbolic linearisation: the Jacobians that make up a linear state-space model
 //! `δx' = A δx + B δw`, `δy = C δx + D δw` of a model's equations about any operating
-//! point, and the documents that print them ([`emit_matlab`], [`emit_markdown`]).
+//! point. The documents that print them are in [`crate::emit::linear_model`].
 //!
 //! # Method
 //!
@@ -29,19 +29,12 @@
 //! evaluates the Jacobian expressions, and solves with `M` once more. Outputs that use
 //! accelerations thus get their dependence on the state through `∂u'/∂x`.
 
-mod markdown;
-mod matlab;
-mod names;
-
 use std::collections::HashMap;
 
 use modeldsl::Model;
 
 use crate::kane::Equations;
 use crate::sym::{Id, Pool, Sym};
-
-pub use markdown::emit_markdown;
-pub use matlab::{Defaults, emit_matlab};
 
 /// The symbolic Jacobians of a model's equations (see the [module docs](self)).
 ///

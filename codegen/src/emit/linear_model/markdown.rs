@@ -3,10 +3,11 @@
 
 use std::fmt::Write;
 
-use crate::sym::{Id, Pool, Sym, cse, latex, op_count};
-
-use super::Jacobians;
-use super::names::{tex_name, tex_sym};
+use crate::emit::expr::latex;
+use crate::emit::names::{tex_name, tex_sym};
+use crate::jacobian::Jacobians;
+use crate::sym::{Id, Pool, Sym, cse};
+use crate::tape::op_count;
 
 /// Longest entry (characters of LaTeX) a block may have to be printed as one matrix.
 const MATRIX_ENTRY_MAX: usize = 48;

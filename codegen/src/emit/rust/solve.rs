@@ -4,7 +4,7 @@
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::quote;
 
-use crate::solve_plan::{FactorOp, SolvePlan};
+use crate::tape::{FactorOp, SolvePlan};
 
 fn ident(prefix: &str, a: usize) -> Ident {
     Ident::new(&format!("{prefix}_{a}"), Span::call_site())

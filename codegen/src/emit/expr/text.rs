@@ -1,8 +1,7 @@
 //! Plain infix printing, for messages and tests: `2*x^2 - sin(y)/3`.
 
-use super::num::Num;
-use super::pool::{Id, Pool, Sym};
 use super::print::{Exp, Item, Prec, Style, print};
+use crate::sym::{Id, Num, Pool, Sym};
 use modeldsl::Func;
 
 struct Text<'a> {
@@ -198,7 +197,7 @@ mod tests {
             if self.peek() == b'^' {
                 self.i += 1;
                 let e = self.unary();
-                return crate::sym::eval::pow_f64(b, e);
+                return crate::sym::pow_f64(b, e);
             }
             b
         }
@@ -249,7 +248,7 @@ mod tests {
 
     #[test]
     fn text_reads_back_to_the_same_value() {
-        use super::super::testutil::{SYMS, T, close, env, point};
+        use crate::sym::testutil::{SYMS, T, close, env, point};
         use rand::SeedableRng;
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(8);
         let mut p = Pool::new();

@@ -1,9 +1,8 @@
 //! LaTeX printing (GitHub-renderable): `\sin`, `\cos`, `\frac` for short divisions,
 //! `^{}`, `\left( \right)`, and `\,` between factors.
 
-use super::num::Num;
-use super::pool::{Id, Pool, Sym};
 use super::print::{Exp, Item, Prec, Style, print};
+use crate::sym::{Id, Num, Pool, Sym};
 use modeldsl::Func;
 
 /// Divisions whose numerator and denominator print shorter than this use `\frac`.

@@ -1,8 +1,7 @@
 //! Operation counts of expressions, counted exactly as the evaluation tape executes them.
 
-use super::hash::FxMap;
-use super::pool::{Id, Pool};
 use super::tape::{Op, Span, Tape, needs};
+use crate::sym::{Cse, FxMap, Id, Pool};
 use std::fmt;
 
 /// Counts of arithmetic operations.
@@ -110,4 +109,17 @@ pub fn op_count_tree(pool: &Pool, roots: &[Id]) -> OpCount {
         }
     }
     total
+}
+
+impl Cse {
+    /// Operation count of evaluating the definitions and then the roots.
+    pub fn op_count(&self, pool: &Pool) -> OpCount {
+        let all: Vec<Id> = self
+            .defs
+            .iter()
+            .map(|d| d.1)
+            .chain(self.roots.iter().copied())
+            .collect();
+        op_count(pool, &all)
+    }
 }

@@ -1,9 +1,8 @@
 //! Rust token printing: valid f64 expressions (`x.sin()`, `x.powi(n)`, `y.atan2(x)`),
 //! numbers as f64 literals, parenthesised by precedence.
 
-use super::num::Num;
-use super::pool::{Id, Pool, Sym};
 use super::print::{Exp, Item, Prec, Style, print};
+use crate::sym::{Id, Num, Pool, Sym};
 use modeldsl::Func;
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::quote;
@@ -151,8 +150,8 @@ pub fn rust_tokens(pool: &Pool, e: Id, name: &dyn Fn(Sym) -> TokenStream) -> Tok
 
 #[cfg(test)]
 mod tests {
-    use super::super::testutil::{SYMS, T, close, env, point};
     use super::*;
+    use crate::sym::testutil::{SYMS, T, close, env, point};
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
     use syn::{BinOp, Expr, Lit, UnOp};

@@ -3,9 +3,7 @@
 //! symbols are read from a caller-supplied slot array.
 
 use super::exec::Code;
-use super::hash::FxMap;
-use super::num::Num;
-use super::pool::{Id, Node, Pool, Sym};
+use crate::sym::{FxMap, Id, Node, Num, Pool, Sym};
 use modeldsl::Func;
 use std::fmt;
 use std::ops::Neg as _;
@@ -119,7 +117,7 @@ fn mul_needs(pool: &Pool, n: Id, out: &mut Vec<Id>) {
 
 /// Reverse-free post-order over the needs graph.
 pub(crate) fn needs_postorder(pool: &Pool, roots: &[Id]) -> Vec<Id> {
-    let mut seen = super::hash::FxSet::default();
+    let mut seen = crate::sym::FxSet::default();
     let mut out = Vec::new();
     let mut stack: Vec<(Id, Vec<Id>, usize)> = Vec::new();
     for &r in roots {
@@ -396,8 +394,8 @@ impl Tape {
 
 #[cfg(test)]
 mod tests {
-    use super::super::testutil::{SYMS, T, env, point};
     use super::*;
+    use crate::sym::testutil::{SYMS, T, env, point};
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
 

@@ -2,9 +2,10 @@
 //! relative joint angles) and on a large random expression: correctness against hand
 //! derivations, and printed timings (not asserted).
 
-use super::pool::{Id, Pool, Sym};
-use super::testutil::{T, close};
-use super::{Tape, cse, op_count, op_count_tree, text};
+use super::{Tape, op_count, op_count_tree};
+use crate::emit::text;
+use crate::sym::testutil::{T, close};
+use crate::sym::{Id, Pool, Sym, cse};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use std::time::Instant;

@@ -1,7 +1,7 @@
 //! Solving `M y = b` for the symmetric positive definite mass matrix: dense
 //! ([`solve_spd`]) or by the sparse plan of the matrix's pattern ([`solve_planned`]).
 
-use codegen::solve_plan::{FactorOp, SolvePlan};
+use super::{FactorOp, SolvePlan};
 
 /// Solves `m y = b` in place by an LDLᵀ factorisation of the row-major `n × n` matrix `m`
 /// (overwritten by the factors); `b` becomes `y`. `Err(k)` if pivot `k` is not positive,

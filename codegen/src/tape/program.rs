@@ -5,7 +5,8 @@
 use crate::kane::Equations;
 use std::collections::HashMap;
 
-use crate::sym::{Id, Sym, Tape};
+use super::Tape;
+use crate::sym::{Id, Sym};
 
 /// Where each symbol lives in the slot vector a [`Program`] evaluates over.
 #[derive(Clone, Debug, PartialEq, Eq)]

@@ -11,11 +11,11 @@
 use std::collections::HashSet;
 use std::fmt::Write;
 
+use crate::emit::expr::text;
+use crate::emit::names::MatlabNames;
+use crate::jacobian::Jacobians;
 use crate::kane::lower_plain;
-use crate::sym::{Id, Pool, Sym, cse, text};
-
-use super::Jacobians;
-use super::names::MatlabNames;
+use crate::sym::{Id, Pool, Sym, cse};
 
 /// A full-precision MATLAB number literal.
 fn num(x: f64) -> String {

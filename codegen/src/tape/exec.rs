@@ -5,8 +5,8 @@
 //! processor overlaps them. Every instruction computes exactly what its [`Op`] did, in
 //! the same order of floating-point operations.
 
-use super::eval::pow_f64;
 use super::tape::Op;
+use crate::sym::pow_f64;
 use modeldsl::Func;
 
 /// The shape of an instruction: what a batch's loop computes for each of its entries.

@@ -1,0 +1,12 @@
+//! Expression printers: one engine (`print.rs`) that walks the DAG and asks a style how
+//! to write each construct, and the three styles — plain text (the M-file's MATLAB), LaTeX
+//! (the Markdown documents) and Rust tokens (the generated module).
+
+mod latex;
+mod print;
+mod rust;
+mod text;
+
+pub use latex::latex;
+pub use rust::rust_tokens;
+pub use text::text;

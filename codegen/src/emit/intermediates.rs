@@ -1,0 +1,194 @@
+//! The intermediate variables of a model's equations, named once for every document.
+//!
+//! The generated Rust and the Markdown document print the same [`Intermediates`]: an
+//! intermediate has the same number in both (`z12` in Rust, `z_{12}` in LaTeX, see
+//! [`super::names`]), so the two documents of one model can be read side by side.
+//!
+//! Two passes of common-subexpression elimination, because the generated module
+//! evaluates them in two functions: the dynamics (kinematical equations, the mass
+//! matrix's upper triangle row by row, the forcing) are `z_1 … z_K`; the outputs, which
+//! the module evaluates on their own, continue from `z_{K+1}`. Further expressions (the
+//! document's kinematics) are written with the dynamics' names by [`Intermediates::rewrite`],
+//! which adds no new ones.
+
+use std::collections::HashMap;
+
+use crate::kane::Equations;
+use crate::sym::walk::postorder;
+use crate::sym::{Cse, Id, Pool, Sym, cse};
+
+/// The intermediate variables of one model's equations and the equations rewritten in
+/// terms of them; every expression lives in [`Intermediates::pool`].
+#[derive(Clone, Debug)]
+pub struct Intermediates {
+    /// The equations' pool, with the intermediates' definitions added.
+    pub pool: Pool,
+    /// The dynamics' definitions and rewritten roots: `qdot`, the mass matrix's upper
+    /// triangle row by row, the forcing.
+    dynamics: Cse,
+    /// The outputs' definitions (numbered after the dynamics') and rewritten outputs.
+    outputs: Cse,
+    /// Number of speeds.
+    n: usize,
+    /// Each named node of the dynamics → its `Var` symbol.
+    names: HashMap<Id, Id>,
+}
+
+/// The index of mass-matrix entry `(r, s)`, `r ≤ s`, among the upper triangle's entries
+/// listed row by row.
+fn upper_index(n: usize, r: usize, s: usize) -> usize {
+    r * n - r * (r + 1) / 2 + s
+}
+
+impl Intermediates {
+    /// Names the common subexpressions of `eq`'s dynamics and outputs.
+    pub fn of(eq: &Equations) -> Intermediates {
+        let mut pool = eq.pool.clone();
+        let n = eq.model.speeds.len();
+        let mut roots = eq.qdot.clone();
+        for r in 0..n {
+            roots.extend_from_slice(&eq.mass[r][r..]);
+        }
+        roots.extend_from_slice(&eq.forcing);
+        let dynamics = cse(&mut pool, &roots, 1);
+        let first_output_var = 1 + dynamics.defs.len() as u32;
+        let outputs = cse(&mut pool, &eq.outputs, first_output_var);
+        let names = dynamics
+            .named
+            .iter()
+            .zip(&dynamics.defs)
+            .map(|(&node, &(v, _))| (node, pool.sym(Sym::Var(v))))
+            .collect();
+        Intermediates {
+            pool,
+            dynamics,
+            outputs,
+            n,
+            names,
+        }
+    }
+
+    /// The dynamics' definitions `(k, expr)`: `z_k := expr`, in dependency order.
+    pub fn dynamics_defs(&self) -> &[(u32, Id)] {
+        &self.dynamics.defs
+    }
+
+    /// The outputs' definitions, numbered after the dynamics'.
+    pub fn output_defs(&self) -> &[(u32, Id)] {
+        &self.outputs.defs
+    }
+
+    /// The kinematical equations: the rate of the free coordinate of each speed.
+    pub fn qdot(&self) -> &[Id] {
+        &self.dynamics.roots[..self.n]
+    }
+
+    /// Mass-matrix entry `(r, s)` (symmetric: either order).
+    pub fn mass(&self, r: usize, s: usize) -> Id {
+        let (r, s) = if r <= s { (r, s) } else { (s, r) };
+        self.dynamics.roots[self.n + upper_index(self.n, r, s)]
+    }
+
+    /// The forcing vector.
+    pub fn forcing(&self) -> &[Id] {
+        let start = self.n + self.n * (self.n + 1) / 2;
+        &self.dynamics.roots[start..]
+    }
+
+    /// The outputs, in model order.
+    pub fn outputs(&self) -> &[Id] {
+        &self.outputs.roots
+    }
+
+    /// `e` written with the dynamics' intermediates wherever it contains a node they
+    /// name; no new intermediate is introduced.
+    pub fn rewrite(&mut self, e: Id) -> Id {
+        let mut new: HashMap<Id, Id> = HashMap::new();
+        for n in postorder(&self.pool, &[e]) {
+            let out = match self.names.get(&n) {
+                Some(&v) => v,
+                None => {
+                    let node = self.pool.node(n).clone();
+                    if node.children().iter().any(|c| new[c] != *c) {
+                        self.pool.rebuild(&node, &|c| new[&c])
+                    } else {
+                        n
+                    }
+                }
+            };
+            new.insert(n, out);
+        }
+        new[&e]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn equations(src: &str) -> Equations {
+        let model = modeldsl::compile(src, "test.mdl").unwrap();
+        crate::kane::derive(&model).unwrap()
+    }
+
+    const PENDULUM_CART: &str = include_str!("../../../models/pendulum_cart.mdl");
+
+    #[test]
+    fn entries_are_where_the_equations_put_them() {
+        let eq = equations(PENDULUM_CART);
+        let z = Intermediates::of(&eq);
+        let n = eq.model.speeds.len();
+        // Substituting the definitions back gives the equations' own values.
+        let env = |s: Sym| match s {
+            Sym::Coord(_) => 0.3,
+            Sym::Speed(_) => -0.7,
+            Sym::Param(i) => 1.0 + f64::from(i),
+            _ => 0.0,
+        };
+        let mut vals: HashMap<u32, f64> = HashMap::new();
+        let eval = |e: Id, vals: &HashMap<u32, f64>| {
+            z.pool.eval(e, &|s| match s {
+                Sym::Var(k) => vals[&k],
+                s => env(s),
+            })
+        };
+        for &(k, e) in z.dynamics_defs().iter().chain(z.output_defs()) {
+            let v = eval(e, &vals);
+            vals.insert(k, v);
+        }
+        for r in 0..n {
+            for s in 0..n {
+                let want = eq.pool.eval(eq.mass[r][s], &env);
+                assert_eq!(eval(z.mass(r, s), &vals), want, "M[{r}][{s}]");
+            }
+            assert_eq!(
+                eval(z.forcing()[r], &vals),
+                eq.pool.eval(eq.forcing[r], &env)
+            );
+            assert_eq!(eval(z.qdot()[r], &vals), eq.pool.eval(eq.qdot[r], &env));
+        }
+        assert_eq!(
+            eval(z.outputs()[0], &vals),
+            eq.pool.eval(eq.outputs[0], &env)
+        );
+        // The outputs' names continue after the dynamics'.
+        let last = z.dynamics_defs().last().map_or(0, |d| d.0);
+        assert!(z.output_defs().iter().all(|d| d.0 > last));
+    }
+
+    #[test]
+    fn rewriting_uses_the_dynamics_names_and_keeps_the_value() {
+        let eq = equations(PENDULUM_CART);
+        let mut z = Intermediates::of(&eq);
+        let Some(&(k, _)) = z.dynamics_defs().first() else {
+            panic!("the pendulum on a cart has shared subexpressions");
+        };
+        let node = z.dynamics.named[0];
+        let v = z.pool.sym(Sym::Var(k));
+        assert_eq!(z.rewrite(node), v);
+        let two = z.pool.int(2);
+        let e = z.pool.mul(two, node);
+        let r = z.rewrite(e);
+        assert!(z.pool.free_syms(r).contains(&Sym::Var(k)));
+    }
+}

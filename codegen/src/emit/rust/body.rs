@@ -1,0 +1,179 @@
+//! The generated module's two evaluation functions: `terms` (the kinematical equations,
+//! the mass matrix and the forcing) and `outputs`, with the `Terms` struct.
+
+use proc_macro2::TokenStream;
+use quote::quote;
+
+use super::super::expr::rust_tokens;
+use super::super::names::intermediate;
+use super::{Module, index};
+use crate::sym::Id;
+
+impl Module<'_> {
+    /// Rust tokens for an expression of the intermediates' pool.
+    fn expr(&self, e: Id) -> TokenStream {
+        rust_tokens(&self.z.pool, e, &|s| self.names.sym(s))
+    }
+
+    /// `let z<k> = …;` for each definition.
+    fn lets(&self, defs: &[(u32, Id)]) -> Vec<TokenStream> {
+        defs.iter()
+            .map(|&(k, e)| {
+                let (z, rhs) = (intermediate(k), self.expr(e));
+                quote!(let #z = #rhs;)
+            })
+            .collect()
+    }
+}
+
+/// The arguments unpacked into named locals: parameters, inputs, the state (free
+/// coordinates, speeds) and, if `udot`, the speed derivatives; then the values of the
+/// driven and dependent coordinates.
+fn unpack(module: &Module, udot: bool) -> TokenStream {
+    let m = &module.eq.model;
+    let names = &module.names;
+    let n = m.speeds.len();
+    let params = (0..m.params.len()).map(|i| {
+        let (f, k) = (names.param(i), index(i));
+        quote!(let #f = p[#k];)
+    });
+    let inputs = (0..m.inputs.len()).map(|i| {
+        let (f, k) = (names.input(i), index(i));
+        quote!(let #f = inputs[#k];)
+    });
+    let coords = m.speeds.iter().enumerate().map(|(i, s)| {
+        let (q, k) = (names.coord(s.coord), index(i));
+        quote!(let #q = x[#k];)
+    });
+    let speeds = (0..n).map(|i| {
+        let (u, k) = (names.speed(i), index(n + i));
+        quote!(let #u = x[#k];)
+    });
+    let speed_dots = (0..n).filter(|_| udot).map(|i| {
+        let (u, k) = (names.speed_dot(i), index(i));
+        quote!(let #u = udot[#k];)
+    });
+    let values = module.eq.coord_values.iter().map(|&(j, e)| {
+        let q = names.coord(j);
+        let rhs = rust_tokens(&module.eq.pool, e, &|s| names.sym(s));
+        quote!(let #q = #rhs;)
+    });
+    quote! {
+        #(#params)*
+        #(#inputs)*
+        #(#coords)*
+        #(#speeds)*
+        #(#speed_dots)*
+        #(#values)*
+    }
+}
+
+/// The mass matrix: its nonzero entries on and above the diagonal, row by row, and the
+/// mirror of the upper triangle; structural zeros stay `0.0`.
+fn mass_matrix(module: &Module) -> TokenStream {
+    let n = module.eq.model.speeds.len();
+    let z = module.z;
+    let mut entries = Vec::new();
+    let mut off_diagonal = false;
+    for r in 0..n {
+        for s in r..n {
+            let e = z.mass(r, s);
+            if z.pool.is_zero(e) {
+                continue;
+            }
+            off_diagonal |= s > r;
+            let (ri, si, rhs) = (index(r), index(s), module.expr(e));
+            entries.push(quote!(mass[#ri][#si] = #rhs;));
+        }
+    }
+    if entries.is_empty() {
+        return quote!(let mass = [[0.0; N_SPEEDS]; N_SPEEDS];);
+    }
+    let mirror = off_diagonal.then(|| {
+        quote! {
+            for r in 1..N_SPEEDS {
+                for s in 0..r {
+                    mass[r][s] = mass[s][r];
+                }
+            }
+        }
+    });
+    quote! {
+        let mut mass = [[0.0; N_SPEEDS]; N_SPEEDS];
+        #(#entries)*
+        #mirror
+    }
+}
+
+/// `let f_<speed> = …;` for each forcing entry, and the names in speed order.
+fn forcing(module: &mut Module) -> Result<(Vec<TokenStream>, Vec<TokenStream>), String> {
+    let mut lets = Vec::new();
+    let mut names = Vec::new();
+    for (i, s) in module.eq.model.speeds.iter().enumerate() {
+        let f = module.names.alloc.ident(&format!("f_{}", s.name))?;
+        let rhs = module.expr(module.z.forcing()[i]);
+        lets.push(quote!(let #f = #rhs;));
+        names.push(quote!(#f));
+    }
+    Ok((lets, names))
+}
+
+/// The `Terms` struct and the `terms` function.
+pub(super) fn terms(module: &mut Module) -> Result<TokenStream, String> {
+    let unpack = unpack(module, false);
+    let lets = module.lets(module.z.dynamics_defs());
+    let qdot: Vec<TokenStream> = module.z.qdot().iter().map(|&e| module.expr(e)).collect();
+    let mass = mass_matrix(module);
+    let (forcing_lets, forcing) = forcing(module)?;
+    Ok(quote! {
+        /// Kinematical equations, mass matrix and forcing at one state.
+        #[derive(Clone, Debug, PartialEq)]
+        pub struct Terms {
+            /// Rates of the free coordinates.
+            pub qdot: [f64; N_SPEEDS],
+            /// The symmetric mass matrix.
+            pub mass: [[f64; N_SPEEDS]; N_SPEEDS],
+            /// The forcing vector: `mass · u' = forcing`.
+            pub forcing: [f64; N_SPEEDS],
+        }
+
+        /// Evaluates the kinematical equations, the mass matrix (row and column `i` belong
+        /// to speed `SPEEDS[i]`) and the forcing (`f_<speed>`, the entry of each speed).
+        pub fn terms(t: f64, x: &[f64; N_STATES], p: &[f64; N_PARAMS], inputs: &[f64; N_INPUTS]) -> Terms {
+            #unpack
+            #(#lets)*
+            let qdot = [#(#qdot),*];
+            #mass
+            #(#forcing_lets)*
+            Terms {
+                qdot,
+                mass,
+                forcing: [#(#forcing),*],
+            }
+        }
+    })
+}
+
+/// The `outputs` function, each output a named local.
+pub(super) fn outputs(module: &mut Module) -> Result<TokenStream, String> {
+    let unpack = unpack(module, true);
+    let lets = module.lets(module.z.output_defs());
+    let mut values = Vec::new();
+    let mut names = Vec::new();
+    for (o, &e) in module.eq.model.outputs.iter().zip(module.z.outputs()) {
+        let y = module.names.alloc.ident(&format!("y_{}", o.name))?;
+        let rhs = module.expr(e);
+        values.push(quote!(let #y = #rhs;));
+        names.push(y);
+    }
+    Ok(quote! {
+        /// The outputs at one state, given the speed derivatives `udot` (`y_<output>`, in
+        /// `OUTPUTS` order).
+        pub fn outputs(t: f64, x: &[f64; N_STATES], udot: &[f64; N_SPEEDS], p: &[f64; N_PARAMS], inputs: &[f64; N_INPUTS]) -> [f64; N_OUTPUTS] {
+            #unpack
+            #(#lets)*
+            #(#values)*
+            [#(#names),*]
+        }
+    })
+}
