@@ -7,9 +7,13 @@
 //! Two passes of common-subexpression elimination, because the generated module
 //! evaluates them in two functions: the dynamics (kinematical equations, the mass
 //! matrix's upper triangle row by row, the forcing) are `z_1 … z_K`; the outputs, which
-//! the module evaluates on their own, continue from `z_{K+1}`. Further expressions (the
-//! document's kinematics) are written with the dynamics' names by [`Intermediates::rewrite`],
-//! which adds no new ones.
+//! the module evaluates on their own, are shown as `z_{K+1}, …`. In the pool the
+//! outputs' pass numbers its variables from 1 again (reusing the `Var` symbols of the
+//! dynamics): the order of the terms of every printed sum follows the pool's node order,
+//! so this keeps the generated outputs' floating-point operations in the order they have
+//! always had. Print an output expression with [`Intermediates::output_namer`]. Further
+//! expressions (the document's kinematics) are written with the dynamics' names by
+//! [`Intermediates::rewrite`], which adds no new ones.
 
 use std::collections::HashMap;
 
@@ -51,8 +55,7 @@ impl Intermediates {
         }
         roots.extend_from_slice(&eq.forcing);
         let dynamics = cse(&mut pool, &roots, 1);
-        let first_output_var = 1 + dynamics.defs.len() as u32;
-        let outputs = cse(&mut pool, &eq.outputs, first_output_var);
+        let outputs = cse(&mut pool, &eq.outputs, 1);
         let names = dynamics
             .named
             .iter()
@@ -73,9 +76,25 @@ impl Intermediates {
         &self.dynamics.defs
     }
 
-    /// The outputs' definitions, numbered after the dynamics'.
+    /// The outputs' definitions `(k, expr)` in the pool's numbering (from 1; shown as
+    /// `z_{K+k}`, see [`Intermediates::output_number`]); print them, and the outputs, with
+    /// [`Intermediates::output_namer`].
     pub fn output_defs(&self) -> &[(u32, Id)] {
         &self.outputs.defs
+    }
+
+    /// The number an output intermediate `Var(k)` is shown with: after the dynamics'.
+    pub fn output_number(&self, k: u32) -> u32 {
+        k + self.dynamics.defs.len() as u32
+    }
+
+    /// The symbol to print for `s` in an output expression: `Var(k)` becomes the
+    /// `Var` of its shown number, every other symbol is itself.
+    pub fn output_namer(&self) -> impl Fn(Sym) -> Sym + '_ {
+        move |s| match s {
+            Sym::Var(k) => Sym::Var(self.output_number(k)),
+            s => s,
+        }
     }
 
     /// The kinematical equations: the rate of the free coordinate of each speed.
@@ -145,16 +164,21 @@ mod tests {
             Sym::Param(i) => 1.0 + f64::from(i),
             _ => 0.0,
         };
-        let mut vals: HashMap<u32, f64> = HashMap::new();
         let eval = |e: Id, vals: &HashMap<u32, f64>| {
             z.pool.eval(e, &|s| match s {
                 Sym::Var(k) => vals[&k],
                 s => env(s),
             })
         };
-        for &(k, e) in z.dynamics_defs().iter().chain(z.output_defs()) {
+        let mut vals: HashMap<u32, f64> = HashMap::new();
+        for &(k, e) in z.dynamics_defs() {
             let v = eval(e, &vals);
             vals.insert(k, v);
+        }
+        let mut output_vals: HashMap<u32, f64> = HashMap::new();
+        for &(k, e) in z.output_defs() {
+            let v = eval(e, &output_vals);
+            output_vals.insert(k, v);
         }
         for r in 0..n {
             for s in 0..n {
@@ -168,12 +192,15 @@ mod tests {
             assert_eq!(eval(z.qdot()[r], &vals), eq.pool.eval(eq.qdot[r], &env));
         }
         assert_eq!(
-            eval(z.outputs()[0], &vals),
+            eval(z.outputs()[0], &output_vals),
             eq.pool.eval(eq.outputs[0], &env)
         );
-        // The outputs' names continue after the dynamics'.
+        // The outputs' names are shown after the dynamics'.
         let last = z.dynamics_defs().last().map_or(0, |d| d.0);
-        assert!(z.output_defs().iter().all(|d| d.0 > last));
+        assert!(z.output_defs().iter().all(|d| z.output_number(d.0) > last));
+        let namer = z.output_namer();
+        assert_eq!(namer(Sym::Var(1)), Sym::Var(last + 1));
+        assert_eq!(namer(Sym::Param(0)), Sym::Param(0));
     }
 
     #[test]

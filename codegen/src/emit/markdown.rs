@@ -51,9 +51,11 @@ impl Doc<'_> {
         latex(&self.z.pool, e, &|s: Sym| tex_sym(m, s))
     }
 
-    /// The LaTeX name of speed `i`.
-    fn speed(&self, i: usize) -> String {
-        tex_name(&self.model().speeds[i].name)
+    /// LaTeX of an output expression (its intermediates shown after the dynamics').
+    fn output_tex(&self, e: Id) -> String {
+        let m = &self.eq.model;
+        let namer = self.z.output_namer();
+        latex(&self.z.pool, e, &|s: Sym| tex_sym(m, namer(s)))
     }
 
     fn header(&mut self, source_file: &str) {
@@ -139,7 +141,8 @@ impl Doc<'_> {
              over the shared expression graph: {ops}.\n"
         );
         for r in 0..n {
-            let _ = writeln!(self.out, "### Row {}: ${}$\n", r + 1, self.speed(r));
+            let speed = &self.eq.model.speeds[r].name;
+            let _ = writeln!(self.out, "### Row {}: `{speed}`\n", r + 1);
             for s in r..n {
                 let e = self.z.mass(r, s);
                 if self.z.pool.is_zero(e) {
@@ -152,7 +155,8 @@ impl Doc<'_> {
         }
         let _ = writeln!(self.out, "## Forcing\n");
         for r in 0..n {
-            let _ = writeln!(self.out, "Speed {}, ${}$:\n", r + 1, self.speed(r));
+            let speed = &self.eq.model.speeds[r].name;
+            let _ = writeln!(self.out, "Speed {}, `{speed}`:\n", r + 1);
             let rhs = self.tex(self.z.forcing()[r]);
             math(&mut self.out, &format!("f_{{{}}}", r + 1), &rhs);
         }
@@ -165,7 +169,7 @@ impl Doc<'_> {
         let ops = op_count(&self.eq.pool, &self.eq.outputs);
         let _ = writeln!(self.out, "## Outputs\n\nOperation count: {ops}.\n");
         for (o, &e) in self.eq.model.outputs.iter().zip(self.z.outputs()) {
-            let rhs = self.tex(e);
+            let rhs = self.output_tex(e);
             math(&mut self.out, &tex_name(&o.name), &rhs);
         }
     }
@@ -186,9 +190,12 @@ impl Doc<'_> {
                 )
             }
         );
-        let defs: Vec<(u32, Id)> = dynamics.iter().chain(outputs).copied().collect();
-        for (k, e) in defs {
+        for &(k, e) in dynamics {
             let rhs = self.tex(e);
+            math(&mut self.out, &format!("z_{{{k}}}"), &rhs);
+        }
+        for &(k, e) in outputs {
+            let (k, rhs) = (self.z.output_number(k), self.output_tex(e));
             math(&mut self.out, &format!("z_{{{k}}}"), &rhs);
         }
     }

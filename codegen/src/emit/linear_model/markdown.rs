@@ -3,16 +3,26 @@
 
 use std::fmt::Write;
 
+use super::LinearIntermediates;
 use crate::emit::expr::latex;
 use crate::emit::names::{tex_name, tex_sym};
 use crate::jacobian::Jacobians;
-use crate::sym::{Id, Pool, Sym, cse};
+use crate::sym::{Id, Pool, Sym};
 use crate::tape::op_count;
 
 /// Longest entry (characters of LaTeX) a block may have to be printed as one matrix.
 const MATRIX_ENTRY_MAX: usize = 48;
 /// Largest block dimension printed as one matrix.
 const MATRIX_DIM_MAX: usize = 8;
+
+/// `1 intermediate variable`, `2 intermediate variables`.
+fn count(n: usize, what: &str) -> String {
+    if n == 1 {
+        format!("1 {what}")
+    } else {
+        format!("{n} {what}s")
+    }
+}
 
 fn math(out: &mut String, lhs: &str, rhs: &str) {
     let _ = writeln!(out, "$$\n{lhs} = {rhs}\n$$\n");
@@ -67,14 +77,10 @@ fn block(out: &mut String, pool: &Pool, sym: &str, rows: &[Vec<Id>], name: &dyn 
     }
 }
 
-/// Emits the Markdown document of the symbolic linear model `jac`; `source_file` is
-/// named in the header.
-pub fn emit_markdown(jac: &Jacobians, source_file: &str) -> String {
+/// The title, the sizes and names of the state, inputs and outputs, and the method.
+fn header(out: &mut String, jac: &Jacobians, source_file: &str) {
     let m = &jac.model;
-    let name = |s: Sym| tex_sym(m, s);
     let n = jac.n_speeds();
-    let mut pool = jac.pool.clone();
-    let mut out = String::new();
     let _ = writeln!(out, "# Linear model: `{}`\n", m.name);
     let _ = writeln!(
         out,
@@ -131,36 +137,49 @@ pub fn emit_markdown(jac: &Jacobians, source_file: &str) -> String {
         out,
         "where $A_u$, $B_u$ are the speed rows of $A$ and $B$. $M$ (below) and $f$ are those of `kanesim equations`; $M$ is never inverted symbolically.\n"
     );
+}
+
+/// Emits the Markdown document of the symbolic linear model `jac`; `source_file` is
+/// named in the header.
+pub fn emit_markdown(jac: &Jacobians, source_file: &str) -> String {
+    let m = &jac.model;
+    let name = |s: Sym| tex_sym(m, s);
+    let n = jac.n_speeds();
+    let mut out = String::new();
+    header(&mut out, jac, source_file);
     if !jac.coord_values.is_empty() {
         let _ = writeln!(out, "## Driven and dependent coordinates (substituted)\n");
         for &(j, e) in &jac.coord_values {
             math(
                 &mut out,
                 &tex_name(&m.coords[j].name),
-                &latex(&pool, e, &name),
+                &latex(&jac.pool, e, &name),
             );
         }
     }
     let blocks = jac.blocks();
     let mut roots: Vec<Id> = Vec::new();
-    for row in &jac.mass {
-        roots.extend_from_slice(row);
+    for r in 0..n {
+        roots.extend_from_slice(&jac.mass[r][r..]);
     }
+    roots.extend_from_slice(&jac.forcing);
     for b in blocks {
         for row in b {
             roots.extend_from_slice(row);
         }
     }
-    let ops = op_count(&pool, &roots);
-    let c = cse(&mut pool, &roots, 1);
+    let ops = op_count(&jac.pool, &roots);
+    let z = LinearIntermediates::of(jac);
+    let pool = &z.pool;
     let _ = writeln!(out, "## Intermediate variables\n");
     let _ = writeln!(
         out,
-        "{} intermediate variables; operation count of all blocks over the shared expression graph: {ops}.\n",
-        c.defs.len()
+        "{}, the same as the M-file's; operation count of the mass matrix, the forcing and all \
+         blocks over the shared expression graph: {ops}.\n",
+        count(z.defs().len(), "intermediate variable")
     );
-    for &(v, e) in &c.defs {
-        math(&mut out, &format!("z_{{{v}}}"), &latex(&pool, e, &name));
+    for &(v, e) in z.defs() {
+        math(&mut out, &format!("z_{{{v}}}"), &latex(pool, e, &name));
     }
     let syms = [
         (
@@ -181,22 +200,16 @@ pub fn emit_markdown(jac: &Jacobians, source_file: &str) -> String {
         ),
     ];
     let mass: Vec<Vec<Id>> = (0..n)
-        .map(|r| c.roots[r * n..(r + 1) * n].to_vec())
+        .map(|r| (0..n).map(|s| z.mass(r, s)).collect())
         .collect();
     let _ = writeln!(out, "## Mass matrix\n");
-    block(&mut out, &pool, "M", &mass, &name);
-    let mut k = n * n;
+    block(&mut out, pool, "M", &mass, &name);
+    let forcing: Vec<Vec<Id>> = z.forcing().iter().map(|&e| vec![e]).collect();
+    let _ = writeln!(out, "## Forcing\n");
+    block(&mut out, pool, "f", &forcing, &name);
     for (b, (sym, title)) in syms.iter().enumerate() {
-        let rows: Vec<Vec<Id>> = blocks[b]
-            .iter()
-            .map(|r| {
-                let row = c.roots[k..k + r.len()].to_vec();
-                k += r.len();
-                row
-            })
-            .collect();
         let _ = writeln!(out, "## {title}\n");
-        block(&mut out, &pool, sym, &rows, &name);
+        block(&mut out, pool, sym, &z.block(b), &name);
     }
     out
 }

@@ -11,11 +11,12 @@
 use std::collections::HashSet;
 use std::fmt::Write;
 
+use super::LinearIntermediates;
 use crate::emit::expr::text;
 use crate::emit::names::MatlabNames;
 use crate::jacobian::Jacobians;
 use crate::kane::lower_plain;
-use crate::sym::{Id, Pool, Sym, cse};
+use crate::sym::{Id, Pool, Sym};
 
 /// A full-precision MATLAB number literal.
 fn num(x: f64) -> String {
@@ -84,24 +85,27 @@ pub struct Defaults<'a> {
     pub time: f64,
 }
 
-/// Emits the M-file of `jac` with `defaults` for omitted arguments; `source_file` is
-/// named in the header. The function is named `<model>_linear` (save it as
-/// `<model>_linear.m`).
-pub fn emit_matlab(
-    jac: &Jacobians,
-    defaults: &Defaults,
-    source_file: &str,
-) -> Result<String, String> {
+/// The M-file under construction.
+struct MFile<'a> {
+    jac: &'a Jacobians,
+    defaults: &'a Defaults<'a>,
+    names: MatlabNames,
+    z: LinearIntermediates,
+    /// The intermediates' pool, with the derived parameters' formulas added.
+    pool: Pool,
+    out: String,
+    fname: String,
+}
+
+/// The function line and its help text.
+fn header(f: &mut MFile, source_file: &str) {
+    let MFile {
+        jac, out, fname, ..
+    } = f;
     let m = &jac.model;
-    let names = MatlabNames::new(m)?;
-    let name = |s: Sym| names.sym(s);
     let n = jac.n_speeds();
     let nw = m.inputs.len();
     let ny = m.outputs.len();
-    let fname = format!("{}_linear", m.name);
-    let mut pool = jac.pool.clone();
-    let mut out = String::new();
-
     let state_names = jac.state_names();
     let _ = writeln!(out, "function [A, B, C, D] = {fname}(x, t, w, p)");
     let _ = writeln!(
@@ -156,6 +160,20 @@ pub fn emit_matlab(
         out,
         "%   A = [dQ/dx; M \\ dR/dx] with R = f - M ud (ud held fixed while differentiating)."
     );
+}
+
+/// The defaults of omitted arguments and the size checks.
+fn arguments(f: &mut MFile) -> Result<(), String> {
+    let MFile {
+        jac,
+        defaults,
+        out,
+        fname,
+        ..
+    } = f;
+    let m = &jac.model;
+    let n = jac.n_speeds();
+    let nw = m.inputs.len();
     if defaults.params.len() != m.params.len()
         || defaults.inputs.len() != nw
         || defaults.state.len() != 2 * n
@@ -189,6 +207,21 @@ pub fn emit_matlab(
         2 * n
     );
 
+    Ok(())
+}
+
+/// The parameters: overrides from `p`, else the defaults (a derived one by its formula).
+fn parameters(f: &mut MFile) {
+    let MFile {
+        jac,
+        defaults,
+        names,
+        pool,
+        out,
+        ..
+    } = f;
+    let m = &jac.model;
+    let name = |s: Sym| names.sym(s);
     let _ = writeln!(out, "\n% parameters");
     for (i, par) in m.params.iter().enumerate() {
         let id = names.sym(Sym::Param(i as u32));
@@ -199,8 +232,8 @@ pub fn emit_matlab(
             .is_some_and(|v| v == defaults.params[i]);
         let value = match &par.expr {
             Some(e) if by_formula => {
-                let e = lower_plain(&mut pool, e);
-                text(&pool, e, &name)
+                let e = lower_plain(pool, e);
+                text(pool, e, &name)
             }
             _ => num(defaults.params[i]),
         };
@@ -215,6 +248,15 @@ pub fn emit_matlab(
             par.name, par.name
         );
     }
+}
+
+/// The inputs and the state as named variables.
+fn operating_point(f: &mut MFile) {
+    let MFile {
+        jac, names, out, ..
+    } = f;
+    let m = &jac.model;
+    let nw = m.inputs.len();
     if nw > 0 {
         let _ = writeln!(out, "\n% inputs");
         for i in 0..nw {
@@ -225,38 +267,37 @@ pub fn emit_matlab(
     for (k, &s) in jac.state.iter().enumerate() {
         let _ = writeln!(out, "{} = x({});", names.sym(s), k + 1);
     }
+}
 
-    // One CSE over the mass matrix, forcing and every Jacobian block.
-    let mut roots: Vec<Id> = Vec::new();
-    for r in 0..n {
-        roots.extend_from_slice(&jac.mass[r][r..]);
-    }
-    roots.extend_from_slice(&jac.forcing);
-    for b in jac.blocks() {
-        for row in b {
-            roots.extend_from_slice(row);
-        }
-    }
-    let c = cse(&mut pool, &roots, 1);
-    let (before, after) = split_defs(&pool, &c.defs);
+/// The mass matrix and forcing with their intermediates, and `ud = M \\ f`.
+fn dynamics(f: &mut MFile) {
+    let MFile {
+        jac,
+        names,
+        z,
+        pool,
+        out,
+        ..
+    } = f;
+    let name = |s: Sym| names.sym(s);
+    let n = jac.n_speeds();
+    let (before, _) = split_defs(pool, z.defs());
     let _ = writeln!(
         out,
         "\n% intermediate variables of the mass matrix and forcing"
     );
     for &(v, e) in &before {
-        let _ = writeln!(out, "z{v} = {};", text(&pool, e, &name));
+        let _ = writeln!(out, "z{v} = {};", text(pool, e, &name));
     }
     let _ = writeln!(out, "\n% mass matrix M (symmetric) and forcing f: M ud = f");
     let _ = writeln!(out, "M = zeros({n}, {n});");
-    let mut k = 0;
     for r in 0..n {
         for s in r..n {
-            let e = c.roots[k];
-            k += 1;
+            let e = z.mass(r, s);
             if pool.is_zero(e) {
                 continue;
             }
-            let t = text(&pool, e, &name);
+            let t = text(pool, e, &name);
             if r == s {
                 let _ = writeln!(out, "M({}, {}) = {t};", r + 1, s + 1);
             } else {
@@ -274,11 +315,9 @@ pub fn emit_matlab(
         }
     }
     let _ = writeln!(out, "f = zeros({n}, 1);");
-    for r in 0..n {
-        let e = c.roots[k];
-        k += 1;
+    for (r, &e) in z.forcing().iter().enumerate() {
         if !pool.is_zero(e) {
-            let _ = writeln!(out, "f({}) = {};", r + 1, text(&pool, e, &name));
+            let _ = writeln!(out, "f({}) = {};", r + 1, text(pool, e, &name));
         }
     }
     let _ = writeln!(out, "ud = M \\ f;");
@@ -290,9 +329,26 @@ pub fn emit_matlab(
             i + 1
         );
     }
+}
+
+/// The Jacobian blocks with their intermediates.
+fn blocks(f: &mut MFile) {
+    let MFile {
+        jac,
+        names,
+        z,
+        pool,
+        out,
+        ..
+    } = f;
+    let m = &jac.model;
+    let name = |s: Sym| names.sym(s);
+    let n = jac.n_speeds();
+    let nw = m.inputs.len();
+    let (_, after) = split_defs(pool, z.defs());
     let _ = writeln!(out, "\n% intermediate variables of the Jacobians");
     for &(v, e) in &after {
-        let _ = writeln!(out, "z{v} = {};", text(&pool, e, &name));
+        let _ = writeln!(out, "z{v} = {};", text(pool, e, &name));
     }
     let labels = [
         ("Qx", "dQ/dx: kinematical equations by the state"),
@@ -304,19 +360,16 @@ pub fn emit_matlab(
         ("Yud", "dY/dud: outputs by the speed derivatives"),
     ];
     let cols = [2 * n, nw, 2 * n, nw, 2 * n, nw, n];
-    let blocks = jac.blocks();
     for (b, ((label, what), ncols)) in labels.iter().zip(cols).enumerate() {
-        let rows = blocks[b].len();
-        let rewritten: Vec<Vec<Id>> = (0..rows)
-            .map(|_| {
-                let row: Vec<Id> = c.roots[k..k + ncols].to_vec();
-                k += ncols;
-                row
-            })
-            .collect();
         let _ = writeln!(out, "\n% {what}");
-        block(&mut out, &pool, label, &rewritten, ncols, &name);
+        block(out, pool, label, &z.block(b), ncols, &name);
     }
+}
+
+/// `A, B, C, D` from the blocks, and the `ln` helper if used.
+fn linear_model(f: &mut MFile) {
+    let MFile { jac, out, .. } = f;
+    let n = jac.n_speeds();
     let _ = writeln!(out, "\n% the linear model");
     let _ = writeln!(out, "A = [Qx; M \\ Rx];");
     let _ = writeln!(out, "B = [Qw; M \\ Rw];");
@@ -326,5 +379,32 @@ pub fn emit_matlab(
     if out.contains("ln(") {
         let _ = writeln!(out, "\nfunction y = ln(v)\ny = log(v);\nend");
     }
-    Ok(out)
+}
+
+/// Emits the M-file of `jac` with `defaults` for omitted arguments; `source_file` is
+/// named in the header. The function is named `<model>_linear` (save it as
+/// `<model>_linear.m`).
+pub fn emit_matlab(
+    jac: &Jacobians,
+    defaults: &Defaults,
+    source_file: &str,
+) -> Result<String, String> {
+    let z = LinearIntermediates::of(jac);
+    let mut f = MFile {
+        jac,
+        defaults,
+        names: MatlabNames::new(&jac.model)?,
+        pool: z.pool.clone(),
+        z,
+        out: String::new(),
+        fname: format!("{}_linear", jac.model.name),
+    };
+    header(&mut f, source_file);
+    arguments(&mut f)?;
+    parameters(&mut f);
+    operating_point(&mut f);
+    dynamics(&mut f);
+    blocks(&mut f);
+    linear_model(&mut f);
+    Ok(f.out)
 }

@@ -15,11 +15,33 @@ impl Module<'_> {
         rust_tokens(&self.z.pool, e, &|s| self.names.sym(s))
     }
 
-    /// `let z<k> = …;` for each definition.
-    fn lets(&self, defs: &[(u32, Id)]) -> Vec<TokenStream> {
-        defs.iter()
+    /// Rust tokens for an output expression (its intermediates shown after the
+    /// dynamics').
+    fn output_expr(&self, e: Id) -> TokenStream {
+        let namer = self.z.output_namer();
+        rust_tokens(&self.z.pool, e, &|s| self.names.sym(namer(s)))
+    }
+
+    /// `let z<k> = …;` for each of the dynamics' definitions.
+    fn dynamics_lets(&self) -> Vec<TokenStream> {
+        self.z
+            .dynamics_defs()
+            .iter()
             .map(|&(k, e)| {
                 let (z, rhs) = (intermediate(k), self.expr(e));
+                quote!(let #z = #rhs;)
+            })
+            .collect()
+    }
+
+    /// `let z<k> = …;` for each of the outputs' definitions, by their shown numbers.
+    fn output_lets(&self) -> Vec<TokenStream> {
+        self.z
+            .output_defs()
+            .iter()
+            .map(|&(k, e)| {
+                let z = intermediate(self.z.output_number(k));
+                let rhs = self.output_expr(e);
                 quote!(let #z = #rhs;)
             })
             .collect()
@@ -121,7 +143,7 @@ fn forcing(module: &mut Module) -> Result<(Vec<TokenStream>, Vec<TokenStream>), 
 /// The `Terms` struct and the `terms` function.
 pub(super) fn terms(module: &mut Module) -> Result<TokenStream, String> {
     let unpack = unpack(module, false);
-    let lets = module.lets(module.z.dynamics_defs());
+    let lets = module.dynamics_lets();
     let qdot: Vec<TokenStream> = module.z.qdot().iter().map(|&e| module.expr(e)).collect();
     let mass = mass_matrix(module);
     let (forcing_lets, forcing) = forcing(module)?;
@@ -157,12 +179,12 @@ pub(super) fn terms(module: &mut Module) -> Result<TokenStream, String> {
 /// The `outputs` function, each output a named local.
 pub(super) fn outputs(module: &mut Module) -> Result<TokenStream, String> {
     let unpack = unpack(module, true);
-    let lets = module.lets(module.z.output_defs());
+    let lets = module.output_lets();
     let mut values = Vec::new();
     let mut names = Vec::new();
     for (o, &e) in module.eq.model.outputs.iter().zip(module.z.outputs()) {
         let y = module.names.alloc.ident(&format!("y_{}", o.name))?;
-        let rhs = module.expr(e);
+        let rhs = module.output_expr(e);
         values.push(quote!(let #y = #rhs;));
         names.push(y);
     }

@@ -50,6 +50,50 @@ fn wrap(text: &str) -> Vec<String> {
 /// The public function `solve(m, b) -> Result<[f64; N_SPEEDS], usize>` of a generated
 /// module, for the plan of its mass matrix; `speeds` names the speeds for its doc comment.
 pub(super) fn emit_solve(plan: &SolvePlan, speeds: &[&str]) -> TokenStream {
+    let mut body = factorisation(plan);
+    body.extend(substitutions(plan));
+    if plan.n() == 0 {
+        body.push(quote!(let _ = (m, b);));
+    }
+    let xs = (0..plan.n()).map(|a| ident("x", a));
+    let order: Vec<String> = plan
+        .order()
+        .iter()
+        .map(|&a| match speeds.get(a) {
+            Some(name) => format!("{a} (`{name}`)"),
+            None => a.to_string(),
+        })
+        .collect();
+    let order_doc = wrap(&format!(
+        "Elimination order (fill-reducing, by speed index): {}; {} fill entries.",
+        order.join(", "),
+        plan.fill()
+    ));
+    quote! {
+        /// Solves `m · u' = b` for the symmetric positive definite mass matrix `m` by an
+        /// LDLᵀ factorisation unrolled for this model's mass-matrix pattern: entries of `m`
+        /// that are structurally zero are never read, and only the factor entries they
+        /// leave nonzero are computed.
+        ///
+        #(#[doc = #order_doc])*
+        ///
+        /// Names, by speed index: `d_a` is the pivot of speed `a` and `inv_d_a` its
+        /// reciprocal; `l_a_b` the factor entry of speed `a` (eliminated later) and speed
+        /// `b` (earlier), `u_a_b = l_a_b · d_b`; `w`, `y`, `x` solve `L w = b`, `D y = w`,
+        /// `Lᵀ x = y`, and `x` is `u'`.
+        ///
+        /// `Err(k)` if the pivot of speed `k` is not positive (zero, negative or NaN): the
+        /// principal submatrix of `m` on speed `k` and the speeds eliminated before it is
+        /// not positive definite, so neither is `m`.
+        pub fn solve(m: &[[f64; N_SPEEDS]; N_SPEEDS], b: &[f64; N_SPEEDS]) -> Result<[f64; N_SPEEDS], usize> {
+            #(#body)*
+            Ok([#(#xs),*])
+        }
+    }
+}
+
+/// The numeric factorisation: one `let` per factor entry and pivot, with the pivot test.
+fn factorisation(plan: &SolvePlan) -> Vec<TokenStream> {
     let mut body = Vec::new();
     for op in plan.factor() {
         match op {
@@ -98,6 +142,12 @@ pub(super) fn emit_solve(plan: &SolvePlan, speeds: &[&str]) -> TokenStream {
             }
         }
     }
+    body
+}
+
+/// The forward, diagonal and backward solves.
+fn substitutions(plan: &SolvePlan) -> Vec<TokenStream> {
+    let mut body = Vec::new();
     for st in plan.forward() {
         let (w, a) = (ident("w", st.target), index(st.target));
         let products = st
@@ -128,42 +178,5 @@ pub(super) fn emit_solve(plan: &SolvePlan, speeds: &[&str]) -> TokenStream {
         let value = difference(Some(quote!(#y)), products);
         body.push(quote!(let #x = #value;));
     }
-    if plan.n() == 0 {
-        body.push(quote!(let _ = (m, b);));
-    }
-    let xs = (0..plan.n()).map(|a| ident("x", a));
-    let order: Vec<String> = plan
-        .order()
-        .iter()
-        .map(|&a| match speeds.get(a) {
-            Some(name) => format!("{a} (`{name}`)"),
-            None => a.to_string(),
-        })
-        .collect();
-    let order_doc = wrap(&format!(
-        "Elimination order (fill-reducing, by speed index): {}; {} fill entries.",
-        order.join(", "),
-        plan.fill()
-    ));
-    quote! {
-        /// Solves `m · u' = b` for the symmetric positive definite mass matrix `m` by an
-        /// LDLᵀ factorisation unrolled for this model's mass-matrix pattern: entries of `m`
-        /// that are structurally zero are never read, and only the factor entries they
-        /// leave nonzero are computed.
-        ///
-        #(#[doc = #order_doc])*
-        ///
-        /// Names, by speed index: `d_a` is the pivot of speed `a` and `inv_d_a` its
-        /// reciprocal; `l_a_b` the factor entry of speed `a` (eliminated later) and speed
-        /// `b` (earlier), `u_a_b = l_a_b · d_b`; `w`, `y`, `x` solve `L w = b`, `D y = w`,
-        /// `Lᵀ x = y`, and `x` is `u'`.
-        ///
-        /// `Err(k)` if the pivot of speed `k` is not positive (zero, negative or NaN): the
-        /// principal submatrix of `m` on speed `k` and the speeds eliminated before it is
-        /// not positive definite, so neither is `m`.
-        pub fn solve(m: &[[f64; N_SPEEDS]; N_SPEEDS], b: &[f64; N_SPEEDS]) -> Result<[f64; N_SPEEDS], usize> {
-            #(#body)*
-            Ok([#(#xs),*])
-        }
-    }
+    body
 }
