@@ -206,7 +206,7 @@ impl Doc<'_> {
             "## Kinematics\n\nBody-frame components: $\\omega$ is the angular velocity, $v$ the \
              velocity of the mass centre, $\\omega_{{r,\\cdot}}$ and $v_{{r,\\cdot}}$ their partials \
              with respect to speed $r$ (only non-zero ones are listed), written with the \
-             intermediate variables above.\n"
+             intermediate variables above.\n\n<details>\n<summary>Every body's kinematics</summary>\n"
         );
         let rows = kinematics_rows(self.eq, &mut self.z.pool);
         let mut current = usize::MAX;
@@ -220,6 +220,7 @@ impl Doc<'_> {
             let rhs = self.tex(e);
             math(&mut self.out, &row.label, &rhs);
         }
+        let _ = writeln!(self.out, "</details>\n");
     }
 
     fn model_data(&mut self) {

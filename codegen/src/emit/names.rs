@@ -166,12 +166,21 @@ impl RustNames {
 
 // ---- LaTeX ----
 
-/// LaTeX for a name: `u_x` becomes `u_{x}`, Greek names (also in subscripts) become
-/// letters, longer names go in `\mathrm`.
+/// LaTeX for a name: `u_x` becomes `u_{x}` and `theta1` `\theta_{1}` (trailing digits
+/// are a subscript), Greek names (also in subscripts) become letters, longer names go in
+/// `\mathrm`.
 pub fn tex_name(name: &str) -> String {
     let (head, sub) = match name.split_once('_') {
         Some((h, s)) if !h.is_empty() && !s.is_empty() => (h, Some(s)),
-        _ => (name, None),
+        _ => {
+            // trailing digits are a subscript: `theta1` is θ₁, `Mb2` is Mb₂
+            let letters = name.trim_end_matches(|c: char| c.is_ascii_digit());
+            if letters.is_empty() || letters.len() == name.len() {
+                (name, None)
+            } else {
+                (letters, Some(&name[letters.len()..]))
+            }
+        }
     };
     let head = greek(head).unwrap_or_else(|| {
         if head.chars().count() == 1 {
@@ -182,13 +191,21 @@ pub fn tex_name(name: &str) -> String {
     });
     match sub {
         Some(s) => {
-            let sub: Vec<String> = s
-                .split('_')
-                .map(|p| greek(p).unwrap_or_else(|| p.to_string()))
-                .collect();
+            let sub: Vec<String> = s.split('_').map(subscript_part).collect();
             format!("{head}_{{{}}}", sub.join(","))
         }
         None => head,
+    }
+}
+
+/// One part of a subscript: a Greek name becomes its letter, also with trailing digits
+/// (`theta1` is `\theta_{1}`); anything else stays as written.
+fn subscript_part(p: &str) -> String {
+    let letters = p.trim_end_matches(|c: char| c.is_ascii_digit());
+    match (greek(p), greek(letters)) {
+        (Some(g), _) => g,
+        (None, Some(g)) => format!("{g}_{{{}}}", &p[letters.len()..]),
+        (None, None) => p.to_string(),
     }
 }
 
@@ -385,6 +402,12 @@ mod tests {
         assert_eq!(tex_name("u_x"), "u_{x}");
         assert_eq!(tex_name("Omega_t"), "\\Omega_{t}");
         assert_eq!(tex_name("k_lag"), "k_{lag}");
-        assert_eq!(tex_name("Mb2"), "\\mathrm{Mb2}");
+        assert_eq!(tex_name("Mb2"), "\\mathrm{Mb}_{2}");
+        assert_eq!(tex_name("theta1"), "\\theta_{1}");
+        assert_eq!(tex_name("u_theta1"), "u_{\\theta_{1}}");
+        assert_eq!(tex_name("u_beta_t1"), "u_{\\beta,t1}");
+        assert_eq!(tex_name("d3"), "d_{3}");
+        assert_eq!(tex_name("x2_b"), "\\mathrm{x2}_{b}");
+        assert_eq!(tex_name("42"), "\\mathrm{42}");
     }
 }
