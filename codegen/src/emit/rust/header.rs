@@ -13,7 +13,7 @@ use super::{Module, index, lit};
 fn unit_note(unit: Option<&str>) -> Option<String> {
     let u = unit?;
     Some(match modeldsl::unit_factor(u) {
-        Some(f) if f == 1.0 => u.to_string(),
+        Some(1.0) => u.to_string(),
         _ => format!("SI; the model file gives {u}"),
     })
 }
