@@ -60,7 +60,12 @@ fn matlab_file_reproduces_the_json_numbers_in_octave() {
         .arg("--version")
         .output();
     if octave.is_err() {
-        eprintln!("octave-cli not installed: M-file check skipped (see docs/LINEAR.md)");
+        // `.ci/run` installs Octave, so in CI a missing octave-cli is a failure, not a skip.
+        assert!(
+            std::env::var("CI").as_deref() != Ok("true"),
+            "octave-cli not found but CI=true: .ci/run must install Debian's octave"
+        );
+        eprintln!("octave-cli not installed: M-file check not run (see docs/LINEAR.md)");
         return;
     }
     let dir = tempfile::tempdir().unwrap();
