@@ -155,7 +155,7 @@ impl Run {
         stepper: &mut M,
         span: &Span<'_>,
         opts: &Options,
-        on_sample: &mut impl FnMut(f64, &[f64]),
+        on_sample: &mut impl FnMut(f64, &mut S, &[f64]) -> Result<(), String>,
         on_break: &mut impl FnMut(f64, &mut S, &mut [f64]),
     ) -> Result<(), Failure> {
         let Span {
@@ -167,7 +167,7 @@ impl Run {
         let t = t0;
         rhs.eval(t, &self.x, &mut self.f)?;
         if self.grid.peek().is_some_and(|ts| ts <= t0) {
-            on_sample(t0, &self.x);
+            sampled(on_sample(t0, rhs.sys, &self.x), t0, &self.x)?;
             self.grid.next += 1;
         }
         let h = match opts.dt {
@@ -225,13 +225,13 @@ impl Run {
         clock: &mut Clock,
         seg_end: f64,
         opts: &Options,
-        on_sample: &mut impl FnMut(f64, &[f64]),
+        on_sample: &mut impl FnMut(f64, &mut S, &[f64]) -> Result<(), String>,
     ) -> Result<(), Failure> {
         let Clock { t, h, control } = clock;
         if seg_end - *t <= 16.0 * f64::EPSILON * t.abs().max(1.0) {
             // Two breakpoints closer than the time resolution: nothing to integrate.
             while let Some(ts) = self.grid.peek().filter(|&ts| ts <= seg_end) {
-                on_sample(ts, &self.x);
+                sampled(on_sample(ts, rhs.sys, &self.x), ts, &self.x)?;
                 self.grid.next += 1;
             }
             *t = seg_end;
@@ -242,7 +242,7 @@ impl Run {
                 return Err(self.stopped(
                     *t,
                     format!(
-                        "maximum number of steps ({}) reached; raise max_steps or loosen the tolerances",
+                        "maximum number of steps ({}) reached; raise the step limit or loosen the tolerances",
                         opts.max_steps
                     ),
                 ));
@@ -312,7 +312,7 @@ impl Run {
         stepper: &mut M,
         t: f64,
         t_new: f64,
-        on_sample: &mut impl FnMut(f64, &[f64]),
+        on_sample: &mut impl FnMut(f64, &mut S, &[f64]) -> Result<(), String>,
     ) -> Result<(), Failure> {
         let h = t_new - t;
         let mut prepared = false;
@@ -321,7 +321,7 @@ impl Run {
                 break;
             }
             if (t_new - ts).abs() <= 1e-12 * h {
-                on_sample(ts, &self.y);
+                sampled(on_sample(ts, rhs.sys, &self.y), ts, &self.y)?;
             } else {
                 if !prepared {
                     let accepted = Step {
@@ -336,7 +336,7 @@ impl Run {
                     prepared = true;
                 }
                 stepper.interpolate((ts - t) / h, &mut self.buf);
-                on_sample(ts, &self.buf);
+                sampled(on_sample(ts, rhs.sys, &self.buf), ts, &self.buf)?;
             }
             self.grid.next += 1;
         }
@@ -350,4 +350,14 @@ impl Run {
             message,
         }
     }
+}
+
+/// A sample callback's refusal (its sink failed) as the failure that stops the run at the
+/// sample's time and state.
+fn sampled(result: Result<(), String>, t: f64, x: &[f64]) -> Result<(), Failure> {
+    result.map_err(|message| Failure {
+        t,
+        state: x.to_vec(),
+        message,
+    })
 }

@@ -3,8 +3,8 @@
 //!
 //! # Why our own integrators and not a crate
 //!
-//! The issue asked for a well-kept crate behind our own trait and named
-//! `differential-equations` 0.7 as the candidate. It was evaluated (version 0.7.0, in a
+//! The project prefers a well-kept crate behind our own trait, and
+//! `differential-equations` 0.7 was the candidate. It was evaluated (version 0.7.0, in a
 //! scratch crate) and not adopted, for three reasons:
 //!
 //! 1. **No error channel from the right-hand side.** Its `ODE::diff(&self, t, &y, &mut
@@ -20,11 +20,11 @@
 //!    and seven evaluations per step; the DOPRI5 here takes about 0.46 µs per step (0.59
 //!    µs with the same output; `per_step_overhead` in the tests) and six evaluations per
 //!    step (first-same-as-last).
-//! 3. **A moving API.** The issue itself warns that its API moves between minor versions;
+//! 3. **A moving API.** Its API was expected to change between minor versions;
 //!    the methods we need are short, classical and well documented.
 //!
 //! `ode_solvers` 0.6 (wrong default dense output, old nalgebra) and `diffsol` (large stiff
-//! systems, minutes of build time) were ruled out in the issue. So the three methods are
+//! systems, minutes of build time) were ruled out as well. So the three methods are
 //! implemented here from their published definitions: Dormand & Prince (1980) and the
 //! dense output of Shampine (1986) as given in Hairer, Nørsett & Wanner, *Solving Ordinary
 //! Differential Equations I*, 2nd ed., §II.4–II.6 (DOPRI5 and DOP853 with the step-size
@@ -256,6 +256,37 @@ pub fn integrate_segments<S: OdeSystem>(
     dt_out: f64,
     opts: &Options,
     mut on_sample: impl FnMut(f64, &[f64]),
+    on_break: impl FnMut(f64, &mut S, &mut [f64]),
+) -> Result<Stats, IntegrationError> {
+    integrate_observed(
+        sys,
+        t0,
+        x0,
+        breakpoints,
+        t_end,
+        dt_out,
+        opts,
+        |t, _, x| {
+            on_sample(t, x);
+            Ok(())
+        },
+        on_break,
+    )
+}
+
+/// Like [`integrate_segments`], but `on_sample(t, sys, x)` also gets the system (to
+/// evaluate outputs at the sample) and may stop the run by returning `Err(message)` (a
+/// sink that cannot take the sample): the run then fails at that sample's time and state.
+#[allow(clippy::too_many_arguments)] // the time span, grid and both callbacks are all needed
+pub fn integrate_observed<S: OdeSystem>(
+    sys: &mut S,
+    t0: f64,
+    x0: &[f64],
+    breakpoints: &[f64],
+    t_end: f64,
+    dt_out: f64,
+    opts: &Options,
+    mut on_sample: impl FnMut(f64, &mut S, &[f64]) -> Result<(), String>,
     mut on_break: impl FnMut(f64, &mut S, &mut [f64]),
 ) -> Result<Stats, IntegrationError> {
     let fail = |message: String| IntegrationError {
