@@ -139,7 +139,13 @@ pub fn lower_bodies(lw: &mut Lowerer, tree: &Tree, coords: &[CoordInfo]) -> Vec<
                 let e = lw
                     .quantity(m, Ctx::params("a mass"))
                     .unwrap_or(Expr::zero());
-                if let Some(v) = eval(&e, &lw.values)
+                let at = if lw.overrides.is_empty() {
+                    "at the default parameters"
+                } else {
+                    "with the parameters set"
+                };
+                let v = eval(&e, &lw.values);
+                if let Some(v) = v
                     && v < 0.0
                 {
                     lw.errs.push(
@@ -147,8 +153,19 @@ pub fn lower_bodies(lw: &mut Lowerer, tree: &Tree, coords: &[CoordInfo]) -> Vec<
                             format!("negative mass {v} kg for body `{}`", b.ast.name.name),
                             m.expr.span,
                         )
-                        .label("evaluates below zero at the default parameters")
+                        .label(format!("evaluates below zero {at}"))
                         .help("a mass must be zero (massless) or positive"),
+                    );
+                } else if v == Some(0.0) && eval(&e, &lw.file_values).is_some_and(|d| d > 0.0) {
+                    // Set to zero from outside: the equations of a body that has mass in
+                    // the file would be singular.
+                    lw.errs.push(
+                        Diagnostic::new(
+                            format!("zero mass for body `{}`", b.ast.name.name),
+                            m.expr.span,
+                        )
+                        .label(format!("evaluates to zero {at}"))
+                        .help("a body with a mass in the file must keep a positive mass"),
                     );
                 }
                 e

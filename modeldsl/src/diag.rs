@@ -133,7 +133,11 @@ impl Diagnostics {
             ..term::Config::default()
         };
         let mut out = String::new();
-        for d in &self.diags {
+        for d in self.diags.iter().take(MAX_SHOWN) {
+            if let Some(plain) = self.long_line(d) {
+                out.push_str(&plain);
+                continue;
+            }
             let diag = to_codespan(d, self.source.len());
             if color {
                 let mut w = term::termcolor::Ansi::new(Vec::new());
@@ -152,9 +156,48 @@ impl Diagnostics {
                 d.message, self.file_name, l, c
             ));
         }
+        if self.diags.len() > MAX_SHOWN {
+            out.push_str(&format!(
+                "error: and {} more problems in {} (the first {MAX_SHOWN} are shown)\n",
+                self.diags.len() - MAX_SHOWN,
+                self.file_name
+            ));
+        }
         out
     }
+
+    /// A diagnostic on a line longer than [`MAX_LINE`] characters, rendered without the
+    /// line (`None` for an ordinary line).
+    fn long_line(&self, d: &Diagnostic) -> Option<String> {
+        let mut start = d.span.start.min(self.source.len());
+        while !self.source.is_char_boundary(start) {
+            start -= 1;
+        }
+        let begin = self.source[..start].rfind('\n').map_or(0, |i| i + 1);
+        let end = self.source[start..]
+            .find('\n')
+            .map_or(self.source.len(), |i| start + i);
+        let chars = self.source[begin..end].chars().count();
+        if chars <= MAX_LINE {
+            return None;
+        }
+        let (l, c) = line_col(&self.source, d.span.start);
+        let mut text = format!(
+            "error: {}\n --> {}:{l}:{c}\n  = note: line {l} is {chars} characters long; not shown\n",
+            d.message, self.file_name
+        );
+        if let Some(h) = &d.help {
+            text.push_str(&format!("  = help: {h}\n"));
+        }
+        Some(text)
+    }
 }
+
+/// At most this many diagnostics are rendered; a last line counts the rest.
+pub const MAX_SHOWN: usize = 20;
+
+/// Source lines longer than this (in characters) are not printed under a diagnostic.
+pub const MAX_LINE: usize = 400;
 
 impl fmt::Display for Diagnostics {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {

@@ -28,6 +28,21 @@ pub use summary::{expr_to_string, summary};
 
 /// Parses, checks and lowers the text of one model. `file_name` is used in diagnostics.
 pub fn compile(source: &str, file_name: &str) -> Result<ir::Model, Diagnostics> {
+    compile_with_params(source, file_name, &[])
+}
+
+/// Like [`compile`], with the parameters named in `overrides` set to the given values (SI),
+/// as a command line's `--set` does: every check of the model (masses, inertias, finite
+/// values, …) runs at those values, and a problem points at the line it concerns. Names
+/// that are not parameters are ignored here.
+pub fn compile_with_params(
+    source: &str,
+    file_name: &str,
+    overrides: &[(String, f64)],
+) -> Result<ir::Model, Diagnostics> {
+    let overrides: std::collections::HashMap<String, f64> = overrides.iter().cloned().collect();
+    // A UTF-8 byte-order mark (some editors write one) is not part of the text.
+    let source = source.strip_prefix('\u{feff}').unwrap_or(source);
     let (tokens, mut errs) = lexer::lex(source);
     let (file, parse_errs) = parser::parse(&tokens);
     // A syntax error on a line that already has a lexical error is most likely its echo
@@ -44,7 +59,7 @@ pub fn compile(source: &str, file_name: &str) -> Result<ir::Model, Diagnostics> 
     // Semantic errors are only meaningful on a file that parsed; still, report them
     // when parsing succeeded so that one run lists every problem.
     if errs.is_empty() {
-        match lower::lower(&file) {
+        match lower::lower_with(&file, &overrides) {
             Ok(m) => return Ok(m),
             Err(e) => errs = e,
         }

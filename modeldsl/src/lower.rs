@@ -16,8 +16,14 @@ use crate::units;
 use std::collections::HashMap;
 
 /// Lowers a parsed file to the model IR, or returns every problem found.
-pub fn lower(file: &File) -> Result<Model, Vec<Diagnostic>> {
-    let mut lw = Lowerer::default();
+///
+/// The parameters named in `overrides` are set to the given values (as a command line's
+/// `--set` does), so that every check runs at those values.
+pub fn lower_with(file: &File, overrides: &HashMap<String, f64>) -> Result<Model, Vec<Diagnostic>> {
+    let mut lw = Lowerer {
+        overrides: overrides.clone(),
+        ..Lowerer::default()
+    };
     let model = lw.run(file);
     if lw.errs.is_empty() {
         model.ok_or_else(Vec::new)
@@ -44,6 +50,10 @@ pub struct Lowerer {
     pub values: Vec<f64>,
     /// Set when parameters form a cycle (their values are then meaningless).
     param_cycle: bool,
+    /// Parameter values set from outside (by name), replacing the file's.
+    pub overrides: HashMap<String, f64>,
+    /// Parameter values as the file gives them (IR order), before any override.
+    pub file_values: Vec<f64>,
 }
 
 impl Lowerer {
@@ -244,6 +254,12 @@ impl Lowerer {
                 }
                 None => (0.0, None),
             };
+            let file_value = match (&expr, self.overrides.is_empty()) {
+                (Some(e), false) => eval(e, &self.file_values).unwrap_or(value),
+                _ => value,
+            };
+            self.file_values.push(file_value);
+            let value = self.overrides.get(&n.name).copied().unwrap_or(value);
             self.values.push(value);
             ir_params.push(ir::Param {
                 name: n.name.clone(),

@@ -263,7 +263,6 @@ fn deep_nesting_is_an_error_not_a_stack_overflow() {
             ")".repeat(5000)
         ),
         format!("model m\nparam a = {}1\n", "-".repeat(5000)),
-        format!("model m\nparam a = 1{}\n", "+1".repeat(5000)),
         format!("model m\nparam a = 2{}\n", "^2".repeat(5000)),
         format!(
             "model m\nparam a = {}1{}\n",
@@ -274,6 +273,15 @@ fn deep_nesting_is_an_error_not_a_stack_overflow() {
         let d = modeldsl::compile(&src, "deep.mdl").unwrap_err();
         assert!(d.message(0).unwrap().contains("nested too deeply"), "{d}");
     }
+    // Length is not depth: a flat sum of 300 terms is fine, one of 5000 is too long.
+    let long = format!("model m\nparam a = 1{}\n", "+1".repeat(5000));
+    let d = modeldsl::compile(&long, "long.mdl").unwrap_err();
+    assert!(d.message(0).unwrap().contains("too long"), "{d}");
+    let sum = format!("model m\nparam a = 1{}\n", "+1".repeat(299));
+    assert_eq!(
+        modeldsl::compile(&sum, "sum.mdl").unwrap().params[0].value,
+        300.0
+    );
     // Moderate nesting is fine.
     let ok = format!(
         "model m\nparam a = {}1{}\nparam b = 1{}\n",

@@ -7,9 +7,14 @@ use crate::ast::*;
 use crate::diag::{Diagnostic, Span};
 use crate::lexer::Tok;
 
-/// Expressions nested deeper than this are rejected (it keeps every later recursive pass
-/// over the tree far from the stack limit).
+/// Expressions nested deeper than this (parentheses, calls, signs, powers inside one
+/// another) are rejected: it keeps the parser far from the stack limit.
 const MAX_DEPTH: usize = 256;
+
+/// Expressions whose tree is deeper than this (a long chain such as a sum of this many
+/// terms, or nesting and chains together) are rejected: it keeps every later recursive
+/// pass over the tree far from the stack limit. A length, not a nesting.
+const MAX_TREE_DEPTH: usize = 1024;
 
 /// Names of the kinematic functions usable in expressions.
 const KIN_FUNCS: [&str; 5] = ["pos", "vel", "acc", "angvel", "angacc"];
@@ -132,11 +137,19 @@ impl Parser<'_> {
             .help("split the expression into derived parameters")
     }
 
+    fn too_long(&self, span: Span) -> Diagnostic {
+        Diagnostic::new("expression too long", span)
+            .label(format!(
+                "more than {MAX_TREE_DEPTH} operations in one chain"
+            ))
+            .help("split the expression into derived parameters")
+    }
+
     fn bin(&self, op: BinOp, l: (Expr, usize), r: (Expr, usize)) -> PResult<(Expr, usize)> {
         let span = l.0.span.to(r.0.span);
         let d = l.1.max(r.1) + 1;
-        if d > MAX_DEPTH {
-            return Err(self.too_deep(span));
+        if d > MAX_TREE_DEPTH {
+            return Err(self.too_long(span));
         }
         Ok((
             Expr {
