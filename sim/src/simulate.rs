@@ -3,7 +3,7 @@
 //! restarts there) or following recorded series (signals), and a progress bar for long
 //! runs.
 
-use crate::integrate::{IntegrationError, OdeSystem, Options, RhsError, Stats, integrate_segments};
+use crate::integrate::{IntegrationError, OdeSystem, Options, RhsError, Stats, integrate_observed};
 use crate::model::Model;
 use crate::signal::{Drive, InputBinding, SignalBinding};
 
@@ -30,25 +30,6 @@ impl Trajectory {
     pub fn series(&self, name: &str) -> Option<Vec<f64>> {
         let k = self.column(name)?;
         Some(self.rows.iter().map(|r| r[k]).collect())
-    }
-
-    /// The CSV text: header `t,<columns>`, one row per sample, full precision.
-    pub fn to_csv(&self) -> String {
-        let mut s = String::from("t");
-        for c in &self.columns {
-            s.push(',');
-            s.push_str(c);
-        }
-        s.push('\n');
-        for (t, row) in self.t.iter().zip(&self.rows) {
-            s.push_str(&t.to_string());
-            for v in row {
-                s.push(',');
-                s.push_str(&v.to_string());
-            }
-            s.push('\n');
-        }
-        s
     }
 }
 
@@ -149,6 +130,116 @@ pub fn simulate(model: &mut dyn Model, opts: &SimOptions) -> Result<Trajectory, 
     simulate_with(model, opts, &[], |_, _, _| None)
 }
 
+/// Where the samples of a run go, one row at a time as they are computed (so a run's
+/// memory does not grow with its length). A sink that cannot take a row returns
+/// `Err(message)`, which stops the run at that sample.
+pub trait SampleSink {
+    /// Takes the sample at `t`: the state, then the outputs, in [`sample_columns`] order.
+    fn sample(&mut self, t: f64, row: &[f64]) -> Result<(), String>;
+}
+
+impl SampleSink for Trajectory {
+    fn sample(&mut self, t: f64, row: &[f64]) -> Result<(), String> {
+        self.t.push(t);
+        self.rows.push(row.to_vec());
+        Ok(())
+    }
+}
+
+impl<T: SampleSink + ?Sized> SampleSink for &mut T {
+    fn sample(&mut self, t: f64, row: &[f64]) -> Result<(), String> {
+        (**self).sample(t, row)
+    }
+}
+
+/// A [`SampleSink`] writing CSV as it goes: the header `t,<columns>`, then one row per
+/// sample at full precision (Rust's shortest round-trip formatting). A write error stops
+/// the run and is kept for [`CsvSamples::finish`] to report.
+pub struct CsvSamples<W: std::io::Write> {
+    out: W,
+    line: String,
+    rows: u64,
+    failed: Option<std::io::Error>,
+}
+
+impl<W: std::io::Write> CsvSamples<W> {
+    /// Writes the header row to `out`.
+    pub fn new(mut out: W, columns: &[String]) -> std::io::Result<Self> {
+        let mut header = String::from("t");
+        for c in columns {
+            header.push(',');
+            header.push_str(c);
+        }
+        header.push('\n');
+        out.write_all(header.as_bytes())?;
+        Ok(Self {
+            out,
+            line: String::new(),
+            rows: 0,
+            failed: None,
+        })
+    }
+
+    /// Number of rows written.
+    pub fn rows(&self) -> u64 {
+        self.rows
+    }
+
+    /// The writer back, or the write error that stopped the run.
+    pub fn finish(self) -> std::io::Result<W> {
+        match self.failed {
+            Some(e) => Err(e),
+            None => Ok(self.out),
+        }
+    }
+}
+
+impl<W: std::io::Write> SampleSink for CsvSamples<W> {
+    fn sample(&mut self, t: f64, row: &[f64]) -> Result<(), String> {
+        use std::fmt::Write as _;
+        self.line.clear();
+        // Writing into a String cannot fail.
+        let _ = write!(self.line, "{t}");
+        for v in row {
+            let _ = write!(self.line, ",{v}");
+        }
+        self.line.push('\n');
+        match self.out.write_all(self.line.as_bytes()) {
+            Ok(()) => {
+                self.rows += 1;
+                Ok(())
+            }
+            Err(e) => {
+                let message = format!("the samples cannot be written: {e}");
+                self.failed = Some(e);
+                Err(message)
+            }
+        }
+    }
+}
+
+/// The column names of a sample of `model` (after `t`): the free coordinates, the speeds,
+/// then the outputs.
+pub fn sample_columns(model: &dyn Model) -> Vec<String> {
+    model
+        .coordinate_names()
+        .into_iter()
+        .chain(model.speed_names())
+        .chain(model.output_names())
+        .collect()
+}
+
+/// Simulates `model` from its initial state, handing every sample to `sink` as soon as
+/// it is computed (nothing is kept). Returns the work counters, or the failure; the
+/// samples before it were already delivered.
+pub fn simulate_streaming(
+    model: &mut dyn Model,
+    opts: &SimOptions,
+    mut sink: &mut dyn SampleSink,
+) -> Result<Stats, IntegrationError> {
+    run(model, opts, &[], &mut |_, _, _| None, &mut sink)
+}
+
 /// Simulates `model`, stopping exactly at each of `switch_times` to let `decide(t, model,
 /// samples so far)` return new input values (`Some(vec of (input, value))`) before the
 /// integrator restarts; `None` leaves the inputs as they are.
@@ -159,40 +250,44 @@ pub fn simulate_with(
     mut decide: impl FnMut(f64, &dyn Model, &Trajectory) -> Option<Vec<(usize, f64)>>,
 ) -> Result<Trajectory, Box<SimError>> {
     let mut traj = Trajectory {
-        columns: model
-            .coordinate_names()
-            .into_iter()
-            .chain(model.speed_names())
-            .chain(model.output_names())
-            .collect(),
+        columns: sample_columns(&*model),
         ..Trajectory::default()
     };
+    let result = run(model, opts, switch_times, &mut decide, &mut traj);
+    outcome(traj, result)
+}
+
+/// The one simulation loop: samples (state, then outputs evaluated at the sample) go to
+/// `sink`; at the caller's switch times `decide` sees the sink.
+fn run<K: SampleSink>(
+    model: &mut dyn Model,
+    opts: &SimOptions,
+    switch_times: &[f64],
+    decide: &mut dyn FnMut(f64, &dyn Model, &K) -> Option<Vec<(usize, f64)>>,
+    sink: &mut K,
+) -> Result<Stats, IntegrationError> {
     let x0 = model.values().initial.clone();
     let n = model.n_speeds();
     let n_out = model.ir().outputs.len();
-    let drive = match prepare_drive(&*model, opts) {
-        Ok(d) => d,
-        Err((t, message)) => {
-            let refused = IntegrationError {
-                t,
-                state: x0,
-                message,
-                stats: Stats::default(),
-            };
-            return outcome(traj, Err(refused), None);
-        }
-    };
+    let drive = prepare_drive(&*model, opts).map_err(|(t, message)| IntegrationError {
+        t,
+        state: x0.clone(),
+        message,
+        stats: Stats::default(),
+    })?;
     // The integrator restarts at every sample time of a bound series, where the
     // interpolant changes polynomial, besides the caller's switch times.
     let breaks = drive.breakpoints(opts.t0, opts.t_end, switch_times);
     let saved_inputs = model.values().inputs.clone();
     let bar = progress_bar(opts);
-    let mut sample_error: Option<IntegrationError> = None;
     let mut sys = ModelOde { model, drive };
-    let pending = std::cell::RefCell::new(Vec::<(f64, Vec<f64>)>::new());
-    let mut dx = vec![0.0; 2 * n];
-    let mut out = vec![0.0; n_out];
-    let result = integrate_segments(
+    let sink = std::cell::RefCell::new(sink);
+    let mut row = Row {
+        dx: vec![0.0; 2 * n],
+        out: vec![0.0; n_out],
+        values: Vec::with_capacity(2 * n + n_out),
+    };
+    let result = integrate_observed(
         &mut sys,
         opts.t0,
         &x0,
@@ -200,38 +295,26 @@ pub fn simulate_with(
         opts.t_end,
         opts.dt_out,
         &opts.integrator,
-        |t, x| {
-            pending.borrow_mut().push((t, x.to_vec()));
+        |t, s: &mut ModelOde<'_>, x| {
             if let Some(bar) = &bar {
                 bar.set_position(progress_pos(opts, t));
             }
+            let values = row.of(s, t, x)?;
+            sink.borrow_mut().sample(t, values)
         },
         |t, s: &mut ModelOde<'_>, _x| {
-            flush(
-                s,
-                &mut traj,
-                &mut pending.borrow_mut(),
-                &mut dx,
-                &mut out,
-                &mut sample_error,
-            );
             // Only the caller's switch times are decisions; a series' sample times are not.
             let switch =
                 s.drive.is_empty() || switch_times.binary_search_by(|b| b.total_cmp(&t)).is_ok();
-            if let Some(changes) = switch.then(|| decide(t, &*s.model, &traj)).flatten() {
+            if let Some(changes) = switch
+                .then(|| decide(t, &*s.model, &sink.borrow()))
+                .flatten()
+            {
                 for (i, v) in changes {
                     s.model.values_mut().inputs[i] = v;
                 }
             }
         },
-    );
-    flush(
-        &mut sys,
-        &mut traj,
-        &mut pending.borrow_mut(),
-        &mut dx,
-        &mut out,
-        &mut sample_error,
     );
     if let Some(bar) = bar {
         bar.finish_and_clear();
@@ -240,34 +323,50 @@ pub fn simulate_with(
     // see a frozen base acceleration).
     sys.drive
         .restore(&saved_inputs, &mut sys.model.values_mut().inputs);
-    outcome(traj, result, sample_error)
+    result
 }
 
-/// The trajectory, or the first failure (of the integration, else of a sample) with the
-/// samples taken before it.
+/// Work vectors for one sample row: the state derivative, the outputs, and the row.
+struct Row {
+    dx: Vec<f64>,
+    out: Vec<f64>,
+    values: Vec<f64>,
+}
+
+impl Row {
+    /// The row of the sample `(t, x)`: the state, then the outputs evaluated there.
+    fn of(&mut self, s: &mut ModelOde<'_>, t: f64, x: &[f64]) -> Result<&[f64], String> {
+        let n = self.dx.len() / 2;
+        s.drive_inputs(t)?;
+        s.model
+            .rhs(t, x, &mut self.dx)
+            .and_then(|_| s.model.outputs(t, x, &self.dx[n..], &mut self.out))
+            .map_err(|e| e.to_string())?;
+        self.values.clear();
+        self.values.extend_from_slice(x);
+        self.values.extend_from_slice(&self.out);
+        Ok(&self.values)
+    }
+}
+
+/// The trajectory, or the failure with the samples taken before it.
 fn outcome(
     mut traj: Trajectory,
     result: Result<Stats, IntegrationError>,
-    sample_error: Option<IntegrationError>,
 ) -> Result<Trajectory, Box<SimError>> {
-    let error = match (result, sample_error) {
-        (Ok(stats), None) => {
+    match result {
+        Ok(stats) => {
             traj.stats = stats;
-            return Ok(traj);
+            Ok(traj)
         }
-        (Ok(stats), Some(error)) => {
-            traj.stats = stats;
-            error
-        }
-        (Err(error), _) => {
+        Err(error) => {
             traj.stats = error.stats;
-            error
+            Err(Box::new(SimError {
+                partial: traj,
+                error,
+            }))
         }
-    };
-    Err(Box::new(SimError {
-        partial: traj,
-        error,
-    }))
+    }
 }
 
 /// The options' bindings checked against the model and the time span; the error gives
@@ -277,42 +376,6 @@ fn prepare_drive(model: &dyn Model, opts: &SimOptions) -> Result<Drive, (f64, St
         .map_err(|e| (opts.t0, e.to_string()))?;
     drive.check_span(opts.t0, opts.t_end)?;
     Ok(drive)
-}
-
-/// Turns buffered state samples into trajectory rows (state, then outputs).
-fn flush(
-    s: &mut ModelOde<'_>,
-    traj: &mut Trajectory,
-    pending: &mut Vec<(f64, Vec<f64>)>,
-    dx: &mut [f64],
-    out: &mut [f64],
-    err: &mut Option<IntegrationError>,
-) {
-    let n = dx.len() / 2;
-    for (t, x) in pending.drain(..) {
-        if err.is_some() {
-            break;
-        }
-        let ok = s.drive_inputs(t).and_then(|()| {
-            s.model
-                .rhs(t, &x, dx)
-                .and_then(|_| s.model.outputs(t, &x, &dx[n..], out))
-                .map_err(|e| e.to_string())
-        });
-        if let Err(message) = ok {
-            *err = Some(IntegrationError {
-                t,
-                state: x,
-                message,
-                stats: Stats::default(),
-            });
-            break;
-        }
-        let mut row = x;
-        row.extend_from_slice(out);
-        traj.t.push(t);
-        traj.rows.push(row);
-    }
 }
 
 fn progress_pos(opts: &SimOptions, t: f64) -> u64 {

@@ -186,8 +186,11 @@ fn a_singular_model_stops_with_the_time_and_keeps_the_samples() {
     assert_eq!(o.status.code(), Some(1));
     let e = stderr(&o);
     assert!(e.contains("t = 0") && e.contains("singular"), "{e}");
+    // The samples before the failure are kept under a name that says they are partial.
+    assert!(e.contains("out.partial.csv"), "{e}");
+    assert!(!out.exists());
     assert!(
-        std::fs::read_to_string(&out)
+        std::fs::read_to_string(dir.path().join("out.partial.csv"))
             .unwrap()
             .starts_with("t,s,u_s")
     );

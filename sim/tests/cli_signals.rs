@@ -97,7 +97,7 @@ fn bad_input_options_name_the_option_and_value() {
         (
             vec!["--t-end", "1", "--input", &bad_spec],
             format!(
-                "error: `--input {bad_spec}`: {}: line 3, column `y_base`: `oops` is not a number",
+                "error: `--input {bad_spec}`: {}: line 3, column `y_base`: `oops` is not a finite number",
                 bad.display()
             ),
         ),

@@ -1,4 +1,5 @@
-//! Training data: CSV tables with a header row, input/output samples, seeded splits.
+//! Training data: tables read from CSV (with the crate's one reader), input/output
+//! samples, seeded splits.
 
 use std::path::Path;
 
@@ -17,69 +18,25 @@ pub struct Table {
     pub rows: Vec<Vec<f64>>,
 }
 
-impl Table {
-    /// Reads a CSV file (comma separated, header row first, blank lines ignored).
-    pub fn read_csv(path: &Path) -> Result<Table> {
-        let text = std::fs::read_to_string(path).map_err(|source| AnfisError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        Table::parse_csv(&text)
-            .map_err(|e| AnfisError::Data(format!("{}: {}", path.display(), e.message())))
+impl From<crate::io::CsvTable> for Table {
+    fn from(t: crate::io::CsvTable) -> Table {
+        Table {
+            columns: t.header,
+            rows: t.rows,
+        }
     }
+}
 
-    /// Parses CSV text: a header row naming the columns, then numeric rows.
-    pub fn parse_csv(text: &str) -> Result<Table> {
-        let mut lines = text
-            .lines()
-            .enumerate()
-            .filter(|(_, l)| !l.trim().is_empty());
-        let (_, header) = lines
-            .next()
-            .ok_or_else(|| AnfisError::Data("empty file: no header row".into()))?;
-        let columns: Vec<String> = header
-            .split(',')
-            .map(|c| c.trim().trim_matches('"').to_string())
-            .collect();
-        if let Some(i) = columns.iter().position(|c| c.is_empty()) {
-            return Err(AnfisError::Data(format!(
-                "header column {} has no name",
-                i + 1
-            )));
-        }
-        for (i, c) in columns.iter().enumerate() {
-            if columns[..i].contains(c) {
-                return Err(AnfisError::Data(format!("column '{c}' appears twice")));
-            }
-        }
-        let mut rows = Vec::new();
-        for (lineno, line) in lines {
-            let cells: Vec<&str> = line.split(',').collect();
-            if cells.len() != columns.len() {
-                return Err(AnfisError::Data(format!(
-                    "line {}: {} values for {} columns",
-                    lineno + 1,
-                    cells.len(),
-                    columns.len()
-                )));
-            }
-            let row = cells
-                .iter()
-                .zip(&columns)
-                .map(|(cell, name)| {
-                    let cell = cell.trim();
-                    match cell.parse::<f64>() {
-                        Ok(v) if v.is_finite() => Ok(v),
-                        _ => Err(AnfisError::Data(format!(
-                            "line {}, column '{name}': '{cell}' is not a finite number",
-                            lineno + 1
-                        ))),
-                    }
-                })
-                .collect::<Result<Vec<f64>>>()?;
-            rows.push(row);
-        }
-        Ok(Table { columns, rows })
+impl Table {
+    /// Reads a CSV file with the crate's one reader ([`crate::io::read_csv`]: a header
+    /// row, then at least one row of finite numbers).
+    pub fn read_csv(path: &Path) -> Result<Table> {
+        crate::io::read_csv(path)
+            .map(Table::from)
+            .map_err(|e| match e {
+                crate::io::CsvError::Io { path, source } => AnfisError::Io { path, source },
+                other => AnfisError::Data(format!("{}: {other}", path.display())),
+            })
     }
 
     /// The position of the column called `name`.
@@ -240,9 +197,15 @@ impl Samples {
 mod tests {
     use super::*;
 
+    fn parse(text: &str) -> Result<Table> {
+        crate::io::parse_csv(text)
+            .map(Table::from)
+            .map_err(|e| AnfisError::Data(e.to_string()))
+    }
+
     #[test]
     fn reads_header_and_rows() {
-        let t = Table::parse_csv("fy, fz ,\"C\"\n1,2,3\n\n4.5,-6e-1,7\n").unwrap();
+        let t = parse("fy, fz ,\"C\"\n1,2,3\n\n4.5,-6e-1,7\n").unwrap();
         assert_eq!(t.columns, vec!["fy", "fz", "C"]);
         assert_eq!(t.rows, vec![vec![1.0, 2.0, 3.0], vec![4.5, -0.6, 7.0]]);
         let (names, s) = t.samples(None, "C").unwrap();
@@ -257,13 +220,13 @@ mod tests {
 
     #[test]
     fn rejects_bad_files() {
-        assert!(Table::parse_csv("").is_err());
-        assert!(Table::parse_csv("a,a\n1,2\n").is_err());
-        assert!(Table::parse_csv("a,b\n1\n").is_err());
-        let e = Table::parse_csv("a,b\n1,x\n").unwrap_err().to_string();
-        assert!(e.contains("line 2") && e.contains("'b'"), "{e}");
-        assert!(Table::parse_csv("a,b\n1,nan\n").is_err());
-        let t = Table::parse_csv("a,b\n1,2\n").unwrap();
+        assert!(parse("").is_err());
+        assert!(parse("a,a\n1,2\n").is_err());
+        assert!(parse("a,b\n1\n").is_err());
+        let e = parse("a,b\n1,x\n").unwrap_err().to_string();
+        assert!(e.contains("line 2") && e.contains("`b`"), "{e}");
+        assert!(parse("a,b\n1,nan\n").is_err());
+        let t = parse("a,b\n1,2\n").unwrap();
         assert!(t.samples(None, "c").is_err());
         assert!(t.samples(Some(&["b".to_string()]), "b").is_err());
     }

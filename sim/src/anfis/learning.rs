@@ -122,7 +122,8 @@ pub fn train(
         ));
     }
     let mut schedule = StepSchedule::new(opts.initial_step, opts.step_increase, opts.step_decrease);
-    let mut records = Vec::with_capacity(opts.epochs);
+    // Grown as epochs run (an early stop keeps it short; nothing sized by `epochs`).
+    let mut records = Vec::new();
     let mut best = model.clone();
     let mut best_err = f64::INFINITY;
     let mut best_epoch = 1;

@@ -20,12 +20,10 @@
 //! assert!(fis.predict(&[0.0, 0.0]).is_some());
 //! ```
 
-pub mod cli;
 pub mod data;
 pub mod error;
 pub mod forward;
 pub mod gradient;
-pub mod io;
 pub mod jang;
 pub mod learning;
 pub mod lse;

@@ -7,7 +7,6 @@ use serde::{Deserialize, Serialize};
 
 use super::data::Samples;
 use super::error::{AnfisError, Result};
-use super::io::write_atomic;
 use super::membership::{MembershipFn, MfKind};
 use super::rules::{RuleKind, antecedents};
 
@@ -266,7 +265,10 @@ impl Anfis {
     pub fn save(&self, path: &Path) -> Result<()> {
         let mut text = self.to_json()?;
         text.push('\n');
-        write_atomic(path, text.as_bytes())
+        crate::io::write_atomic(path, text.as_bytes()).map_err(|source| AnfisError::Io {
+            path: path.to_path_buf(),
+            source,
+        })
     }
 
     /// Reads a system from the JSON file `path`.

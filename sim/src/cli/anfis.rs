@@ -1,18 +1,43 @@
-//! The `kanesim anfis train` and `kanesim anfis eval` subcommands (see `docs/CLI.md`).
+//! `kanesim anfis train` and `kanesim anfis eval`: training an adaptive neuro-fuzzy
+//! system on CSV data, and evaluating one (see `docs/CLI.md`).
 
-use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
-use clap::{Args, ValueEnum};
+use clap::{Args, Subcommand, ValueEnum};
 
-use super::data::{Samples, Table};
-use super::error::AnfisError;
-use super::io::write_atomic;
-use super::learning::{EpochRecord, Method, StopReason, TrainOptions, train};
-use super::membership::MfKind;
-use super::model::{Anfis, Order, Structure};
-use super::rules::RuleKind;
-use super::stepsize::{DEFAULT_DECREASE, DEFAULT_INCREASE, DEFAULT_INITIAL};
+use super::{check_out, print_stdout, within_cap};
+use crate::anfis::data::{Samples, Table};
+use crate::anfis::error::AnfisError;
+use crate::anfis::learning::{EpochRecord, Method, StopReason, TrainOptions, train};
+use crate::anfis::membership::MfKind;
+use crate::anfis::model::{Anfis, Order, Structure};
+use crate::anfis::rules::RuleKind;
+use crate::anfis::stepsize::{DEFAULT_DECREASE, DEFAULT_INCREASE, DEFAULT_INITIAL};
+use crate::io::Output;
+
+/// The `kanesim anfis` subcommands.
+#[derive(Debug, Subcommand)]
+pub enum AnfisCommand {
+    /// Train an ANFIS with Jang's hybrid rule; JSON summary on stdout.
+    Train(TrainArgs),
+    /// Evaluate a trained ANFIS on a CSV file; CSV on stdout.
+    Eval(EvalArgs),
+}
+
+/// The largest `--epochs`.
+pub const MAX_EPOCHS: u64 = 1_000_000;
+
+/// The largest number of rules (with `--rules grid`, the product of `--mfs` over the
+/// inputs): each costs a column block of the least-squares problem per sample.
+pub const MAX_RULES: u64 = 10_000;
+
+/// Runs `kanesim anfis …`.
+pub fn run(cmd: &AnfisCommand) -> Result<(), String> {
+    match cmd {
+        AnfisCommand::Train(a) => run_train(a),
+        AnfisCommand::Eval(a) => run_eval(a),
+    }
+}
 
 /// Membership-function shape on the command line.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -56,7 +81,8 @@ pub struct TrainArgs {
     /// Input columns, comma separated (default: every column but the output).
     #[arg(long, value_delimiter = ',')]
     pub inputs: Option<Vec<String>>,
-    /// Membership functions per input: one number for all, or one per input (3,2).
+    /// Membership functions per input: one number for all, or one per input (3,2); at
+    /// most 10,000 rules in all.
     #[arg(long, value_delimiter = ',', default_value = "3")]
     pub mfs: Vec<usize>,
     /// Membership-function shape.
@@ -65,7 +91,7 @@ pub struct TrainArgs {
     /// Rule base.
     #[arg(long, value_enum, default_value_t = RulesArg::Grid)]
     pub rules: RulesArg,
-    /// Maximum number of epochs.
+    /// Maximum number of epochs (at most 1,000,000).
     #[arg(long, default_value_t = 100)]
     pub epochs: usize,
     /// Checking (validation) data with the same columns; the system with the least
@@ -108,7 +134,7 @@ pub struct EvalArgs {
     pub fis: PathBuf,
     /// Data: CSV with a header row containing the system's input columns.
     pub data: PathBuf,
-    /// Write the CSV here instead of stdout.
+    /// Write the CSV here (atomically) instead of stdout (`-`: stdout).
     #[arg(long)]
     pub out: Option<PathBuf>,
 }
@@ -117,10 +143,44 @@ pub struct EvalArgs {
 /// (`epochs`, `train_rmse`, `check_rmse`, `step_size`, `best_epoch`) on stdout, the
 /// trained system in `--out`.
 pub fn run_train(args: &TrainArgs) -> Result<(), String> {
-    train_inner(args).map_err(|e| e.to_string())
+    let mut inputs: Vec<&Path> = vec![&args.data];
+    inputs.extend(args.check.as_deref());
+    let out = check_out(Some(&args.out), &inputs)?;
+    if out.is_stdout() {
+        return Err(
+            "error: --out -: the trained system goes to a file (stdout has the summary)".into(),
+        );
+    }
+    within_cap(
+        "--epochs",
+        args.epochs as f64,
+        MAX_EPOCHS,
+        "train in several runs",
+    )?;
+    if args.epochs == 0 {
+        return Err("error: --epochs must be at least 1, got 0".into());
+    }
+    let summary = train_inner(args, &out).map_err(super::user_error)?;
+    print_stdout(&format!("{summary}\n"))
 }
 
-fn train_inner(args: &TrainArgs) -> Result<(), AnfisError> {
+/// The number of rules of the structure asked for, checked against [`MAX_RULES`].
+fn check_rules(args: &TrainArgs, n_inputs: usize) -> Result<(), AnfisError> {
+    let per_input = |i: usize| args.mfs.get(i).or(args.mfs.last()).copied().unwrap_or(0) as f64;
+    let rules = match args.rules {
+        RulesArg::Grid => (0..n_inputs).map(per_input).product::<f64>(),
+        RulesArg::Paired => per_input(0),
+    };
+    within_cap(
+        "the number of rules (--mfs per input, multiplied over the inputs with --rules grid)",
+        rules,
+        MAX_RULES,
+        "use fewer --mfs or --rules paired",
+    )
+    .map_err(|e| AnfisError::Model(e.trim_start_matches("error: ").to_string()))
+}
+
+fn train_inner(args: &TrainArgs, out: &Output) -> Result<serde_json::Value, AnfisError> {
     let table = Table::read_csv(&args.data)?;
     let (names, samples) = table.samples(args.inputs.as_deref(), &args.output)?;
     let (train_set, check_set): (Samples, Option<Samples>) = match &args.check {
@@ -134,6 +194,7 @@ fn train_inner(args: &TrainArgs) -> Result<(), AnfisError> {
             (a, (!b.is_empty()).then_some(b))
         }
     };
+    check_rules(args, names.len())?;
     let structure = Structure {
         mfs: args.mfs.clone(),
         mf_kind: match args.mf {
@@ -185,7 +246,10 @@ fn train_inner(args: &TrainArgs) -> Result<(), AnfisError> {
         StopReason::ZeroGradient => eprintln!("anfis: the gradient vanished; stopped"),
         StopReason::EpochLimit => {}
     }
-    model.save(&args.out)?;
+    let mut text = model.to_json()?;
+    text.push('\n');
+    out.write_all(text.as_bytes())
+        .map_err(|e| AnfisError::Model(e.trim_start_matches("error: ").to_string()))?;
     eprintln!(
         "anfis: kept the system of epoch {}; written to {}",
         report.best_epoch,
@@ -198,8 +262,7 @@ fn train_inner(args: &TrainArgs) -> Result<(), AnfisError> {
         "step_size": report.epochs.iter().map(|r| r.step_size).collect::<Vec<_>>(),
         "best_epoch": report.best_epoch,
     });
-    println!("{summary}");
-    Ok(())
+    Ok(summary)
 }
 
 /// One progress line for stderr.
@@ -226,10 +289,12 @@ fn progress_line(r: &EpochRecord, total: usize) -> String {
 
 /// Runs `kanesim anfis eval`: the input columns and the predicted output as CSV.
 pub fn run_eval(args: &EvalArgs) -> Result<(), String> {
-    eval_inner(args).map_err(|e| e.to_string())
+    let out = check_out(args.out.as_deref(), &[&args.fis, &args.data])?;
+    let csv = eval_inner(args).map_err(super::user_error)?;
+    out.write_all(csv.as_bytes())
 }
 
-fn eval_inner(args: &EvalArgs) -> Result<(), AnfisError> {
+fn eval_inner(args: &EvalArgs) -> Result<String, AnfisError> {
     let model = Anfis::load(&args.fis)?;
     let table = Table::read_csv(&args.data)?;
     let names = model.input_names();
@@ -260,16 +325,7 @@ fn eval_inner(args: &EvalArgs) -> Result<(), AnfisError> {
         }
         csv.push_str(&format!("{p}\n"));
     }
-    match &args.out {
-        Some(path) => write_atomic(path, csv.as_bytes()),
-        None => std::io::stdout()
-            .lock()
-            .write_all(csv.as_bytes())
-            .map_err(|source| AnfisError::Io {
-                path: PathBuf::from("<stdout>"),
-                source,
-            }),
-    }
+    Ok(csv)
 }
 
 #[cfg(test)]

@@ -28,7 +28,7 @@ pub struct CampbellArgs {
     /// Last value of the parameter (SI).
     #[arg(long)]
     pub to: f64,
-    /// Number of values, ends included (at least 2).
+    /// Number of values, ends included (at least 2, at most 10,000).
     #[arg(long, default_value_t = 21)]
     pub steps: usize,
     /// The time of the operating point (s).
@@ -80,8 +80,11 @@ fn plot(args: &CampbellArgs, c: &CampbellResult, title: &str, unit: &str) -> Res
         &series,
         &opts,
     )
-    .map_err(|e| format!("error: {e}"))
+    .map_err(super::user_error)
 }
+
+/// The largest `--steps` (values of the swept parameter).
+pub const MAX_STEPS: u64 = 10_000;
 
 /// Runs `kanesim campbell`.
 pub fn run(args: &CampbellArgs) -> Result<(), String> {
@@ -95,6 +98,16 @@ pub fn run(args: &CampbellArgs) -> Result<(), String> {
             args.out.display()
         ));
     }
+    super::check_out(Some(&args.out), &[&args.model.model])?;
+    super::finite("--from", args.from)?;
+    super::finite("--to", args.to)?;
+    super::finite("--time", args.time)?;
+    super::within_cap(
+        "--steps",
+        args.steps as f64,
+        MAX_STEPS,
+        "each step is one eigen-analysis; sweep in pieces",
+    )?;
     let mut model = open_model(&args.model)?;
     let c = campbell(
         &mut *model,
@@ -127,7 +140,7 @@ pub fn run(args: &CampbellArgs) -> Result<(), String> {
                 })).collect::<Vec<_>>(),
             })).collect::<Vec<_>>(),
         });
-        let mut s = serde_json::to_string_pretty(&doc).map_err(|e| format!("error: {e}"))?;
+        let mut s = serde_json::to_string_pretty(&doc).map_err(super::user_error)?;
         s.push('\n');
         s
     } else {
@@ -169,5 +182,5 @@ pub fn run(args: &CampbellArgs) -> Result<(), String> {
         }
         s
     };
-    write_output(None, &text)
+    write_output(&crate::io::Output::stdout(), &text)
 }

@@ -18,11 +18,11 @@ pub struct CheckArgs {
 pub fn run(args: &CheckArgs) -> Result<(), String> {
     let model = modeldsl::load(&args.model).map_err(|d| d.render(false))?;
     let text = if args.json {
-        let mut s = serde_json::to_string_pretty(&model).map_err(|e| format!("error: {e}"))?;
+        let mut s = serde_json::to_string_pretty(&model).map_err(super::user_error)?;
         s.push('\n');
         s
     } else {
         modeldsl::summary(&model)
     };
-    super::write_output(None, &text)
+    super::write_output(&crate::io::Output::stdout(), &text)
 }

@@ -4,6 +4,7 @@ use std::path::{Path, PathBuf};
 
 use clap::Args;
 
+use crate::io::Output;
 use crate::model::{EngineChoice, Model, load};
 
 /// The model file, parameter overrides and engine choice.
@@ -24,8 +25,9 @@ pub fn open_model(args: &ModelArgs) -> Result<Box<dyn Model>, String> {
     let mut model = load(&args.model, args.engine).map_err(|e| e.to_string())?;
     let ir = model.ir().clone();
     for s in &args.set {
-        model.values_mut().set_str(&ir, s)?;
+        model.values_mut().set_str(&ir, s).map_err(user_error)?;
     }
+    check_overrides(args, &ir)?;
     eprintln!(
         "kanesim: {} engine for {}",
         model.engine(),
@@ -34,18 +36,113 @@ pub fn open_model(args: &ModelArgs) -> Result<Box<dyn Model>, String> {
     Ok(model)
 }
 
-/// Writes `text` to `out` atomically (temporary file, then rename), or to stdout.
-pub fn write_output(out: Option<&Path>, text: &str) -> Result<(), String> {
-    match out {
-        None => {
-            use std::io::Write;
-            let mut stdout = std::io::stdout().lock();
-            stdout
-                .write_all(text.as_bytes())
-                .and_then(|_| stdout.flush())
-                .map_err(|e| format!("error: cannot write to stdout: {e}"))
-        }
-        Some(path) => crate::io::write_atomic(path, text.as_bytes())
-            .map_err(|e| format!("error: cannot write {}: {e}", path.display())),
+/// Runs the model's own checks (masses, inertias, …) at the parameter values set with
+/// `--set`, so that a value the model file could not have is refused with the line it
+/// breaks.
+fn check_overrides(args: &ModelArgs, ir: &modeldsl::Model) -> Result<(), String> {
+    let overrides: Vec<(String, f64)> = args
+        .set
+        .iter()
+        .filter_map(|s| s.split_once('='))
+        .filter(|(n, _)| ir.param_index(n.trim()).is_some())
+        .filter_map(|(n, v)| Some((n.trim().to_string(), v.trim().parse().ok()?)))
+        .collect();
+    if overrides.is_empty() {
+        return Ok(());
+    }
+    let source = std::fs::read_to_string(&args.model)
+        .map_err(|e| format!("error: cannot read {}: {e}", args.model.display()))?;
+    let shown = args.model.display().to_string();
+    let sets: Vec<String> = overrides
+        .iter()
+        .map(|(n, v)| format!("--set {n}={v}"))
+        .collect();
+    modeldsl::compile_with_params(&source, &shown, &overrides)
+        .map(|_| ())
+        .map_err(|d| {
+            format!(
+                "error: {}: the model is invalid with these values:\n{d}",
+                sets.join(" ")
+            )
+        })
+}
+
+/// Checks `--out` (`None` or `-`: stdout) before the work starts, against the command's
+/// `inputs` (see [`Output::check`]).
+pub fn check_out(out: Option<&Path>, inputs: &[&Path]) -> Result<Output, String> {
+    Output::check("--out", out, inputs)
+}
+
+/// Writes the whole of `text` to `out` (a file atomically; stdout, a FIFO or a device
+/// directly).
+pub fn write_output(out: &Output, text: &str) -> Result<(), String> {
+    out.write_all(text.as_bytes())
+}
+
+/// `value` of `option` when it is a finite number greater than zero; otherwise the
+/// error naming both (`--t-end must be > 0, got -1`).
+pub fn positive(option: &str, value: f64) -> Result<f64, String> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(format!(
+            "error: {option} must be a finite number > 0, got {value}"
+        ))
+    }
+}
+
+/// `value` of `option` when it is a finite number; otherwise the error naming both.
+pub fn finite(option: &str, value: f64) -> Result<f64, String> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(format!(
+            "error: {option} must be a finite number, got {value}"
+        ))
+    }
+}
+
+/// Refuses a size or count `what` (computed from the user's numbers) above `limit`, with
+/// how to raise the limit (`raise`: the option, or what to change).
+pub fn within_cap(what: &str, value: f64, limit: u64, raise: &str) -> Result<(), String> {
+    if value <= limit as f64 {
+        Ok(())
+    } else {
+        Err(format!(
+            "error: {what} would be {value:.4e}, above the limit of {limit}; {raise}"
+        ))
+    }
+}
+
+/// Prints `text` on stdout; a failed write (a closed pipe, a full device) is an error
+/// naming stdout, not a panic.
+pub fn print_stdout(text: &str) -> Result<(), String> {
+    Output::stdout().write_all(text.as_bytes())
+}
+
+/// Checks a folder given with `--out` before the work starts: it, or the nearest of its
+/// ancestors that exists, must be a folder.
+pub fn check_out_dir(out: &Path) -> Result<(), String> {
+    match out
+        .ancestors()
+        .find(|a| a.as_os_str().is_empty() || a.exists())
+    {
+        Some(a) if !a.as_os_str().is_empty() && !a.is_dir() => Err(format!(
+            "error: --out {}: `{}` exists and is not a folder",
+            out.display(),
+            a.display()
+        )),
+        _ => Ok(()),
+    }
+}
+
+/// A user error's message with exactly one `error: ` in front (some messages carry it
+/// already).
+pub fn user_error(e: impl std::fmt::Display) -> String {
+    let text = e.to_string();
+    if text.starts_with("error: ") {
+        text
+    } else {
+        format!("error: {text}")
     }
 }

@@ -21,13 +21,14 @@ pub struct EquationsArgs {
     /// The output format.
     #[arg(long, value_enum, default_value_t = Format::Markdown)]
     pub format: Format,
-    /// Write to this file (atomically) instead of stdout.
+    /// Write to this file (atomically) instead of stdout (`-`: stdout).
     #[arg(long)]
     pub out: Option<PathBuf>,
 }
 
 /// Runs `kanesim equations`.
 pub fn run(args: &EquationsArgs) -> Result<(), String> {
+    let out = super::check_out(args.out.as_deref(), &[&args.model])?;
     let text = std::fs::read_to_string(&args.model)
         .map_err(|e| format!("error: cannot read {}: {e}", args.model.display()))?;
     let shown = args.model.display().to_string();
@@ -36,5 +37,5 @@ pub fn run(args: &EquationsArgs) -> Result<(), String> {
         Format::Markdown => g.markdown,
         Format::Rust => g.rust,
     };
-    super::write_output(args.out.as_deref(), &body)
+    super::write_output(&out, &body)
 }

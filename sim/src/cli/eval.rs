@@ -18,10 +18,10 @@ pub struct EvalArgs {
 
 /// Runs `kanesim eval`.
 pub fn run(args: &EvalArgs) -> Result<(), String> {
+    let t = super::finite("--time", args.time)?;
     let mut model = open_model(&args.model)?;
     let n = model.n_speeds();
     let x = model.values().initial.clone();
-    let t = args.time;
     let (mut qdot, mut mass, mut forcing) = (vec![0.0; n], vec![0.0; n * n], vec![0.0; n]);
     model
         .terms(t, &x, &mut qdot, &mut mass, &mut forcing)
@@ -51,7 +51,7 @@ pub fn run(args: &EvalArgs) -> Result<(), String> {
         "forcing": forcing,
         "outputs": Value::Object(outputs),
     });
-    let mut s = serde_json::to_string_pretty(&doc).map_err(|e| format!("error: {e}"))?;
+    let mut s = serde_json::to_string_pretty(&doc).map_err(super::user_error)?;
     s.push('\n');
-    super::write_output(None, &s)
+    super::write_output(&crate::io::Output::stdout(), &s)
 }

@@ -57,7 +57,7 @@ pub fn run(args: &FloquetArgs) -> Result<(), String> {
             })).collect::<Vec<_>>(),
             "monodromy": matrix_json(&f.monodromy),
         });
-        let mut s = serde_json::to_string_pretty(&doc).map_err(|e| format!("error: {e}"))?;
+        let mut s = serde_json::to_string_pretty(&doc).map_err(super::user_error)?;
         s.push('\n');
         s
     } else {
@@ -102,5 +102,5 @@ pub fn run(args: &FloquetArgs) -> Result<(), String> {
         }
         s
     };
-    write_output(None, &text)
+    write_output(&crate::io::Output::stdout(), &text)
 }

@@ -73,6 +73,8 @@ pub fn run(cmd: &IsolationCommand) -> Result<(), String> {
 }
 
 fn run_table(a: &TableArgs) -> Result<(), String> {
+    let inputs: Vec<&std::path::Path> = a.model.iter().map(|p| p.as_path()).collect();
+    let out = super::check_out(Some(&a.out), &inputs)?;
     let settings = TableSettings {
         f_min_hz: a.f_min,
         f_max_hz: a.f_max,
@@ -82,7 +84,7 @@ fn run_table(a: &TableArgs) -> Result<(), String> {
         refine_iterations: a.refine,
         ..TableSettings::default()
     };
-    settings.validate().map_err(|e| format!("error: {e}"))?;
+    settings.validate().map_err(super::user_error)?;
     let threads = match a.threads {
         Some(0) => return Err("error: --threads must be at least 1, got 0".into()),
         Some(n) => n,
@@ -98,11 +100,13 @@ fn run_table(a: &TableArgs) -> Result<(), String> {
         threads,
         progress: true,
     };
-    let table = table::compute(&job).map_err(|e| format!("error: {e}"))?;
-    super::write_output(Some(&a.out), &table.to_json())
+    let table = table::compute(&job).map_err(super::user_error)?;
+    super::write_output(&out, &table.to_json())
 }
 
 fn run_merge(a: &MergeArgs) -> Result<(), String> {
+    let inputs: Vec<&std::path::Path> = a.parts.iter().map(|p| p.as_path()).collect();
+    let out = super::check_out(Some(&a.out), &inputs)?;
     let mut parts = Vec::new();
     for p in &a.parts {
         let name = p.display().to_string();
@@ -110,9 +114,9 @@ fn run_merge(a: &MergeArgs) -> Result<(), String> {
             std::fs::read_to_string(p).map_err(|e| format!("error: cannot read {name}: {e}"))?;
         parts.push((
             name.clone(),
-            Table::from_json(&text, &name).map_err(|e| format!("error: {e}"))?,
+            Table::from_json(&text, &name).map_err(super::user_error)?,
         ));
     }
-    let whole = table::merge(&parts).map_err(|e| format!("error: {e}"))?;
-    super::write_output(Some(&a.out), &whole.to_json())
+    let whole = table::merge(&parts).map_err(super::user_error)?;
+    super::write_output(&out, &whole.to_json())
 }

@@ -34,7 +34,7 @@ pub struct LinearizeArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = LinearFormat::Json)]
     pub format: LinearFormat,
-    /// Write to this file instead of stdout.
+    /// Write to this file (atomically) instead of stdout (`-`: stdout).
     #[arg(long)]
     pub out: Option<PathBuf>,
 }
@@ -63,6 +63,7 @@ pub fn linear_json(lin: &LinearModel) -> Value {
 
 /// Runs `kanesim linearize`.
 pub fn run(args: &LinearizeArgs) -> Result<(), String> {
+    let out = super::check_out(args.out.as_deref(), &[&args.model.model])?;
     let model = open_model(&args.model)?;
     if !args.time.is_finite() {
         return Err("error: --time must be a finite number".into());
@@ -71,8 +72,8 @@ pub fn run(args: &LinearizeArgs) -> Result<(), String> {
     let text = match args.format {
         LinearFormat::Json => {
             let lin = linearize(&*model, args.time)?;
-            let mut s = serde_json::to_string_pretty(&linear_json(&lin))
-                .map_err(|e| format!("error: {e}"))?;
+            let mut s =
+                serde_json::to_string_pretty(&linear_json(&lin)).map_err(super::user_error)?;
             s.push('\n');
             s
         }
@@ -86,12 +87,12 @@ pub fn run(args: &LinearizeArgs) -> Result<(), String> {
                 time: args.time,
             };
             codegen::linear::emit_matlab(l.jacobians(), &defaults, &source)
-                .map_err(|e| format!("error: {e}"))?
+                .map_err(super::user_error)?
         }
         LinearFormat::Markdown => {
             let l = linearizer_for(model.ir())?;
             codegen::linear::emit_markdown(l.jacobians(), &source)
         }
     };
-    write_output(args.out.as_deref(), &text)
+    write_output(&out, &text)
 }

@@ -1,6 +1,7 @@
 //! The `kanesim` command line (reference: `docs/CLI.md`). One module per subcommand;
 //! each returns `Err(message)` for a user error, which `main` prints with exit status 1.
 
+mod anfis;
 mod campbell;
 mod check;
 mod common;
@@ -17,7 +18,11 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-pub use common::{ModelArgs, open_model, write_output};
+pub use anfis::AnfisCommand;
+pub use common::{
+    ModelArgs, check_out, finite, open_model, positive, print_stdout, user_error, within_cap,
+    write_output,
+};
 
 /// kanesim: symbolic multibody equations (Kane's method) and a code-generated simulator.
 #[derive(Debug, Parser)]
@@ -67,22 +72,38 @@ pub enum Command {
     Anfis {
         /// The ANFIS subcommand.
         #[command(subcommand)]
-        command: AnfisCommand,
+        command: anfis::AnfisCommand,
     },
 }
 
-/// The `kanesim anfis` subcommands.
-#[derive(Debug, Subcommand)]
-pub enum AnfisCommand {
-    /// Train an ANFIS with Jang's hybrid rule; JSON summary on stdout.
-    Train(crate::anfis::cli::TrainArgs),
-    /// Evaluate a trained ANFIS on a CSV file; CSV on stdout.
-    Eval(crate::anfis::cli::EvalArgs),
+/// Parses the command line. Every option that takes a value accepts one that starts with
+/// `-` (`--t-end -1e-3` is the value -0.001, refused by name later, not an unknown option).
+pub fn parse_args<I, T>(args: I) -> Result<Cli, clap::Error>
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    use clap::{CommandFactory, FromArgMatches};
+    let command = negative_values(Cli::command());
+    let matches = command.try_get_matches_from(args)?;
+    Cli::from_arg_matches(&matches)
+}
+
+fn negative_values(command: clap::Command) -> clap::Command {
+    command
+        .mut_args(|a| {
+            if a.get_action().takes_values() && !a.is_positional() {
+                a.allow_hyphen_values(true)
+            } else {
+                a
+            }
+        })
+        .mut_subcommands(negative_values)
 }
 
 /// Runs the command line; the binary's `main` calls this.
 pub fn main() -> ExitCode {
-    let cli = match Cli::try_parse() {
+    let cli = match parse_args(std::env::args_os()) {
         Ok(c) => c,
         Err(e) => {
             let code = if e.use_stderr() { 1 } else { 0 };
@@ -101,14 +122,7 @@ pub fn main() -> ExitCode {
         Command::Floquet(a) => floquet::run(a),
         Command::Study { command } => study::run(command),
         Command::Isolation { command } => isolation::run(command),
-        Command::Anfis { command } => match command {
-            AnfisCommand::Train(a) => {
-                crate::anfis::cli::run_train(a).map_err(|e| format!("error: {e}"))
-            }
-            AnfisCommand::Eval(a) => {
-                crate::anfis::cli::run_eval(a).map_err(|e| format!("error: {e}"))
-            }
-        },
+        Command::Anfis { command } => anfis::run(command),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -58,7 +58,7 @@ pub fn run(args: &ModesArgs) -> Result<(), String> {
             "time": args.time,
             "modes": ms.iter().map(mode_json).collect::<Vec<_>>(),
         });
-        let mut s = serde_json::to_string_pretty(&doc).map_err(|e| format!("error: {e}"))?;
+        let mut s = serde_json::to_string_pretty(&doc).map_err(super::user_error)?;
         s.push('\n');
         s
     } else {
@@ -95,5 +95,5 @@ pub fn run(args: &ModesArgs) -> Result<(), String> {
         }
         s
     };
-    write_output(None, &text)
+    write_output(&crate::io::Output::stdout(), &text)
 }

@@ -1,16 +1,16 @@
 //! `kanesim simulate MODEL.mdl --t-end T [--dt-out H] [--method …] [--rtol R] [--atol A]
 //! [--dt H] [--input NAME=FILE.csv]… [--interp cubic|linear] [--out FILE.csv]`: integrate
-//! from the initial state, CSV of the samples.
+//! from the initial state; the CSV of the samples streams to the output as they come.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use clap::Args;
 
-use super::{ModelArgs, open_model, write_output};
+use super::{ModelArgs, check_out, open_model, positive, within_cap};
 use crate::integrate::{Method, Options};
 use crate::signal::{Binding, Interp, Series, Target};
-use crate::simulate::{SimOptions, simulate};
+use crate::simulate::{CsvSamples, SimOptions, sample_columns, simulate_streaming};
 
 /// Arguments of `kanesim simulate`.
 #[derive(Debug, Args)]
@@ -45,35 +45,127 @@ pub struct SimulateArgs {
     /// Interpolation of the --input series: cubic (not-a-knot spline, C²) or linear.
     #[arg(long, default_value = "cubic", value_name = "cubic|linear")]
     pub interp: Interp,
-    /// Write the CSV here (atomically) instead of stdout.
+    /// Write the CSV here instead of stdout (`-`: stdout): a file is replaced only by a
+    /// complete result; after a failure the samples before it go to NAME.partial.EXT.
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Largest number of integrator steps (accepted plus rejected) of the run.
+    #[arg(long, default_value_t = Options::default().max_steps)]
+    pub max_steps: u64,
+    /// Largest number of output samples (--t-end / --dt-out + 1) of the run.
+    #[arg(long, default_value_t = MAX_SAMPLES)]
+    pub max_samples: u64,
 }
+
+/// The default of `--max-samples`: ten million rows (about 2 GB of CSV for a model of 10
+/// columns), well beyond any plot or spectrum of the studies.
+pub const MAX_SAMPLES: u64 = 10_000_000;
 
 /// Runs `kanesim simulate`.
 pub fn run(args: &SimulateArgs) -> Result<(), String> {
+    let opts = sim_options(args)?;
+    let mut inputs: Vec<&Path> = vec![&args.model.model];
+    inputs.extend(
+        args.inputs
+            .iter()
+            .filter_map(|s| s.split_once('='))
+            .map(|(_, f)| Path::new(f.trim())),
+    );
+    let out = check_out(args.out.as_deref(), &inputs)?;
     let mut model = open_model(&args.model)?;
-    if args.method == Method::Rk4 && args.dt.is_none() {
+    let opts = bind_inputs(model.ir(), args, opts)?;
+    let started = std::time::Instant::now();
+    let mut csv =
+        CsvSamples::new(out.open()?, &sample_columns(&*model)).map_err(|e| out.write_error(&e))?;
+    let result = simulate_streaming(model.as_mut(), &opts, &mut csv);
+    let rows = csv.rows();
+    let sink = csv.finish().map_err(|e| out.write_error(&e))?;
+    match result {
+        Ok(stats) => {
+            eprintln!(
+                "kanesim: {rows} samples, {stats} in {:.3} s",
+                started.elapsed().as_secs_f64()
+            );
+            sink.commit()
+        }
+        Err(e) => {
+            // Keep what was computed up to the failure (never over a good file), then
+            // report it and where the samples went.
+            let kept = match sink.keep_partial()? {
+                Some(partial) => format!(
+                    "; the {rows} samples before it are in {} ({} left as it was)",
+                    partial.display(),
+                    out.shown().display()
+                ),
+                None => format!("; the {rows} samples before it were written"),
+            };
+            if e.stats.steps + e.stats.rejected >= opts.integrator.max_steps {
+                return Err(format!(
+                    "error: integration stopped at t = {}: the step limit was reached (raise --max-steps, now {}, or loosen --rtol/--atol){kept}",
+                    e.t, opts.integrator.max_steps
+                ));
+            }
+            Err(format!("error: {e}{kept}"))
+        }
+    }
+}
+
+/// The simulation options of the command line, every number checked by name.
+fn sim_options(args: &SimulateArgs) -> Result<SimOptions, String> {
+    let t_end = positive("--t-end", args.t_end)?;
+    let dt_out = positive("--dt-out", args.dt_out)?;
+    let rtol = positive("--rtol", args.rtol)?;
+    let atol = positive("--atol", args.atol)?;
+    let dt = args.dt.map(|dt| positive("--dt", dt)).transpose()?;
+    if args.method == Method::Rk4 && dt.is_none() {
         return Err("error: --method rk4 needs a fixed step: --dt H".into());
     }
-    let mut opts = SimOptions {
+    if args.max_steps == 0 {
+        return Err("error: --max-steps must be at least 1, got 0".into());
+    }
+    within_cap(
+        "the number of samples (--t-end / --dt-out + 1)",
+        (t_end / dt_out).floor() + 1.0,
+        args.max_samples,
+        "raise --max-samples, or a larger --dt-out",
+    )?;
+    if let Some(dt) = dt
+        && args.method == Method::Rk4
+    {
+        within_cap(
+            "the number of rk4 steps (--t-end / --dt)",
+            (t_end / dt).ceil(),
+            args.max_steps,
+            "raise --max-steps, or a larger --dt",
+        )?;
+    }
+    Ok(SimOptions {
         t0: 0.0,
-        t_end: args.t_end,
-        dt_out: args.dt_out,
+        t_end,
+        dt_out,
         integrator: Options {
             method: args.method,
-            rtol: args.rtol,
-            atol: args.atol,
-            dt: args.dt,
+            rtol,
+            atol,
+            dt,
+            max_steps: args.max_steps,
             ..Options::default()
         },
         progress: true,
         signals: Vec::new(),
         input_series: Vec::new(),
-    };
+    })
+}
+
+/// `opts` with the `--input` series bound to the model's signals and inputs.
+fn bind_inputs(
+    model: &modeldsl::Model,
+    args: &SimulateArgs,
+    mut opts: SimOptions,
+) -> Result<SimOptions, String> {
     let mut seen: Vec<&str> = Vec::new();
     for spec in &args.inputs {
-        let (name, binding) = input_binding(model.ir(), spec, args.interp, args.t_end)?;
+        let (name, binding) = input_binding(model, spec, args.interp, args.t_end)?;
         if seen.contains(&name) {
             return Err(format!(
                 "error: `--input {spec}`: `{name}` is already bound by an earlier --input"
@@ -85,23 +177,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
             Binding::Input(b) => opts.input_series.push(b),
         }
     }
-    let started = std::time::Instant::now();
-    match simulate(model.as_mut(), &opts) {
-        Ok(traj) => {
-            eprintln!(
-                "kanesim: {} samples, {} in {:.3} s",
-                traj.t.len(),
-                traj.stats,
-                started.elapsed().as_secs_f64()
-            );
-            write_output(args.out.as_deref(), &traj.to_csv())
-        }
-        Err(e) => {
-            // Keep what was computed up to the failure, then report it.
-            write_output(args.out.as_deref(), &e.partial.to_csv())?;
-            Err(format!("error: {}", e.error))
-        }
-    }
+    Ok(opts)
 }
 
 /// Reads `--input NAME=FILE.csv` into a binding of `model`'s signal or input `NAME`,

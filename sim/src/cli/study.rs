@@ -125,6 +125,10 @@ pub fn run(cmd: &StudyCommand) -> Result<(), String> {
     }
 }
 
+/// The largest `--pad`: the padded FFT of a 5 s run sampled every millisecond is then
+/// 320,000 points.
+const MAX_PAD: usize = 64;
+
 fn vibration(a: &VibrationArgs) -> Result<(), String> {
     for (name, v) in [
         ("--t-end", a.t_end),
@@ -137,6 +141,19 @@ fn vibration(a: &VibrationArgs) -> Result<(), String> {
             ));
         }
     }
+    if !a.pad.is_power_of_two() {
+        return Err(format!(
+            "error: --pad must be a power of two (1, 2, 4, 8, …), got {}",
+            a.pad
+        ));
+    }
+    if a.pad > MAX_PAD {
+        return Err(format!(
+            "error: --pad {} is above the limit of {MAX_PAD} (the padded FFT grows with it)",
+            a.pad
+        ));
+    }
+    super::common::check_out_dir(&a.out)?;
     if !(a.skip.is_finite() && a.skip >= 0.0 && a.skip < a.t_end.min(a.sweep_t_end)) {
         return Err(format!(
             "error: --skip must be at least 0 and shorter than the runs, got {}",
@@ -150,7 +167,7 @@ fn vibration(a: &VibrationArgs) -> Result<(), String> {
     config.start = a.start;
     config.analysis.spectrum.skip = a.skip;
     config.analysis.spectrum.window = a.window;
-    config.analysis.spectrum.pad_factor = a.pad.max(1);
+    config.analysis.spectrum.pad_factor = a.pad;
     if let Some(t) = a.threads {
         config.threads = t.max(1);
     }
@@ -160,16 +177,14 @@ fn vibration(a: &VibrationArgs) -> Result<(), String> {
         config.lag_springs.clear();
     }
     let started = std::time::Instant::now();
-    let study = run_study(&config).map_err(|e| format!("error: {e}"))?;
-    let report = write_outputs(&study, &a.out).map_err(|e| format!("error: {e}"))?;
+    let study = run_study(&config).map_err(super::user_error)?;
+    let report = write_outputs(&study, &a.out).map_err(super::user_error)?;
     let checks = crate::study::vibration::checks_line(&study);
     eprintln!(
         "kanesim: vibration study done in {:.1} s",
         started.elapsed().as_secs_f64()
     );
-    println!("{checks}");
-    println!("report: {}", report.display());
-    Ok(())
+    super::common::print_stdout(&format!("{checks}\nreport: {}\n", report.display()))
 }
 
 fn isolation(a: &IsolationArgs) -> Result<(), String> {
@@ -179,12 +194,7 @@ fn isolation(a: &IsolationArgs) -> Result<(), String> {
             a.t_end
         ));
     }
-    if a.out.exists() && !a.out.is_dir() {
-        return Err(format!(
-            "error: --out {}: exists and is not a folder",
-            a.out.display()
-        ));
-    }
+    super::common::check_out_dir(&a.out)?;
     let mut config = IsolationConfig::new(&a.helicopter);
     config.t_end = a.t_end;
     if let Some(m) = &a.model {
@@ -199,12 +209,11 @@ fn isolation(a: &IsolationArgs) -> Result<(), String> {
         None => {}
     }
     let started = std::time::Instant::now();
-    let study = isolation::run_study(&config).map_err(|e| format!("error: {e}"))?;
-    let report = isolation::write_outputs(&study, &a.out).map_err(|e| format!("error: {e}"))?;
+    let study = isolation::run_study(&config).map_err(super::user_error)?;
+    let report = isolation::write_outputs(&study, &a.out).map_err(super::user_error)?;
     eprintln!(
         "kanesim: isolation study done in {:.1} s",
         started.elapsed().as_secs_f64()
     );
-    println!("report: {}", report.display());
-    Ok(())
+    super::common::print_stdout(&format!("report: {}\n", report.display()))
 }

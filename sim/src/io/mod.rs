@@ -1,105 +1,18 @@
-//! File output that is never left half-written, and the CSV files of the command line
-//! (a header row naming the columns, then rows of numbers).
+//! File output that is never left half-written or written over an input ([`output`]),
+//! and the CSV files of the command line (a header row naming the columns, then rows of
+//! numbers).
 //!
 //! Numbers are written with Rust's shortest round-trip formatting (`{:?}` of `f64`: `0.1`,
 //! `1e-7`, `NaN`, `inf`), so reading a file back gives the same bits.
 
+pub mod output;
+
 use std::fmt;
-use std::fs::{self, File};
-use std::io::{self, BufWriter, Write};
+use std::fs;
+use std::io::{self, Write};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
 
-/// A file being written under a temporary name in its final directory; [`commit`]
-/// flushes it to disk and renames it into place, and dropping it uncommitted removes it.
-///
-/// [`commit`]: AtomicFile::commit
-pub struct AtomicFile {
-    target: PathBuf,
-    temp: PathBuf,
-    out: Option<BufWriter<File>>,
-}
-
-impl AtomicFile {
-    /// Creates the temporary file next to `path`, creating missing parent directories.
-    pub fn create(path: impl AsRef<Path>) -> io::Result<Self> {
-        static COUNTER: AtomicU64 = AtomicU64::new(0);
-        let target = path.as_ref().to_path_buf();
-        let name = target.file_name().ok_or_else(|| {
-            io::Error::new(
-                io::ErrorKind::InvalidInput,
-                format!("`{}` does not name a file", target.display()),
-            )
-        })?;
-        let dir = match target.parent() {
-            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-            _ => PathBuf::from("."),
-        };
-        fs::create_dir_all(&dir)?;
-        let unique = COUNTER.fetch_add(1, Ordering::Relaxed);
-        let mut temp_name = std::ffi::OsString::from(".");
-        temp_name.push(name);
-        temp_name.push(format!(".{}.{unique}.tmp", std::process::id()));
-        let temp = dir.join(temp_name);
-        let file = File::create(&temp)?;
-        Ok(Self {
-            target,
-            temp,
-            out: Some(BufWriter::new(file)),
-        })
-    }
-
-    /// Flushes and syncs the data, then renames the file to its final name. On failure the
-    /// temporary file is removed and the target is left as it was.
-    pub fn commit(mut self) -> io::Result<()> {
-        let Some(out) = self.out.take() else {
-            return Err(io::Error::other("file already committed"));
-        };
-        let result = out
-            .into_inner()
-            .map_err(|e| e.into_error())
-            .and_then(|file| file.sync_all())
-            .and_then(|()| fs::rename(&self.temp, &self.target));
-        if result.is_err() {
-            // The write already failed; a failure to clean up adds nothing reportable.
-            let _ = fs::remove_file(&self.temp);
-        }
-        result
-    }
-
-    fn writer(&mut self) -> io::Result<&mut BufWriter<File>> {
-        self.out
-            .as_mut()
-            .ok_or_else(|| io::Error::other("file already committed"))
-    }
-}
-
-impl Write for AtomicFile {
-    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
-        self.writer()?.write(buf)
-    }
-
-    fn flush(&mut self) -> io::Result<()> {
-        self.writer()?.flush()
-    }
-}
-
-impl Drop for AtomicFile {
-    fn drop(&mut self) {
-        if self.out.take().is_some() {
-            // Not committed: leave nothing behind. A failure to remove is not reportable here.
-            let _ = fs::remove_file(&self.temp);
-        }
-    }
-}
-
-/// Writes `bytes` to `path` atomically: a reader sees either the old file or the whole
-/// new one, never a part.
-pub fn write_atomic(path: impl AsRef<Path>, bytes: &[u8]) -> io::Result<()> {
-    let mut f = AtomicFile::create(path)?;
-    f.write_all(bytes)?;
-    f.commit()
-}
+pub use output::{AtomicFile, Output, Sink, partial_path, write_atomic};
 
 /// What went wrong reading or writing a CSV file.
 #[derive(Debug)]
@@ -122,7 +35,9 @@ pub enum CsvError {
         /// Fields in the row.
         found: usize,
     },
-    /// A field is not a number.
+    /// The header row has no data rows under it.
+    NoRows,
+    /// A field is not a finite number.
     Number {
         /// 1-based line number.
         line: usize,
@@ -146,10 +61,11 @@ impl fmt::Display for CsvError {
                 f,
                 "line {line}: {found} fields, but the header names {expected} columns"
             ),
+            CsvError::NoRows => write!(f, "the file has a header row but no data rows"),
             CsvError::Number { line, column, text } => {
                 write!(
                     f,
-                    "line {line}, column `{column}`: `{text}` is not a number"
+                    "line {line}, column `{column}`: `{text}` is not a finite number"
                 )
             }
         }
@@ -275,9 +191,12 @@ pub fn read_csv(path: impl AsRef<Path>) -> Result<CsvTable, CsvError> {
     parse_csv(&text)
 }
 
-/// Parses CSV text: a header row naming distinct columns, then rows of numbers; blank
-/// lines are skipped and fields may be surrounded by spaces.
+/// Parses CSV text: a header row naming distinct columns, then at least one row of
+/// finite numbers; a leading byte-order mark and blank lines are skipped and fields may
+/// be surrounded by spaces. The one CSV reader of the crate (simulation inputs, ANFIS
+/// data).
 pub fn parse_csv(text: &str) -> Result<CsvTable, CsvError> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut lines = text
         .lines()
         .enumerate()
@@ -309,21 +228,36 @@ pub fn parse_csv(text: &str) -> Result<CsvTable, CsvError> {
             .iter()
             .zip(&header)
             .map(|(f, name)| {
-                f.trim().parse::<f64>().map_err(|_| CsvError::Number {
-                    line: line_no,
-                    column: name.clone(),
-                    text: f.trim().to_string(),
-                })
+                let field = f.trim();
+                match field.parse::<f64>() {
+                    Ok(v) if v.is_finite() => Ok(v),
+                    _ => Err(CsvError::Number {
+                        line: line_no,
+                        column: name.clone(),
+                        text: elide(field),
+                    }),
+                }
             })
             .collect::<Result<Vec<f64>, CsvError>>()?;
         rows.push(row);
         line_numbers.push(line_no);
+    }
+    if rows.is_empty() {
+        return Err(CsvError::NoRows);
     }
     Ok(CsvTable {
         header,
         rows,
         lines: line_numbers,
     })
+}
+
+/// A field for a message: at most 40 characters, the rest elided.
+fn elide(field: &str) -> String {
+    match field.char_indices().nth(40) {
+        Some((i, _)) => format!("{}…", &field[..i]),
+        None => field.to_string(),
+    }
 }
 
 /// Splits a header row into names, honouring double-quoted fields.
@@ -359,41 +293,13 @@ mod tests {
     use super::*;
 
     #[test]
-    fn write_atomic_creates_parents_and_replaces_whole_files() {
-        let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("a/b/out.txt");
-        write_atomic(&path, b"first").unwrap();
-        write_atomic(&path, b"second").unwrap();
-        assert_eq!(fs::read_to_string(&path).unwrap(), "second");
-        let leftovers: Vec<_> = fs::read_dir(path.parent().unwrap()).unwrap().collect();
-        assert_eq!(leftovers.len(), 1, "temporary files were left behind");
-    }
-
-    #[test]
-    fn an_uncommitted_file_leaves_nothing() {
-        let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("x.csv");
-        {
-            let mut f = AtomicFile::create(&path).unwrap();
-            f.write_all(b"partial").unwrap();
-        }
-        assert!(!path.exists());
-        assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 0);
-        // Renaming onto a directory fails, and the temporary file is cleaned up.
-        let target = dir.path().join("sub");
-        fs::create_dir(&target).unwrap();
-        assert!(write_atomic(&target, b"x").is_err());
-        assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 1);
-    }
-
-    #[test]
     fn csv_round_trips_every_bit() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("series.csv");
         let rows = vec![
             vec![0.0, 0.1, -1.0 / 3.0],
             vec![1e-300, 6.02214076e23, f64::MIN_POSITIVE],
-            vec![f64::INFINITY, -0.0, std::f64::consts::PI],
+            vec![f64::MAX, -0.0, std::f64::consts::PI],
         ];
         write_csv(&path, &["t", "x,1", "say \"hi\""], &rows).unwrap();
         let text = fs::read_to_string(&path).unwrap();
@@ -412,7 +318,21 @@ mod tests {
         let ok = parse_csv("t,x\n\n0,1\n\n0.1,2\n").unwrap();
         assert_eq!(ok.lines, vec![3, 5]);
         let e = parse_csv("t,x\n0,1\n\n0.1,abc\n").unwrap_err();
-        assert_eq!(e.to_string(), "line 4, column `x`: `abc` is not a number");
+        assert_eq!(
+            e.to_string(),
+            "line 4, column `x`: `abc` is not a finite number"
+        );
+        for bad in ["nan", "inf", "-inf", "1e999"] {
+            let e = parse_csv(&format!("t,x\n0,{bad}\n")).unwrap_err();
+            assert!(e.to_string().contains("not a finite number"), "{e}");
+        }
+        assert!(matches!(parse_csv("t,x\n"), Err(CsvError::NoRows)));
+        assert!(matches!(parse_csv("t,x\n\n  \n"), Err(CsvError::NoRows)));
+        let bom = parse_csv("\u{feff}t,x\n0,1\n").unwrap();
+        assert_eq!(bom.header, vec!["t", "x"]);
+        let long = "9".repeat(5000) + "x";
+        let e = parse_csv(&format!("t\n{long}\n")).unwrap_err().to_string();
+        assert!(e.len() < 120, "{e}");
         let e = parse_csv("t,x\n0,1,2\n").unwrap_err();
         assert_eq!(
             e.to_string(),

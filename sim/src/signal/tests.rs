@@ -171,7 +171,7 @@ fn csv_files_give_series_and_errors_name_file_line_and_column() {
     );
     assert_eq!(
         err("word.csv", "t,y\n0,1\n1,x\n", "y"),
-        "line 3, column `y`: `x` is not a number"
+        "line 3, column `y`: `x` is not a finite number"
     );
     assert_eq!(
         err("back.csv", "t,y\n0,1\n\n2,2\n1,3\n", "y"),
@@ -179,7 +179,7 @@ fn csv_files_give_series_and_errors_name_file_line_and_column() {
     );
     assert_eq!(
         err("nan.csv", "t,y\n0,1\n1,NaN\n", "y"),
-        "line 3, column `y`: NaN is not finite"
+        "line 3, column `y`: `NaN` is not a finite number"
     );
     assert_eq!(
         err("one.csv", "t,y\n0,1\n", "y"),
