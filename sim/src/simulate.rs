@@ -257,13 +257,17 @@ pub fn simulate_with(
     outcome(traj, result)
 }
 
+/// The input changes `decide(t, model, samples so far)` makes at a switch time, if any:
+/// `(input index, new value)` pairs.
+type Decide<'d, K> = dyn FnMut(f64, &dyn Model, &K) -> Option<Vec<(usize, f64)>> + 'd;
+
 /// The one simulation loop: samples (state, then outputs evaluated at the sample) go to
 /// `sink`; at the caller's switch times `decide` sees the sink.
 fn run<K: SampleSink>(
     model: &mut dyn Model,
     opts: &SimOptions,
     switch_times: &[f64],
-    decide: &mut dyn FnMut(f64, &dyn Model, &K) -> Option<Vec<(usize, f64)>>,
+    decide: &mut Decide<'_, K>,
     sink: &mut K,
 ) -> Result<Stats, IntegrationError> {
     let x0 = model.values().initial.clone();

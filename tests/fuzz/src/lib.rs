@@ -72,7 +72,7 @@ body arm {\n\
   joint revolute y coord theta speed omega\n\
   mass m\n\
   cm (0, 0, -l)\n\
-  inertia diag(Ixx, Iyy, Izz)\n\
+  inertia (Ixx, Iyy, Izz)\n\
 }\n\
 init theta = 0.1\n";
 
@@ -113,9 +113,26 @@ pub fn set_value(data: &[u8]) {
     }
 }
 
-/// The targets by name, as the harness and the replay test know them.
-pub const TARGETS: [(&str, fn(&[u8])); 3] = [
-    ("model_text", model_text),
-    ("csv_text", csv_text),
-    ("set_value", set_value),
+/// A fuzz target: its name (that of its corpus folder) and its body.
+pub struct Target {
+    /// The name, as the harness and the corpus folders know it.
+    pub name: &'static str,
+    /// The body, run on one input.
+    pub run: fn(&[u8]),
+}
+
+/// Every target.
+pub const TARGETS: [Target; 3] = [
+    Target {
+        name: "model_text",
+        run: model_text,
+    },
+    Target {
+        name: "csv_text",
+        run: csv_text,
+    },
+    Target {
+        name: "set_value",
+        run: set_value,
+    },
 ];

@@ -7,7 +7,7 @@ use std::path::Path;
 #[test]
 fn the_corpus_and_the_findings_replay_cleanly() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    for (name, target) in kanesim_fuzz::TARGETS {
+    for kanesim_fuzz::Target { name, run } in kanesim_fuzz::TARGETS {
         let mut count = 0;
         for folder in ["corpus", "regressions"] {
             let dir = root.join(folder).join(name);
@@ -19,7 +19,7 @@ fn the_corpus_and_the_findings_replay_cleanly() {
             files.sort();
             for file in files {
                 let data = std::fs::read(&file).unwrap();
-                let result = std::panic::catch_unwind(|| target(&data));
+                let result = std::panic::catch_unwind(|| run(&data));
                 assert!(result.is_ok(), "{name}: {} fails", file.display());
                 count += 1;
             }
