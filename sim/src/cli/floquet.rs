@@ -34,6 +34,9 @@ pub struct FloquetArgs {
 
 /// Runs `kanesim floquet`.
 pub fn run(args: &FloquetArgs) -> Result<(), String> {
+    if let Some(t) = args.period {
+        super::positive("--period", t)?;
+    }
     let mut model = open_model(&args.model)?;
     let period = match (&args.period_of, args.period) {
         (Some(c), _) => period_of(&*model, c)?,

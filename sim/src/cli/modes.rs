@@ -46,6 +46,7 @@ pub fn dominant_text(m: &Mode) -> String {
 
 /// Runs `kanesim modes`.
 pub fn run(args: &ModesArgs) -> Result<(), String> {
+    super::finite("--time", args.time)?;
     let model = open_model(&args.model)?;
     let lin = linearize(&*model, args.time)?;
     let ms = modes(&lin);
