@@ -396,8 +396,14 @@ fn bad_numbers_are_named_with_their_option() {
     let pend = model("pendulum.mdl");
     let p = pend.as_str();
     let cases: [(&[&str], &str); 11] = [
-        (&["modes", p, "--time", "nan"], "--time must be a finite number, got NaN"),
-        (&["floquet", p, "--period", "-2"], "--period must be a finite number > 0, got -2"),
+        (
+            &["modes", p, "--time", "nan"],
+            "--time must be a finite number, got NaN",
+        ),
+        (
+            &["floquet", p, "--period", "-2"],
+            "--period must be a finite number > 0, got -2",
+        ),
         (
             &["simulate", p, "--t-end", "-1"],
             "--t-end must be a finite number > 0, got -1",
