@@ -210,7 +210,10 @@ pub fn parse_csv(text: &str) -> Result<CsvTable, CsvError> {
             return Err(CsvError::Header(format!("column {} has no name", i + 1)));
         }
         if header[..i].contains(name) {
-            return Err(CsvError::Header(format!("column `{name}` appears twice")));
+            return Err(CsvError::Header(format!(
+                "column `{}` appears twice",
+                elide(name)
+            )));
         }
     }
     let (mut rows, mut line_numbers) = (Vec::new(), Vec::new());
@@ -233,7 +236,7 @@ pub fn parse_csv(text: &str) -> Result<CsvTable, CsvError> {
                     Ok(v) if v.is_finite() => Ok(v),
                     _ => Err(CsvError::Number {
                         line: line_no,
-                        column: name.clone(),
+                        column: elide(name),
                         text: elide(field),
                     }),
                 }
@@ -252,7 +255,7 @@ pub fn parse_csv(text: &str) -> Result<CsvTable, CsvError> {
     })
 }
 
-/// A field for a message: at most 40 characters, the rest elided.
+/// A field or a name for a message: at most 40 characters, the rest elided.
 fn elide(field: &str) -> String {
     match field.char_indices().nth(40) {
         Some((i, _)) => format!("{}…", &field[..i]),

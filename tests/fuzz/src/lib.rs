@@ -49,9 +49,8 @@ pub fn csv_text(data: &[u8]) {
         Err(e) => {
             let message = e.to_string();
             assert!(!message.is_empty());
-            // Fields are elided in messages; only a column name can make one long.
-            let longest_name = text.lines().next().map_or(0, str::len);
-            assert!(message.len() <= 200 + longest_name, "{message}");
+            // Fields and names are elided in messages (a finding of this target).
+            assert!(message.len() <= 300, "{message}");
         }
     }
 }
