@@ -34,6 +34,9 @@ pub struct FloquetArgs {
 
 /// Runs `kanesim floquet`.
 pub fn run(args: &FloquetArgs) -> Result<(), String> {
+    if let Some(t) = args.period {
+        super::positive("--period", t)?;
+    }
     let mut model = open_model(&args.model)?;
     let period = match (&args.period_of, args.period) {
         (Some(c), _) => period_of(&*model, c)?,
@@ -57,7 +60,7 @@ pub fn run(args: &FloquetArgs) -> Result<(), String> {
             })).collect::<Vec<_>>(),
             "monodromy": matrix_json(&f.monodromy),
         });
-        let mut s = serde_json::to_string_pretty(&doc).map_err(|e| format!("error: {e}"))?;
+        let mut s = serde_json::to_string_pretty(&doc).map_err(super::user_error)?;
         s.push('\n');
         s
     } else {
@@ -102,5 +105,5 @@ pub fn run(args: &FloquetArgs) -> Result<(), String> {
         }
         s
     };
-    write_output(None, &text)
+    write_output(&crate::io::Output::stdout(), &text)
 }

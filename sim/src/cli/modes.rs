@@ -46,6 +46,7 @@ pub fn dominant_text(m: &Mode) -> String {
 
 /// Runs `kanesim modes`.
 pub fn run(args: &ModesArgs) -> Result<(), String> {
+    super::finite("--time", args.time)?;
     let model = open_model(&args.model)?;
     let lin = linearize(&*model, args.time)?;
     let ms = modes(&lin);
@@ -58,7 +59,7 @@ pub fn run(args: &ModesArgs) -> Result<(), String> {
             "time": args.time,
             "modes": ms.iter().map(mode_json).collect::<Vec<_>>(),
         });
-        let mut s = serde_json::to_string_pretty(&doc).map_err(|e| format!("error: {e}"))?;
+        let mut s = serde_json::to_string_pretty(&doc).map_err(super::user_error)?;
         s.push('\n');
         s
     } else {
@@ -95,5 +96,5 @@ pub fn run(args: &ModesArgs) -> Result<(), String> {
         }
         s
     };
-    write_output(None, &text)
+    write_output(&crate::io::Output::stdout(), &text)
 }
