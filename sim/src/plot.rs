@@ -313,6 +313,27 @@ where
     Ok(())
 }
 
+/// A colour for `u` in [0, 1] (clamped) for heat maps: dark blue through green to
+/// yellow.
+pub fn colour(u: f64) -> RGBColor {
+    const STOPS: [(f64, [f64; 3]); 4] = [
+        (0.0, [40.0, 20.0, 100.0]),
+        (0.35, [30.0, 110.0, 160.0]),
+        (0.7, [60.0, 180.0, 100.0]),
+        (1.0, [250.0, 230.0, 40.0]),
+    ];
+    let u = u.clamp(0.0, 1.0);
+    let k = STOPS
+        .iter()
+        .rposition(|s| s.0 <= u)
+        .unwrap_or(0)
+        .min(STOPS.len() - 2);
+    let (a, b) = (STOPS[k], STOPS[k + 1]);
+    let v = (u - a.0) / (b.0 - a.0);
+    let mix = |i: usize| (a.1[i] + v * (b.1[i] - a.1[i])).round() as u8;
+    RGBColor(mix(0), mix(1), mix(2))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -11,6 +11,7 @@ mod isolation;
 mod linearize;
 mod modes;
 mod simulate;
+mod stability;
 mod study;
 
 use std::process::ExitCode;
@@ -63,6 +64,12 @@ pub enum Command {
         #[command(subcommand)]
         command: isolation::IsolationCommand,
     },
+    /// The Calibre 3's stability maps: compute one (whole or a share) and merge.
+    Stability {
+        /// The stability subcommand.
+        #[command(subcommand)]
+        command: stability::StabilityCommand,
+    },
     /// Adaptive neuro-fuzzy inference (ANFIS): train and evaluate.
     Anfis {
         /// The ANFIS subcommand.
@@ -101,6 +108,7 @@ pub fn main() -> ExitCode {
         Command::Floquet(a) => floquet::run(a),
         Command::Study { command } => study::run(command),
         Command::Isolation { command } => isolation::run(command),
+        Command::Stability { command } => stability::run(command),
         Command::Anfis { command } => match command {
             AnfisCommand::Train(a) => {
                 crate::anfis::cli::run_train(a).map_err(|e| format!("error: {e}"))

@@ -8,6 +8,7 @@ use clap::{Args, Parser, Subcommand};
 use crate::spectrum::Window;
 use crate::study::isolation::platform::PlatformSource;
 use crate::study::isolation::{self, IsolationConfig, TableSource};
+use crate::study::stability;
 use crate::study::vibration::cases::Start;
 use crate::study::vibration::{VibrationConfig, run_study, write_outputs};
 
@@ -22,7 +23,12 @@ pub enum StudyCommand {
     /// the ANFIS trained on it, the closed loop against passive, skyhook and oracle
     /// strategies; writes report.md, summary.json, table.json, CSV series and SVG plots.
     Isolation(IsolationArgs),
-    /// Both studies with their defaults: results/vibration and results/isolation.
+    /// The Calibre 3's stability maps: the largest Floquet multiplier over (roll inertia x
+    /// second blade mass) and (flap damping x lag stiffness), free and on the skids, and
+    /// where a 16.36 Hz Z line appears; writes report.md, summary.json, JSON maps, SVGs.
+    Stability(StabilityArgs),
+    /// Every study with its defaults: results/vibration, results/stability and
+    /// results/isolation.
     All(AllArgs),
 }
 
@@ -47,6 +53,23 @@ pub struct IsolationArgs {
     /// Length of each scenario (s), 1 to 60.
     #[arg(long, default_value_t = 5.0, allow_negative_numbers = true)]
     pub t_end: f64,
+    /// Worker threads (default: the available cores). The results do not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+}
+
+/// Arguments of `kanesim study stability`.
+#[derive(Debug, Parser)]
+pub struct StabilityArgs {
+    /// The helicopter model.
+    #[arg(long, default_value = "models/calibre3.mdl")]
+    pub model: PathBuf,
+    /// Output folder.
+    #[arg(long, default_value = "results/stability")]
+    pub out: PathBuf,
+    /// Points per axis of every map (2 to 60).
+    #[arg(long, default_value_t = 9)]
+    pub points: usize,
     /// Worker threads (default: the available cores). The results do not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
@@ -107,6 +130,7 @@ pub fn run(cmd: &StudyCommand) -> Result<(), String> {
     match cmd {
         StudyCommand::Vibration(a) => vibration(a),
         StudyCommand::Isolation(a) => isolation(a),
+        StudyCommand::Stability(a) => stability(a),
         StudyCommand::All(a) => {
             let threads: Vec<String> = a
                 .threads
@@ -120,6 +144,7 @@ pub fn run(cmd: &StudyCommand) -> Result<(), String> {
                     .collect::<Vec<String>>()
             };
             vibration(&VibrationArgs::parse_from(args("vibration")))?;
+            stability(&StabilityArgs::parse_from(args("stability")))?;
             isolation(&IsolationArgs::parse_from(args("isolation")))
         }
     }
@@ -168,6 +193,45 @@ fn vibration(a: &VibrationArgs) -> Result<(), String> {
         started.elapsed().as_secs_f64()
     );
     println!("{checks}");
+    println!("report: {}", report.display());
+    Ok(())
+}
+
+/// The worker threads of `--threads` (default: the available cores).
+pub(crate) fn threads_of(option: Option<usize>) -> Result<usize, String> {
+    match option {
+        Some(0) => Err("error: --threads must be at least 1, got 0".into()),
+        Some(n) => Ok(n),
+        None => Ok(std::thread::available_parallelism().map_or(1, |n| n.get())),
+    }
+}
+
+fn stability(a: &StabilityArgs) -> Result<(), String> {
+    if !(2..=60).contains(&a.points) {
+        return Err(format!(
+            "error: --points must be from 2 to 60 per axis, got {}",
+            a.points
+        ));
+    }
+    if a.out.exists() && !a.out.is_dir() {
+        return Err(format!(
+            "error: --out {}: exists and is not a folder",
+            a.out.display()
+        ));
+    }
+    let config = stability::StabilityConfig {
+        model: a.model.clone(),
+        points: a.points,
+        threads: threads_of(a.threads)?,
+        progress: true,
+    };
+    let started = std::time::Instant::now();
+    let maps = stability::run_study(&config).map_err(|e| format!("error: {e}"))?;
+    let report = stability::write_outputs(&maps, &a.out).map_err(|e| format!("error: {e}"))?;
+    eprintln!(
+        "kanesim: stability study done in {:.1} s",
+        started.elapsed().as_secs_f64()
+    );
     println!("report: {}", report.display());
     Ok(())
 }

@@ -2,4 +2,5 @@
 //! report with its tables, data and pictures.
 
 pub mod isolation;
+pub mod stability;
 pub mod vibration;

@@ -13,7 +13,7 @@ pub mod metrics;
 pub mod oracle;
 pub mod plants;
 pub mod platform;
-mod plots;
+pub(crate) mod plots;
 mod report;
 pub mod scenarios;
 pub mod search;
@@ -298,7 +298,7 @@ fn build_scenarios(config: &IsolationConfig) -> Result<Vec<Scenario>, String> {
     let heli = crate::model::load(&config.helicopter, crate::model::EngineChoice::Auto)
         .map_err(|e| e.to_string())?;
     let mb = crate::study::vibration::cases::param(heli.as_ref(), "Mb")?;
-    let mb2 = crate::study::vibration::cases::param(heli.as_ref(), "Mb2")?;
+    let mb2 = crate::study::vibration::PAPER_MB2;
     let realistic = mb + config.realistic_imbalance_kg;
     let (paper, real) = rayon::join(
         || scenarios::calibre3_mount(&config.helicopter, mb2, config.t_end, dt),

@@ -19,7 +19,7 @@ use std::sync::Arc;
 use crate::model::Model;
 use crate::signal::{Interp, Series, SignalBinding};
 use crate::simulate::SimOptions;
-use crate::study::vibration::cases::{RunSpec, SignalId, Start, run};
+use crate::study::vibration::cases::{Axis, Point, Quantity, RunSpec, SignalId, Start, run};
 
 use super::closed_loop::Plant;
 use super::metrics::detrend;
@@ -80,13 +80,14 @@ pub fn calibre3_mount(
         start: Start::Rest,
         t_end,
         dt_out: dt,
+        find_orbit: false,
     };
     let r = run(helicopter, &spec, 0.0)?;
-    let axis = |a: usize| {
+    let axis = |axis: Axis| {
         let s = r.signal(SignalId {
-            point: 1,
-            quantity: 0,
-            axis: a,
+            point: Point::Camera,
+            quantity: Quantity::Position,
+            axis,
         });
         let d = detrend(&r.t, s);
         let d0 = d.first().copied().unwrap_or(0.0);
@@ -94,8 +95,8 @@ pub fn calibre3_mount(
     };
     Ok(MountRecord {
         t: r.t.clone(),
-        y: axis(1),
-        z: axis(2),
+        y: axis(Axis::Y),
+        z: axis(Axis::Z),
     })
 }
 

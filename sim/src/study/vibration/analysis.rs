@@ -4,7 +4,8 @@
 use std::f64::consts::PI;
 
 use super::cases::{Run, SignalId};
-use super::rotor::{Line, explain};
+use super::evidence::Evidence;
+use super::rotor::Line;
 use crate::spectrum::{Peak, PeakOptions, Spectrum, SpectrumOptions, peak_near, peaks, spectrum};
 
 /// How the spectra are taken.
@@ -37,13 +38,103 @@ impl Default for AnalysisOptions {
     }
 }
 
-/// A peak and what explains it.
+/// A candidate explanation of a peak: the line, and the evidence of the perturbed runs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Attribution {
+    /// The candidate line (label, frequency at the run's parameters, cause).
+    pub line: Line,
+    /// One entry per perturbed run (empty when the case was not perturbed).
+    pub evidence: Vec<Evidence>,
+}
+
+impl Attribution {
+    /// Whether every perturbation moved the peak as the line predicts (false when the
+    /// case was not perturbed).
+    pub fn confirmed(&self) -> bool {
+        !self.evidence.is_empty() && self.evidence.iter().all(|e| e.agrees)
+    }
+}
+
+/// What the study concludes about a peak.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Verdict {
+    /// A candidate line is near and every perturbation agrees with it.
+    Explained,
+    /// Candidates are near, but the perturbations refute every one of them.
+    Unexplained,
+    /// A candidate line is near; the case was not perturbed, so it is untested.
+    Untested,
+    /// No candidate line is near the peak.
+    NoCandidate,
+}
+
+impl Verdict {
+    /// The lower-case name used in `summary.json`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Verdict::Explained => "explained",
+            Verdict::Unexplained => "unexplained",
+            Verdict::Untested => "untested",
+            Verdict::NoCandidate => "no_candidate",
+        }
+    }
+}
+
+/// A peak and what may explain it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ExplainedPeak {
     /// The measured line.
     pub peak: Peak,
-    /// The nearest candidate line within the tolerance, if any: its label and cause.
-    pub explanation: Option<(String, f64, String)>,
+    /// The candidate lines within the matching tolerance, nearest first.
+    pub candidates: Vec<Attribution>,
+}
+
+impl ExplainedPeak {
+    /// The study's verdict on the peak.
+    pub fn verdict(&self) -> Verdict {
+        if self.candidates.is_empty() {
+            Verdict::NoCandidate
+        } else if self.candidates.iter().all(|c| c.evidence.is_empty()) {
+            Verdict::Untested
+        } else if self.candidates.iter().any(Attribution::confirmed) {
+            Verdict::Explained
+        } else {
+            Verdict::Unexplained
+        }
+    }
+
+    /// The explanation the study gives: the nearest confirmed candidate, or the nearest
+    /// one when none was tested; `None` when there is none or every one was refuted.
+    pub fn explanation(&self) -> Option<&Attribution> {
+        match self.verdict() {
+            Verdict::Explained => self.candidates.iter().find(|c| c.confirmed()),
+            Verdict::Untested => self.candidates.first(),
+            Verdict::Unexplained | Verdict::NoCandidate => None,
+        }
+    }
+
+    /// The label of the explanation with the other untested candidates near it (`a ≈ b`),
+    /// or what the verdict says.
+    pub fn label(&self) -> String {
+        match (self.explanation(), self.verdict()) {
+            (Some(_), Verdict::Untested) => self
+                .candidates
+                .iter()
+                .map(|c| c.line.label.clone())
+                .collect::<Vec<_>>()
+                .join(" ≈ "),
+            (Some(a), _) => a.line.label.clone(),
+            (None, Verdict::Unexplained) => format!(
+                "unexplained (refuted: {})",
+                self.candidates
+                    .iter()
+                    .map(|c| c.line.label.clone())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+            (None, _) => "unexplained".to_string(),
+        }
+    }
 }
 
 /// The spectrum of one signal.
@@ -53,12 +144,37 @@ pub struct SignalSpectrum {
     pub id: SignalId,
     /// The dominant peaks, largest first.
     pub peaks: Vec<ExplainedPeak>,
+    /// A lenient pick of peaks (down to 0.1 % of the largest), in which a perturbed run's
+    /// lines are tracked.
+    pub tracking: Vec<Peak>,
     /// The line nearest `Ω / 2π` (within 1 Hz).
     pub one_p: Option<Peak>,
     /// Frequency resolution of the record (Hz).
     pub resolution_hz: f64,
     /// Frequencies (Hz) and amplitudes up to the plotting limit.
     pub curve: (Vec<f64>, Vec<f64>),
+}
+
+/// The lenient peak pick of [`SignalSpectrum::tracking`].
+const TRACKING_PEAKS: PeakOptions = PeakOptions {
+    threshold: 1e-3,
+    min_separation_hz: None,
+    max_peaks: 40,
+    min_frequency_hz: 1.0,
+};
+
+/// The candidate lines within `tol_hz` of `f_hz`, nearest first.
+pub fn candidates(lines: &[Line], f_hz: f64, tol_hz: f64) -> Vec<&Line> {
+    let mut near: Vec<&Line> = lines
+        .iter()
+        .filter(|l| (l.frequency_hz - f_hz).abs() <= tol_hz)
+        .collect();
+    near.sort_by(|a, b| {
+        (a.frequency_hz - f_hz)
+            .abs()
+            .total_cmp(&(b.frequency_hz - f_hz).abs())
+    });
+    near
 }
 
 /// The tolerance for matching a peak to a candidate line (Hz): three resolution bins,
@@ -82,28 +198,16 @@ pub fn analyse_signal(
         .into_iter()
         .map(|peak| ExplainedPeak {
             peak,
-            explanation: explain(lines, peak.frequency_hz, tol).map(|l| {
-                // Other candidates within the tolerance are named too (a Floquet mode
-                // and a closed-form blade line are often the same motion).
-                let others: Vec<&Line> = lines
-                    .iter()
-                    .filter(|o| {
-                        o.label != l.label && (o.frequency_hz - peak.frequency_hz).abs() <= tol
-                    })
-                    .collect();
-                let mut label = l.label.clone();
-                let mut cause = l.cause.clone();
-                for o in others {
-                    label.push_str(&format!(" ≈ {}", o.label));
-                    cause.push_str(&format!(
-                        "; also near {} at {:.2} Hz: {}",
-                        o.label, o.frequency_hz, o.cause
-                    ));
-                }
-                (label, l.frequency_hz, cause)
-            }),
+            candidates: candidates(lines, peak.frequency_hz, tol)
+                .into_iter()
+                .map(|line| Attribution {
+                    line: line.clone(),
+                    evidence: Vec::new(),
+                })
+                .collect(),
         })
         .collect();
+    let tracking = peaks(&spec, &TRACKING_PEAKS);
     let one_p = peak_near(&spec, run.omega / (2.0 * PI), 1.0);
     let keep = spec
         .freqs
@@ -113,6 +217,7 @@ pub fn analyse_signal(
     Ok(SignalSpectrum {
         id,
         peaks: found,
+        tracking,
         one_p,
         resolution_hz: spec.resolution_hz(),
         curve: (spec.freqs[..keep].to_vec(), spec.amps[..keep].to_vec()),
@@ -154,6 +259,22 @@ pub fn linear_fit(x: &[f64], y: &[f64]) -> (f64, f64, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn candidates_nearest_first_within_the_tolerance() {
+        let line = |label: &str, f: f64| Line {
+            label: label.into(),
+            frequency_hz: f,
+            cause: String::new(),
+        };
+        let lines = vec![line("a", 10.0), line("b", 10.4), line("c", 11.0)];
+        let near: Vec<&str> = candidates(&lines, 10.3, 0.5)
+            .iter()
+            .map(|l| l.label.as_str())
+            .collect();
+        assert_eq!(near, ["b", "a"]);
+        assert!(candidates(&lines, 12.0, 0.5).is_empty());
+    }
 
     #[test]
     fn fit_of_exact_and_noisy_lines() {

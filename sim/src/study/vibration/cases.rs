@@ -58,27 +58,126 @@ pub struct RunSpec {
     pub t_end: f64,
     /// Sample interval (s).
     pub dt_out: f64,
+    /// For a run started at rest: also search the periodic orbit of its parameters (its
+    /// Floquet modes name lines and say whether the steady state is stable; a failure is
+    /// recorded in [`Run::orbit_error`], not fatal). A periodic start always searches it.
+    pub find_orbit: bool,
+}
+
+/// Where on the fuselage a signal is taken.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Point {
+    /// The fuselage mass centre.
+    MassCentre,
+    /// The camera mount point.
+    Camera,
+}
+
+impl Point {
+    /// Both points, mass centre first.
+    pub const ALL: [Point; 2] = [Point::MassCentre, Point::Camera];
+
+    /// `cm` or `camera`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Point::MassCentre => "cm",
+            Point::Camera => "camera",
+        }
+    }
+}
+
+/// What a signal measures.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Quantity {
+    /// Inertial position (m).
+    Position,
+    /// Inertial acceleration (m/s²).
+    Acceleration,
+}
+
+impl Quantity {
+    /// Both quantities, position first.
+    pub const ALL: [Quantity; 2] = [Quantity::Position, Quantity::Acceleration];
+
+    /// `position` or `acceleration`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Quantity::Position => "position",
+            Quantity::Acceleration => "acceleration",
+        }
+    }
+
+    /// The SI unit.
+    pub fn unit(self) -> &'static str {
+        match self {
+            Quantity::Position => "m",
+            Quantity::Acceleration => "m/s^2",
+        }
+    }
+}
+
+/// An inertial axis.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Axis {
+    /// x.
+    X,
+    /// y.
+    Y,
+    /// z.
+    Z,
+}
+
+impl Axis {
+    /// The three axes in order.
+    pub const ALL: [Axis; 3] = [Axis::X, Axis::Y, Axis::Z];
+
+    /// The axis letter.
+    pub fn name(self) -> &'static str {
+        match self {
+            Axis::X => "x",
+            Axis::Y => "y",
+            Axis::Z => "z",
+        }
+    }
+
+    /// 0, 1, 2 for x, y, z: the component of a vector.
+    pub fn index(self) -> usize {
+        match self {
+            Axis::X => 0,
+            Axis::Y => 1,
+            Axis::Z => 2,
+        }
+    }
 }
 
 /// A fuselage signal: the mass centre or the camera mount, position or acceleration,
 /// one inertial axis.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub struct SignalId {
-    /// 0: the fuselage mass centre, 1: the camera mount point.
-    pub point: usize,
-    /// 0: position, 1: acceleration.
-    pub quantity: usize,
-    /// 0, 1, 2: x, y, z (inertial axes).
-    pub axis: usize,
+    /// Where it is taken.
+    pub point: Point,
+    /// What it measures.
+    pub quantity: Quantity,
+    /// Along which inertial axis.
+    pub axis: Axis,
 }
 
 impl SignalId {
+    /// The position of the fuselage mass centre along `axis`.
+    pub fn cm_position(axis: Axis) -> Self {
+        SignalId {
+            point: Point::MassCentre,
+            quantity: Quantity::Position,
+            axis,
+        }
+    }
+
     /// Every signal, mass centre first, positions before accelerations.
     pub fn all() -> Vec<SignalId> {
         let mut v = Vec::new();
-        for point in 0..2 {
-            for quantity in 0..2 {
-                for axis in 0..3 {
+        for point in Point::ALL {
+            for quantity in Quantity::ALL {
+                for axis in Axis::ALL {
                     v.push(SignalId {
                         point,
                         quantity,
@@ -92,27 +191,30 @@ impl SignalId {
 
     /// The axis letter.
     pub fn axis_name(self) -> &'static str {
-        ["x", "y", "z"][self.axis]
+        self.axis.name()
     }
 
     /// `cm` or `camera`.
     pub fn point_name(self) -> &'static str {
-        ["cm", "camera"][self.point]
+        self.point.name()
     }
 
     /// `position` or `acceleration`.
     pub fn quantity_name(self) -> &'static str {
-        ["position", "acceleration"][self.quantity]
+        self.quantity.name()
     }
 
     /// The SI unit.
     pub fn unit(self) -> &'static str {
-        ["m", "m/s^2"][self.quantity]
+        self.quantity.unit()
     }
 
     /// The CSV column name, e.g. `x_cm`, `az_camera`.
     pub fn column(self) -> String {
-        let prefix = if self.quantity == 1 { "a" } else { "" };
+        let prefix = match self.quantity {
+            Quantity::Acceleration => "a",
+            Quantity::Position => "",
+        };
         format!("{prefix}{}_{}", self.axis_name(), self.point_name())
     }
 }
@@ -132,7 +234,14 @@ pub struct Motion {
     pub max_flap: f64,
     /// Largest |feather| angle of either main blade (rad).
     pub max_feather: f64,
+    /// The first time the fuselage's pitch or roll exceeds [`TUMBLE_ANGLE`] (s), over the
+    /// whole run: how fast a diverging case leaves small motion. `None`: it never does.
+    pub tumble_time: Option<f64>,
 }
+
+/// The attitude (rad, 30°) beyond which [`Motion::tumble_time`] says the fuselage has
+/// left small motion.
+pub const TUMBLE_ANGLE: f64 = std::f64::consts::PI / 6.0;
 
 /// The result of one run.
 #[derive(Clone, Debug)]
@@ -143,8 +252,11 @@ pub struct Run {
     pub omega: f64,
     /// The tail rotor speed used (rad/s).
     pub omega_t: f64,
-    /// The periodic orbit started from (periodic starts).
+    /// The periodic orbit of the run's parameters: the start of a periodic run, or
+    /// searched beside a run from rest when [`RunSpec::find_orbit`] asks.
     pub orbit: Option<PeriodicOrbit>,
+    /// Why the orbit search of a run from rest failed.
+    pub orbit_error: Option<String>,
     /// Sample times (s).
     pub t: Vec<f64>,
     /// The signals of [`SignalId::all`], in that order.
@@ -239,9 +351,24 @@ fn period(omega: f64, omega_t: f64) -> Result<f64, String> {
     ))
 }
 
+/// Whether the model's fuselage stands on supports: a parameter `support` (the skid
+/// contacts' scale, [`names::SUPPORT`]) that is not zero. A supported fuselage has no
+/// neutral rigid-body motion: nothing drifts, and its whole state repeats on a periodic
+/// orbit. A model without the parameter is free.
+pub fn supported(model: &dyn Model) -> bool {
+    model
+        .ir()
+        .param_index(names::SUPPORT)
+        .is_some_and(|i| model.values().params[i] != 0.0)
+}
+
 /// Removes the drift of a model with the Calibre 3 fuselage from the initial state `x0`
 /// (see [`remove_drift`]), `period` being one rotor revolution; the study's integrator.
+/// A supported fuselage ([`supported`]) does not drift: `x0` is left alone.
 pub fn remove_drift_of(model: &mut dyn Model, x0: &mut [f64], period: f64) -> Result<(), String> {
+    if supported(model) {
+        return Ok(());
+    }
     let vel = [
         state_index(model, names::FUSELAGE_SPEEDS[0])?,
         state_index(model, names::FUSELAGE_SPEEDS[1])?,
@@ -270,54 +397,75 @@ fn remove_drift(
     Ok(())
 }
 
+/// The periodic orbit of period `period` near `x0`. A free fuselage: every state but the
+/// fuselage position repeats, and the fuselage attitude is pinned (the neutral families of
+/// a free vehicle). A supported one: the whole state repeats and is solved for.
+pub fn steady_orbit(
+    model: &mut dyn Model,
+    x0: &[f64],
+    period: f64,
+) -> Result<PeriodicOrbit, String> {
+    let n_states = 2 * model.n_speeds();
+    let (repeat, unknown): (Vec<usize>, Vec<usize>) = if supported(model) {
+        ((0..n_states).collect(), (0..n_states).collect())
+    } else {
+        let pos: Vec<usize> = names::FUSELAGE_POSITION
+            .iter()
+            .map(|c| state_index(model, c))
+            .collect::<Result<_, _>>()?;
+        let angles: Vec<usize> = names::ANGLES
+            .iter()
+            .map(|c| state_index(model, c))
+            .collect::<Result<_, _>>()?;
+        let repeat: Vec<usize> = (0..n_states).filter(|i| !pos.contains(i)).collect();
+        let unknown = repeat
+            .iter()
+            .copied()
+            .filter(|i| !angles.contains(i))
+            .collect();
+        (repeat, unknown)
+    };
+    find_periodic(
+        model,
+        x0,
+        &repeat,
+        &unknown,
+        period,
+        &integrator(),
+        1e-9,
+        14,
+    )
+}
+
 /// Runs one simulation and extracts the fuselage signals.
 pub fn run(model_path: &Path, spec: &RunSpec, skip: f64) -> Result<Run, String> {
     let mut model = open(model_path, &spec.overrides)?;
     let omega = param(model.as_ref(), names::OMEGA)?;
     let omega_t = param(model.as_ref(), names::OMEGA_T)?;
     let opts = integrator();
-    let n = model.n_speeds();
-    let vel = [
-        state_index(model.as_ref(), names::FUSELAGE_SPEEDS[0])?,
-        state_index(model.as_ref(), names::FUSELAGE_SPEEDS[1])?,
-        state_index(model.as_ref(), names::FUSELAGE_SPEEDS[2])?,
-    ];
-    let pos: Vec<usize> = names::FUSELAGE_POSITION
-        .iter()
-        .map(|c| state_index(model.as_ref(), c))
-        .collect::<Result<_, _>>()?;
     let mut x0 = model.values().initial.clone();
-    let mut orbit = None;
     let t_period = match spec.start {
         Start::Periodic => period(omega, omega_t)?,
         Start::Rest => 2.0 * std::f64::consts::PI / omega,
     };
-    remove_drift(model.as_mut(), &mut x0, &vel, t_period, &opts)?;
-    if spec.start == Start::Periodic {
-        let angles: Vec<usize> = names::ANGLES
-            .iter()
-            .map(|c| state_index(model.as_ref(), c))
-            .collect::<Result<_, _>>()?;
-        let repeat: Vec<usize> = (0..2 * n).filter(|i| !pos.contains(i)).collect();
-        let unknown: Vec<usize> = repeat
-            .iter()
-            .copied()
-            .filter(|i| !angles.contains(i))
-            .collect();
-        let found = find_periodic(
-            model.as_mut(),
-            &x0,
-            &repeat,
-            &unknown,
-            t_period,
-            &opts,
-            1e-9,
-            14,
-        )
-        .map_err(|e| format!("{}: {e}", spec.name))?;
-        x0 = found.x0.clone();
-        remove_drift(model.as_mut(), &mut x0, &vel, t_period, &opts)?;
-        orbit = Some(found);
+    remove_drift_of(model.as_mut(), &mut x0, t_period)?;
+    let mut orbit = None;
+    let mut orbit_error = None;
+    match spec.start {
+        Start::Periodic => {
+            let found = steady_orbit(model.as_mut(), &x0, t_period)
+                .map_err(|e| format!("{}: {e}", spec.name))?;
+            x0 = found.x0.clone();
+            remove_drift_of(model.as_mut(), &mut x0, t_period)?;
+            orbit = Some(found);
+        }
+        Start::Rest if spec.find_orbit => {
+            match period(omega, omega_t).and_then(|t| steady_orbit(model.as_mut(), &x0, t)) {
+                Ok(found) => orbit = Some(found),
+                Err(e) => orbit_error = Some(e),
+            }
+        }
+        Start::Rest => {}
     }
     model.values_mut().initial = x0;
     let sim = SimOptions {
@@ -346,20 +494,17 @@ pub fn run(model_path: &Path, spec: &RunSpec, skip: f64) -> Result<Run, String> 
         .iter()
         .map(|c| col(c))
         .collect::<Result<_, _>>()?;
-    for point in 0..2 {
-        for quantity in 0..2 {
-            for (axis, cm_axis) in cm.iter().enumerate() {
-                let v = match (point, quantity) {
-                    (0, 0) => cm_axis.clone(),
-                    (0, 1) => col(names::CM_ACCELERATION[axis])?,
-                    (1, 1) => col(names::CAMERA_ACCELERATION[axis])?,
-                    _ => (0..traj.t.len())
-                        .map(|k| cm_axis[k] + rotate(yaw[k], pitch[k], roll[k], camera)[axis])
-                        .collect(),
-                };
-                signals.push(v);
-            }
-        }
+    for id in SignalId::all() {
+        let axis = id.axis.index();
+        let v = match (id.point, id.quantity) {
+            (Point::MassCentre, Quantity::Position) => cm[axis].clone(),
+            (Point::MassCentre, Quantity::Acceleration) => col(names::CM_ACCELERATION[axis])?,
+            (Point::Camera, Quantity::Acceleration) => col(names::CAMERA_ACCELERATION[axis])?,
+            (Point::Camera, Quantity::Position) => (0..traj.t.len())
+                .map(|k| cm[axis][k] + rotate(yaw[k], pitch[k], roll[k], camera)[axis])
+                .collect(),
+        };
+        signals.push(v);
     }
     let mut angles = vec![
         (names::ANGLES[0].to_string(), yaw),
@@ -377,6 +522,7 @@ pub fn run(model_path: &Path, spec: &RunSpec, skip: f64) -> Result<Run, String> 
         omega,
         omega_t,
         orbit,
+        orbit_error,
         t: traj.t,
         signals,
         angles,
@@ -444,7 +590,11 @@ fn motion(t: &[f64], angles: &[(String, Vec<f64>)], skip: f64) -> Motion {
     } else {
         0.0
     };
+    let tumble_time = (0..t.len())
+        .find(|&k| angles[1].1[k].abs() > TUMBLE_ANGLE || angles[2].1[k].abs() > TUMBLE_ANGLE)
+        .map(|k| t[k]);
     Motion {
+        tumble_time,
         max_pitch: max_of(&[names::ANGLES[1]]),
         max_roll: max_of(&[names::ANGLES[2]]),
         yaw_rate,

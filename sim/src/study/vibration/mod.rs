@@ -9,6 +9,7 @@
 
 pub mod analysis;
 pub mod cases;
+pub mod evidence;
 pub mod names;
 pub mod periodic;
 mod plots;
@@ -46,6 +47,11 @@ pub struct VibrationConfig {
     /// Lag hinge springs of the lag sweep (N m/rad); these runs start at rest, so the
     /// lag mode rings.
     pub lag_springs: Vec<f64>,
+    /// The parameters perturbed to test the explanation of each peak (attribution by
+    /// evidence, [`evidence`]); empty: explanations are left untested.
+    pub perturbations: Vec<evidence::Perturbation>,
+    /// The cases whose peaks are tested against the perturbations.
+    pub evidence_cases: Vec<String>,
     /// Worker threads (at least 1).
     pub threads: usize,
     /// Show a progress bar on stderr.
@@ -62,9 +68,11 @@ impl VibrationConfig {
             dt_out: 1e-3,
             start: Start::Periodic,
             analysis: AnalysisOptions::default(),
-            imbalance_masses: sweeps::linspace(0.121, 0.363, 7),
+            imbalance_masses: sweeps::linspace(0.121, 0.161, 5),
             omegas: vec![168.0, 172.0, 175.0, 177.93, 181.0],
             lag_springs: vec![500.0, 750.0, 1000.0, 1500.0, 2000.0],
+            perturbations: default_perturbations(),
+            evidence_cases: vec!["main_rotor_only".into(), "paper_start".into()],
             threads: std::thread::available_parallelism()
                 .map(|n| n.get())
                 .unwrap_or(1),
@@ -73,11 +81,25 @@ impl VibrationConfig {
     }
 }
 
+/// The default perturbations: the rotor speed +2 %, and +10 % of the lag and flap
+/// springs, the fuselage roll inertia and the skids' horizontal and vertical stiffness —
+/// the parameters the candidate mechanisms depend on.
+pub fn default_perturbations() -> Vec<evidence::Perturbation> {
+    use evidence::Perturbation as P;
+    vec![
+        P::new(names::OMEGA, 0.02),
+        P::new(names::rotor::K_LAG, 0.1),
+        P::new(names::rotor::K_FLAP, 0.1),
+        P::new(names::IXX_F, 0.1),
+        P::new(names::K_SUPPORT_HORIZONTAL, 0.1),
+        P::new(names::K_SUPPORT_VERTICAL, 0.1),
+    ]
+}
+
 /// A case of the study with its run and spectra.
 #[derive(Clone, Debug)]
 pub struct CaseResult {
-    /// Identifier used in `summary.json` (`main_rotor_only`, `both_rotors`, `balanced`,
-    /// `paper_start`).
+    /// Identifier used in `summary.json` (see [`case_specs`]).
     pub name: String,
     /// One-line description.
     pub title: String,
@@ -94,17 +116,41 @@ impl CaseResult {
     }
 }
 
+/// A model parameter's value.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ParameterValue {
+    /// Its name.
+    pub name: String,
+    /// Its value (SI).
+    pub value: f64,
+    /// Its unit as written in the model (empty when none).
+    pub unit: String,
+}
+
+/// A run that failed (a case, or a perturbed run of the evidence).
+#[derive(Clone, Debug, PartialEq)]
+pub struct FailedCase {
+    /// The case's name (or the perturbed run's).
+    pub name: String,
+    /// One-line description.
+    pub title: String,
+    /// Why it failed.
+    pub error: String,
+}
+
 /// Everything the study computed.
 #[derive(Clone, Debug)]
 pub struct VibrationStudy {
     /// The settings used.
     pub config: VibrationConfig,
-    /// The model's parameter values (name, value, unit) as used by the main case.
-    pub parameters: Vec<(String, f64, String)>,
+    /// The model's parameter values as used by the main case.
+    pub parameters: Vec<ParameterValue>,
     /// The closed-form rotor frequencies of the main case.
     pub rotor: RotorFrequencies,
     /// The cases, in a fixed order.
     pub cases: Vec<CaseResult>,
+    /// The cases and perturbed runs that could not be run, with the reason.
+    pub failed: Vec<FailedCase>,
     /// The sweeps.
     pub sweeps: Vec<Sweep>,
 }
@@ -116,53 +162,135 @@ impl VibrationStudy {
     }
 }
 
-/// The cases: (name, title, overrides, start override).
-fn case_specs(config: &VibrationConfig, mb: f64, omega_t: f64) -> Vec<(String, String, RunSpec)> {
-    let spec = |name: &str, overrides: Vec<(String, f64)>, start: Start| RunSpec {
-        name: name.to_string(),
-        overrides,
-        start,
-        t_end: config.t_end,
-        dt_out: config.dt_out,
+/// One case of the study before it runs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CaseSpec {
+    /// Identifier used in `summary.json`.
+    pub name: String,
+    /// One-line description.
+    pub title: String,
+    /// What to run.
+    pub run: RunSpec,
+}
+
+/// The second blade's mass of the paper's imbalance (kg; the paper's §4 figure).
+pub const PAPER_MB2: f64 = 0.282;
+
+/// The model's own values of the study's case parameters.
+struct Defaults {
+    mb: f64,
+    mb2: f64,
+    omega_t: f64,
+    has_support: bool,
+    has_aero: bool,
+}
+
+/// The cases: the model as it is (`main_rotor_only`, `both_rotors`, `balanced`,
+/// `paper_start` from rest), a near-matched pair of blades (`imbalance_0p5g`), and the
+/// paper's imbalance on the supported helicopter in both readings of its Mb2
+/// (`paper_imbalance` 0.282 kg, `paper_double` 2 Mb) and in the paper's own setup, free in
+/// space with no air (`paper_literal`). The paper's imbalances start from rest, as the
+/// paper's runs did, and search their periodic orbit beside the run.
+fn case_specs(config: &VibrationConfig, d: &Defaults) -> Vec<CaseSpec> {
+    let no_tail = (names::OMEGA_T.to_string(), 0.0);
+    let mb2 = |v: f64| (names::MB2.to_string(), v);
+    let case = |name: &str, title: String, overrides: Vec<(String, f64)>, start: Start| CaseSpec {
+        name: name.into(),
+        title,
+        run: RunSpec {
+            name: name.to_string(),
+            overrides,
+            start,
+            t_end: config.t_end,
+            dt_out: config.dt_out,
+            find_orbit: true,
+        },
     };
+    let imbalance_g = (d.mb2 - d.mb) * 1e3;
+    let mut literal = vec![no_tail.clone(), mb2(PAPER_MB2)];
+    if d.has_support {
+        literal.push((names::SUPPORT.into(), 0.0));
+    }
+    if d.has_aero {
+        literal.push((names::AERO.into(), 0.0));
+    }
     vec![
-        (
-            "main_rotor_only".into(),
-            "imbalanced main rotor, tail rotor stopped".into(),
-            spec(
-                "main_rotor_only",
-                vec![(names::OMEGA_T.into(), 0.0)],
-                config.start,
-            ),
+        case(
+            "main_rotor_only",
+            format!("the model as it is (Mb2 = Mb + {imbalance_g:.3} g), tail rotor stopped"),
+            vec![no_tail.clone()],
+            config.start,
         ),
-        (
-            "both_rotors".into(),
-            format!("imbalanced main rotor, tail rotor at {omega_t} rad/s"),
-            spec(
-                "both_rotors",
-                vec![(names::OMEGA_T.into(), omega_t)],
-                config.start,
-            ),
+        case(
+            "both_rotors",
+            format!("the model as it is, tail rotor at {} rad/s", d.omega_t),
+            vec![(names::OMEGA_T.into(), d.omega_t)],
+            config.start,
         ),
-        (
-            "balanced".into(),
-            format!("balanced main rotor (Mb2 = Mb = {mb} kg), tail rotor stopped"),
-            spec(
-                "balanced",
-                vec![(names::OMEGA_T.into(), 0.0), (names::MB2.into(), mb)],
-                config.start,
+        case(
+            "balanced",
+            format!(
+                "balanced main rotor (Mb2 = Mb = {} kg), tail rotor stopped",
+                d.mb
             ),
+            vec![no_tail.clone(), mb2(d.mb)],
+            config.start,
         ),
-        (
-            "paper_start".into(),
-            "imbalanced main rotor, tail rotor stopped, started from rest as in the paper".into(),
-            spec(
-                "paper_start",
-                vec![(names::OMEGA_T.into(), 0.0)],
-                Start::Rest,
+        case(
+            "paper_start",
+            "the model as it is, tail rotor stopped, started from rest as in the paper".into(),
+            vec![no_tail.clone()],
+            Start::Rest,
+        ),
+        case(
+            "imbalance_0p5g",
+            "a matched pair of blades (Mb2 = Mb + 0.5 g), tail rotor stopped".into(),
+            vec![no_tail.clone(), mb2(d.mb + 5e-4)],
+            config.start,
+        ),
+        case(
+            "paper_double",
+            format!(
+                "the paper's \"double\" blade mass, Mb2 = 2 Mb = {} kg, from rest",
+                2.0 * d.mb
             ),
+            vec![no_tail.clone(), mb2(2.0 * d.mb)],
+            Start::Rest,
+        ),
+        case(
+            "paper_imbalance",
+            format!("the paper's printed Mb2 = {PAPER_MB2} kg on this model, from rest"),
+            vec![no_tail, mb2(PAPER_MB2)],
+            Start::Rest,
+        ),
+        case(
+            "paper_literal",
+            format!("the paper's setup: Mb2 = {PAPER_MB2} kg, free in space, no air, from rest"),
+            literal,
+            Start::Rest,
         ),
     ]
+}
+
+/// The perturbed runs of one case: one per perturbation whose parameter the model has.
+fn perturbed_specs(
+    config: &VibrationConfig,
+    case: &CaseSpec,
+) -> Result<Vec<(evidence::Perturbation, f64, RunSpec)>, String> {
+    let model = cases::open(&config.model, &case.run.overrides)?;
+    let mut out = Vec::new();
+    for p in &config.perturbations {
+        let Ok(base) = cases::param(model.as_ref(), &p.parameter) else {
+            continue;
+        };
+        let delta = base * p.relative;
+        let mut run = case.run.clone();
+        run.name = format!("{}: {} {:+}", case.name, p.parameter, delta);
+        run.overrides.retain(|(n, _)| n != &p.parameter);
+        run.overrides.push((p.parameter.clone(), base + delta));
+        out.push((p.clone(), delta, run));
+    }
+    Ok(out)
 }
 
 /// Runs `jobs` on `threads` workers; results in job order.
@@ -201,26 +329,106 @@ fn parallel<T: Sync, R: Send>(
 /// Runs the whole study.
 pub fn run_study(config: &VibrationConfig) -> Result<VibrationStudy, String> {
     let model = cases::open(&config.model, &[])?;
-    let mb = cases::param(model.as_ref(), names::MB)?;
+    let defaults = Defaults {
+        mb: cases::param(model.as_ref(), names::MB)?,
+        mb2: cases::param(model.as_ref(), names::MB2)?,
+        omega_t: cases::param(model.as_ref(), names::OMEGA_T)?,
+        has_support: model.ir().param_index(names::SUPPORT).is_some(),
+        has_aero: model.ir().param_index(names::AERO).is_some(),
+    };
     let omega = cases::param(model.as_ref(), names::OMEGA)?;
-    let omega_t = cases::param(model.as_ref(), names::OMEGA_T)?;
     let parameters = model
         .ir()
         .params
         .iter()
         .zip(&model.values().params)
-        .map(|(p, v)| (p.name.clone(), *v, p.unit.clone().unwrap_or_default()))
+        .map(|(p, v)| ParameterValue {
+            name: p.name.clone(),
+            value: *v,
+            unit: p.unit.clone().unwrap_or_default(),
+        })
         .collect();
     let mut main = cases::open(&config.model, &[(names::OMEGA_T.into(), 0.0)])?;
     let rotor = rotor::frequencies(main.as_mut())?;
-    let specs = case_specs(config, mb, omega_t);
+    let specs = case_specs(config, &defaults);
+    let mut perturbed = Vec::new();
+    for case in specs
+        .iter()
+        .filter(|c| config.evidence_cases.contains(&c.name))
+    {
+        perturbed.push((case.name.clone(), perturbed_specs(config, case)?));
+    }
     let sweep_plan = sweeps::plan(config, omega);
-    let mut jobs: Vec<RunSpec> = specs.iter().map(|(_, _, s)| s.clone()).collect();
+    let mut jobs: Vec<RunSpec> = specs.iter().map(|c| c.run.clone()).collect();
+    jobs.extend(
+        perturbed
+            .iter()
+            .flat_map(|(_, runs)| runs.iter().map(|(_, _, s)| s.clone())),
+    );
     jobs.extend(
         sweep_plan
             .iter()
             .flat_map(|(_, runs)| runs.iter().map(|(_, s)| s.clone())),
     );
+    let outcomes = run_all(config, jobs);
+    let mut outcomes = outcomes.into_iter();
+    let mut cases_out = Vec::new();
+    let mut failed = Vec::new();
+    for spec in specs {
+        match outcomes.next().ok_or("a run is missing")? {
+            Ok(run) => cases_out.push(analysed_case(config, spec, run)?),
+            Err(error) => failed.push(FailedCase {
+                name: spec.name,
+                title: spec.title,
+                error,
+            }),
+        }
+    }
+    for (case_name, runs) in perturbed {
+        let mut evidence_runs = Vec::new();
+        for (perturbation, delta, _) in runs {
+            match outcomes.next().ok_or("a run is missing")? {
+                Ok(run) => {
+                    let lines = case_lines(config, &run)?;
+                    let spectra = analyse(&run, &lines, &config.analysis)?;
+                    evidence_runs.push(EvidenceRun {
+                        parameter: perturbation.parameter,
+                        delta,
+                        lines,
+                        spectra,
+                    });
+                }
+                Err(error) => failed.push(FailedCase {
+                    name: format!("{case_name}: {} perturbed", perturbation.parameter),
+                    title: "a perturbed run of the evidence".into(),
+                    error,
+                }),
+            }
+        }
+        if let Some(case) = cases_out.iter_mut().find(|c| c.name == case_name) {
+            attach_evidence(case, &evidence_runs, config.analysis.spectrum.pad_factor);
+        }
+    }
+    let mut sweeps_out = Vec::new();
+    for (kind, runs) in sweep_plan {
+        let mut points = Vec::new();
+        for (value, _) in runs {
+            points.push((value, outcomes.next().ok_or("a run is missing")?));
+        }
+        sweeps_out.push(sweeps::evaluate(kind, points, config)?);
+    }
+    Ok(VibrationStudy {
+        config: config.clone(),
+        parameters,
+        rotor,
+        cases: cases_out,
+        failed,
+        sweeps: sweeps_out,
+    })
+}
+
+/// Runs `jobs` on the configured threads with a progress bar; results in job order.
+fn run_all(config: &VibrationConfig, jobs: Vec<RunSpec>) -> Vec<Result<Run, String>> {
     let bar = config.progress.then(|| {
         let bar = indicatif::ProgressBar::new(jobs.len() as u64);
         bar.set_style(
@@ -239,47 +447,67 @@ pub fn run_study(config: &VibrationConfig) -> Result<VibrationStudy, String> {
     if let Some(bar) = bar {
         bar.finish_and_clear();
     }
-    let mut outcomes = outcomes.into_iter();
-    let mut cases_out = Vec::new();
-    let mut main_orbit: Option<periodic::PeriodicOrbit> = None;
-    for (name, title, _) in specs {
-        let run = outcomes.next().ok_or("a run is missing")??;
-        let mut lines = rotor_lines(config, &run)?;
-        if name == "main_rotor_only" {
-            main_orbit = run.orbit.clone();
-        }
-        // A run from rest has no orbit of its own: the main case's has the same parameters.
-        let orbit = run.orbit.as_ref().or(if name == "paper_start" {
-            main_orbit.as_ref()
-        } else {
-            None
-        });
-        if let Some(o) = orbit {
-            lines.extend(o.mode_lines());
-        }
-        let spectra = analyse(&run, &lines, &config.analysis)?;
-        cases_out.push(CaseResult {
-            name,
-            title,
-            run,
-            spectra,
-        });
-    }
-    let mut sweeps_out = Vec::new();
-    for (kind, runs) in sweep_plan {
-        let mut points = Vec::new();
-        for (value, _) in runs {
-            points.push((value, outcomes.next().ok_or("a run is missing")?));
-        }
-        sweeps_out.push(sweeps::evaluate(kind, points, config)?);
-    }
-    Ok(VibrationStudy {
-        config: config.clone(),
-        parameters,
-        rotor,
-        cases: cases_out,
-        sweeps: sweeps_out,
+    outcomes
+}
+
+/// A case's run with its spectra and the candidate lines of its own parameters.
+fn analysed_case(config: &VibrationConfig, spec: CaseSpec, run: Run) -> Result<CaseResult, String> {
+    let lines = case_lines(config, &run)?;
+    let spectra = analyse(&run, &lines, &config.analysis)?;
+    Ok(CaseResult {
+        name: spec.name,
+        title: spec.title,
+        run,
+        spectra,
     })
+}
+
+/// The candidate lines of a run: the rotor's closed-form lines at its parameters and the
+/// lines of its periodic orbit's Floquet modes.
+fn case_lines(config: &VibrationConfig, run: &Run) -> Result<Vec<rotor::Line>, String> {
+    let mut lines = rotor_lines(config, run)?;
+    if let Some(o) = &run.orbit {
+        lines.extend(o.mode_lines());
+    }
+    Ok(lines)
+}
+
+/// A perturbed run of a case, analysed.
+struct EvidenceRun {
+    /// The parameter changed.
+    parameter: String,
+    /// Its absolute change.
+    delta: f64,
+    /// The candidate lines at the perturbed parameters.
+    lines: Vec<rotor::Line>,
+    /// The spectra of the run.
+    spectra: Vec<SignalSpectrum>,
+}
+
+/// Tests every candidate of every peak of `case` against the perturbed runs.
+fn attach_evidence(case: &mut CaseResult, runs: &[EvidenceRun], pad_factor: usize) {
+    for spec in &mut case.spectra {
+        let perturbed: Vec<evidence::PerturbedPeaks> = runs
+            .iter()
+            .filter_map(|r| {
+                let s = r.spectra.iter().find(|s| s.id == spec.id)?;
+                Some(evidence::PerturbedPeaks {
+                    parameter: r.parameter.clone(),
+                    delta: r.delta,
+                    lines: r.lines.clone(),
+                    peaks: s.tracking.clone(),
+                })
+            })
+            .collect();
+        let tol = evidence::Tolerance::new(spec.resolution_hz, pad_factor);
+        let resolution = spec.resolution_hz;
+        for peak in &mut spec.peaks {
+            let window = evidence::window(peak.peak.frequency_hz, resolution);
+            for c in &mut peak.candidates {
+                c.evidence = evidence::test_all(&peak.peak, &c.line, &perturbed, &tol, window);
+            }
+        }
+    }
 }
 
 /// The candidate lines of a run's own parameter values.
@@ -327,12 +555,8 @@ fn write_series(case: &CaseResult, path: &Path) -> Result<(), String> {
 pub fn checks_line(study: &VibrationStudy) -> String {
     let mut s = String::new();
     if let Some(case) = study.case("main_rotor_only") {
-        for axis in [0usize, 2] {
-            if let Some(spec) = case.spectrum(cases::SignalId {
-                point: 0,
-                quantity: 0,
-                axis,
-            }) {
+        for axis in [cases::Axis::X, cases::Axis::Z] {
+            if let Some(spec) = case.spectrum(cases::SignalId::cm_position(axis)) {
                 let peaks: Vec<String> = spec
                     .peaks
                     .iter()

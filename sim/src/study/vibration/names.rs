@@ -10,6 +10,16 @@ pub const OMEGA_T: &str = "Omega_t";
 pub const MB: &str = "Mb";
 /// Mass of the second main blade (kg): the imbalance.
 pub const MB2: &str = "Mb2";
+/// The scale of the fuselage's skid supports (0: free in space).
+pub const SUPPORT: &str = "support";
+/// The scale of the rotor's aerodynamic damping (0: no air).
+pub const AERO: &str = "aero";
+/// Horizontal stiffness of each skid contact (N/m).
+pub const K_SUPPORT_HORIZONTAL: &str = "k_gh";
+/// Vertical stiffness of each skid contact (N/m).
+pub const K_SUPPORT_VERTICAL: &str = "k_gz";
+/// Fuselage roll inertia (kg m^2).
+pub const IXX_F: &str = "Ixx_f";
 /// The fuselage body.
 pub const FUSELAGE: &str = "fuselage";
 /// The camera mount point on the fuselage.

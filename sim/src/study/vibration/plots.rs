@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use super::VibrationStudy;
-use super::cases::SignalId;
+use super::cases::{Axis, SignalId};
 use super::sweeps::SweepKind;
 use crate::plot::{PlotOptions, Series, SeriesStyle, line_plot_in};
 
@@ -17,7 +17,7 @@ const DRAWN: [&str; 3] = ["main_rotor_only", "paper_start", "balanced"];
 /// Writes every picture; returns their names and captions.
 pub fn write_all(study: &VibrationStudy, out: &Path) -> Result<Vec<Figure>, String> {
     let mut figures = Vec::new();
-    for axis in [0, 2] {
+    for axis in [Axis::X, Axis::Z] {
         figures.push(time_history(study, out, axis)?);
         figures.push(spectrum(study, out, axis)?);
     }
@@ -32,12 +32,8 @@ pub fn write_all(study: &VibrationStudy, out: &Path) -> Result<Vec<Figure>, Stri
 }
 
 /// Fuselage mass-centre displacement along one axis, mean removed, in millimetres.
-fn time_history(study: &VibrationStudy, out: &Path, axis: usize) -> Result<Figure, String> {
-    let id = SignalId {
-        point: 0,
-        quantity: 0,
-        axis,
-    };
+fn time_history(study: &VibrationStudy, out: &Path, axis: Axis) -> Result<Figure, String> {
+    let id = SignalId::cm_position(axis);
     let mut series = Vec::new();
     for name in DRAWN {
         if let Some(case) = study.case(name) {
@@ -70,18 +66,14 @@ fn time_history(study: &VibrationStudy, out: &Path, axis: usize) -> Result<Figur
         format!(
             "Fuselage mass-centre displacement along {} against time (cf. the paper's Figure {}).",
             a.to_uppercase(),
-            if axis == 0 { 7 } else { 8 }
+            if axis == Axis::X { 7 } else { 8 }
         ),
     ))
 }
 
 /// Amplitude spectra of the mass-centre position along one axis, logarithmic amplitude.
-fn spectrum(study: &VibrationStudy, out: &Path, axis: usize) -> Result<Figure, String> {
-    let id = SignalId {
-        point: 0,
-        quantity: 0,
-        axis,
-    };
+fn spectrum(study: &VibrationStudy, out: &Path, axis: Axis) -> Result<Figure, String> {
+    let id = SignalId::cm_position(axis);
     let mut series = Vec::new();
     for name in DRAWN {
         if let Some(s) = study.case(name).and_then(|c| c.spectrum(id)) {
@@ -114,7 +106,7 @@ fn spectrum(study: &VibrationStudy, out: &Path, axis: usize) -> Result<Figure, S
         format!(
             "Amplitude spectrum of the mass-centre position along {} (cf. the paper's Figure {}).",
             a.to_uppercase(),
-            if axis == 0 { 3 } else { 4 }
+            if axis == Axis::X { 3 } else { 4 }
         ),
     ))
 }

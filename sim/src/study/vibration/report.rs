@@ -4,8 +4,8 @@
 use std::f64::consts::PI;
 use std::fmt::Write;
 
-use super::analysis::{SignalSpectrum, match_tolerance};
-use super::cases::SignalId;
+use super::analysis::{Attribution, SignalSpectrum, match_tolerance};
+use super::cases::{Axis, Point, Quantity, SignalId};
 use super::plots::Figure;
 use super::rotor::{hinge_offset_for, lag_spring_for};
 use super::summary::{PAPER_X_HZ, PAPER_Z_HZ};
@@ -140,22 +140,15 @@ fn comparison(s: &mut String, study: &VibrationStudy) {
         "| case | axis | paper (Hz) | kanesim (Hz) | rank | amplitude (m) | explained by |\n|---|---|---|---|---|---|---|"
     );
     for case in &study.cases {
-        for (axis, lines) in [(0usize, &PAPER_X_HZ[..]), (2, &PAPER_Z_HZ[..])] {
-            let Some(spec) = case.spectrum(SignalId {
-                point: 0,
-                quantity: 0,
-                axis,
-            }) else {
+        for (axis, lines) in [(Axis::X, &PAPER_X_HZ[..]), (Axis::Z, &PAPER_Z_HZ[..])] {
+            let Some(spec) = case.spectrum(SignalId::cm_position(axis)) else {
                 continue;
             };
             for &f in lines {
                 match nearest(spec, f, 1.0) {
                     Some(p) => {
                         let rank = spec.peaks.iter().position(|q| q == p).map_or(0, |k| k + 1);
-                        let why = p
-                            .explanation
-                            .as_ref()
-                            .map_or("—".to_string(), |e| cell(&e.0));
+                        let why = cell(&p.label());
                         let _ = writeln!(
                             s,
                             "| {} | {} | {} | {} | {} | {} | {} |",
@@ -240,11 +233,7 @@ fn explanation(s: &mut String, study: &VibrationStudy) {
         num(e_soft),
         num(k_stiff),
     );
-    let z = SignalId {
-        point: 0,
-        quantity: 0,
-        axis: 2,
-    };
+    let z = SignalId::cm_position(Axis::Z);
     for name in ["paper_start", "main_rotor_only"] {
         let Some(spec) = study.case(name).and_then(|c| c.spectrum(z)) else {
             continue;
@@ -263,10 +252,12 @@ fn explanation(s: &mut String, study: &VibrationStudy) {
                     num(p.peak.frequency_hz),
                     num(p.peak.amplitude),
                     num(p.peak.amplitude / one_p_amp),
-                    p.explanation.as_ref().map_or(
-                        "nothing in the candidate list".to_string(),
-                        |e| format!("{} ({})", e.0, e.2)
-                    ),
+                    p.explanation().map_or(p.label(), |a| format!(
+                        "{} ({}; {})",
+                        a.line.label,
+                        a.line.cause,
+                        evidence_words(a)
+                    )),
                 );
             }
             None => {
@@ -277,6 +268,29 @@ fn explanation(s: &mut String, study: &VibrationStudy) {
             }
         }
     }
+}
+
+/// The evidence of an attribution in words: each perturbation with its predicted and
+/// measured shift.
+fn evidence_words(a: &Attribution) -> String {
+    if a.evidence.is_empty() {
+        return "untested: this case was not perturbed".to_string();
+    }
+    let parts: Vec<String> = a
+        .evidence
+        .iter()
+        .map(|e| {
+            format!(
+                "{} {:+}: predicted {} Hz, measured {} Hz{}",
+                e.parameter,
+                e.delta,
+                e.predicted_shift_hz.map_or("—".to_string(), num),
+                e.measured_shift_hz.map_or("not found".to_string(), num),
+                if e.agrees { "" } else { " ✗" }
+            )
+        })
+        .collect();
+    format!("evidence: {}", parts.join("; "))
 }
 
 fn case_section(s: &mut String, case: &CaseResult) {
@@ -319,19 +333,25 @@ fn case_section(s: &mut String, case: &CaseResult) {
         deg(m.max_flap),
         deg(m.max_feather)
     );
-    for quantity in 0..2 {
-        for point in 0..2 {
+    for quantity in Quantity::ALL {
+        for point in Point::ALL {
             let title = format!(
                 "{} of the {}",
-                ["Position", "Acceleration"][quantity],
-                ["fuselage mass centre", "camera mount"][point]
+                match quantity {
+                    Quantity::Position => "Position",
+                    Quantity::Acceleration => "Acceleration",
+                },
+                match point {
+                    Point::MassCentre => "fuselage mass centre",
+                    Point::Camera => "camera mount",
+                }
             );
             let _ = writeln!(s, "**{title}** — dominant peaks:\n");
             let _ = writeln!(
                 s,
                 "| axis | frequency (Hz) | amplitude | phase (rad) | explained by | cause |\n|---|---|---|---|---|---|"
             );
-            for axis in 0..3 {
+            for axis in Axis::ALL {
                 let id = SignalId {
                     point,
                     quantity,
@@ -341,12 +361,12 @@ fn case_section(s: &mut String, case: &CaseResult) {
                     continue;
                 };
                 for p in &spec.peaks {
-                    let (label, cause) = p
-                        .explanation
-                        .as_ref()
-                        .map_or(("unexplained".to_string(), String::new()), |e| {
-                            (cell(&e.0), cell(&e.2))
-                        });
+                    let (label, cause) = (
+                        cell(&p.label()),
+                        p.explanation().map_or(String::new(), |a| {
+                            cell(&format!("{}; {}", a.line.cause, evidence_words(a)))
+                        }),
+                    );
                     let _ = writeln!(
                         s,
                         "| {} | {} | {} {} | {} | {} | {} |",
@@ -478,8 +498,8 @@ fn parameters(s: &mut String, study: &VibrationStudy) {
         s,
         "## Parameter values used\n\n| parameter | value | unit |\n|---|---|---|"
     );
-    for (n, v, u) in &study.parameters {
-        let _ = writeln!(s, "| {n} | {} | {u} |", num(*v));
+    for p in &study.parameters {
+        let _ = writeln!(s, "| {} | {} | {} |", p.name, num(p.value), p.unit);
     }
     s.push('\n');
 }

@@ -201,18 +201,6 @@ impl RotorFrequencies {
     }
 }
 
-/// The candidate line nearest `f_hz`, if within `tol_hz`.
-pub fn explain(lines: &[Line], f_hz: f64, tol_hz: f64) -> Option<&Line> {
-    lines
-        .iter()
-        .filter(|l| (l.frequency_hz - f_hz).abs() <= tol_hz)
-        .min_by(|a, b| {
-            (a.frequency_hz - f_hz)
-                .abs()
-                .total_cmp(&(b.frequency_hz - f_hz).abs())
-        })
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -237,26 +225,5 @@ mod tests {
         assert!((lag_frequency(w, e, m, l, c, k) - 280.0).abs() < 1e-9);
         let e0 = hinge_offset_for(w, l, c, 75.0);
         assert!((lag_frequency(w, e0, m, l, c, 0.0) - 75.0).abs() < 1e-9);
-    }
-
-    #[test]
-    fn nearest_line_wins() {
-        let lines = vec![
-            Line {
-                label: "a".into(),
-                frequency_hz: 10.0,
-                cause: String::new(),
-            },
-            Line {
-                label: "b".into(),
-                frequency_hz: 10.4,
-                cause: String::new(),
-            },
-        ];
-        assert_eq!(
-            explain(&lines, 10.3, 0.5).map(|l| l.label.as_str()),
-            Some("b")
-        );
-        assert!(explain(&lines, 12.0, 0.5).is_none());
     }
 }

@@ -3,8 +3,9 @@
 
 use serde_json::{Map, Value, json};
 
-use super::analysis::{ExplainedPeak, SignalSpectrum};
-use super::cases::{Motion, SignalId};
+use super::analysis::{Attribution, ExplainedPeak, SignalSpectrum};
+use super::cases::{Axis, Motion, Point, Quantity, SignalId};
+use super::evidence::Evidence;
 use super::rotor::RotorFrequencies;
 use super::sweeps::Sweep;
 use super::{CaseResult, VibrationStudy};
@@ -19,12 +20,46 @@ fn peak(p: &Peak) -> Value {
     json!({"frequency_hz": p.frequency_hz, "amplitude": p.amplitude, "phase": p.phase})
 }
 
+fn evidence(e: &Evidence) -> Value {
+    json!({
+        "parameter": e.parameter,
+        "delta": e.delta,
+        "predicted_shift_hz": e.predicted_shift_hz,
+        "measured_shift_hz": e.measured_shift_hz,
+        "agrees": e.agrees,
+    })
+}
+
+fn attribution(a: &Attribution) -> Value {
+    json!({
+        "line": a.line.label,
+        "line_hz": a.line.frequency_hz,
+        "cause": a.line.cause,
+        "confirmed": a.confirmed(),
+        "evidence": a.evidence.iter().map(evidence).collect::<Vec<_>>(),
+    })
+}
+
+/// A peak with its verdict, its explanation (`explained_by`), the evidence for it (or,
+/// when every candidate was refuted, against the nearest one) and every candidate tried.
 fn explained(p: &ExplainedPeak) -> Value {
     let mut v = peak(&p.peak);
-    if let (Value::Object(m), Some((label, f, cause))) = (&mut v, &p.explanation) {
+    if let Value::Object(m) = &mut v {
+        m.insert("verdict".into(), json!(p.verdict().name()));
+        if let Some(a) = p.explanation() {
+            m.insert(
+                "explained_by".into(),
+                json!({"line": a.line.label, "line_hz": a.line.frequency_hz, "cause": a.line.cause}),
+            );
+        }
+        let shown = p.explanation().or(p.candidates.first());
         m.insert(
-            "explained_by".into(),
-            json!({"line": label, "line_hz": f, "cause": cause}),
+            "evidence".into(),
+            json!(shown.map_or(Vec::new(), |a| a.evidence.iter().map(evidence).collect())),
+        );
+        m.insert(
+            "candidates".into(),
+            json!(p.candidates.iter().map(attribution).collect::<Vec<_>>()),
         );
     }
     v
@@ -42,6 +77,7 @@ fn motion(m: &Motion) -> Value {
     json!({
         "max_pitch_rad": m.max_pitch, "max_roll_rad": m.max_roll, "yaw_rate_rad_s": m.yaw_rate,
         "max_lag_rad": m.max_lag, "max_flap_rad": m.max_flap, "max_feather_rad": m.max_feather,
+        "tumble_time_s": m.tumble_time,
     })
 }
 
@@ -72,9 +108,12 @@ fn case(c: &CaseResult) -> Value {
             }),
         );
     }
+    if let Some(e) = &c.run.orbit_error {
+        m.insert("orbit_error".into(), json!(e));
+    }
     m.insert("motion".into(), motion(&c.run.motion));
     for s in &c.spectra {
-        if s.id.point == 0 && s.id.quantity == 0 {
+        if s.id.point == Point::MassCentre && s.id.quantity == Quantity::Position {
             m.insert(s.id.axis_name().into(), spectrum(s));
         }
     }
@@ -128,7 +167,7 @@ pub fn summary(study: &VibrationStudy) -> Value {
     let parameters: Map<String, Value> = study
         .parameters
         .iter()
-        .map(|(n, v, _)| (n.clone(), json!(v)))
+        .map(|p| (p.name.clone(), json!(p.value)))
         .collect();
     json!({
         "model": c.model.display().to_string(),
@@ -139,10 +178,13 @@ pub fn summary(study: &VibrationStudy) -> Value {
             "detrend": c.analysis.spectrum.detrend, "peak_threshold": c.analysis.peaks.threshold,
             "imbalance_masses_kg": c.imbalance_masses, "omegas_rad_s": c.omegas, "lag_springs_n_m_per_rad": c.lag_springs,
             "parameters": parameters,
+            "perturbations": c.perturbations.iter().map(|p| json!({"parameter": p.parameter, "relative": p.relative})).collect::<Vec<_>>(),
+            "evidence_cases": c.evidence_cases,
         },
         "paper": {"x_hz": PAPER_X_HZ, "z_hz": PAPER_Z_HZ},
         "rotor": rotor(&study.rotor),
         "cases": study.cases.iter().map(|k| (k.name.clone(), case(k))).collect::<Map<String, Value>>(),
+        "failed": study.failed.iter().map(|f| json!({"name": f.name, "title": f.title, "error": f.error})).collect::<Vec<_>>(),
         "sweeps": study.sweeps.iter().map(|s| (s.kind.name().to_string(), sweep(s))).collect::<Map<String, Value>>(),
         "checks": checks(study),
     })
@@ -151,11 +193,7 @@ pub fn summary(study: &VibrationStudy) -> Value {
 /// The study's acceptance checks, as computed: the X dominant peak against 1P, the
 /// balanced/imbalanced 1P ratio, and the imbalance sweep's R².
 pub fn checks(study: &VibrationStudy) -> Value {
-    let x = SignalId {
-        point: 0,
-        quantity: 0,
-        axis: 0,
-    };
+    let x = SignalId::cm_position(Axis::X);
     let one_p = study.rotor.omega / (2.0 * std::f64::consts::PI);
     let main = study.case("main_rotor_only").and_then(|c| c.spectrum(x));
     let bal = study.case("balanced").and_then(|c| c.spectrum(x));

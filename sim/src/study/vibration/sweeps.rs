@@ -5,7 +5,7 @@
 use std::f64::consts::PI;
 
 use super::analysis::{analyse_signal, linear_fit};
-use super::cases::{Motion, Run, RunSpec, SignalId, Start};
+use super::cases::{Axis, Motion, Run, RunSpec, SignalId, Start};
 use super::{VibrationConfig, names, rotor_lines};
 use crate::spectrum::{Peak, peak_near, spectrum};
 
@@ -109,6 +109,7 @@ pub fn plan(config: &VibrationConfig, _omega: f64) -> Vec<(SweepKind, Vec<(f64, 
                 start,
                 t_end: config.sweep_t_end,
                 dt_out: config.dt_out,
+                find_orbit: false,
             },
         )
     };
@@ -132,16 +133,8 @@ pub fn evaluate(
     runs: Vec<(f64, Result<Run, String>)>,
     config: &VibrationConfig,
 ) -> Result<Sweep, String> {
-    let x_id = SignalId {
-        point: 0,
-        quantity: 0,
-        axis: 0,
-    };
-    let z_id = SignalId {
-        point: 0,
-        quantity: 0,
-        axis: 2,
-    };
+    let x_id = SignalId::cm_position(Axis::X);
+    let z_id = SignalId::cm_position(Axis::Z);
     let mut points = Vec::new();
     for (value, run) in runs {
         let run = match run {

@@ -5,7 +5,7 @@
 use std::f64::consts::PI;
 use std::path::PathBuf;
 
-use super::cases::SignalId;
+use super::cases::{Axis, SignalId};
 use super::*;
 
 fn model_path() -> PathBuf {
@@ -26,11 +26,7 @@ fn short_config() -> VibrationConfig {
 #[test]
 fn short_study_meets_the_issue_checks() {
     let study = run_study(&short_config()).expect("the study runs");
-    let x = SignalId {
-        point: 0,
-        quantity: 0,
-        axis: 0,
-    };
+    let x = SignalId::cm_position(Axis::X);
     let one_p = study.rotor.omega / (2.0 * PI);
     let main = study
         .case("main_rotor_only")

@@ -1,0 +1,86 @@
+//! `kanesim stability map|merge`: one of the Calibre 3's stability maps, whole or in
+//! shares (`--shard K/N`), and the merge of shares into the whole map.
+
+use std::path::PathBuf;
+
+use clap::{Args, Subcommand};
+
+use super::study::threads_of;
+use crate::study::isolation::table::Shard;
+use crate::study::stability::{self, map};
+
+/// The `kanesim stability` subcommands.
+#[derive(Debug, Subcommand)]
+pub enum StabilityCommand {
+    /// Compute one map (or one share of it); writes MAP.json.
+    Map(MapArgs),
+    /// Merge shares of a map into the whole map (byte-identical to an unsharded run).
+    Merge(MergeArgs),
+}
+
+/// Arguments of `kanesim stability map`.
+#[derive(Debug, Args)]
+pub struct MapArgs {
+    /// Which map: inertia_imbalance_free, inertia_imbalance_supported, flap_lag_free,
+    /// flap_lag_supported, line_16hz_free or line_16hz_supported.
+    pub name: String,
+    /// The helicopter model.
+    #[arg(long, default_value = "models/calibre3.mdl")]
+    pub model: PathBuf,
+    /// Points per axis (2 to 60).
+    #[arg(long, default_value_t = 9)]
+    pub points: usize,
+    /// Compute share K of N (1-based), e.g. `--shard 3/8`.
+    #[arg(long)]
+    pub shard: Option<Shard>,
+    /// Worker threads (default: the available cores). The result does not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Output file (JSON).
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// Arguments of `kanesim stability merge`.
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// The shares (JSON files written by `stability map --shard`).
+    #[arg(required = true)]
+    pub parts: Vec<PathBuf>,
+    /// Output file (JSON).
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// Runs a `kanesim stability` subcommand.
+pub fn run(cmd: &StabilityCommand) -> Result<(), String> {
+    match cmd {
+        StabilityCommand::Map(a) => {
+            if !(2..=60).contains(&a.points) {
+                return Err(format!(
+                    "error: --points must be from 2 to 60 per axis, got {}",
+                    a.points
+                ));
+            }
+            let spec = stability::default_map(&a.model, &a.name, a.points)
+                .map_err(|e| format!("error: {e}"))?;
+            let threads = threads_of(a.threads)?;
+            let m = map::compute(&a.model, &spec, a.shard, threads, true)
+                .map_err(|e| format!("error: {e}"))?;
+            super::write_output(Some(&a.out), &m.to_json())
+        }
+        StabilityCommand::Merge(a) => {
+            let mut parts = Vec::new();
+            for p in &a.parts {
+                let name = p.display().to_string();
+                let text = std::fs::read_to_string(p)
+                    .map_err(|e| format!("error: cannot read {name}: {e}"))?;
+                let part = map::StabilityMap::from_json(&text, &name)
+                    .map_err(|e| format!("error: {e}"))?;
+                parts.push((name, part));
+            }
+            let whole = map::merge(&parts).map_err(|e| format!("error: {e}"))?;
+            super::write_output(Some(&a.out), &whole.to_json())
+        }
+    }
+}

@@ -1,0 +1,233 @@
+//! The Calibre 3's stability maps (`kanesim study stability`, `kanesim stability map`):
+//! where in the space of its uncertain parameters the rotor's steady state exists and is
+//! stable, for the helicopter free in space (the paper's setup: no support, no air) and
+//! standing on its skids with rotor aerodynamic damping (the model as it is); and where a
+//! run from rest shows a Z line near the paper's 16.36 Hz, with the mechanism predicted
+//! there (the 1P sideband of the free fuselage's nutation) set against the line found.
+
+pub mod map;
+mod plots;
+mod report;
+
+use std::path::{Path, PathBuf};
+
+use serde_json::json;
+
+use crate::study::vibration::cases;
+use crate::study::vibration::names;
+use map::{GridAxis, MapSpec, Measure, StabilityMap};
+
+/// The paper's Z line (Hz) the line maps look for.
+pub const PAPER_LINE_HZ: f64 = 16.36;
+
+/// Everything `study stability` needs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StabilityConfig {
+    /// The helicopter model.
+    pub model: PathBuf,
+    /// Points per axis of every map.
+    pub points: usize,
+    /// Worker threads.
+    pub threads: usize,
+    /// Show progress bars on stderr.
+    pub progress: bool,
+}
+
+/// The parameter values of the paper's setup: free in space, no air.
+fn free(model: &Path) -> Result<Vec<(String, f64)>, String> {
+    let m = cases::open(model, &[])?;
+    let mut o = vec![(names::OMEGA_T.to_string(), 0.0)];
+    for p in [names::SUPPORT, names::AERO] {
+        if m.ir().param_index(p).is_some() {
+            o.push((p.to_string(), 0.0));
+        }
+    }
+    Ok(o)
+}
+
+/// The default maps with `n` points per axis: (roll inertia × second blade mass) and
+/// (flap damping × lag stiffness) for stability, free and supported, and (roll inertia ×
+/// second blade mass) for the 16.36 Hz line, free and supported.
+pub fn default_maps(model: &Path, n: usize) -> Result<Vec<MapSpec>, String> {
+    let free = free(model)?;
+    let supported = vec![(names::OMEGA_T.to_string(), 0.0)];
+    let inertia = GridAxis::linear(names::IXX_F, 0.01, 0.12, n);
+    let imbalance = GridAxis::linear(names::MB2, 0.121, 0.321, n);
+    let flap = GridAxis::linear("c_flap", 0.0, 2.0, n);
+    let lag = GridAxis::linear(names::rotor::K_LAG, 0.0, 2000.0, n);
+    let line = Measure::Line {
+        target_hz: PAPER_LINE_HZ,
+        half_width_hz: 1.0,
+        t_end: 3.0,
+    };
+    let spec = |name: &str,
+                title: &str,
+                fixed: &Vec<(String, f64)>,
+                x: &GridAxis,
+                y: &GridAxis,
+                m: &Measure| MapSpec {
+        name: name.into(),
+        title: title.into(),
+        fixed: fixed.clone(),
+        x: x.clone(),
+        y: y.clone(),
+        measure: m.clone(),
+    };
+    let st = Measure::Stability;
+    Ok(vec![
+        spec(
+            "inertia_imbalance_free",
+            "largest Floquet multiplier, free in space, no air",
+            &free,
+            &inertia,
+            &imbalance,
+            &st,
+        ),
+        spec(
+            "inertia_imbalance_supported",
+            "largest Floquet multiplier, on the skids, with rotor aerodynamic damping",
+            &supported,
+            &inertia,
+            &imbalance,
+            &st,
+        ),
+        spec(
+            "flap_lag_free",
+            "largest Floquet multiplier, free in space, no air",
+            &free,
+            &flap,
+            &lag,
+            &st,
+        ),
+        spec(
+            "flap_lag_supported",
+            "largest Floquet multiplier, on the skids, with rotor aerodynamic damping",
+            &supported,
+            &flap,
+            &lag,
+            &st,
+        ),
+        spec(
+            "line_16hz_free",
+            "Z line near 16.36 Hz over the 1P line, from rest, free in space, no air",
+            &free,
+            &inertia,
+            &imbalance,
+            &line,
+        ),
+        spec(
+            "line_16hz_supported",
+            "Z line near 16.36 Hz over the 1P line, from rest, on the skids",
+            &supported,
+            &inertia,
+            &imbalance,
+            &line,
+        ),
+    ])
+}
+
+/// The map named `name` among the defaults.
+pub fn default_map(model: &Path, name: &str, n: usize) -> Result<MapSpec, String> {
+    let maps = default_maps(model, n)?;
+    let names: Vec<String> = maps.iter().map(|m| m.name.clone()).collect();
+    maps.into_iter().find(|m| m.name == name).ok_or_else(|| {
+        format!(
+            "unknown map `{name}` (expected one of {})",
+            names.join(", ")
+        )
+    })
+}
+
+/// The nutation of the free fuselage carrying the spinning balanced rotor, per roll
+/// inertia: the least-damped oscillatory Floquet mode (above 1 Hz) of the balanced model
+/// at rest, which is its own periodic orbit.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Nutation {
+    /// Fuselage roll inertia (kg m²).
+    pub ixx: f64,
+    /// The mode's frequency (Hz, the branch below 1/2T).
+    pub frequency_hz: f64,
+    /// Its multiplier modulus.
+    pub modulus: f64,
+}
+
+/// The nutation frequency at every roll inertia of `spec`'s x axis (for the line maps'
+/// mechanism `1P − f_nutation`), with `spec`'s fixed values and a balanced rotor.
+pub fn nutation(model: &Path, spec: &MapSpec) -> Result<Vec<Nutation>, String> {
+    let mut out = Vec::new();
+    for &ixx in &spec.x.values {
+        let mut model_now = cases::open(model, &spec.fixed)?;
+        let mb = cases::param(model_now.as_ref(), names::MB)?;
+        let ir = model_now.ir().clone();
+        model_now.values_mut().set(&ir, names::MB2, mb)?;
+        model_now.values_mut().set(&ir, names::IXX_F, ixx)?;
+        let omega = cases::param(model_now.as_ref(), names::OMEGA)?;
+        let f = crate::linear::floquet(model_now.as_mut(), 2.0 * std::f64::consts::PI / omega)?;
+        let mode = f
+            .multipliers
+            .iter()
+            .filter(|m| m.frequency_hz > 1.0)
+            .max_by(|a, b| a.modulus.total_cmp(&b.modulus))
+            .ok_or("the balanced model has no oscillatory Floquet mode")?;
+        out.push(Nutation {
+            ixx,
+            frequency_hz: mode.frequency_hz,
+            modulus: mode.modulus,
+        });
+    }
+    Ok(out)
+}
+
+/// A computed map with, for a line map, the nutation frequencies of its columns.
+#[derive(Clone, Debug)]
+pub struct MapResult {
+    /// The map.
+    pub map: StabilityMap,
+    /// Line maps: the nutation per column; empty for stability maps.
+    pub nutation: Vec<Nutation>,
+    /// The 1P frequency of the model (Hz).
+    pub one_p_hz: f64,
+}
+
+/// Computes every default map.
+pub fn run_study(config: &StabilityConfig) -> Result<Vec<MapResult>, String> {
+    let model = cases::open(&config.model, &[])?;
+    let one_p_hz = cases::param(model.as_ref(), names::OMEGA)? / (2.0 * std::f64::consts::PI);
+    let mut out = Vec::new();
+    for spec in default_maps(&config.model, config.points)? {
+        let map = map::compute(&config.model, &spec, None, config.threads, config.progress)?;
+        let nutation = match spec.measure {
+            Measure::Line { .. } => nutation(&config.model, &spec)?,
+            Measure::Stability => Vec::new(),
+        };
+        out.push(MapResult {
+            map,
+            nutation,
+            one_p_hz,
+        });
+    }
+    Ok(out)
+}
+
+/// Writes each map's JSON and heat map, `summary.json` and `report.md` into `out`;
+/// returns the report's path.
+pub fn write_outputs(maps: &[MapResult], out: &Path) -> Result<PathBuf, String> {
+    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let mut figures = Vec::new();
+    for m in maps {
+        let name = &m.map.spec.name;
+        crate::io::write_atomic(out.join(format!("{name}.json")), m.map.to_json().as_bytes())
+            .map_err(|e| format!("cannot write {name}.json: {e}"))?;
+        figures.push(plots::heat_map(&m.map, out)?);
+    }
+    let summary = json!({
+        "maps": maps.iter().map(report::summary).collect::<Vec<_>>(),
+    });
+    let text = serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?;
+    crate::io::write_atomic(out.join("summary.json"), format!("{text}\n").as_bytes())
+        .map_err(|e| format!("cannot write summary.json: {e}"))?;
+    let path = out.join("report.md");
+    crate::io::write_atomic(&path, report::report(maps, &figures).as_bytes())
+        .map_err(|e| format!("cannot write report.md: {e}"))?;
+    Ok(path)
+}

@@ -1,0 +1,213 @@
+//! The stability study's `summary.json` entries and `report.md`: per map, how many points
+//! have a stable orbit, an unstable one or none; per line map, where the line is
+//! comparable to 1P and whether the nutation sideband `1P − f_nutation` predicts it.
+
+use std::fmt::Write;
+
+use serde_json::{Value, json};
+
+use super::map::{Measure, PointResult};
+use super::{MapResult, PAPER_LINE_HZ};
+use crate::study::isolation::plots::Figure;
+
+/// Largest multiplier modulus still called stable: the neutral rigid-body directions of
+/// a free fuselage sit at 1 within round-off.
+pub const STABLE_MODULUS: f64 = 1.0 + 1e-5;
+
+/// A line at least this fraction of the 1P line is "comparable" (the paper: "similar
+/// amplitude").
+pub const COMPARABLE: f64 = 0.5;
+
+/// A line within this distance of the predicted sideband agrees with it (Hz).
+pub const SIDEBAND_TOLERANCE_HZ: f64 = 0.5;
+
+/// Counts of a stability map's points.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StabilityCounts {
+    /// Points with a periodic orbit whose largest modulus is at most [`STABLE_MODULUS`].
+    pub stable: usize,
+    /// Points with an orbit above it.
+    pub unstable: usize,
+    /// Points without an orbit.
+    pub no_orbit: usize,
+}
+
+/// Counts the points of a stability map.
+pub fn stability_counts(points: &[PointResult]) -> StabilityCounts {
+    let mut c = StabilityCounts::default();
+    for p in points {
+        match p.value {
+            Some(v) if v <= STABLE_MODULUS => c.stable += 1,
+            Some(_) => c.unstable += 1,
+            None => c.no_orbit += 1,
+        }
+    }
+    c
+}
+
+/// A point of a line map whose line is comparable to 1P.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ComparablePoint {
+    /// The x parameter's value.
+    pub x: f64,
+    /// The y parameter's value.
+    pub y: f64,
+    /// The line's amplitude over the 1P line's.
+    pub ratio: f64,
+    /// The line's frequency (Hz).
+    pub line_hz: f64,
+    /// The nutation sideband `1P − f_nutation` at this column (Hz).
+    pub predicted_hz: f64,
+}
+
+/// A line map's comparable points and the sideband's agreement.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct LineRegion {
+    /// Points whose line is at least [`COMPARABLE`] × 1P.
+    pub comparable: Vec<ComparablePoint>,
+    /// Of those, how many lie within [`SIDEBAND_TOLERANCE_HZ`] of `1P − f_nutation`.
+    pub agreeing: usize,
+}
+
+/// The comparable points of a line map and their agreement with the nutation sideband.
+pub fn line_region(m: &MapResult) -> LineRegion {
+    let spec = &m.map.spec;
+    let mut r = LineRegion::default();
+    for j in 0..spec.y.values.len() {
+        for i in 0..spec.x.values.len() {
+            let Some(p) = m.map.at(i, j) else { continue };
+            let (Some(ratio), Some(f)) = (p.value, p.frequency_hz) else {
+                continue;
+            };
+            if ratio < COMPARABLE {
+                continue;
+            }
+            let predicted = m
+                .nutation
+                .get(i)
+                .map_or(f64::NAN, |n| m.one_p_hz - n.frequency_hz);
+            if (f - predicted).abs() <= SIDEBAND_TOLERANCE_HZ {
+                r.agreeing += 1;
+            }
+            r.comparable.push(ComparablePoint {
+                x: spec.x.values[i],
+                y: spec.y.values[j],
+                ratio,
+                line_hz: f,
+                predicted_hz: predicted,
+            });
+        }
+    }
+    r
+}
+
+/// One map's entry of `summary.json`.
+pub fn summary(m: &MapResult) -> Value {
+    let spec = &m.map.spec;
+    let mut v = json!({
+        "map": spec.name,
+        "title": spec.title,
+        "x": spec.x.parameter,
+        "y": spec.y.parameter,
+        "points": spec.len(),
+    });
+    match spec.measure {
+        Measure::Stability => {
+            let c = stability_counts(&m.map.points);
+            v["stable"] = json!(c.stable);
+            v["unstable"] = json!(c.unstable);
+            v["no_orbit"] = json!(c.no_orbit);
+            v["stable_modulus"] = json!(STABLE_MODULUS);
+        }
+        Measure::Line { .. } => {
+            let r = line_region(m);
+            v["comparable_points"] = json!(r.comparable.len());
+            v["agreeing_with_nutation_sideband"] = json!(r.agreeing);
+            v["comparable"] = json!(r.comparable.iter().map(|c| json!({
+                "x": c.x, "y": c.y, "ratio_to_one_p": c.ratio, "line_hz": c.line_hz, "predicted_hz": c.predicted_hz,
+            })).collect::<Vec<_>>());
+            v["nutation"] = json!(
+                m.nutation
+                    .iter()
+                    .map(|n| json!({
+                        "ixx": n.ixx, "frequency_hz": n.frequency_hz, "modulus": n.modulus,
+                    }))
+                    .collect::<Vec<_>>()
+            );
+        }
+    }
+    v
+}
+
+/// The report.
+pub fn report(maps: &[MapResult], figures: &[Figure]) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "# Stability maps of the Calibre 3\n");
+    let _ = writeln!(
+        s,
+        "Computed by `kanesim study stability`; every number below is computed by this run. A \
+         stability point is the periodic orbit of the driven model (tail rotor stopped), found \
+         by shooting from rest; its value is the largest Floquet multiplier modulus (stable: at \
+         most {STABLE_MODULUS}, the neutral rigid-body directions of a free fuselage sitting at 1). \
+         A line point is a 3 s run from rest (0.5 s skipped): the strongest Z line of the mass \
+         centre within 1 Hz of {PAPER_LINE_HZ} Hz, over the 1P line. \"Free\" is the paper's \
+         setup (`support = 0`, `aero = 0`); \"supported\" is the model as it is (on its skids, \
+         with rotor aerodynamic damping).\n"
+    );
+    for (m, fig) in maps.iter().zip(figures) {
+        let spec = &m.map.spec;
+        let _ = writeln!(s, "## `{}`: {}\n", spec.name, spec.title);
+        let _ = writeln!(
+            s,
+            "{} from {} to {} (x), {} from {} to {} (y), {} points.\n",
+            spec.x.parameter,
+            spec.x.values[0],
+            spec.x.values[spec.x.values.len() - 1],
+            spec.y.parameter,
+            spec.y.values[0],
+            spec.y.values[spec.y.values.len() - 1],
+            spec.len()
+        );
+        match spec.measure {
+            Measure::Stability => {
+                let c = stability_counts(&m.map.points);
+                let _ = writeln!(
+                    s,
+                    "Stable orbit at {} points, unstable at {}, no orbit at {}.\n",
+                    c.stable, c.unstable, c.no_orbit
+                );
+            }
+            Measure::Line { .. } => line_section(&mut s, m),
+        }
+        let _ = writeln!(s, "![{}]({})\n", fig.caption, fig.file);
+    }
+    s
+}
+
+fn line_section(s: &mut String, m: &MapResult) {
+    let r = line_region(m);
+    let _ = writeln!(
+        s,
+        "A Z line within 1 Hz of {PAPER_LINE_HZ} Hz of at least {COMPARABLE} × the 1P line at {} points; \
+         at {} of them the line lies within {SIDEBAND_TOLERANCE_HZ} Hz of 1P − f_nutation, the \
+         lower 1P sideband of the free fuselage's nutation (the least-damped oscillatory \
+         Floquet mode of the balanced rotor at that roll inertia).\n",
+        r.comparable.len(),
+        r.agreeing
+    );
+    if !r.comparable.is_empty() {
+        let _ = writeln!(
+            s,
+            "| {} | {} | line / 1P | line (Hz) | 1P − f_nutation (Hz) |\n|---|---|---|---|---|",
+            m.map.spec.x.parameter, m.map.spec.y.parameter
+        );
+        for c in &r.comparable {
+            let _ = writeln!(
+                s,
+                "| {:.4} | {:.4} | {:.2} | {:.2} | {:.2} |",
+                c.x, c.y, c.ratio, c.line_hz, c.predicted_hz
+            );
+        }
+        s.push('\n');
+    }
+}
