@@ -174,3 +174,23 @@ fn period_of_a_driven_rotor() {
     assert!(period_of(&*model, "xi").is_err());
     assert!(period_of(&*model, "nope").is_err());
 }
+
+#[test]
+fn the_default_helicopter_with_a_balanced_rotor_is_stable_and_the_paper_setup_is_not() {
+    // On its skids with rotor aerodynamic damping (the model as it is) every multiplier
+    // of the balanced rotor's steady state (the rest state) lies inside the unit circle;
+    // free in space with no air (the paper's setup) the fuselage's nutation grows.
+    let mut heli = open("calibre3.mdl");
+    let mb = heli.values().params[heli.ir().param_index("Mb").unwrap()];
+    set(heli.as_mut(), "Mb2", mb);
+    set(heli.as_mut(), "Omega_t", 0.0);
+    let period = period_of(heli.as_ref(), "psi").unwrap();
+    let on_skids = floquet(heli.as_mut(), period).unwrap();
+    assert!(on_skids.stable, "{:?}", on_skids.multipliers[0]);
+    assert!(on_skids.multipliers[0].modulus < 0.999);
+    set(heli.as_mut(), "support", 0.0);
+    let free = floquet(heli.as_mut(), period).unwrap();
+    let top = &free.multipliers[0];
+    assert!(!free.stable && top.modulus > 1.001, "{top:?}");
+    assert!(top.frequency_hz > 5.0, "{top:?}");
+}

@@ -10,6 +10,7 @@
 pub mod analysis;
 pub mod cases;
 pub mod evidence;
+mod headline;
 pub mod names;
 pub mod periodic;
 mod plots;
@@ -72,7 +73,11 @@ impl VibrationConfig {
             omegas: vec![168.0, 172.0, 175.0, 177.93, 181.0],
             lag_springs: vec![500.0, 750.0, 1000.0, 1500.0, 2000.0],
             perturbations: default_perturbations(),
-            evidence_cases: vec!["main_rotor_only".into(), "paper_start".into()],
+            evidence_cases: vec![
+                "main_rotor_only".into(),
+                "paper_start".into(),
+                "paper_literal".into(),
+            ],
             threads: std::thread::available_parallelism()
                 .map(|n| n.get())
                 .unwrap_or(1),
@@ -147,6 +152,10 @@ pub struct VibrationStudy {
     pub parameters: Vec<ParameterValue>,
     /// The closed-form rotor frequencies of the main case.
     pub rotor: RotorFrequencies,
+    /// The first blade's mass in the model (kg).
+    pub mb: f64,
+    /// The second blade's mass in the model (kg): the model's own imbalance.
+    pub mb2: f64,
     /// The cases, in a fixed order.
     pub cases: Vec<CaseResult>,
     /// The cases and perturbed runs that could not be run, with the reason.
@@ -421,6 +430,8 @@ pub fn run_study(config: &VibrationConfig) -> Result<VibrationStudy, String> {
         config: config.clone(),
         parameters,
         rotor,
+        mb: defaults.mb,
+        mb2: defaults.mb2,
         cases: cases_out,
         failed,
         sweeps: sweeps_out,
@@ -463,11 +474,49 @@ fn analysed_case(config: &VibrationConfig, spec: CaseSpec, run: Run) -> Result<C
 }
 
 /// The candidate lines of a run: the rotor's closed-form lines at its parameters and the
-/// lines of its periodic orbit's Floquet modes.
+/// lines of its periodic orbit's Floquet modes; when the run has no orbit (the forced
+/// response has none), those of the balanced rotor's steady state at its parameters.
 fn case_lines(config: &VibrationConfig, run: &Run) -> Result<Vec<rotor::Line>, String> {
     let mut lines = rotor_lines(config, run)?;
-    if let Some(o) = &run.orbit {
-        lines.extend(o.mode_lines());
+    match &run.orbit {
+        Some(o) => lines.extend(o.mode_lines()),
+        None => lines.extend(balanced_mode_lines(config, run)?),
+    }
+    Ok(lines)
+}
+
+/// The Floquet modes of the balanced rotor at a run's parameters (its steady state is
+/// the rest state): each lightly damped mode at `f_F` and its 1P sidebands `1/T ± f_F`.
+fn balanced_mode_lines(config: &VibrationConfig, run: &Run) -> Result<Vec<rotor::Line>, String> {
+    let mut model = cases::open(&config.model, &run.spec.overrides)?;
+    let mb = cases::param(model.as_ref(), names::MB)?;
+    let ir = model.ir().clone();
+    model.values_mut().set(&ir, names::MB2, mb)?;
+    let period = 2.0 * std::f64::consts::PI / run.omega;
+    let f = crate::linear::floquet(model.as_mut(), period)?;
+    let f1 = 1.0 / period;
+    let mut lines = Vec::new();
+    for m in f
+        .multipliers
+        .iter()
+        .filter(|m| m.modulus > 0.9 && m.multiplier_im > 0.0)
+    {
+        let f0 = m.frequency_hz;
+        for (label, hz) in [
+            ("balanced f_F", f0),
+            ("1/T − balanced f_F", f1 - f0),
+            ("1/T + balanced f_F", f1 + f0),
+        ] {
+            lines.push(rotor::Line {
+                label: label.into(),
+                frequency_hz: hz,
+                cause: format!(
+                    "a mode of the balanced rotor's steady state at these parameters (multiplier modulus {:.4}, f_F = {f0:.3} Hz){}",
+                    m.modulus,
+                    if label == "balanced f_F" { "" } else { ", seen beside 1P" }
+                ),
+            });
+        }
     }
     Ok(lines)
 }

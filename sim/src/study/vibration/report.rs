@@ -30,7 +30,7 @@ pub fn num(v: f64) -> String {
 }
 
 /// Text safe inside a Markdown table cell.
-fn cell(text: &str) -> String {
+pub(super) fn cell(text: &str) -> String {
     text.replace('|', "\\|")
 }
 
@@ -63,6 +63,7 @@ pub fn report(study: &VibrationStudy, figures: &[Figure]) -> String {
         start_words(c.start.name()),
     );
     checks(&mut s, study);
+    super::headline::headline(&mut s, study);
     comparison(&mut s, study);
     explanation(&mut s, study);
     for case in &study.cases {

@@ -8,7 +8,7 @@ use super::cases::{Axis, Motion, Point, Quantity, SignalId};
 use super::evidence::Evidence;
 use super::rotor::RotorFrequencies;
 use super::sweeps::Sweep;
-use super::{CaseResult, VibrationStudy};
+use super::{CaseResult, VibrationStudy, names};
 use crate::spectrum::Peak;
 
 /// The paper's reported lines (§4): X spectrum and Z spectrum (Hz).
@@ -205,11 +205,41 @@ pub fn checks(study: &VibrationStudy) -> Value {
         _ => None,
     };
     let r2 = study.sweeps.iter().find_map(|s| s.fit.map(|f| f.0));
+    let two_p = two_p_scaling(study);
     json!({
         "one_p_hz": one_p,
         "x_dominant_hz": dominant,
         "x_dominant_minus_one_p_hz": dominant.map(|f| f - one_p),
         "imbalanced_to_balanced_one_p_ratio": ratio,
         "imbalance_sweep_r_squared": r2,
+        "z_two_p_imbalance_exponent": two_p,
     })
+}
+
+/// How the 2P line on Z scales with the imbalance: `ln(a / a₀) / ln(Δm / Δm₀)` between the
+/// main case and the near-matched one (`imbalance_0p5g`); 1 for a line linear in the
+/// imbalance, 2 for a quadratic one (a product of two 1P motions).
+pub fn two_p_scaling(study: &VibrationStudy) -> Option<f64> {
+    let z = SignalId::cm_position(Axis::Z);
+    let amp = |name: &str| -> Option<(f64, f64)> {
+        let case = study.case(name)?;
+        let spec = case.spectrum(z)?;
+        let f2 = 2.0 * case.run.omega / (2.0 * std::f64::consts::PI);
+        let line = spec
+            .tracking
+            .iter()
+            .filter(|p| (p.frequency_hz - f2).abs() < 0.5)
+            .max_by(|a, b| a.amplitude.total_cmp(&b.amplitude))?;
+        let mb2 = case
+            .run
+            .spec
+            .overrides
+            .iter()
+            .find(|(n, _)| n == names::MB2)
+            .map(|o| o.1);
+        Some((line.amplitude, mb2.unwrap_or(study.mb2) - study.mb))
+    };
+    let (a, dm) = amp("main_rotor_only")?;
+    let (a0, dm0) = amp("imbalance_0p5g")?;
+    (dm > 0.0 && dm0 > 0.0 && dm != dm0).then(|| (a / a0).ln() / (dm / dm0).ln())
 }

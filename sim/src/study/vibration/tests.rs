@@ -19,6 +19,11 @@ fn short_config() -> VibrationConfig {
     c.sweep_t_end = 1.5;
     c.omegas.clear();
     c.lag_springs.clear();
+    c.perturbations = vec![
+        evidence::Perturbation::new(names::OMEGA, 0.02),
+        evidence::Perturbation::new(names::IXX_F, 0.1),
+    ];
+    c.evidence_cases = vec!["main_rotor_only".into()];
     c.progress = false;
     c
 }
@@ -32,11 +37,33 @@ fn short_study_meets_the_issue_checks() {
         .case("main_rotor_only")
         .and_then(|c| c.spectrum(x))
         .expect("main case");
-    let top = main.peaks.first().expect("a peak").peak;
+    let top = main.peaks.first().expect("a peak");
     assert!(
-        (top.frequency_hz - one_p).abs() < 0.05,
+        (top.peak.frequency_hz - one_p).abs() < 0.05,
         "dominant X line {top:?}, 1P = {one_p} Hz"
     );
+    // The 1P attribution is tested and confirmed: the rotor speed moves it by 2 % of 1P,
+    // the roll inertia not at all.
+    assert_eq!(top.verdict(), analysis::Verdict::Explained, "{top:?}");
+    let ev = &top.explanation().expect("explained").evidence;
+    let speed = ev
+        .iter()
+        .find(|e| e.parameter == names::OMEGA)
+        .expect("Omega");
+    assert!((speed.predicted_shift_hz.unwrap() - 0.02 * one_p).abs() < 1e-9);
+    assert!(speed.agrees, "{speed:?}");
+    // The 2P line on Z is quadratic in the imbalance (5 g against 0.5 g: 100 times).
+    let k = summary::two_p_scaling(&study).expect("2P on Z in both cases");
+    assert!((k - 2.0).abs() < 0.2, "2P exponent {k}");
+    // The steady state on the skids is stable: no multiplier above 1 + 1e-5.
+    let orbit = study
+        .case("main_rotor_only")
+        .unwrap()
+        .run
+        .orbit
+        .as_ref()
+        .unwrap();
+    assert!(orbit.max_modulus() <= 1.0 + 1e-5, "{}", orbit.max_modulus());
     let balanced = study
         .case("balanced")
         .and_then(|c| c.spectrum(x))
