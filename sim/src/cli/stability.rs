@@ -28,7 +28,7 @@ pub struct MapArgs {
     #[arg(long, default_value = "models/calibre3.mdl")]
     pub model: PathBuf,
     /// Points per axis (2 to 60).
-    #[arg(long, default_value_t = 9)]
+    #[arg(long, default_value_t = 7)]
     pub points: usize,
     /// Compute share K of N (1-based), e.g. `--shard 3/8`.
     #[arg(long)]

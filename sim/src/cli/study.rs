@@ -68,7 +68,7 @@ pub struct StabilityArgs {
     #[arg(long, default_value = "results/stability")]
     pub out: PathBuf,
     /// Points per axis of every map (2 to 60).
-    #[arg(long, default_value_t = 9)]
+    #[arg(long, default_value_t = 7)]
     pub points: usize,
     /// Worker threads (default: the available cores). The results do not depend on it.
     #[arg(long)]

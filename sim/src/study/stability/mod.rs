@@ -53,6 +53,8 @@ pub fn default_maps(model: &Path, n: usize) -> Result<Vec<MapSpec>, String> {
     let supported = vec![(names::OMEGA_T.to_string(), 0.0)];
     let inertia = GridAxis::linear(names::IXX_F, 0.01, 0.12, n);
     let imbalance = GridAxis::linear(names::MB2, 0.121, 0.321, n);
+    // The line maps leave out the balanced rotor, which has no 1P line to compare with.
+    let imbalanced = GridAxis::linear(names::MB2, 0.131, 0.321, n);
     let flap = GridAxis::linear("c_flap", 0.0, 2.0, n);
     let lag = GridAxis::linear(names::rotor::K_LAG, 0.0, 2000.0, n);
     let line = Measure::Line {
@@ -112,7 +114,7 @@ pub fn default_maps(model: &Path, n: usize) -> Result<Vec<MapSpec>, String> {
             "Z line near 16.36 Hz over the 1P line, from rest, free in space, no air",
             &free,
             &inertia,
-            &imbalance,
+            &imbalanced,
             &line,
         ),
         spec(
@@ -120,7 +122,7 @@ pub fn default_maps(model: &Path, n: usize) -> Result<Vec<MapSpec>, String> {
             "Z line near 16.36 Hz over the 1P line, from rest, on the skids",
             &supported,
             &inertia,
-            &imbalance,
+            &imbalanced,
             &line,
         ),
     ])
@@ -138,44 +140,46 @@ pub fn default_map(model: &Path, name: &str, n: usize) -> Result<MapSpec, String
     })
 }
 
-/// The nutation of the free fuselage carrying the spinning balanced rotor, per roll
-/// inertia: the least-damped oscillatory Floquet mode (above 1 Hz) of the balanced model
-/// at rest, which is its own periodic orbit.
+/// The nutation of the fuselage carrying the spinning rotor at one point of a line map:
+/// the least-damped oscillatory Floquet mode (above 1 Hz) of the balanced rotor of the
+/// same mass (both blades at the mean of `Mb` and `Mb2`) at the point's parameters, whose
+/// steady state is the rest state.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Nutation {
-    /// Fuselage roll inertia (kg m²).
-    pub ixx: f64,
+    /// The point's row-major index.
+    pub index: usize,
     /// The mode's frequency (Hz, the branch below 1/2T).
     pub frequency_hz: f64,
     /// Its multiplier modulus.
     pub modulus: f64,
 }
 
-/// The nutation frequency at every roll inertia of `spec`'s x axis (for the line maps'
-/// mechanism `1P − f_nutation`), with `spec`'s fixed values and a balanced rotor.
-pub fn nutation(model: &Path, spec: &MapSpec) -> Result<Vec<Nutation>, String> {
-    let mut out = Vec::new();
-    for &ixx in &spec.x.values {
-        let mut model_now = cases::open(model, &spec.fixed)?;
-        let mb = cases::param(model_now.as_ref(), names::MB)?;
-        let ir = model_now.ir().clone();
-        model_now.values_mut().set(&ir, names::MB2, mb)?;
-        model_now.values_mut().set(&ir, names::IXX_F, ixx)?;
-        let omega = cases::param(model_now.as_ref(), names::OMEGA)?;
-        let f = crate::linear::floquet(model_now.as_mut(), 2.0 * std::f64::consts::PI / omega)?;
-        let mode = f
-            .multipliers
-            .iter()
-            .filter(|m| m.frequency_hz > 1.0)
-            .max_by(|a, b| a.modulus.total_cmp(&b.modulus))
-            .ok_or("the balanced model has no oscillatory Floquet mode")?;
-        out.push(Nutation {
-            ixx,
-            frequency_hz: mode.frequency_hz,
-            modulus: mode.modulus,
-        });
-    }
-    Ok(out)
+/// The nutation at point `index` of `spec`.
+pub fn nutation(model: &Path, spec: &MapSpec, index: usize) -> Result<Nutation, String> {
+    let mut m = cases::open(model, &spec.overrides(index))?;
+    cases::balance_rotor(m.as_mut())?;
+    let omega = cases::param(m.as_ref(), names::OMEGA)?;
+    let f = crate::linear::floquet(m.as_mut(), 2.0 * std::f64::consts::PI / omega)?;
+    let mode = f
+        .multipliers
+        .iter()
+        .filter(|m| m.frequency_hz > 1.0)
+        .max_by(|a, b| a.modulus.total_cmp(&b.modulus))
+        .ok_or("the balanced model has no oscillatory Floquet mode")?;
+    Ok(Nutation {
+        index,
+        frequency_hz: mode.frequency_hz,
+        modulus: mode.modulus,
+    })
+}
+
+/// The nutation at every point of a line map whose line is comparable to 1P.
+fn comparable_nutation(model: &Path, map: &StabilityMap) -> Result<Vec<Nutation>, String> {
+    map.points
+        .iter()
+        .filter(|p| p.value.is_some_and(|v| v >= report::COMPARABLE))
+        .map(|p| nutation(model, &map.spec, p.index))
+        .collect()
 }
 
 /// A computed map with, for a line map, the nutation frequencies of its columns.
@@ -183,7 +187,8 @@ pub fn nutation(model: &Path, spec: &MapSpec) -> Result<Vec<Nutation>, String> {
 pub struct MapResult {
     /// The map.
     pub map: StabilityMap,
-    /// Line maps: the nutation per column; empty for stability maps.
+    /// Line maps: the nutation at each point whose line is comparable to 1P; empty for
+    /// stability maps.
     pub nutation: Vec<Nutation>,
     /// The 1P frequency of the model (Hz).
     pub one_p_hz: f64,
@@ -197,7 +202,7 @@ pub fn run_study(config: &StabilityConfig) -> Result<Vec<MapResult>, String> {
     for spec in default_maps(&config.model, config.points)? {
         let map = map::compute(&config.model, &spec, None, config.threads, config.progress)?;
         let nutation = match spec.measure {
-            Measure::Line { .. } => nutation(&config.model, &spec)?,
+            Measure::Line { .. } => comparable_nutation(&config.model, &map)?,
             Measure::Stability => Vec::new(),
         };
         out.push(MapResult {

@@ -84,7 +84,8 @@ pub fn line_region(m: &MapResult) -> LineRegion {
             }
             let predicted = m
                 .nutation
-                .get(i)
+                .iter()
+                .find(|n| n.index == p.index)
                 .map_or(f64::NAN, |n| m.one_p_hz - n.frequency_hz);
             if (f - predicted).abs() <= SIDEBAND_TOLERANCE_HZ {
                 r.agreeing += 1;
@@ -130,7 +131,7 @@ pub fn summary(m: &MapResult) -> Value {
                 m.nutation
                     .iter()
                     .map(|n| json!({
-                        "ixx": n.ixx, "frequency_hz": n.frequency_hz, "modulus": n.modulus,
+                        "index": n.index, "frequency_hz": n.frequency_hz, "modulus": n.modulus,
                     }))
                     .collect::<Vec<_>>()
             );
@@ -190,8 +191,8 @@ fn line_section(s: &mut String, m: &MapResult) {
         s,
         "A Z line within 1 Hz of {PAPER_LINE_HZ} Hz of at least {COMPARABLE} × the 1P line at {} points; \
          at {} of them the line lies within {SIDEBAND_TOLERANCE_HZ} Hz of 1P − f_nutation, the \
-         lower 1P sideband of the free fuselage's nutation (the least-damped oscillatory \
-         Floquet mode of the balanced rotor at that roll inertia).\n",
+         lower 1P sideband of the fuselage's nutation (the least-damped oscillatory \
+         Floquet mode of the balanced rotor of the same mass at that point).\n",
         r.comparable.len(),
         r.agreeing
     );

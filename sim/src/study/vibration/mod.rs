@@ -485,13 +485,12 @@ fn case_lines(config: &VibrationConfig, run: &Run) -> Result<Vec<rotor::Line>, S
     Ok(lines)
 }
 
-/// The Floquet modes of the balanced rotor at a run's parameters (its steady state is
-/// the rest state): each lightly damped mode at `f_F` and its 1P sidebands `1/T ± f_F`.
+/// The Floquet modes of the balanced rotor of the same mass at a run's parameters (both
+/// blades at the mean of `Mb` and `Mb2`; its steady state is the rest state): each
+/// lightly damped mode at `f_F` and its 1P sidebands `1/T ± f_F`.
 fn balanced_mode_lines(config: &VibrationConfig, run: &Run) -> Result<Vec<rotor::Line>, String> {
     let mut model = cases::open(&config.model, &run.spec.overrides)?;
-    let mb = cases::param(model.as_ref(), names::MB)?;
-    let ir = model.ir().clone();
-    model.values_mut().set(&ir, names::MB2, mb)?;
+    cases::balance_rotor(model.as_mut())?;
     let period = 2.0 * std::f64::consts::PI / run.omega;
     let f = crate::linear::floquet(model.as_mut(), period)?;
     let f1 = 1.0 / period;
@@ -511,7 +510,7 @@ fn balanced_mode_lines(config: &VibrationConfig, run: &Run) -> Result<Vec<rotor:
                 label: label.into(),
                 frequency_hz: hz,
                 cause: format!(
-                    "a mode of the balanced rotor's steady state at these parameters (multiplier modulus {:.4}, f_F = {f0:.3} Hz){}",
+                    "a mode of the balanced rotor of the same mass at these parameters (multiplier modulus {:.4}, f_F = {f0:.3} Hz){}",
                     m.modulus,
                     if label == "balanced f_F" { "" } else { ", seen beside 1P" }
                 ),
