@@ -128,9 +128,10 @@ fn sixteen_hz(s: &mut String, study: &VibrationStudy) {
             continue;
         };
         let ratio = z.one_p.map_or(f64::NAN, |o| p.peak.amplitude / o.amplitude);
-        let why = p
-            .explanation()
-            .map_or(String::new(), |a| format!(": {}", a.line.cause));
+        let why = match p.explanation() {
+            Some(a) => format!(": {}", a.line.cause),
+            None => sideband_words(case, p),
+        };
         let _ = writeln!(
             s,
             "- `{}`: {} Hz, {} × the 1P line; {}{}",
@@ -142,6 +143,30 @@ fn sixteen_hz(s: &mut String, study: &VibrationStudy) {
         );
     }
     s.push('\n');
+}
+
+/// For a line no candidate explains: whether its mirror about 1P (`2·1P − f`) is also a
+/// Z peak of the case, i.e. whether it is one of a pair of 1P sidebands at `±Δ`.
+fn sideband_words(case: &CaseResult, p: &ExplainedPeak) -> String {
+    let Some(z) = case.spectrum(SignalId::cm_position(Axis::Z)) else {
+        return String::new();
+    };
+    let one_p = case.run.omega / (2.0 * PI);
+    let mirror = 2.0 * one_p - p.peak.frequency_hz;
+    let tol = super::analysis::match_tolerance(z.resolution_hz);
+    match z
+        .tracking
+        .iter()
+        .find(|q| (q.frequency_hz - mirror).abs() <= tol)
+    {
+        Some(q) => format!(
+            "; with the Z line at {} Hz it is a pair of 1P sidebands at ±{} Hz (a modulation of \
+             the 1P response at that frequency), which no candidate line explains",
+            num(q.frequency_hz),
+            num((q.frequency_hz - p.peak.frequency_hz) / 2.0)
+        ),
+        None => String::new(),
+    }
 }
 
 /// The 2P line on Z and how it scales with the imbalance.
@@ -162,7 +187,10 @@ fn two_p(s: &mut String, study: &VibrationStudy) {
         Some(k) => {
             let _ = writeln!(
                 s,
-                "**The 2P line** ({} Hz) on Z, {main_2p}. Between the main case and                  `imbalance_0p5g` its amplitude grows as the imbalance to the power {}: a line                  linear in the imbalance would give 1, one of second order (a product of two                  1P motions) 2.\n",
+                "**The 2P line** ({} Hz) on Z, {main_2p}. Between the main case and \
+                 `imbalance_0p5g` its amplitude grows as the imbalance to the power {}: a line \
+                 linear in the imbalance would give 1, one of second order (a product of two \
+                 1P motions) 2.\n",
                 num(two_p_hz),
                 num(k)
             );
