@@ -1,6 +1,7 @@
 //! Shares and their merge; the JSON round trip.
 
 use super::*;
+use crate::study::vibration::cases;
 
 fn spec() -> MapSpec {
     MapSpec {
@@ -71,4 +72,31 @@ fn points_follow_the_grid_row_major() {
     assert_eq!(o[2], ("Mb2".to_string(), 0.131));
     let m = part(None);
     assert_eq!(m.at(1, 1).map(|p| p.index), Some(4));
+}
+
+#[test]
+fn a_map_point_agrees_with_a_floquet_run_of_its_parameters() {
+    // A balanced rotor on its skids: the orbit the map's shooting finds is the rest state,
+    // and its largest multiplier (finite-difference monodromy) must match the one of the
+    // variational equations (`kanesim floquet`) at the same parameters.
+    let model = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../models/calibre3.mdl");
+    let spec = MapSpec {
+        name: "check".into(),
+        title: "t".into(),
+        fixed: vec![("Omega_t".into(), 0.0)],
+        x: GridAxis::linear("Ixx_f", 0.03, 0.03, 1),
+        y: GridAxis::linear("Mb2", 0.121, 0.121, 1),
+        measure: Measure::Stability,
+    };
+    let point = evaluate(&model, &spec, 0);
+    let from_map = point.value.unwrap_or_else(|| panic!("{point:?}"));
+    let mut m = cases::open(&model, &spec.overrides(0)).unwrap();
+    let period = crate::linear::period_of(m.as_ref(), "psi").unwrap();
+    let f = crate::linear::floquet(m.as_mut(), period).unwrap();
+    let top = f.multipliers[0].modulus;
+    assert!(
+        (from_map - top).abs() < 1e-5,
+        "map {from_map}, floquet {top}"
+    );
+    assert!(from_map < 1.0, "{from_map}");
 }

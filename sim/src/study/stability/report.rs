@@ -160,7 +160,7 @@ pub fn report(maps: &[MapResult], figures: &[Figure]) -> String {
         let _ = writeln!(s, "## `{}`: {}\n", spec.name, spec.title);
         let _ = writeln!(
             s,
-            "{} from {} to {} (x), {} from {} to {} (y), {} points.\n",
+            "{} from {:.4} to {:.4} (x), {} from {:.4} to {:.4} (y), {} points.\n",
             spec.x.parameter,
             spec.x.values[0],
             spec.x.values[spec.x.values.len() - 1],

@@ -148,8 +148,23 @@ fn sixteen_hz(s: &mut String, study: &VibrationStudy) {
 /// For a line no candidate explains: whether its mirror about 1P (`2·1P − f`) is also a
 /// Z peak of the case, i.e. whether it is one of a pair of 1P sidebands at `±Δ`.
 fn sideband_words(case: &CaseResult, p: &ExplainedPeak) -> String {
+    let nearest = case
+        .lines
+        .iter()
+        .min_by(|a, b| {
+            (a.frequency_hz - p.peak.frequency_hz)
+                .abs()
+                .total_cmp(&(b.frequency_hz - p.peak.frequency_hz).abs())
+        })
+        .map_or(String::new(), |l| {
+            format!(
+                " (the nearest candidate: {} at {} Hz)",
+                cell(&l.label),
+                num(l.frequency_hz)
+            )
+        });
     let Some(z) = case.spectrum(SignalId::cm_position(Axis::Z)) else {
-        return String::new();
+        return nearest;
     };
     let one_p = case.run.omega / (2.0 * PI);
     let mirror = 2.0 * one_p - p.peak.frequency_hz;
@@ -161,11 +176,11 @@ fn sideband_words(case: &CaseResult, p: &ExplainedPeak) -> String {
     {
         Some(q) => format!(
             "; with the Z line at {} Hz it is a pair of 1P sidebands at ±{} Hz (a modulation of \
-             the 1P response at that frequency), which no candidate line explains",
+             the 1P response at that frequency), which no candidate line explains{nearest}",
             num(q.frequency_hz),
             num((q.frequency_hz - p.peak.frequency_hz) / 2.0)
         ),
-        None => String::new(),
+        None => nearest,
     }
 }
 

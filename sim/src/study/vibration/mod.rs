@@ -112,6 +112,8 @@ pub struct CaseResult {
     pub run: Run,
     /// The spectra of every signal.
     pub spectra: Vec<SignalSpectrum>,
+    /// The candidate lines of the case's parameters.
+    pub lines: Vec<rotor::Line>,
 }
 
 impl CaseResult {
@@ -470,6 +472,7 @@ fn analysed_case(config: &VibrationConfig, spec: CaseSpec, run: Run) -> Result<C
         title: spec.title,
         run,
         spectra,
+        lines,
     })
 }
 
