@@ -73,7 +73,7 @@ pub fn heat_map(map: &StabilityMap, out: &Path) -> Result<Figure, String> {
             .map_err(draw_err)?;
         for k in 0..=5 {
             let v = lo + (hi - lo) * k as f64 / 5.0;
-            let y = 560 - k as i32 * 90;
+            let y = 560 - k * 90;
             legend
                 .draw(&Rectangle::new(
                     [(10, y - 30), (40, y + 30)],
