@@ -4,7 +4,6 @@
 
 use crate::model::{EngineChoice, Model, load_source};
 use crate::simulate::SimOptions;
-use crate::study::vibration::cases;
 
 use super::closed_loop::Plant;
 use super::platform::{self, PlatformSource, SineMotion, names};
@@ -71,7 +70,11 @@ impl CoupledPlant {
         let mut model = plant.configured()?;
         let omega = platform::param(model.as_ref(), "Omega")?;
         let mut x0 = model.values().initial.clone();
-        cases::remove_drift_of(model.as_mut(), &mut x0, 2.0 * std::f64::consts::PI / omega)?;
+        crate::study::vibration::steady::remove_drift_of(
+            model.as_mut(),
+            &mut x0,
+            2.0 * std::f64::consts::PI / omega,
+        )?;
         // The payload at rest in space, as in the one-way runs: the isolator's relative
         // speeds start at minus the mount's velocity (the fuselage's, its rates being 0).
         let state: Vec<String> = model

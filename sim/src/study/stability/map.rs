@@ -159,8 +159,8 @@ fn stability(model_path: &Path, overrides: &[(String, f64)]) -> Result<(f64, Opt
     let omega = cases::param(model.as_ref(), names::OMEGA)?;
     let period = 2.0 * std::f64::consts::PI / omega;
     let mut x0 = model.values().initial.clone();
-    cases::remove_drift_of(model.as_mut(), &mut x0, period)?;
-    let orbit = cases::steady_orbit(model.as_mut(), &x0, period)?;
+    crate::study::vibration::steady::remove_drift_of(model.as_mut(), &mut x0, period)?;
+    let orbit = crate::study::vibration::steady::steady_orbit(model.as_mut(), &x0, period)?;
     let (re, im) = orbit
         .multipliers
         .first()
