@@ -12,6 +12,7 @@ mod isolation;
 mod linearize;
 mod modes;
 mod simulate;
+mod stability;
 mod study;
 
 use std::process::ExitCode;
@@ -68,6 +69,12 @@ pub enum Command {
         #[command(subcommand)]
         command: isolation::IsolationCommand,
     },
+    /// The Calibre 3's stability maps: compute one (whole or a share) and merge.
+    Stability {
+        /// The stability subcommand.
+        #[command(subcommand)]
+        command: stability::StabilityCommand,
+    },
     /// Adaptive neuro-fuzzy inference (ANFIS): train and evaluate.
     Anfis {
         /// The ANFIS subcommand.
@@ -122,6 +129,7 @@ pub fn main() -> ExitCode {
         Command::Floquet(a) => floquet::run(a),
         Command::Study { command } => study::run(command),
         Command::Isolation { command } => isolation::run(command),
+        Command::Stability { command } => stability::run(command),
         Command::Anfis { command } => anfis::run(command),
     };
     match result {
