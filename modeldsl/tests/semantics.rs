@@ -138,7 +138,8 @@ fn calibre3_coordinates_driven_and_constraints() {
     assert!(close(param(&m, "Omega"), 177.93, 1e-12));
     assert!(close(param(&m, "Omega_t"), 889.65, 1e-12));
     assert!(close(param(&m, "d3"), PI / 4.0, 1e-12));
-    assert!(close(param(&m, "Mb2"), 0.282, 1e-12));
+    // The default imbalance: 5 g more on the second blade.
+    assert!(close(param(&m, "Mb2") - param(&m, "Mb"), 0.005, 1e-12));
     // Blade 2 is turned half a turn about the hub axis; the tail hub's z is the fuselage y.
     let g2 = &m.bodies[m.bodies.iter().position(|b| b.name == "grip2").unwrap()];
     assert_eq!(g2.orient.len(), 1);
@@ -154,10 +155,11 @@ fn calibre3_coordinates_driven_and_constraints() {
     assert!(close(param(&m, "Iyy_f"), 0.164, 1e-12));
     let fus = &m.bodies[m.bodies.iter().position(|b| b.name == "fuselage").unwrap()];
     assert!(matches!(fus.inertia[1][1], Expr::Param(i) if m.params[i].name == "Iyy_f"));
-    // The imbalance's 1P load: (Mb2 - Mb) * (d + e + l/2) * Omega^2 ~ 1.76 kN.
+    // The imbalance's 1P load: (Mb2 - Mb) * (d + e + l/2) * Omega^2 ~ 55 N (the model's
+    // header says so).
     let r = param(&m, "d") + param(&m, "e") + param(&m, "l") / 2.0;
     let f = (param(&m, "Mb2") - param(&m, "Mb")) * r * param(&m, "Omega").powi(2);
-    assert!((1700.0..1850.0).contains(&f), "{f}");
+    assert!((50.0..60.0).contains(&f), "{f}");
 }
 
 #[test]

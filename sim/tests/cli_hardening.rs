@@ -462,11 +462,16 @@ fn set_goes_through_the_models_own_checks() {
     let o = kanesim(&["simulate", &pend, "--t-end", "1", "--set", "m=-1"]);
     assert_refused(&o, &["--set m=-1", "negative mass", "pendulum.mdl:24:"]);
     let calibre = model("calibre3.mdl");
+    // The diagnostic points at the fuselage's inertia line, wherever it is in the file.
+    let line = std::fs::read_to_string(&calibre)
+        .unwrap()
+        .lines()
+        .position(|l| l.trim_start().starts_with("inertia (Ixx_f"))
+        .expect("the fuselage's inertia line")
+        + 1;
+    let at = format!("calibre3.mdl:{line}:");
     let o = kanesim(&["eval", &calibre, "--set", "Ixx_f=0"]);
-    assert_refused(
-        &o,
-        &["--set Ixx_f=0", "triangle inequality", "calibre3.mdl:131:"],
-    );
+    assert_refused(&o, &["--set Ixx_f=0", "triangle inequality", &at]);
     let o = kanesim(&["eval", &pend, "--set", "m=2", "--set", "theta=-0.3"]);
     assert!(o.status.success(), "{}", stderr(&o));
 }
