@@ -36,17 +36,17 @@ cd "$root"
 load() { echo "load $1: $(cut -d' ' -f1-3 /proc/loadavg)" | tee -a "$out/machine.txt"; }
 
 cargo bench -p codegen --bench derive --no-run
-cargo bench -p sim --bench rhs --bench simulate --bench solve --no-run
+cargo bench -p kanesim --bench rhs --bench simulate --bench solve --no-run
 
 export CRITERION_HOME="$out/criterion"
 load "before derive"
 KANESIM_CSE_DUMP="$out/cse_dump" nice -n "$nice_level" cargo bench -p codegen --bench derive | tee "$out/derive.txt"
 load "before rhs"
-nice -n "$nice_level" cargo bench -p sim --bench rhs | tee "$out/rhs.txt"
+nice -n "$nice_level" cargo bench -p kanesim --bench rhs | tee "$out/rhs.txt"
 load "before simulate"
-nice -n "$nice_level" cargo bench -p sim --bench simulate | tee "$out/simulate.txt"
+nice -n "$nice_level" cargo bench -p kanesim --bench simulate | tee "$out/simulate.txt"
 load "before solve"
-nice -n "$nice_level" cargo bench -p sim --bench solve | tee "$out/solve.txt"
+nice -n "$nice_level" cargo bench -p kanesim --bench solve | tee "$out/solve.txt"
 load "before sympy"
 # shellcheck disable=SC2086
 nice -n "$nice_level" "$here/run_sympy.sh" ${SYMPY_NS:-1 2 4 8 16 32} 2>"$out/sympy_notes.txt" | tee "$out/sympy.jsonl"

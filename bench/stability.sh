@@ -11,10 +11,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-target/bench-stability}
 mkdir -p "$out"
-cargo build --release -q -p sim --bin kanesim
+cargo build --release -q --bin kanesim
 bin=target/release/kanesim
-secs() { local t0 t1; t0=$(date +%s.%N); "$@" >/dev/null 2>&1; t1=$(date +%s.%N); echo "$t1 - $t0" | bc; }
-median3() { printf '%s\n' "$@" | sort -g | sed -n 2p; }
+. bench/timing.sh
 echo "load before: $(cut -d' ' -f1 /proc/loadavg)"
 runs=()
 for k in 1 2 3; do

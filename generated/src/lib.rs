@@ -3,65 +3,13 @@
 //! Each model becomes a module named after its file (`generated::pendulum`, …) with
 //! stand-alone functions (`terms`, `rhs`, `outputs`, and `solve`, the model's sparse LDLᵀ
 //! of `M u' = f` in straight-line code) and constants naming its state, parameters,
-//! inputs and outputs with their defaults; [`REGISTRY`] lists them with their source hashes so the simulator can match a model file to its
-//! compiled code. The generated code depends on nothing but `core`.
+//! inputs and outputs with their defaults. [`REGISTRY`] lists them, with their source
+//! hashes, as [`CompiledModel`]s (the type lives in the `model-registry` crate, which is all
+//! the simulator depends on); the `kanesim` binary hands it to the simulator at start-up.
+//! The model modules depend on nothing but `core`.
 #![warn(missing_docs)]
 
-/// State derivative over slices: `(t, x, params, inputs, dx)`.
-pub type RhsFn = fn(f64, &[f64], &[f64], &[f64], &mut [f64]) -> Result<(), usize>;
-
-/// Kinematical equations, mass matrix (row-major) and forcing over slices:
-/// `(t, x, params, inputs, qdot, mass, forcing)`.
-pub type TermsFn =
-    fn(f64, &[f64], &[f64], &[f64], &mut [f64], &mut [f64], &mut [f64]) -> Result<(), usize>;
-
-/// Outputs over slices: `(t, x, udot, params, inputs, out)`.
-pub type OutputsFn = fn(f64, &[f64], &[f64], &[f64], &[f64], &mut [f64]) -> Result<(), usize>;
-
-/// A model compiled into this crate, described for the simulator.
-#[derive(Debug)]
-pub struct CompiledModel {
-    /// The model's name, from its `model` line.
-    pub name: &'static str,
-    /// The model file (e.g. `models/pendulum.mdl`).
-    pub file: &'static str,
-    /// FNV-1a 64 hash of the model file's text when it was compiled.
-    pub source_hash: u64,
-    /// Number of generalized speeds.
-    pub n_speeds: usize,
-    /// Number of parameters.
-    pub n_params: usize,
-    /// Number of inputs.
-    pub n_inputs: usize,
-    /// Number of outputs.
-    pub n_outputs: usize,
-    /// Names of the free coordinates (state order).
-    pub coordinates: &'static [&'static str],
-    /// Names of the speeds (state order).
-    pub speeds: &'static [&'static str],
-    /// Names of the parameters.
-    pub params: &'static [&'static str],
-    /// Names of the inputs.
-    pub inputs: &'static [&'static str],
-    /// Names of the outputs.
-    pub outputs: &'static [&'static str],
-    /// Default parameter values.
-    pub param_defaults: &'static [f64],
-    /// Default input values.
-    pub input_defaults: &'static [f64],
-    /// Initial state from the model file.
-    pub initial_state: &'static [f64],
-    /// State derivative: `(t, x, params, inputs, dx)`; `Err(k)` on a singular mass matrix
-    /// (pivot `k`) or `Err(usize::MAX)` on a size mismatch.
-    pub rhs: RhsFn,
-    /// Kinematical equations, mass matrix (row-major) and forcing:
-    /// `(t, x, params, inputs, qdot, mass, forcing)`.
-    pub terms: TermsFn,
-    /// Outputs: `(t, x, udot, params, inputs, out)`.
-    pub outputs_fn: OutputsFn,
-    /// The Markdown equations document.
-    pub markdown: &'static str,
-}
+pub use model_registry::{CompiledModel, OutputsFn, RhsFn, TermsFn};
 
 include!(concat!(env!("OUT_DIR"), "/registry.rs"));
 

@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use sim::model::{EngineChoice, Model, load};
+use sim::model::{EngineChoice, Model, install_compiled, load};
 
 /// The path of `models/NAME.mdl` in the workspace.
 pub fn model_path(name: &str) -> PathBuf {
@@ -14,6 +14,7 @@ pub fn model_path(name: &str) -> PathBuf {
 
 /// Loads `models/NAME.mdl` with the given engine (panics with the diagnostic on error).
 pub fn open(name: &str, engine: EngineChoice) -> Box<dyn Model> {
+    install_compiled(generated::REGISTRY);
     match load(&model_path(name), engine) {
         Ok(m) => m,
         Err(e) => panic!("cannot load {name}: {e}"),

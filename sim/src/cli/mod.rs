@@ -108,8 +108,10 @@ fn negative_values(command: clap::Command) -> clap::Command {
         .mut_subcommands(negative_values)
 }
 
-/// Runs the command line; the binary's `main` calls this.
-pub fn main() -> ExitCode {
+/// Runs the command line with `compiled` as the models compiled into the program (the
+/// `generated` crate's registry); the `kanesim` binary's `main` calls this.
+pub fn main(compiled: &'static [model_registry::CompiledModel]) -> ExitCode {
+    crate::model::install_compiled(compiled);
     let cli = match parse_args(std::env::args_os()) {
         Ok(c) => c,
         Err(e) => {

@@ -1,6 +1,6 @@
 //! The generated engine: a model compiled into the binary, called through the registry.
 
-use generated::CompiledModel;
+use model_registry::CompiledModel;
 
 use super::{EngineKind, EvalError, Model, Values};
 

@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use super::{GeneratedModel, InterpretedModel, Model};
+use super::{GeneratedModel, InterpretedModel, Model, find_compiled};
 
 /// Which engine the user asked for.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
@@ -54,13 +54,13 @@ pub fn load_source(
 ) -> Result<Box<dyn Model>, LoadError> {
     let ir = modeldsl::compile(text, file_name).map_err(LoadError::Model)?;
     let hash = codegen::emit::source_hash(text);
-    let compiled = generated::find_by_hash(hash);
+    let compiled = find_compiled(hash);
     match (choice, compiled) {
         (EngineChoice::Generated | EngineChoice::Auto, Some(code)) => {
             Ok(Box::new(GeneratedModel::new(ir, code)))
         }
         (EngineChoice::Generated, None) => Err(LoadError::Other(format!(
-            "{file_name} is not compiled into this binary (no compiled model has its text); \
+            "{file_name} is not compiled into this program (no compiled model has its text); \
              add it to models/ and rebuild, or use --engine interpreted"
         ))),
         _ => {

@@ -1,16 +1,18 @@
 //! The `Model` trait that both engines implement, and loading a model file into one.
 //!
-//! A model file compiled into the binary (its text hashes to a registry entry) runs
-//! through the generated code ([`GeneratedModel`]); any other runs through the run-time
+//! A model file compiled into the program (its text hashes to an entry of the registry
+//! installed with [`install_compiled`]) runs through the generated code ([`GeneratedModel`]); any other runs through the run-time
 //! tapes ([`InterpretedModel`]). Both share [`Values`] (parameters, inputs, initial state
 //! by name) and give the same numbers.
 
+mod compiled;
 mod generated;
 mod interpreted;
 mod load;
 mod values;
 
 pub use codegen::tape::{solve_planned, solve_spd};
+pub use compiled::{compiled_models, find_compiled, install_compiled};
 pub use generated::GeneratedModel;
 pub use interpreted::InterpretedModel;
 pub use load::{EngineChoice, LoadError, load, load_source};

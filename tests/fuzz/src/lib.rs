@@ -4,6 +4,9 @@
 //! see `FUZZING.md`) calls them, and `tests/replay.rs` replays the kept corpus and every
 //! finding through them on the stable toolchain.
 
+mod engines;
+
+pub use engines::{derive_engines, model_of};
 use sim::model::Values;
 
 /// The largest rendering of a model's diagnostics: at most 20 are shown, each without
@@ -121,7 +124,7 @@ pub struct Target {
 }
 
 /// Every target.
-pub const TARGETS: [Target; 3] = [
+pub const TARGETS: [Target; 4] = [
     Target {
         name: "model_text",
         run: model_text,
@@ -133,5 +136,9 @@ pub const TARGETS: [Target; 3] = [
     Target {
         name: "set_value",
         run: set_value,
+    },
+    Target {
+        name: "derive_engines",
+        run: derive_engines,
     },
 ];

@@ -60,7 +60,7 @@ esac
 const DRIVER_TIMEOUT: Duration = Duration::from_secs(40);
 
 fn slurm_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("slurm")
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../slurm")
 }
 
 /// PATH with the sbin folders, where Debian puts slurmctld, slurmd and munged.

@@ -18,7 +18,7 @@ use sim::model::{EngineChoice, Model, load};
 
 /// The model files in `models/`, sorted by name.
 fn model_files() -> Vec<PathBuf> {
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../models");
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models");
     let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
         .expect("models/ is readable")
         .filter_map(|e| e.ok().map(|e| e.path()))
@@ -38,6 +38,7 @@ fn state(model: &dyn Model) -> Vec<f64> {
 }
 
 fn bench_rhs(c: &mut Criterion) {
+    sim::model::install_compiled(generated::REGISTRY);
     let mut g = c.benchmark_group("rhs");
     for path in model_files() {
         let name = path

@@ -15,7 +15,7 @@ fn kanesim(args: &[&str]) -> Output {
 }
 
 fn workspace() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
 fn stdout(o: &Output) -> String {

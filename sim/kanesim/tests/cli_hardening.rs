@@ -19,7 +19,7 @@ fn kanesim_in(dir: &Path, args: &[&str]) -> Output {
 }
 
 fn workspace() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
 fn model(name: &str) -> String {

@@ -9,7 +9,7 @@ use std::process::{Command, Output};
 fn kanesim(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_kanesim"))
         .args(args)
-        .current_dir(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(".."))
+        .current_dir(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../.."))
         .output()
         .expect("kanesim runs")
 }

@@ -98,7 +98,8 @@ fn synthetic<const K: usize>() -> ([[f64; K]; K], [f64; K]) {
 /// calibre3's mass matrix and forcing at its initial state moved by a small offset, and
 /// the plan of its derived mass matrix (as the emitter computes it).
 fn calibre3() -> ([[f64; 14]; 14], [f64; 14], SolvePlan) {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/calibre3.mdl");
+    sim::model::install_compiled(generated::REGISTRY);
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/calibre3.mdl");
     let src = std::fs::read_to_string(path).expect("models/calibre3.mdl is readable");
     let eq = codegen::generate(&src, "models/calibre3.mdl")
         .expect("calibre3 generates")

@@ -15,7 +15,8 @@ use sim::model::{EngineChoice, Model, load};
 use sim::simulate::{SimOptions, simulate};
 
 fn calibre3(choice: EngineChoice) -> Box<dyn Model> {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/calibre3.mdl");
+    sim::model::install_compiled(generated::REGISTRY);
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/calibre3.mdl");
     match load(std::path::Path::new(path), choice) {
         Ok(m) => m,
         Err(e) => panic!("cannot load calibre3: {e}"),

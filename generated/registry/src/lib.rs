@@ -1,0 +1,62 @@
+//! The interface between kanesim's generated code and its simulator.
+//!
+//! The `generated` crate compiles every `models/*.mdl` into Rust and lists the results as a
+//! slice of [`CompiledModel`]; the simulator (`sim`) depends only on this crate, not on
+//! `generated`, and is handed that slice by the `kanesim` binary at start-up. Editing a
+//! model therefore rebuilds the generated code and the thin binary, never the simulator.
+
+/// State derivative over slices: `(t, x, params, inputs, dx)`.
+pub type RhsFn = fn(f64, &[f64], &[f64], &[f64], &mut [f64]) -> Result<(), usize>;
+
+/// Kinematical equations, mass matrix (row-major) and forcing over slices:
+/// `(t, x, params, inputs, qdot, mass, forcing)`.
+pub type TermsFn =
+    fn(f64, &[f64], &[f64], &[f64], &mut [f64], &mut [f64], &mut [f64]) -> Result<(), usize>;
+
+/// Outputs over slices: `(t, x, udot, params, inputs, out)`.
+pub type OutputsFn = fn(f64, &[f64], &[f64], &[f64], &[f64], &mut [f64]) -> Result<(), usize>;
+
+/// A model compiled into this crate, described for the simulator.
+#[derive(Debug)]
+pub struct CompiledModel {
+    /// The model's name, from its `model` line.
+    pub name: &'static str,
+    /// The model file (e.g. `models/pendulum.mdl`).
+    pub file: &'static str,
+    /// FNV-1a 64 hash of the model file's text when it was compiled.
+    pub source_hash: u64,
+    /// Number of generalized speeds.
+    pub n_speeds: usize,
+    /// Number of parameters.
+    pub n_params: usize,
+    /// Number of inputs.
+    pub n_inputs: usize,
+    /// Number of outputs.
+    pub n_outputs: usize,
+    /// Names of the free coordinates (state order).
+    pub coordinates: &'static [&'static str],
+    /// Names of the speeds (state order).
+    pub speeds: &'static [&'static str],
+    /// Names of the parameters.
+    pub params: &'static [&'static str],
+    /// Names of the inputs.
+    pub inputs: &'static [&'static str],
+    /// Names of the outputs.
+    pub outputs: &'static [&'static str],
+    /// Default parameter values.
+    pub param_defaults: &'static [f64],
+    /// Default input values.
+    pub input_defaults: &'static [f64],
+    /// Initial state from the model file.
+    pub initial_state: &'static [f64],
+    /// State derivative: `(t, x, params, inputs, dx)`; `Err(k)` on a singular mass matrix
+    /// (pivot `k`) or `Err(usize::MAX)` on a size mismatch.
+    pub rhs: RhsFn,
+    /// Kinematical equations, mass matrix (row-major) and forcing:
+    /// `(t, x, params, inputs, qdot, mass, forcing)`.
+    pub terms: TermsFn,
+    /// Outputs: `(t, x, udot, params, inputs, out)`.
+    pub outputs_fn: OutputsFn,
+    /// The Markdown equations document.
+    pub markdown: &'static str,
+}
