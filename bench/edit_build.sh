@@ -12,7 +12,8 @@ cd "$(dirname "$0")/.."
 model=models/calibre3.mdl
 backup=$(mktemp)
 cp -p "$model" "$backup"
-restore() { cp -p "$backup" "$model" && rm -f "$backup"; }
+# A fresh modification time: restoring the old one would hide the change from cargo.
+restore() { cp "$backup" "$model" && rm -f "$backup"; }
 trap restore EXIT
 # Edit k: the fuselage roll inertia 0.022 → 0.022k (k = 1, 2, 3), a value nothing else uses.
 edit() { sed "s/^param Ixx_f = 0\.022 /param Ixx_f = 0.022$1 /" "$backup" >"$model"; grep -q "Ixx_f = 0.022$1 " "$model"; }

@@ -8,8 +8,9 @@
 //! and speeds, each relative to that column's largest magnitude in the reference run.
 //!
 //! The choice: among the settings at least as accurate as dopri5 at rtol 1e-8, atol 1e-10
-//! (the default until this measurement) on every model, the one with the smallest geometric
-//! mean of its time relative to that baseline. `cargo bench -p kanesim --bench integrators`.
+//! (the default until this measurement) on every model, the one with the least total time
+//! over the models (what a user simulating each of them waits; the two Calibre 3 models
+//! dominate it). `cargo bench -p kanesim --bench integrators`.
 
 use std::time::Instant;
 
@@ -66,11 +67,10 @@ fn grid() -> Vec<Setting> {
     let mut settings = Vec::new();
     for method in [Method::Dopri5, Method::Dop853] {
         for exponent in 6..=10 {
-            let rtol = 10f64.powi(-exponent);
             settings.push(Setting {
                 method,
-                rtol,
-                atol: rtol / 100.0,
+                rtol: 10f64.powi(-exponent),
+                atol: 10f64.powi(-exponent - 2),
             });
         }
     }
@@ -178,32 +178,32 @@ fn print_choice(grid: &[Setting], table: &[(String, Vec<Measured>)]) {
         .iter()
         .position(|s| *s == BASELINE)
         .expect("the baseline is in the grid");
-    let mut best: Option<(usize, f64)> = None;
+    let total = |k: usize| table.iter().map(|(_, row)| row[k].seconds).sum::<f64>();
+    let evals = |k: usize| table.iter().map(|(_, row)| row[k].rhs_evals).sum::<u64>();
+    let mut best: Option<usize> = None;
     for k in 0..grid.len() {
         let as_accurate = table.iter().all(|(_, row)| row[k].error <= row[base].error);
         if !as_accurate {
             continue;
         }
-        let log_mean = table
-            .iter()
-            .map(|(_, row)| (row[k].seconds / row[base].seconds).ln())
-            .sum::<f64>()
-            / table.len() as f64;
-        let ratio = log_mean.exp();
         println!(
-            "as accurate as the baseline on every model: {} (time {:.3}× the baseline's, geometric mean)",
+            "as accurate as the baseline on every model: {}: total {:.1} ms ({:.3}× the baseline's {:.1} ms), {} rhs evaluations ({:.3}×)",
             grid[k].label(),
-            ratio
+            total(k) * 1e3,
+            total(k) / total(base),
+            total(base) * 1e3,
+            evals(k),
+            evals(k) as f64 / evals(base) as f64
         );
-        if best.is_none_or(|(_, r)| ratio < r) {
-            best = Some((k, ratio));
+        if best.is_none_or(|b| total(k) < total(b)) {
+            best = Some(k);
         }
     }
-    if let Some((k, ratio)) = best {
+    if let Some(k) = best {
         println!(
-            "chosen: {} ({:.3}× the baseline's time)",
+            "chosen: {} ({:.3}× the baseline's total time)",
             grid[k].label(),
-            ratio
+            total(k) / total(base)
         );
     }
 }

@@ -85,11 +85,7 @@ fn run_table(a: &TableArgs) -> Result<(), String> {
         ..TableSettings::default()
     };
     settings.validate().map_err(super::user_error)?;
-    let threads = match a.threads {
-        Some(0) => return Err("error: --threads must be at least 1, got 0".into()),
-        Some(n) => n,
-        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
-    };
+    let threads = super::study::threads_of(a.threads)?;
     let job = TableJob {
         source: a
             .model

@@ -25,13 +25,13 @@ pub struct SimulateArgs {
     #[arg(long, default_value_t = 0.01)]
     pub dt_out: f64,
     /// Integration method: dopri5, dop853 or rk4.
-    #[arg(long, default_value = "dopri5")]
+    #[arg(long, default_value = "dop853")]
     pub method: Method,
     /// Relative tolerance (adaptive methods).
-    #[arg(long, default_value_t = 1e-8)]
+    #[arg(long, default_value_t = Options::default().rtol)]
     pub rtol: f64,
     /// Absolute tolerance (adaptive methods).
-    #[arg(long, default_value_t = 1e-10)]
+    #[arg(long, default_value_t = Options::default().atol)]
     pub atol: f64,
     /// Fixed step for rk4 (s); the initial step for the adaptive methods.
     #[arg(long)]

@@ -93,9 +93,10 @@ impl std::error::Error for RhsError {}
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Method {
     /// Dormand–Prince 5(4), adaptive, FSAL, 4th-order dense output.
-    #[default]
     Dopri5,
-    /// Dormand–Prince 8(5,3), adaptive, 7th-order dense output.
+    /// Dormand–Prince 8(5,3), adaptive, 7th-order dense output (the default: see
+    /// [`Options::default`]).
+    #[default]
     Dop853,
     /// Classical 4th-order Runge–Kutta with a fixed step and cubic Hermite dense output.
     Rk4,
@@ -151,12 +152,16 @@ pub struct Options {
     pub max_steps: u64,
 }
 
+/// The default is DOP853 at rtol 1e-9, atol 1e-11, chosen by measurement
+/// (`cargo bench -p kanesim --bench integrators`, BENCHMARKS.md): of the settings at least as
+/// accurate as Dormand–Prince 5(4) at rtol 1e-8, atol 1e-10 (the default before) on every
+/// model in `models/`, the one that takes the least total time over them.
 impl Default for Options {
     fn default() -> Self {
         Self {
-            method: Method::Dopri5,
-            rtol: 1e-8,
-            atol: 1e-10,
+            method: Method::Dop853,
+            rtol: 1e-9,
+            atol: 1e-11,
             dt: None,
             h_max: f64::INFINITY,
             max_steps: 1_000_000,

@@ -2,6 +2,17 @@
 
 use super::*;
 
+/// The settings these tests were written for: Dormand–Prince 5(4) at rtol 1e-8, atol
+/// 1e-10 (their counts and snapshots are this method's).
+fn dopri5() -> Options {
+    Options {
+        method: Method::Dopri5,
+        rtol: 1e-8,
+        atol: 1e-10,
+        ..Options::default()
+    }
+}
+
 /// `x' = u - x` with a step input `u` switched by the caller (or, if `switch_inside`, by
 /// the right-hand side itself at `t = 0.5`).
 struct StepInput {
@@ -68,7 +79,7 @@ fn restart_at_a_breakpoint_matches_the_piecewise_solution() {
     let o = Options {
         rtol: 1e-11,
         atol: 1e-13,
-        ..Options::default()
+        ..dopri5()
     };
     let (with, times, breaks) = step_error(true, &o);
     assert!(with < 1e-9, "with restart: {with:e}");
@@ -88,7 +99,7 @@ fn restart_at_a_breakpoint_matches_the_piecewise_solution() {
     let rk = Options {
         method: Method::Rk4,
         dt: Some(0.03),
-        ..Options::default()
+        ..dopri5()
     };
     let (with, _, _) = step_error(true, &rk);
     let (without, _, _) = step_error(false, &rk);
@@ -104,7 +115,7 @@ fn breakpoint_callback_can_change_the_state() {
         switch_inside: false,
     };
     let mut last = f64::NAN;
-    let o = Options::default();
+    let o = dopri5();
     integrate_segments(
         &mut sys,
         0.0,
@@ -141,7 +152,7 @@ fn many_and_nearly_coincident_breakpoints() {
     let o = Options {
         rtol: 1e-10,
         atol: 1e-12,
-        ..Options::default()
+        ..dopri5()
     };
     integrate_segments(
         &mut sys,
@@ -182,7 +193,7 @@ fn nan_derivative_stops_with_its_time_and_keeps_earlier_samples() {
             method,
             dt: Some(0.01),
             h_max: 0.05,
-            ..Options::default()
+            ..dopri5()
         };
         let mut samples = Vec::new();
         let err = integrate(&mut NanAfter(0.7), 0.0, &[0.0], 2.0, 0.1, &o, |t, x| {
@@ -223,16 +234,7 @@ impl OdeSystem for Singular {
 
 #[test]
 fn rhs_error_names_time_and_state() {
-    let err = integrate(
-        &mut Singular,
-        0.0,
-        &[0.0],
-        5.0,
-        0.5,
-        &Options::default(),
-        |_, _| {},
-    )
-    .unwrap_err();
+    let err = integrate(&mut Singular, 0.0, &[0.0], 5.0, 0.5, &dopri5(), |_, _| {}).unwrap_err();
     assert!(err.message.contains("mass matrix is singular"));
     assert!(err.state[0] > 2.0);
     // x = t along the exact solution, and stage states are x + c h f.
@@ -253,15 +255,9 @@ fn finite_time_blow_up_is_reported_near_the_singularity() {
         }
     }
     let mut last_t = 0.0;
-    let err = integrate(
-        &mut Blow,
-        0.0,
-        &[1.0],
-        2.0,
-        0.01,
-        &Options::default(),
-        |t, _| last_t = t,
-    )
+    let err = integrate(&mut Blow, 0.0, &[1.0], 2.0, 0.01, &dopri5(), |t, _| {
+        last_t = t
+    })
     .unwrap_err();
     assert!(
         err.t > 0.99 && err.t < 1.0 + 1e-6,
@@ -274,10 +270,10 @@ fn finite_time_blow_up_is_reported_near_the_singularity() {
 
 #[test]
 fn bad_arguments_are_errors_not_panics() {
-    let o = Options::default();
+    let o = dopri5();
     let rk4 = Options {
         method: Method::Rk4,
-        ..Options::default()
+        ..dopri5()
     };
     let cases: Vec<(Result<Stats, IntegrationError>, &str)> = vec![
         (
@@ -315,7 +311,7 @@ fn bad_arguments_are_errors_not_panics() {
     }
     let tight = Options {
         max_steps: 5,
-        ..Options::default()
+        ..dopri5()
     };
     let e = integrate(
         &mut Harmonic2,
@@ -346,14 +342,14 @@ impl OdeSystem for Harmonic2 {
 
 #[test]
 fn evaluation_counts_follow_the_method_structure() {
-    let o = Options::default();
+    let o = dopri5();
     let s = integrate(&mut Harmonic2, 0.0, &[1.0, 0.0], 10.0, 0.1, &o, |_, _| {}).unwrap();
     // One initial evaluation, one for the starting step, six per attempt (FSAL).
     assert_eq!(s.rhs_evals, 2 + 6 * (s.steps + s.rejected));
     let rk = Options {
         method: Method::Rk4,
         dt: Some(0.01),
-        ..Options::default()
+        ..dopri5()
     };
     let s = integrate(&mut Harmonic2, 0.0, &[1.0, 0.0], 10.0, 0.1, &rk, |_, _| {}).unwrap();
     assert_eq!((s.steps, s.rejected, s.rhs_evals), (1000, 0, 1 + 4 * 1000));
@@ -367,7 +363,7 @@ fn solver_statistics_snapshot() {
         &[1.0, 0.0],
         10.0,
         0.1,
-        &Options::default(),
+        &dopri5(),
         |_, _| {},
     )
     .unwrap();
@@ -401,10 +397,7 @@ fn per_step_overhead() {
     let mut x0 = vec![0.0; 28];
     x0[0] = 1.0;
     for method in [Method::Dopri5, Method::Dop853] {
-        let o = Options {
-            method,
-            ..Options::default()
-        };
+        let o = Options { method, ..dopri5() };
         let mut rhs_only = Chain;
         let mut d = vec![0.0; 28];
         let start = std::time::Instant::now();

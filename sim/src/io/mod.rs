@@ -35,6 +35,13 @@ pub enum CsvError {
         /// Fields in the row.
         found: usize,
     },
+    /// The file is larger than a CSV input may be ([`MAX_CSV_BYTES`]).
+    TooLarge {
+        /// The file.
+        path: PathBuf,
+        /// The largest size read, in bytes.
+        limit: u64,
+    },
     /// The header row has no data rows under it.
     NoRows,
     /// A field is not a finite number.
@@ -61,6 +68,19 @@ impl fmt::Display for CsvError {
                 f,
                 "line {line}: {found} fields, but the header names {expected} columns"
             ),
+            CsvError::TooLarge { path, limit } => {
+                let size = if *limit >= 1 << 20 {
+                    format!("{} MiB", limit >> 20)
+                } else {
+                    format!("{limit} bytes")
+                };
+                write!(
+                    f,
+                    "{}: larger than the {size} a CSV input may be (its numbers would take \
+                     several times that in memory); split it or resample it",
+                    path.display()
+                )
+            }
             CsvError::NoRows => write!(f, "the file has a header row but no data rows"),
             CsvError::Number { line, column, text } => {
                 write!(
@@ -181,13 +201,33 @@ impl CsvTable {
     }
 }
 
-/// Reads a CSV file of numbers with a header row.
+/// The largest CSV file read (256 MiB): parsed, a file of short numbers takes up to about
+/// twenty times its size in memory, so this bounds what reading one can cost.
+pub const MAX_CSV_BYTES: u64 = 256 << 20;
+
+/// Reads a CSV file of numbers with a header row (at most [`MAX_CSV_BYTES`]; a FIFO or a
+/// device is read up to that many bytes too).
 pub fn read_csv(path: impl AsRef<Path>) -> Result<CsvTable, CsvError> {
-    let path = path.as_ref();
-    let text = fs::read_to_string(path).map_err(|source| CsvError::Io {
+    read_csv_within(path.as_ref(), MAX_CSV_BYTES)
+}
+
+fn read_csv_within(path: &Path, limit: u64) -> Result<CsvTable, CsvError> {
+    use std::io::Read;
+    let io_err = |source| CsvError::Io {
         path: path.to_path_buf(),
         source,
-    })?;
+    };
+    let file = fs::File::open(path).map_err(io_err)?;
+    let mut text = String::new();
+    file.take(limit + 1)
+        .read_to_string(&mut text)
+        .map_err(io_err)?;
+    if text.len() as u64 > limit {
+        return Err(CsvError::TooLarge {
+            path: path.to_path_buf(),
+            limit,
+        });
+    }
     parse_csv(&text)
 }
 
@@ -314,6 +354,22 @@ mod tests {
         }
         assert_eq!(table.column("x,1").unwrap(), vec![0.1, 6.02214076e23, -0.0]);
         assert!(table.column("nope").is_none());
+    }
+
+    #[test]
+    fn a_file_over_the_limit_is_refused_by_name_without_reading_it_all() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("big.csv");
+        let body: String = (0..1000).map(|k| format!("{k},{k}\n")).collect();
+        fs::write(&path, format!("t,x\n{body}")).unwrap();
+        assert_eq!(read_csv_within(&path, 1 << 20).unwrap().rows.len(), 1000);
+        let e = read_csv_within(&path, 1 << 10).unwrap_err();
+        assert!(matches!(e, CsvError::TooLarge { limit: 1024, .. }), "{e}");
+        assert!(
+            e.to_string()
+                .contains("big.csv: larger than the 1024 bytes"),
+            "{e}"
+        );
     }
 
     #[test]

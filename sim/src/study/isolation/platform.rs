@@ -106,6 +106,7 @@ pub fn input_index(model: &dyn Model, name: &str) -> Result<usize, String> {
 /// The integrator settings of every platform run: Dormand–Prince 5(4) at rtol 1e-8.
 pub fn integrator() -> Options {
     Options {
+        method: crate::integrate::Method::Dopri5,
         rtol: 1e-8,
         atol: 1e-11,
         max_steps: 2_000_000,
