@@ -9,8 +9,9 @@ use clap::Args;
 use serde_json::json;
 
 use super::modes::mode_json;
+use super::operating::{At, AtArgs, apply_at, warn_if_not_equilibrium};
 use super::{ModelArgs, open_model, write_output};
-use crate::linear::{CampbellResult, MAC_MIN, campbell};
+use crate::linear::{CampbellResult, EquilibriumOptions, MAC_MIN, SweepPoint, campbell};
 use crate::plot::{PlotOptions, Series, SeriesStyle, line_plot};
 
 /// Arguments of `kanesim campbell`.
@@ -34,6 +35,9 @@ pub struct CampbellArgs {
     /// The time of the operating point (s).
     #[arg(long, default_value_t = 0.0)]
     pub time: f64,
+    /// The operating point: `equilibrium` solves for it at every value of the parameter.
+    #[command(flatten)]
+    pub at: AtArgs,
     /// The plot (SVG).
     #[arg(long, default_value = "campbell.svg")]
     pub out: PathBuf,
@@ -98,7 +102,9 @@ pub fn run(args: &CampbellArgs) -> Result<(), String> {
             args.out.display()
         ));
     }
-    super::check_out(Some(&args.out), &[&args.model.model])?;
+    let mut inputs = vec![args.model.model.as_path()];
+    inputs.extend(args.at.file());
+    super::check_out(Some(&args.out), &inputs)?;
     super::finite("--from", args.from)?;
     super::finite("--to", args.to)?;
     super::finite("--time", args.time)?;
@@ -109,14 +115,35 @@ pub fn run(args: &CampbellArgs) -> Result<(), String> {
         "each step is one eigen-analysis; sweep in pieces",
     )?;
     let mut model = open_model(&args.model)?;
+    let point = match &args.at.at {
+        At::Equilibrium => SweepPoint::Equilibrium(EquilibriumOptions {
+            time: args.time,
+            ..EquilibriumOptions::default()
+        }),
+        at @ At::File(_) => {
+            apply_at(&mut *model, at, args.time)?;
+            SweepPoint::Initial
+        }
+        At::Initial => SweepPoint::Initial,
+    };
     let c = campbell(
         &mut *model,
         &args.param,
-        args.from,
-        args.to,
+        (args.from, args.to),
         args.steps,
         args.time,
+        &point,
     )?;
+    if let Some((k, worst)) = c
+        .residuals
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.value.total_cmp(&b.1.value))
+        && worst.value > crate::linear::EQUILIBRIUM_TOL
+    {
+        eprintln!("kanesim: at {} = {}:", args.param, c.values[k]);
+        warn_if_not_equilibrium(worst, &args.at.at);
+    }
     let title = format!("Campbell diagram: {}", model.ir().name);
     let ir = model.ir();
     let unit = ir

@@ -27,9 +27,33 @@ pub struct FloquetArgs {
     /// The period in seconds (for a model whose time dependence is not a driven rotation).
     #[arg(long, value_name = "SECONDS")]
     pub period: Option<f64>,
+    /// Find the periodic orbit first (the vibration study's shooting: Newton on the
+    /// period map) and analyse about it instead of the orbit from the initial state.
+    #[arg(long)]
+    pub shoot: bool,
     /// JSON instead of a table (includes the monodromy matrix).
     #[arg(long)]
     pub json: bool,
+}
+
+/// `max |x_i(T) − x_i(0)|` above `PERIODIC_TOL (1 + max |x_i(0)|)` means the orbit
+/// integrated is not periodic.
+pub const PERIODIC_TOL: f64 = 1e-6;
+
+/// How far the integrated orbit is from closing: the largest `|x_i(T) − x_i(0)|` over
+/// `repeat` and the state's name, when it is above [`PERIODIC_TOL`].
+fn not_closed(
+    x0: &[f64],
+    x_t: &[f64],
+    repeat: &[usize],
+    names: &[String],
+) -> Option<(f64, String)> {
+    let scale = 1.0 + repeat.iter().fold(0.0f64, |a, &i| a.max(x0[i].abs()));
+    let (gap, k) = repeat
+        .iter()
+        .map(|&i| ((x_t[i] - x0[i]).abs(), i))
+        .fold((0.0, 0), |b, r| if r.0 > b.0 { r } else { b });
+    (gap > PERIODIC_TOL * scale).then(|| (gap, names.get(k).cloned().unwrap_or_default()))
 }
 
 /// Runs `kanesim floquet`.
@@ -43,12 +67,39 @@ pub fn run(args: &FloquetArgs) -> Result<(), String> {
         (None, Some(t)) => t,
         (None, None) => return Err("error: give --period-of COORD or --period SECONDS".into()),
     };
+    let mut repeat: Vec<usize> = (0..model.n_states()).collect();
+    if args.shoot {
+        let (orbit, sets) = crate::study::vibration::steady::shoot(&mut *model, period)
+            .map_err(|e| format!("error: --shoot: {e}"))?;
+        eprintln!(
+            "kanesim: periodic orbit found by shooting in {} Newton steps (mismatch {:.3e})",
+            orbit.iterations, orbit.residual
+        );
+        model.values_mut().initial = orbit.x0;
+        repeat = sets.repeat;
+    }
+    let x0 = model.values().initial.clone();
     let f = floquet(&mut *model, period)?;
+    let gap = not_closed(&x0, &f.end_state, &repeat, &f.states);
+    if let Some((g, state)) = &gap {
+        eprintln!(
+            "warning: the orbit integrated from the initial state is not periodic: after one \
+             period {state} is off by {g:.6e}; the multipliers describe that transient, not a \
+             periodic orbit{}",
+            if args.shoot {
+                ""
+            } else {
+                "; find the periodic orbit first with --shoot"
+            }
+        );
+    }
     let text = if args.json {
         let doc = json!({
             "period": f.period,
             "states": f.states,
             "stable": f.stable,
+            "periodic": gap.is_none(),
+            "initial_state": x0,
             "unstable_margin": UNSTABLE_MARGIN,
             "multipliers": f.multipliers.iter().map(|m| json!({
                 "multiplier": [m.multiplier_re, m.multiplier_im],
@@ -89,6 +140,13 @@ pub fn run(args: &FloquetArgs) -> Result<(), String> {
                 m.frequency_hz,
                 m.damping_ratio,
                 if m.unstable { "  UNSTABLE" } else { "" }
+            );
+        }
+        if let Some((g, state)) = &gap {
+            let _ = writeln!(
+                s,
+                "not periodic: the orbit from the initial state does not close ({state} off by {g:.3e} after T){}",
+                if args.shoot { "" } else { "; try --shoot" }
             );
         }
         let n_unstable = f.multipliers.iter().filter(|m| m.unstable).count();

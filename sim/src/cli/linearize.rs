@@ -7,6 +7,7 @@ use clap::{Args, ValueEnum};
 use nalgebra::DMatrix;
 use serde_json::{Value, json};
 
+use super::operating::{AtArgs, apply_at};
 use super::{ModelArgs, open_model, write_output};
 use crate::linear::{LinearModel, linearize, linearizer_for};
 
@@ -31,6 +32,9 @@ pub struct LinearizeArgs {
     /// The time of the operating point (s).
     #[arg(long, default_value_t = 0.0)]
     pub time: f64,
+    /// The operating point.
+    #[command(flatten)]
+    pub at: AtArgs,
     /// Output format.
     #[arg(long, value_enum, default_value_t = LinearFormat::Json)]
     pub format: LinearFormat,
@@ -63,11 +67,14 @@ pub fn linear_json(lin: &LinearModel) -> Value {
 
 /// Runs `kanesim linearize`.
 pub fn run(args: &LinearizeArgs) -> Result<(), String> {
-    let out = super::check_out(args.out.as_deref(), &[&args.model.model])?;
-    let model = open_model(&args.model)?;
+    let mut inputs = vec![args.model.model.as_path()];
+    inputs.extend(args.at.file());
+    let out = super::check_out(args.out.as_deref(), &inputs)?;
+    let mut model = open_model(&args.model)?;
     if !args.time.is_finite() {
         return Err("error: --time must be a finite number".into());
     }
+    apply_at(&mut *model, &args.at.at, args.time)?;
     let source = args.model.model.display().to_string();
     let text = match args.format {
         LinearFormat::Json => {

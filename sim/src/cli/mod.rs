@@ -6,11 +6,13 @@ mod campbell;
 mod check;
 mod common;
 mod equations;
+mod equilibrium;
 mod eval;
 mod floquet;
 mod isolation;
 mod linearize;
 mod modes;
+mod operating;
 mod simulate;
 mod stability;
 mod study;
@@ -49,6 +51,8 @@ pub enum Command {
     Eval(eval::EvalArgs),
     /// Integrate from the initial state; CSV of coordinates, speeds and outputs.
     Simulate(simulate::SimulateArgs),
+    /// An operating point: a state where x' = 0 (Newton's method, symbolic Jacobian).
+    Equilibrium(equilibrium::EquilibriumArgs),
     /// Linear state-space model A, B, C, D about an operating point.
     Linearize(linearize::LinearizeArgs),
     /// Eigen-analysis of A: frequencies, damping ratios, dominant states.
@@ -123,6 +127,7 @@ pub fn main() -> ExitCode {
         Command::Equations(a) => equations::run(a),
         Command::Eval(a) => eval::run(a),
         Command::Simulate(a) => simulate::run(a),
+        Command::Equilibrium(a) => equilibrium::run(a),
         Command::Linearize(a) => linearize::run(a),
         Command::Modes(a) => modes::run(a),
         Command::Campbell(a) => campbell::run(a),

@@ -5,6 +5,7 @@ use std::fmt::Write;
 use clap::Args;
 use serde_json::{Value, json};
 
+use super::operating::{AtArgs, apply_at};
 use super::{ModelArgs, open_model, write_output};
 use crate::linear::{Mode, linearize, modes};
 
@@ -17,6 +18,9 @@ pub struct ModesArgs {
     /// The time of the operating point (s).
     #[arg(long, default_value_t = 0.0)]
     pub time: f64,
+    /// The operating point.
+    #[command(flatten)]
+    pub at: AtArgs,
     /// JSON instead of a table.
     #[arg(long)]
     pub json: bool,
@@ -47,7 +51,8 @@ pub fn dominant_text(m: &Mode) -> String {
 /// Runs `kanesim modes`.
 pub fn run(args: &ModesArgs) -> Result<(), String> {
     super::finite("--time", args.time)?;
-    let model = open_model(&args.model)?;
+    let mut model = open_model(&args.model)?;
+    let residual = apply_at(&mut *model, &args.at.at, args.time)?;
     let lin = linearize(&*model, args.time)?;
     let ms = modes(&lin);
     if ms.is_empty() && lin.a.nrows() > 0 {
@@ -57,6 +62,8 @@ pub fn run(args: &ModesArgs) -> Result<(), String> {
         let doc = json!({
             "states": lin.states,
             "time": args.time,
+            "state": model.values().initial,
+            "residual": residual.value,
             "modes": ms.iter().map(mode_json).collect::<Vec<_>>(),
         });
         let mut s = serde_json::to_string_pretty(&doc).map_err(super::user_error)?;

@@ -2,7 +2,9 @@
 //! tracked from step to step by the similarity of their mode shapes, not by sorting
 //! frequencies (sorting swaps modes wherever two frequency curves cross).
 //!
-//! At each step the modes are computed about the model's initial state. Each track keeps
+//! At each step the modes are computed about the model's initial state, or about the
+//! equilibrium found from it ([`SweepPoint::Equilibrium`], started from the previous
+//! step's); the residual `max |x'_i|` there is kept per step. Each track keeps
 //! the coordinate part of its last eigenvector; the pairs (track, new mode) are taken in
 //! order of decreasing modal assurance criterion ([`mac`]), each track and mode at most
 //! once, as long as the MAC is at least [`MAC_MIN`]. A mode left over starts a new track;
@@ -11,6 +13,7 @@
 
 use crate::model::Model;
 
+use super::equilibrium::{EquilibriumOptions, Residual, equilibrium, residual_at};
 use super::linearize;
 use super::modes::{Mode, ModeShape, mac, mode_shapes};
 
@@ -48,18 +51,29 @@ pub struct CampbellResult {
     pub tracks: Vec<CampbellTrack>,
     /// Number of rigid modes at each step.
     pub rigid: Vec<usize>,
+    /// How far each step's operating point is from an equilibrium.
+    pub residuals: Vec<Residual>,
+}
+
+/// Which state each step of a sweep linearises about.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SweepPoint {
+    /// The model's initial state, the same at every step.
+    Initial,
+    /// The equilibrium found at each value (from the previous step's equilibrium).
+    Equilibrium(EquilibriumOptions),
 }
 
 /// Sweeps parameter `param` over `steps` evenly spaced values from `from` to `to`
-/// (inclusive), linearizing `model` about its initial state at time `t` at each, and
-/// tracks the modes. The model's value of `param` is restored afterwards.
+/// (inclusive), linearizing `model` at time `t` about the operating point `point` at each,
+/// and tracks the modes. The model's values are restored afterwards.
 pub fn campbell(
     model: &mut dyn Model,
     param: &str,
-    from: f64,
-    to: f64,
+    (from, to): (f64, f64),
     steps: usize,
     t: f64,
+    point: &SweepPoint,
 ) -> Result<CampbellResult, String> {
     if steps < 2 {
         return Err("error: a Campbell sweep needs at least 2 steps".into());
@@ -79,9 +93,17 @@ pub fn campbell(
     // Per track: the last shape and the step it was seen at.
     let mut last: Vec<(nalgebra::DVector<nalgebra::Complex<f64>>, usize)> = Vec::new();
     let mut rigid = Vec::with_capacity(steps);
+    let mut residuals = Vec::with_capacity(steps);
     let result = (|| {
         for (step, &v) in values.iter().enumerate() {
             model.values_mut().set(&ir, &ir.params[k].name, v)?;
+            if let SweepPoint::Equilibrium(opts) = point {
+                let e = equilibrium(&mut *model, opts)
+                    .map_err(|e| format!("{e} (at {param} = {v})"))?;
+                model.values_mut().initial = e.state;
+            }
+            let x = model.values().initial.clone();
+            residuals.push(residual_at(&mut *model, t, &x, None)?);
             let lin = linearize(&*model, t)?;
             let shapes: Vec<ModeShape> = mode_shapes(&lin)?;
             rigid.push(shapes.iter().filter(|s| s.mode.rigid).count());
@@ -140,5 +162,6 @@ pub fn campbell(
         values,
         tracks,
         rigid,
+        residuals,
     })
 }

@@ -60,6 +60,8 @@ pub struct FloquetResult {
     pub multipliers: Vec<FloquetExponent>,
     /// True if no multiplier is unstable.
     pub stable: bool,
+    /// The state after one period, `x(T)` (equal to `x(0)` on a periodic orbit).
+    pub end_state: Vec<f64>,
 }
 
 /// The state and the variational equations as one ODE system.
@@ -164,6 +166,7 @@ pub fn floquet(model: &mut dyn Model, period: f64) -> Result<FloquetResult, Stri
         monodromy,
         multipliers,
         stable,
+        end_state: y[..m].to_vec(),
     })
 }
 

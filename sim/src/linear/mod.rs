@@ -1,10 +1,11 @@
 //! Linear models and what is done with them: the state-space matrices of a model about an
 //! operating point ([`linearize`], from the symbolic Jacobians of
 //! [`codegen::jacobian`] evaluated by tapes), its modes ([`modes`]), Campbell diagrams
-//! ([`campbell`]) and the Floquet stability of time-periodic models ([`floquet`]).
+//! ([`campbell`]), operating points ([`equilibrium`]) and the Floquet stability of time-periodic models ([`floquet`]).
 
 mod campbell;
 mod eigen;
+mod equilibrium;
 mod floquet;
 #[cfg(test)]
 mod floquet_tests;
@@ -21,8 +22,12 @@ use nalgebra::DMatrix;
 
 use crate::model::Model;
 
-pub use campbell::{CampbellPoint, CampbellResult, CampbellTrack, MAC_MIN, campbell};
+pub use campbell::{CampbellPoint, CampbellResult, CampbellTrack, MAC_MIN, SweepPoint, campbell};
 pub use eigen::{Eigen, eigen};
+pub use equilibrium::{
+    EQUILIBRIUM_TOL, Equilibrium, EquilibriumOptions, Residual, equilibrium, residual_at,
+    state_names,
+};
 pub use floquet::{FloquetExponent, FloquetResult, UNSTABLE_MARGIN, floquet, period_of};
 pub use modes::{DOMINANT_MIN, Mode, mac, modes};
 

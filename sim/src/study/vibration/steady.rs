@@ -82,34 +82,86 @@ pub fn steady_orbit(
     x0: &[f64],
     period: f64,
 ) -> Result<PeriodicOrbit, String> {
-    let n_states = 2 * model.n_speeds();
-    let (repeat, unknown): (Vec<usize>, Vec<usize>) = if supported(model) {
-        ((0..n_states).collect(), (0..n_states).collect())
-    } else {
-        let pos: Vec<usize> = names::FUSELAGE_POSITION
-            .iter()
-            .map(|c| state_index(model, c))
-            .collect::<Result<_, _>>()?;
-        let angles: Vec<usize> = names::ANGLES
-            .iter()
-            .map(|c| state_index(model, c))
-            .collect::<Result<_, _>>()?;
-        let repeat: Vec<usize> = (0..n_states).filter(|i| !pos.contains(i)).collect();
-        let unknown = repeat
-            .iter()
-            .copied()
-            .filter(|i| !angles.contains(i))
-            .collect();
-        (repeat, unknown)
-    };
+    let sets = orbit_sets(model)?;
     find_periodic(
         model,
         x0,
-        &repeat,
-        &unknown,
+        &sets.repeat,
+        &sets.unknown,
         period,
         &integrator(),
         1e-9,
         14,
     )
+}
+
+/// Which states of a periodic orbit repeat after a period, and which of them shooting
+/// solves for.
+#[derive(Clone, Debug, PartialEq)]
+pub struct OrbitSets {
+    /// State indices that return to their values.
+    pub repeat: Vec<usize>,
+    /// State indices changed by the shooting (a subset of `repeat`).
+    pub unknown: Vec<usize>,
+}
+
+/// The sets of [`steady_orbit`] for a model with the Calibre 3 fuselage.
+fn orbit_sets(model: &dyn Model) -> Result<OrbitSets, String> {
+    let n_states = 2 * model.n_speeds();
+    if supported(model) {
+        let all: Vec<usize> = (0..n_states).collect();
+        return Ok(OrbitSets {
+            repeat: all.clone(),
+            unknown: all,
+        });
+    }
+    let pos: Vec<usize> = names::FUSELAGE_POSITION
+        .iter()
+        .map(|c| state_index(model, c))
+        .collect::<Result<_, _>>()?;
+    let angles: Vec<usize> = names::ANGLES
+        .iter()
+        .map(|c| state_index(model, c))
+        .collect::<Result<_, _>>()?;
+    let repeat: Vec<usize> = (0..n_states).filter(|i| !pos.contains(i)).collect();
+    let unknown = repeat
+        .iter()
+        .copied()
+        .filter(|i| !angles.contains(i))
+        .collect();
+    Ok(OrbitSets { repeat, unknown })
+}
+
+/// The periodic orbit of any driven model near its initial state, by the study's
+/// shooting: a model with the Calibre 3's fuselage as [`steady_orbit`] does (its drift
+/// removed first when it is free); any other with its whole state repeating. Returns the
+/// orbit and its sets.
+pub fn shoot(model: &mut dyn Model, period: f64) -> Result<(PeriodicOrbit, OrbitSets), String> {
+    let mut x0 = model.values().initial.clone();
+    let has_fuselage = names::FUSELAGE_SPEEDS
+        .iter()
+        .chain(&names::FUSELAGE_POSITION)
+        .chain(&names::ANGLES)
+        .all(|c| state_index(model, c).is_ok());
+    let sets = if has_fuselage {
+        remove_drift_of(model, &mut x0, period)?;
+        orbit_sets(model)?
+    } else {
+        let all: Vec<usize> = (0..2 * model.n_speeds()).collect();
+        OrbitSets {
+            repeat: all.clone(),
+            unknown: all,
+        }
+    };
+    let orbit = find_periodic(
+        model,
+        &x0,
+        &sets.repeat,
+        &sets.unknown,
+        period,
+        &integrator(),
+        1e-9,
+        14,
+    )?;
+    Ok((orbit, sets))
 }
