@@ -41,9 +41,19 @@ impl std::error::Error for GenerateError {}
 /// diagnostics and in the generated code's header.
 pub fn generate(source: &str, file_name: &str) -> Result<Generated, GenerateError> {
     let model = modeldsl::compile(source, file_name).map_err(GenerateError::Model)?;
+    generate_model(&model, source_hash(source), file_name)
+}
+
+/// Derives and emits an already checked model (for instance one whose parameter values
+/// were changed from the file's); `hash` is the source hash recorded in the generated
+/// code's header, `file_name` the file it is said to come from.
+pub fn generate_model(
+    model: &modeldsl::Model,
+    hash: u64,
+    file_name: &str,
+) -> Result<Generated, GenerateError> {
     let equations =
-        derive(&model).map_err(|e| GenerateError::Derive(format!("{file_name}: {e}")))?;
-    let hash = source_hash(source);
+        derive(model).map_err(|e| GenerateError::Derive(format!("{file_name}: {e}")))?;
     let intermediates = Intermediates::of(&equations);
     let rust = emit_rust(
         &equations,

@@ -16,7 +16,7 @@ pub mod tape;
 
 mod generate;
 
-pub use generate::{GenerateError, Generated, generate};
+pub use generate::{GenerateError, Generated, generate, generate_model};
 pub use kane::{DeriveError, Equations, derive};
 pub use sym::{Id, Node, Pool, Sym};
 pub use tape::{Layout, Program, Workspace};

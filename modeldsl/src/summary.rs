@@ -120,8 +120,28 @@ fn axis_name(a: [f64; 3]) -> String {
     format!("({:.4}, {:.4}, {:.4})", a[0], a[1], a[2])
 }
 
+/// What a speed is: the rate of its coordinate, or (a free joint's rotation speeds) the
+/// component of the body's angular velocity about one of its own axes.
+fn speed_meaning(model: &Model, sp: &crate::ir::Speed) -> String {
+    let c = &model.coords[sp.coord];
+    let body = &model.bodies[c.body];
+    if let Joint::Free { coords } = &body.joint
+        && let Some(k) = coords.iter().position(|&i| i == sp.coord)
+        && k >= 3
+    {
+        return format!(
+            "angular velocity of {} relative to {} about the body's {} axis (not the rate of {})",
+            body.name,
+            model.frame_name(body.parent),
+            ["x", "y", "z"][k - 3],
+            c.name
+        );
+    }
+    format!("the rate of {}", c.name)
+}
+
 /// The text `kanesim check` prints: name and title, bodies with parent and joint,
-/// degrees of freedom, driven coordinates, constraints, inputs, signals (if any), forces,
+/// degrees of freedom, each speed's meaning, driven coordinates, constraints, inputs, signals (if any), forces,
 /// outputs, parameters.
 pub fn summary(model: &Model) -> String {
     let mut s = String::new();
@@ -173,11 +193,11 @@ pub fn summary(model: &Model) -> String {
     let _ = writeln!(s, "degrees of freedom ({}):", model.speeds.len());
     for sp in &model.speeds {
         let c = &model.coords[sp.coord];
-        let _ = writeln!(
-            s,
-            "  {:<14} speed {:<14} body {}",
-            c.name, sp.name, model.bodies[c.body].name
-        );
+        let _ = writeln!(s, "  {:<14} body {}", c.name, model.bodies[c.body].name);
+    }
+    let _ = writeln!(s, "speeds ({}):", model.speeds.len());
+    for sp in &model.speeds {
+        let _ = writeln!(s, "  {:<14} {}", sp.name, speed_meaning(model, sp));
     }
     let driven: Vec<_> = model
         .coords

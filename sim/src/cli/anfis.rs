@@ -287,7 +287,8 @@ fn progress_line(r: &EpochRecord, total: usize) -> String {
     s
 }
 
-/// Runs `kanesim anfis eval`: the input columns and the predicted output as CSV.
+/// Runs `kanesim anfis eval`: the input columns, the data's output column (if it has
+/// one) and the prediction `<output>_pred` as CSV.
 pub fn run_eval(args: &EvalArgs) -> Result<(), String> {
     let out = check_out(args.out.as_deref(), &[&args.fis, &args.data])?;
     let csv = eval_inner(args).map_err(super::user_error)?;
@@ -302,7 +303,8 @@ fn eval_inner(args: &EvalArgs) -> Result<String, AnfisError> {
     let pred = model
         .predict_rows(&x)
         .map_err(|e| AnfisError::Data(format!("{}: {}", args.data.display(), e.message())))?;
-    if let Ok(col) = table.column(&model.output) {
+    let truth = table.column(&model.output).ok();
+    if let Some(col) = truth {
         let sse: f64 = table
             .rows
             .iter()
@@ -315,13 +317,21 @@ fn eval_inner(args: &EvalArgs) -> Result<String, AnfisError> {
             (sse / pred.len().max(1) as f64).sqrt()
         );
     }
-    let mut csv = names.join(",");
-    csv.push(',');
-    csv.push_str(&model.output);
+    // The data's own output column (when it has one) keeps its name; the prediction is
+    // `<output>_pred`, so that the two cannot be taken for each other.
+    let mut header = names.clone();
+    if truth.is_some() {
+        header.push(model.output.clone());
+    }
+    header.push(format!("{}_pred", model.output));
+    let mut csv = header.join(",");
     csv.push('\n');
-    for (row, p) in x.chunks(names.len()).zip(&pred) {
+    for ((k, row), p) in x.chunks(names.len()).enumerate().zip(&pred) {
         for v in row {
             csv.push_str(&format!("{v},"));
+        }
+        if let Some(col) = truth {
+            csv.push_str(&format!("{},", table.rows[k][col]));
         }
         csv.push_str(&format!("{p}\n"));
     }

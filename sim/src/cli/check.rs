@@ -1,4 +1,4 @@
-//! `kanesim check MODEL.mdl [--json]`: parse, validate, summarise.
+//! `kanesim check MODEL.mdl [--set NAME=VALUE]… [--json]`: parse, validate, summarise.
 
 use std::path::PathBuf;
 
@@ -9,6 +9,10 @@ use clap::Args;
 pub struct CheckArgs {
     /// The model file (.mdl).
     pub model: PathBuf,
+    /// Override a parameter, input, or initial coordinate/speed: NAME=VALUE (SI units);
+    /// repeatable. The model is checked, and summarised, with these values.
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
     /// Print the checked model IR as JSON instead of the summary.
     #[arg(long)]
     pub json: bool,
@@ -16,7 +20,7 @@ pub struct CheckArgs {
 
 /// Runs `kanesim check`.
 pub fn run(args: &CheckArgs) -> Result<(), String> {
-    let model = modeldsl::load(&args.model).map_err(|d| d.render(false))?;
+    let (_, model) = super::common::model_with_sets(&args.model, &args.set)?;
     let text = if args.json {
         let mut s = serde_json::to_string_pretty(&model).map_err(super::user_error)?;
         s.push('\n');

@@ -146,3 +146,39 @@ pub fn user_error(e: impl std::fmt::Display) -> String {
         format!("error: {text}")
     }
 }
+
+/// The model file's text and its checked model with the `--set` overrides written into
+/// it (parameters, with the derived ones recomputed, inputs, and the initial values of
+/// free coordinates and speeds), for the commands that print a model rather than run it.
+/// A value the model cannot have is refused with the line it breaks.
+pub fn model_with_sets(path: &Path, sets: &[String]) -> Result<(String, modeldsl::Model), String> {
+    let mut ir = modeldsl::load(path).map_err(|d| d.render(false))?;
+    let source = std::fs::read_to_string(path)
+        .map_err(|e| format!("error: cannot read {}: {e}", path.display()))?;
+    if sets.is_empty() {
+        return Ok((source, ir));
+    }
+    let mut values = crate::model::Values::defaults(&ir);
+    for s in sets {
+        values.set_str(&ir, s).map_err(user_error)?;
+    }
+    let args = ModelArgs {
+        model: path.to_path_buf(),
+        set: sets.to_vec(),
+        engine: EngineChoice::Auto,
+    };
+    check_overrides(&args, &ir)?;
+    for (p, v) in ir.params.iter_mut().zip(&values.params) {
+        p.value = *v;
+    }
+    for (i, v) in ir.inputs.iter_mut().zip(&values.inputs) {
+        i.value = *v;
+    }
+    let n = ir.speeds.len();
+    for k in 0..n {
+        let c = ir.speeds[k].coord;
+        ir.coords[c].init = values.initial[k];
+        ir.speeds[k].init = values.initial[n + k];
+    }
+    Ok((source, ir))
+}

@@ -1,4 +1,4 @@
-//! `kanesim equations MODEL.mdl [--format markdown|rust]`: the derived equations.
+//! `kanesim equations MODEL.mdl [--set NAME=VALUE]… [--format markdown|rust]`: the derived equations.
 
 use std::path::PathBuf;
 
@@ -18,6 +18,10 @@ pub enum Format {
 pub struct EquationsArgs {
     /// The model file (.mdl).
     pub model: PathBuf,
+    /// Override a parameter, input, or initial coordinate/speed: NAME=VALUE (SI units);
+    /// repeatable. The equations are printed with these values.
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
     /// The output format.
     #[arg(long, value_enum, default_value_t = Format::Markdown)]
     pub format: Format,
@@ -29,10 +33,10 @@ pub struct EquationsArgs {
 /// Runs `kanesim equations`.
 pub fn run(args: &EquationsArgs) -> Result<(), String> {
     let out = super::check_out(args.out.as_deref(), &[&args.model])?;
-    let text = std::fs::read_to_string(&args.model)
-        .map_err(|e| format!("error: cannot read {}: {e}", args.model.display()))?;
+    let (text, model) = super::common::model_with_sets(&args.model, &args.set)?;
     let shown = args.model.display().to_string();
-    let g = codegen::generate(&text, &shown).map_err(|e| e.to_string())?;
+    let hash = codegen::emit::source_hash(&text);
+    let g = codegen::generate_model(&model, hash, &shown).map_err(|e| e.to_string())?;
     let body = match args.format {
         Format::Markdown => g.markdown,
         Format::Rust => g.rust,

@@ -125,7 +125,7 @@ fn sim_options(args: &SimulateArgs) -> Result<SimOptions, String> {
     }
     within_cap(
         "the number of samples (--t-end / --dt-out + 1)",
-        (t_end / dt_out).floor() + 1.0,
+        (t_end / dt_out - 1e-9).ceil() + 1.0,
         args.max_samples,
         "raise --max-samples, or a larger --dt-out",
     )?;
@@ -149,6 +149,7 @@ fn sim_options(args: &SimulateArgs) -> Result<SimOptions, String> {
             atol,
             dt,
             max_steps: args.max_steps,
+            end_sample: true,
             ..Options::default()
         },
         progress: true,

@@ -35,7 +35,8 @@ pub enum StudyCommand {
 /// Arguments of `kanesim study isolation`.
 #[derive(Debug, Parser)]
 pub struct IsolationArgs {
-    /// The helicopter model whose fuselage motion drives the scenarios.
+    /// The helicopter model whose fuselage motion drives the scenarios (default:
+    /// models/calibre3.mdl as compiled in, when there is no such file).
     #[arg(long, default_value = "models/calibre3.mdl")]
     pub helicopter: PathBuf,
     /// The platform model of the one-way scenarios and the table (default:
@@ -61,7 +62,8 @@ pub struct IsolationArgs {
 /// Arguments of `kanesim study stability`.
 #[derive(Debug, Parser)]
 pub struct StabilityArgs {
-    /// The helicopter model.
+    /// The helicopter model (default: models/calibre3.mdl as compiled in, when there is no
+    /// such file).
     #[arg(long, default_value = "models/calibre3.mdl")]
     pub model: PathBuf,
     /// Output folder.
@@ -89,9 +91,14 @@ pub struct AllArgs {
 /// Arguments of `kanesim study vibration`.
 #[derive(Debug, Parser)]
 pub struct VibrationArgs {
-    /// The helicopter model.
+    /// The helicopter model (default: models/calibre3.mdl as compiled in, when there is no
+    /// such file).
     #[arg(long, default_value = "models/calibre3.mdl")]
     pub model: PathBuf,
+    /// Override a parameter of the model for the whole study: NAME=VALUE (SI units);
+    /// repeatable. A case or sweep that sets the parameter itself has the last word.
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
     /// Output folder.
     #[arg(long, default_value = "results/vibration")]
     pub out: PathBuf,
@@ -186,6 +193,7 @@ fn vibration(a: &VibrationArgs) -> Result<(), String> {
         ));
     }
     let mut config = VibrationConfig::new(&a.model);
+    config.sets = study_sets(&a.model, &a.set)?;
     config.t_end = a.t_end;
     config.sweep_t_end = a.sweep_t_end;
     config.dt_out = a.dt_out;
@@ -210,6 +218,24 @@ fn vibration(a: &VibrationArgs) -> Result<(), String> {
         started.elapsed().as_secs_f64()
     );
     super::common::print_stdout(&format!("{checks}\nreport: {}\n", report.display()))
+}
+
+/// The `--set NAME=VALUE` overrides of a study, each checked against the model: a name
+/// it does not have or a value that is not a number is refused by name.
+fn study_sets(model: &std::path::Path, sets: &[String]) -> Result<Vec<(String, f64)>, String> {
+    if sets.is_empty() {
+        return Ok(Vec::new());
+    }
+    let mut m = crate::study::builtin::open_model(model).map_err(super::user_error)?;
+    let ir = m.ir().clone();
+    let mut out = Vec::new();
+    for s in sets {
+        m.values_mut().set_str(&ir, s).map_err(super::user_error)?;
+        let (name, value) = s.split_once('=').unwrap_or((s, ""));
+        let value: f64 = value.trim().parse().map_err(super::user_error)?;
+        out.push((name.trim().to_string(), value));
+    }
+    Ok(out)
 }
 
 /// The worker threads of `--threads` (default: the available cores).

@@ -80,32 +80,70 @@ pub(crate) fn validate(dim: usize, span: &Span<'_>, opts: &Options) -> Result<()
     Ok(())
 }
 
-/// The even output grid `t0 + k dt_out`, `k = 0..=last`.
+/// The even output grid `t0 + k dt_out`, `k = 0..=last`, each point the double nearest
+/// the decimal product of `k` and `dt_out`'s shortest decimal form (the grid of 0.1 has
+/// 0.3, not 0.30000000000000004), and optionally `t_end` after it when the grid does not
+/// reach it.
 pub(crate) struct SampleGrid {
     t0: f64,
     t_end: f64,
     dt_out: f64,
+    /// `dt_out` as `digits × 10^exponent` (its shortest round-trip decimal form).
+    decimal: Option<(u128, i32)>,
     next: u64,
     last: u64,
+    /// One more sample at `t_end` after `last`.
+    end: bool,
 }
 
 impl SampleGrid {
-    pub fn new(t0: f64, t_end: f64, dt_out: f64) -> Self {
+    pub fn new(t0: f64, t_end: f64, dt_out: f64, end_sample: bool) -> Self {
         // `as` saturates; the span was validated as finite and non-negative.
         let last = ((t_end - t0) / dt_out + 1e-9).floor() as u64;
-        Self {
+        let mut grid = Self {
             t0,
             t_end,
             dt_out,
+            decimal: decimal_form(dt_out),
             next: 0,
             last,
-        }
+            end: false,
+        };
+        grid.end = end_sample && grid.at(last) < t_end;
+        grid
+    }
+
+    /// Grid point `k` (not beyond `t_end`).
+    fn at(&self, k: u64) -> f64 {
+        let offset = self
+            .decimal
+            .and_then(|(digits, exp)| {
+                let product = digits.checked_mul(u128::from(k))?;
+                format!("{product}e{exp}").parse::<f64>().ok()
+            })
+            .unwrap_or(k as f64 * self.dt_out);
+        (self.t0 + offset).min(self.t_end)
     }
 
     /// The next sample time not yet delivered, if any.
     fn peek(&self) -> Option<f64> {
-        (self.next <= self.last).then(|| (self.t0 + self.next as f64 * self.dt_out).min(self.t_end))
+        if self.next <= self.last {
+            Some(self.at(self.next))
+        } else {
+            (self.end && self.next == self.last + 1).then_some(self.t_end)
+        }
     }
+}
+
+/// A positive finite number as `digits × 10^exponent`, from its shortest round-trip
+/// decimal form (`0.1` is `1 × 10^-1`).
+fn decimal_form(v: f64) -> Option<(u128, i32)> {
+    let text = format!("{v:e}");
+    let (mantissa, exp) = text.split_once('e')?;
+    let (int, frac) = mantissa.split_once('.').unwrap_or((mantissa, ""));
+    let digits: u128 = format!("{int}{frac}").parse().ok()?;
+    let exp: i32 = exp.parse().ok()?;
+    Some((digits, exp - i32::try_from(frac.len()).ok()?))
 }
 
 /// Where a run is: the current time, the size of the next step, and the step-size
@@ -134,11 +172,11 @@ pub(crate) struct Run {
 
 impl Run {
     /// A run at the start of `span`, before any evaluation.
-    pub fn new(span: &Span<'_>) -> Self {
+    pub fn new(span: &Span<'_>, end_sample: bool) -> Self {
         let n = span.x0.len();
         Self {
             stats: Stats::default(),
-            grid: SampleGrid::new(span.t0, span.t_end, span.dt_out),
+            grid: SampleGrid::new(span.t0, span.t_end, span.dt_out, end_sample),
             x: span.x0.to_vec(),
             f: vec![0.0; n],
             y: vec![0.0; n],

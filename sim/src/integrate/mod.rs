@@ -149,6 +149,8 @@ pub struct Options {
     pub h_max: f64,
     /// Largest number of step attempts (accepted plus rejected) over the whole run.
     pub max_steps: u64,
+    /// Also sample at `t_end` when the grid `t0 + k dt_out` does not reach it.
+    pub end_sample: bool,
 }
 
 impl Default for Options {
@@ -160,6 +162,7 @@ impl Default for Options {
             dt: None,
             h_max: f64::INFINITY,
             max_steps: 1_000_000,
+            end_sample: false,
         }
     }
 }
@@ -215,7 +218,9 @@ impl std::error::Error for IntegrationError {}
 
 /// Integrates `sys` from `(t0, x0)` to `t_end`, calling `on_sample(t, x)` at
 /// `t0, t0 + dt_out, t0 + 2 dt_out, …` up to `t_end` (the last grid point not after
-/// `t_end`; a point within 1e-9 `dt_out` of `t_end` counts as `t_end`). The samples come
+/// `t_end`; a point within 1e-9 `dt_out` of `t_end` counts as `t_end`; with
+/// [`Options::end_sample`], `t_end` itself after it). `k dt_out` is the decimal product of
+/// `k` and `dt_out`'s shortest decimal form (0.3 on the grid of 0.1). The samples come
 /// from the method's dense output. Returns the work counters, or the failure (after the
 /// samples computed before it were delivered).
 pub fn integrate<S: OdeSystem>(
@@ -304,7 +309,7 @@ pub fn integrate_observed<S: OdeSystem>(
     };
     validate(sys.dim(), &span, opts).map_err(fail)?;
     let (n, tol) = (x0.len(), Tolerances::of(opts));
-    let mut run = Run::new(&span);
+    let mut run = Run::new(&span, opts.end_sample);
     let mut rhs = Rhs { sys, evals: 0 };
     // The three methods share one driver; only the stepper differs.
     macro_rules! drive_with {

@@ -1,6 +1,7 @@
 //! Studies: complete analyses that simulate a model, analyse the results and write a
 //! report with its tables, data and pictures.
 
+pub mod builtin;
 pub mod isolation;
 pub mod stability;
 pub mod vibration;

@@ -295,8 +295,7 @@ fn mount_of(runs: &[StrategyRun], strategy: Strategy) -> Result<MountRecord, Str
 /// The scenarios' mount motions (the helicopter runs in parallel).
 fn build_scenarios(config: &IsolationConfig) -> Result<Vec<Scenario>, String> {
     let dt = 1e-3;
-    let heli = crate::model::load(&config.helicopter, crate::model::EngineChoice::Auto)
-        .map_err(|e| e.to_string())?;
+    let heli = crate::study::builtin::open_model(&config.helicopter)?;
     let mb = crate::study::vibration::cases::param(heli.as_ref(), "Mb")?;
     let mb2 = crate::study::vibration::PAPER_MB2;
     let realistic = mb + config.realistic_imbalance_kg;

@@ -213,8 +213,7 @@ pub fn compute(
     threads: usize,
     progress: bool,
 ) -> Result<StabilityMap, String> {
-    let text = std::fs::read_to_string(model_path)
-        .map_err(|e| format!("cannot read {}: {e}", model_path.display()))?;
+    let text = crate::study::builtin::model_text(model_path)?;
     let range = shard.map_or(0..spec.len(), |s| s.cells(spec.len()));
     let bar = progress.then(|| {
         let bar = indicatif::ProgressBar::new(range.len() as u64);

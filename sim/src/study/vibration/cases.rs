@@ -5,7 +5,7 @@
 use std::path::Path;
 
 use crate::integrate::{Options, Stats};
-use crate::model::{EngineChoice, Model, load};
+use crate::model::Model;
 use crate::simulate::{SimOptions, simulate};
 
 use super::names;
@@ -302,7 +302,7 @@ pub fn integrator() -> Options {
 
 /// Loads the model and applies the run's overrides.
 pub fn open(model_path: &Path, overrides: &[(String, f64)]) -> Result<Box<dyn Model>, String> {
-    let mut model = load(model_path, EngineChoice::Auto).map_err(|e| e.to_string())?;
+    let mut model = crate::study::builtin::open_model(model_path)?;
     let ir = model.ir().clone();
     for (name, value) in overrides {
         model.values_mut().set(&ir, name, *value)?;

@@ -61,6 +61,8 @@ pub struct VibrationConfig {
     pub threads: usize,
     /// Show a progress bar on stderr.
     pub progress: bool,
+    /// Parameter values set for the whole study (`--set`), before each run's own.
+    pub sets: Vec<(String, f64)>,
 }
 
 impl VibrationConfig {
@@ -86,6 +88,7 @@ impl VibrationConfig {
                 .map(|n| n.get())
                 .unwrap_or(1),
             progress: true,
+            sets: Vec::new(),
         }
     }
 }
@@ -197,7 +200,7 @@ fn parallel<T: Sync, R: Send>(
 
 /// Runs the whole study.
 pub fn run_study(config: &VibrationConfig) -> Result<VibrationStudy, String> {
-    let model = cases::open(&config.model, &[])?;
+    let model = cases::open(&config.model, &config.sets)?;
     let defaults = Defaults {
         mb: cases::param(model.as_ref(), names::MB)?,
         mb2: cases::param(model.as_ref(), names::MB2)?,
@@ -217,7 +220,9 @@ pub fn run_study(config: &VibrationConfig) -> Result<VibrationStudy, String> {
             unit: p.unit.clone().unwrap_or_default(),
         })
         .collect();
-    let mut main = cases::open(&config.model, &[(names::OMEGA_T.into(), 0.0)])?;
+    let mut no_tail = config.sets.clone();
+    no_tail.push((names::OMEGA_T.into(), 0.0));
+    let mut main = cases::open(&config.model, &no_tail)?;
     let rotor = rotor::frequencies(main.as_mut())?;
     let specs = case_specs(config, &defaults);
     let mut perturbed = Vec::new();

@@ -61,7 +61,7 @@ pub(super) fn case_specs(config: &VibrationConfig, d: &Defaults) -> Vec<CaseSpec
         title,
         run: RunSpec {
             name: name.to_string(),
-            overrides,
+            overrides: config.sets.iter().cloned().chain(overrides).collect(),
             start,
             t_end: config.t_end,
             dt_out: config.dt_out,

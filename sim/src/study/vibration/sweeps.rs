@@ -99,7 +99,8 @@ pub fn linspace(a: f64, b: f64, n: usize) -> Vec<f64> {
 /// The runs of every sweep: (kind, [(value, run)]).
 pub fn plan(config: &VibrationConfig, _omega: f64) -> Vec<(SweepKind, Vec<(f64, RunSpec)>)> {
     let run = |kind: SweepKind, value: f64, start: Start| {
-        let mut overrides = vec![(names::OMEGA_T.to_string(), 0.0)];
+        let mut overrides = config.sets.clone();
+        overrides.push((names::OMEGA_T.to_string(), 0.0));
         overrides.push((kind.parameter().to_string(), value));
         (
             value,
@@ -182,7 +183,7 @@ pub fn evaluate(
         });
     }
     let fit = if kind == SweepKind::Imbalance {
-        let model = super::cases::open(&config.model, &[])?;
+        let model = super::cases::open(&config.model, &config.sets)?;
         let mb = super::cases::param(model.as_ref(), names::MB)?;
         let ok: Vec<&SweepPoint> = points.iter().filter(|p| p.failure.is_none()).collect();
         let dm: Vec<f64> = ok.iter().map(|p| p.value - mb).collect();
