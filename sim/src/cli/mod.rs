@@ -87,7 +87,7 @@ pub enum Command {
     },
 }
 
-/// Parses the command line. Every option that takes a value accepts one that starts with
+/// Parses the command line. Every option that takes one value accepts one that starts with
 /// `-` (`--t-end -1e-3` is the value -0.001, refused by name later, not an unknown option).
 pub fn parse_args<I, T>(args: I) -> Result<Cli, clap::Error>
 where
@@ -103,7 +103,10 @@ where
 fn negative_values(command: clap::Command) -> clap::Command {
     command
         .mut_args(|a| {
-            if a.get_action().takes_values() && !a.is_positional() {
+            // A list option (`--free a b`) ends at the next option, so it keeps clap's
+            // rule; a coordinate name cannot start with `-` anyway.
+            let list = a.get_num_args().is_some_and(|n| n.max_values() > 1);
+            if a.get_action().takes_values() && !a.is_positional() && !list {
                 a.allow_hyphen_values(true)
             } else {
                 a
