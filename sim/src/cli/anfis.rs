@@ -401,10 +401,10 @@ mod tests {
         .unwrap();
         run_eval(&e.args).unwrap();
         let out = Table::read_csv(&pred).unwrap();
-        assert_eq!(out.columns, vec!["fy", "fz", "C"]);
+        assert_eq!(out.columns, vec!["fy", "fz", "C", "C_pred"]);
         assert_eq!(out.rows.len(), 120);
         let row = &out.rows[17];
-        assert_eq!(model.predict(&row[..2]), Some(row[2]));
+        assert_eq!(model.predict(&row[..2]), Some(row[3]));
         // user errors come back as messages, not panics
         let mut bad = t.args.clone();
         bad.output = "nope".into();

@@ -75,7 +75,7 @@ fn restart_at_a_breakpoint_matches_the_piecewise_solution() {
     assert_eq!(breaks, vec![0.5]);
     assert_eq!(times.len(), 201);
     for (k, t) in times.iter().enumerate() {
-        assert_eq!(*t, (k as f64 * 0.01).min(2.0));
+        assert_eq!(*t, format!("{k}e-2").parse::<f64>().unwrap().min(2.0));
     }
     let (without, _, _) = step_error(false, &o);
     assert!(

@@ -113,7 +113,8 @@ fn samples_lie_on_the_even_grid() {
         times.push(t)
     })
     .unwrap();
-    assert_eq!(times, vec![0.0, 0.3, 0.6, 0.8999999999999999]);
+    // The grid is decimal: 3 x 0.3 is 0.9, not 0.8999999999999999.
+    assert_eq!(times, vec![0.0, 0.3, 0.6, 0.9]);
     times.clear();
     integrate(&mut Harmonic, 2.0, &[1.0, 0.0], 2.0, 0.1, &o, |t, _| {
         times.push(t)
@@ -127,6 +128,29 @@ fn samples_lie_on_the_even_grid() {
     .unwrap();
     assert_eq!(times.len(), 11);
     assert_eq!(*times.last().unwrap(), 1.0);
+    assert_eq!(times[3], 0.3);
+    assert_eq!(times[7], 0.7);
+}
+
+#[test]
+fn an_end_sample_closes_a_grid_that_does_not_reach_t_end() {
+    let mut times = Vec::new();
+    let o = Options {
+        end_sample: true,
+        ..Options::default()
+    };
+    integrate(&mut Harmonic, 0.0, &[1.0, 0.0], 1.0, 0.3, &o, |t, _| {
+        times.push(t)
+    })
+    .unwrap();
+    assert_eq!(times, vec![0.0, 0.3, 0.6, 0.9, 1.0]);
+    // A dividing interval gets no second sample at t_end.
+    times.clear();
+    integrate(&mut Harmonic, 0.0, &[1.0, 0.0], 1.2, 0.3, &o, |t, _| {
+        times.push(t)
+    })
+    .unwrap();
+    assert_eq!(times, vec![0.0, 0.3, 0.6, 0.9, 1.2]);
 }
 
 #[test]

@@ -296,7 +296,8 @@ mod tests {
     #[test]
     fn the_pendulum_released_at_ten_degrees_comes_to_rest_hanging() {
         let mut m = model("pendulum");
-        let before = residual_at(&mut *m, 0.0, &m.values().initial.clone(), None).unwrap();
+        let x0 = m.values().initial.clone();
+        let before = residual_at(&mut *m, 0.0, &x0, None).unwrap();
         assert!(before.value > 1.0 && before.state == "omega", "{before:?}");
         let e = equilibrium(&mut *m, &EquilibriumOptions::default()).unwrap();
         assert!(

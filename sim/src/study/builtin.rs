@@ -62,7 +62,8 @@ mod tests {
     fn a_default_name_without_the_file_is_the_compiled_in_model() {
         let dir = tempfile::tempdir().unwrap();
         let missing = dir.path().join("nowhere/calibre3.mdl");
-        assert!(open_model(&missing).unwrap_err().contains("cannot read"));
+        let e = open_model(&missing).err().expect("no such file");
+        assert!(e.contains("cannot read"), "{e}");
         // Relative to the test's working directory (sim/), models/ does not exist.
         let m = open_model(Path::new(CALIBRE3_FILE)).unwrap();
         assert_eq!(m.ir().name, "calibre3");
