@@ -109,6 +109,11 @@ pub fn equilibrium(
     let values = model.values().clone();
     let n = model.n_speeds();
     let moving: Vec<usize> = opts.moving.clone().unwrap_or_else(|| (0..n).collect());
+    if let Some(&bad) = moving.iter().find(|&&i| i >= n) {
+        return Err(format!(
+            "error: coordinate index {bad} is out of range: the model has {n} free coordinates"
+        ));
+    }
     // Unknowns: the moving coordinates and every speed; equations: every q' and the u' of
     // the moving coordinates' speeds.
     let unknowns: Vec<usize> = moving.iter().copied().chain(n..2 * n).collect();
