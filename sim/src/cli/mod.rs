@@ -6,11 +6,13 @@ mod campbell;
 mod check;
 mod common;
 mod equations;
+mod equilibrium;
 mod eval;
 mod floquet;
 mod isolation;
 mod linearize;
 mod modes;
+mod operating;
 mod simulate;
 mod stability;
 mod study;
@@ -49,6 +51,8 @@ pub enum Command {
     Eval(eval::EvalArgs),
     /// Integrate from the initial state; CSV of coordinates, speeds and outputs.
     Simulate(simulate::SimulateArgs),
+    /// An operating point: a state where x' = 0 (Newton's method, symbolic Jacobian).
+    Equilibrium(equilibrium::EquilibriumArgs),
     /// Linear state-space model A, B, C, D about an operating point.
     Linearize(linearize::LinearizeArgs),
     /// Eigen-analysis of A: frequencies, damping ratios, dominant states.
@@ -83,7 +87,7 @@ pub enum Command {
     },
 }
 
-/// Parses the command line. Every option that takes a value accepts one that starts with
+/// Parses the command line. Every option that takes one value accepts one that starts with
 /// `-` (`--t-end -1e-3` is the value -0.001, refused by name later, not an unknown option).
 pub fn parse_args<I, T>(args: I) -> Result<Cli, clap::Error>
 where
@@ -99,7 +103,10 @@ where
 fn negative_values(command: clap::Command) -> clap::Command {
     command
         .mut_args(|a| {
-            if a.get_action().takes_values() && !a.is_positional() {
+            // A list option (`--free a b`) ends at the next option, so it keeps clap's
+            // rule; a coordinate name cannot start with `-` anyway.
+            let list = a.get_num_args().is_some_and(|n| n.max_values() > 1);
+            if a.get_action().takes_values() && !a.is_positional() && !list {
                 a.allow_hyphen_values(true)
             } else {
                 a
@@ -125,6 +132,7 @@ pub fn main(compiled: &'static [model_registry::CompiledModel]) -> ExitCode {
         Command::Equations(a) => equations::run(a),
         Command::Eval(a) => eval::run(a),
         Command::Simulate(a) => simulate::run(a),
+        Command::Equilibrium(a) => equilibrium::run(a),
         Command::Linearize(a) => linearize::run(a),
         Command::Modes(a) => modes::run(a),
         Command::Campbell(a) => campbell::run(a),
