@@ -48,14 +48,17 @@ fn run(models_dir: &Path, out_dir: &Path) -> Result<(), String> {
             Ok(g) => {
                 let rust_file = format!("{stem}.rs");
                 let markdown_file = format!("{stem}.md");
+                let source_file = format!("{stem}.mdl");
                 write_if_changed(&out_dir.join(&rust_file), &g.rust)?;
                 write_if_changed(&out_dir.join(&markdown_file), &g.markdown)?;
+                write_if_changed(&out_dir.join(&source_file), &text)?;
                 entries.push(codegen::emit::RegistryEntry {
                     stem,
                     model_name: g.equations.model.name.clone(),
                     file: shown,
                     rust_file,
                     markdown_file,
+                    source_file,
                     hash: g.source_hash,
                 });
             }

@@ -18,6 +18,8 @@ pub struct RegistryEntry {
     pub rust_file: String,
     /// The Markdown document's file name inside `OUT_DIR`.
     pub markdown_file: String,
+    /// The copy of the model file's text inside `OUT_DIR`.
+    pub source_file: String,
     /// FNV-1a 64 hash of the model text.
     pub hash: u64,
 }
@@ -30,6 +32,7 @@ pub fn emit_registry(entries: &[RegistryEntry]) -> Result<String, String> {
     let mut rows = Vec::new();
     for e in entries {
         let m = names.ident(&e.stem)?;
+        let src = &e.source_file;
         let (rs, md, file, name, hash) = (
             &e.rust_file,
             &e.markdown_file,
@@ -66,6 +69,7 @@ pub fn emit_registry(entries: &[RegistryEntry]) -> Result<String, String> {
                 terms: #m::terms_dyn,
                 outputs_fn: #m::outputs_dyn,
                 markdown: include_str!(concat!(env!("OUT_DIR"), "/", #md)),
+                source: include_str!(concat!(env!("OUT_DIR"), "/", #src)),
             }
         });
     }

@@ -59,4 +59,7 @@ pub struct CompiledModel {
     pub outputs_fn: OutputsFn,
     /// The Markdown equations document.
     pub markdown: &'static str,
+    /// The model file's text as compiled (its FNV-1a hash is `source_hash`): what a study
+    /// runs when its default model file is not where it is looked for.
+    pub source: &'static str,
 }

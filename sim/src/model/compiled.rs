@@ -23,6 +23,15 @@ pub fn compiled_models() -> &'static [CompiledModel] {
     COMPILED.get().copied().unwrap_or(&[])
 }
 
+/// The text of the installed compiled model made from `file` (as the registry names it,
+/// e.g. `models/calibre3.mdl`), if any.
+pub fn compiled_source(file: &str) -> Option<&'static str> {
+    compiled_models()
+        .iter()
+        .find(|m| m.file == file)
+        .map(|m| m.source)
+}
+
 /// The installed compiled model whose source hash is `hash`, if any.
 pub fn find_compiled(hash: u64) -> Option<&'static CompiledModel> {
     compiled_models().iter().find(|m| m.source_hash == hash)

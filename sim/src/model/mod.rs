@@ -12,7 +12,7 @@ mod load;
 mod values;
 
 pub use codegen::tape::{solve_planned, solve_spd};
-pub use compiled::{compiled_models, find_compiled, install_compiled};
+pub use compiled::{compiled_models, compiled_source, find_compiled, install_compiled};
 pub use generated::GeneratedModel;
 pub use interpreted::InterpretedModel;
 pub use load::{EngineChoice, LoadError, load, load_source};

@@ -4,41 +4,37 @@
 
 use std::path::Path;
 
-use crate::model::{EngineChoice, Model, load, load_source};
+use crate::model::{EngineChoice, Model, compiled_source, load, load_source};
 
 /// The default helicopter model's name, as the studies' `--model` shows it.
 pub const CALIBRE3_FILE: &str = "models/calibre3.mdl";
 
-/// The text of `models/calibre3.mdl` as compiled in.
-pub const CALIBRE3_TEXT: &str = include_str!("../../../models/calibre3.mdl");
+/// The text of a model the program was built with, by its default name (`models/NAME.mdl`):
+/// the compiled model's text when the registry is installed (the `kanesim` binary), else
+/// the file of that name in the source tree this library was built from (the simulator's
+/// own tests). Read at run time, so editing a model never rebuilds the simulator.
+pub fn default_text(name: &str) -> Result<String, String> {
+    if let Some(text) = compiled_source(name) {
+        return Ok(text.to_string());
+    }
+    let in_tree = Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join(name);
+    std::fs::read_to_string(&in_tree)
+        .map_err(|e| format!("{name} is not compiled into this program and cannot be read ({e})"))
+}
 
-/// The compiled-in models by their default names.
-fn builtin(path: &Path) -> Option<&'static str> {
-    let table: [(&str, &str); 3] = [
-        (CALIBRE3_FILE, CALIBRE3_TEXT),
-        (
-            super::isolation::platform::MODEL_FILE,
-            super::isolation::platform::MODEL_TEXT,
-        ),
-        (
-            "models/calibre3_camera.mdl",
-            super::isolation::plants::COUPLED_TEXT,
-        ),
-    ];
+/// The compiled-in text for `path` when `path` is a default name with no such file.
+fn builtin(path: &Path) -> Option<String> {
     if path.exists() {
         return None;
     }
-    table
-        .iter()
-        .find(|(name, _)| Path::new(name) == path)
-        .map(|(_, text)| *text)
+    default_text(path.to_str()?).ok()
 }
 
 /// The text of the model at `path`: the file, or the compiled-in model of that default
 /// name when there is no such file.
 pub fn model_text(path: &Path) -> Result<String, String> {
     match builtin(path) {
-        Some(text) => Ok(text.to_string()),
+        Some(text) => Ok(text),
         None => std::fs::read_to_string(path)
             .map_err(|e| format!("cannot read {}: {e}", path.display())),
     }
@@ -48,7 +44,7 @@ pub fn model_text(path: &Path) -> Result<String, String> {
 /// text was compiled in.
 pub fn open_model(path: &Path) -> Result<Box<dyn Model>, String> {
     match builtin(path) {
-        Some(text) => load_source(text, &path.display().to_string(), EngineChoice::Auto),
+        Some(text) => load_source(&text, &path.display().to_string(), EngineChoice::Auto),
         None => load(path, EngineChoice::Auto),
     }
     .map_err(|e| e.to_string())
@@ -64,10 +60,16 @@ mod tests {
         let missing = dir.path().join("nowhere/calibre3.mdl");
         let e = open_model(&missing).err().expect("no such file");
         assert!(e.contains("cannot read"), "{e}");
-        // Relative to the test's working directory (sim/), models/ does not exist.
+        // Relative to the test's working directory (sim/), models/ does not exist; no
+        // registry is installed here, so the text is the source tree's file.
         let m = open_model(Path::new(CALIBRE3_FILE)).unwrap();
         assert_eq!(m.ir().name, "calibre3");
-        assert_eq!(m.engine(), crate::model::EngineKind::Generated);
-        assert_eq!(model_text(Path::new(CALIBRE3_FILE)).unwrap(), CALIBRE3_TEXT);
+        let on_disk = std::fs::read_to_string(
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/calibre3.mdl"),
+        )
+        .unwrap();
+        assert_eq!(model_text(Path::new(CALIBRE3_FILE)).unwrap(), on_disk);
+        let e = default_text("models/nothing.mdl").unwrap_err();
+        assert!(e.contains("not compiled into this program"), "{e}");
     }
 }

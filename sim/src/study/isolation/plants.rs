@@ -43,8 +43,10 @@ impl Plant for SinePlant {
 /// The coupled model's file, as compiled into the binary.
 pub const COUPLED_FILE: &str = "models/calibre3_camera.mdl";
 
-/// The coupled model's text (the platform riding on the Calibre 3), compiled in.
-pub const COUPLED_TEXT: &str = include_str!("../../../../models/calibre3_camera.mdl");
+/// The coupled model's text (the platform riding on the Calibre 3), as compiled in.
+pub fn coupled_text() -> Result<String, String> {
+    crate::study::builtin::default_text(COUPLED_FILE)
+}
 
 /// The platform riding on the free helicopter (`models/calibre3_camera.mdl`, always the
 /// compiled-in text), started from rest with the rotor at speed, the vehicle's drift
@@ -99,7 +101,7 @@ impl CoupledPlant {
     }
 
     fn configured(&self) -> Result<Box<dyn Model>, String> {
-        let mut model = load_source(COUPLED_TEXT, COUPLED_FILE, EngineChoice::Auto)
+        let mut model = load_source(&coupled_text()?, COUPLED_FILE, EngineChoice::Auto)
             .map_err(|e| e.to_string())?;
         for (name, value) in &self.overrides {
             platform::set(model.as_mut(), name, *value)?;

@@ -9,9 +9,11 @@ use crate::simulate::{SimOptions, Trajectory, simulate_with};
 /// The platform model's file, as compiled into the binary.
 pub const MODEL_FILE: &str = "models/vision_platform.mdl";
 
-/// The platform model's text, compiled in so that the study runs from any directory (and
-/// through the generated code: the text hashes to its registry entry).
-pub const MODEL_TEXT: &str = include_str!("../../../../models/vision_platform.mdl");
+/// The platform model's text as compiled in, so that the study runs from any directory
+/// (and through the generated code: the text hashes to its registry entry).
+pub fn model_text() -> Result<String, String> {
+    crate::study::builtin::default_text(MODEL_FILE)
+}
 
 /// The names the study reads from and writes to the platform model.
 pub mod names {
@@ -48,7 +50,7 @@ pub mod names {
 /// Where the platform model comes from.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum PlatformSource {
-    /// The model compiled into the binary ([`MODEL_TEXT`]).
+    /// The model compiled into the binary ([`model_text`]).
     Builtin,
     /// A model file given by the user.
     File(std::path::PathBuf),
@@ -58,7 +60,7 @@ impl PlatformSource {
     /// Loads the model (generated engine when the text was compiled in).
     pub fn open(&self) -> Result<Box<dyn Model>, String> {
         match self {
-            PlatformSource::Builtin => load_source(MODEL_TEXT, MODEL_FILE, EngineChoice::Auto),
+            PlatformSource::Builtin => load_source(&model_text()?, MODEL_FILE, EngineChoice::Auto),
             PlatformSource::File(p) => load(p, EngineChoice::Auto),
         }
         .map_err(|e| e.to_string())
@@ -67,7 +69,7 @@ impl PlatformSource {
     /// The text of the model, for hashing into the table's provenance.
     pub fn text(&self) -> Result<String, String> {
         match self {
-            PlatformSource::Builtin => Ok(MODEL_TEXT.to_string()),
+            PlatformSource::Builtin => model_text(),
             PlatformSource::File(p) => {
                 std::fs::read_to_string(p).map_err(|e| format!("cannot read {}: {e}", p.display()))
             }

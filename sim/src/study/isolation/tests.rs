@@ -517,13 +517,19 @@ fn the_coupled_model_keeps_the_values_of_the_two_it_joins() {
     // and input they share must have the same value (gravity is off in the coupled model,
     // so `g` is the one the platform alone has and the coupled one does not).
     let model = |text: &str, name: &str| modeldsl::compile(text, name).unwrap();
-    let coupled = model(super::plants::COUPLED_TEXT, "calibre3_camera.mdl");
+    let coupled = model(
+        &super::plants::coupled_text().unwrap(),
+        "calibre3_camera.mdl",
+    );
     let heli_text = std::fs::read_to_string(
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/calibre3.mdl"),
     )
     .unwrap();
     let heli = model(&heli_text, "calibre3.mdl");
-    let platform = model(super::platform::MODEL_TEXT, "vision_platform.mdl");
+    let platform = model(
+        &super::platform::model_text().unwrap(),
+        "vision_platform.mdl",
+    );
     let mut shared = 0;
     for part in [&heli, &platform] {
         for p in &part.params {
