@@ -4,7 +4,9 @@
 
 pub mod anfis;
 pub mod cli;
-pub mod integrate;
+/// Time integration (DOPRI5, DOP853, RK4): the `kanesim-integrate` crate, kept apart so
+/// that the FMUs `kanesim fmu` builds step with the same integrator.
+pub use kanesim_integrate as integrate;
 pub mod io;
 pub mod linear;
 pub mod model;
