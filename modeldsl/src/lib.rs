@@ -19,7 +19,7 @@ mod resolve;
 mod signals;
 mod summary;
 mod tree;
-mod units;
+pub mod units;
 
 pub use diag::{Diagnostic, Diagnostics, Span};
 pub use eval::eval as eval_expr;

@@ -5,9 +5,11 @@
 //! - [`expr`]: expression printers (text, LaTeX, Rust tokens) over one printing engine;
 //! - [`names`]: the one naming module — every model symbol's Rust, LaTeX and MATLAB name;
 //! - [`rust`], [`markdown`], [`registry`]: the documents of a model;
+//! - [`fmu`]: the FMU back end (`modelDescription.xml` and the FMU's cargo project);
 //! - [`linear_model`]: the documents of its linear model.
 
 pub mod expr;
+pub mod fmu;
 pub mod intermediates;
 pub mod linear_model;
 pub mod markdown;
@@ -16,6 +18,7 @@ pub mod registry;
 pub mod rust;
 
 pub use expr::{latex, rust_tokens, text};
+pub use fmu::{FmuFiles, FmuStarts, emit_fmu};
 pub use intermediates::Intermediates;
 pub use linear_model::{Defaults, emit_linear_markdown, emit_matlab};
 pub use markdown::emit_markdown;

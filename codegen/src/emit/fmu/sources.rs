@@ -1,0 +1,119 @@
+//! The FMU's cargo project: a `cdylib` crate holding the generated module (`model.rs`),
+//! the calculated parameters as Rust, and the model table `KANESIM_FMU_MODEL` that the
+//! `kanesim-fmi` run-time reads. The crate itself has no `unsafe` block: the only
+//! `unsafe` it names is the `no_mangle` attribute that exports the table to the run-time.
+
+use std::fmt::Write;
+
+use modeldsl::{Expr, Func};
+
+use super::FmuStarts;
+
+/// `Cargo.toml`: a `cdylib` named `identifier`, depending on `kanesim-fmi` at `runtime`
+/// only, in its own workspace (so it never joins one it is written inside of).
+pub fn cargo_toml(identifier: &str, runtime: &std::path::Path) -> String {
+    let runtime = runtime.display().to_string().replace('\\', "/");
+    format!(
+        r#"# The FMU of model `{identifier}`, written by `kanesim fmu`.
+[package]
+name = "{identifier}"
+version = "0.1.0"
+edition = "2024"
+publish = false
+
+[lib]
+crate-type = ["cdylib"]
+path = "src/lib.rs"
+
+[dependencies]
+kanesim-fmi = {{ path = "{runtime}" }}
+
+[profile.release]
+opt-level = 3
+codegen-units = 1
+debug = false
+
+[workspace]
+"#
+    )
+}
+
+/// `src/lib.rs`: the model table with the start values, and the calculated parameters.
+pub fn lib_rs(model: &modeldsl::Model, starts: &FmuStarts, guid: &str) -> Result<String, String> {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "//! The FMU of model `{}`, written by `kanesim fmu`: the generated module, the\n\
+         //! calculated parameters, and the table the `kanesim-fmi` run-time exports.\n\
+         #![allow(clippy::all, unused_parens)]\n",
+        model.name
+    );
+    s.push_str(
+        "#[allow(non_snake_case, non_upper_case_globals, unused_variables, clippy::all, missing_docs)]\nmod model;\n\n",
+    );
+    s.push_str("/// Recomputes the calculated parameters from the others, in model order.\n");
+    s.push_str("#[allow(unused_variables)]\nfn derived(p: &mut [f64]) {\n");
+    for (i, p) in model.params.iter().enumerate() {
+        if !starts.calculated[i] {
+            continue;
+        }
+        let expr = p
+            .expr
+            .as_ref()
+            .ok_or_else(|| format!("parameter `{}` is marked calculated but has no expression", p.name))?;
+        let _ = writeln!(s, "    // {}", p.name);
+        let _ = writeln!(s, "    p[{i}] = {};", rust_expr(expr)?);
+    }
+    s.push_str("}\n\n");
+    s.push_str(
+        "/// The model table; `kanesim-fmi` links against this symbol (the `unsafe` of\n\
+         /// `no_mangle` is only that promise: one symbol of this name in the library).\n\
+         #[unsafe(no_mangle)]\n\
+         pub static KANESIM_FMU_MODEL: kanesim_fmi::Model = kanesim_fmi::Model {\n",
+    );
+    let _ = writeln!(s, "    name: {:?},", model.name);
+    let _ = writeln!(s, "    guid: {guid:?},");
+    s.push_str("    n_speeds: model::N_SPEEDS,\n    n_outputs: model::N_OUTPUTS,\n");
+    let _ = writeln!(s, "    param_starts: &[{}],", floats(&starts.params));
+    let flags: Vec<String> = starts.calculated.iter().map(|c| c.to_string()).collect();
+    let _ = writeln!(s, "    param_calculated: &[{}],", flags.join(", "));
+    let _ = writeln!(s, "    input_starts: &[{}],", floats(&starts.inputs));
+    let _ = writeln!(s, "    state_starts: &[{}],", floats(&starts.states));
+    s.push_str("    derived,\n    rhs: model::rhs_dyn,\n    outputs: model::outputs_dyn,\n};\n");
+    Ok(s)
+}
+
+/// Float literals that read back to the same bits.
+fn floats(values: &[f64]) -> String {
+    let v: Vec<String> = values.iter().map(|x| format!("{x:?}_f64")).collect();
+    v.join(", ")
+}
+
+/// A parameter's expression as Rust over the parameter array `p`.
+fn rust_expr(e: &Expr) -> Result<String, String> {
+    let r = rust_expr;
+    Ok(match e {
+        Expr::Num(v) => format!("({v:?}_f64)"),
+        Expr::Pi => "core::f64::consts::PI".to_string(),
+        Expr::Param(i) => format!("p[{i}]"),
+        Expr::Neg(a) => format!("(-{})", r(a)?),
+        Expr::Add(a, b) => format!("({} + {})", r(a)?, r(b)?),
+        Expr::Sub(a, b) => format!("({} - {})", r(a)?, r(b)?),
+        Expr::Mul(a, b) => format!("({} * {})", r(a)?, r(b)?),
+        Expr::Div(a, b) => format!("({} / {})", r(a)?, r(b)?),
+        Expr::Pow(a, b) => format!("{}.powf({})", r(a)?, r(b)?),
+        Expr::Call(f, args) => {
+            let a: Vec<String> = args.iter().map(r).collect::<Result<_, _>>()?;
+            match (f, a.as_slice()) {
+                (Func::Atan2, [y, x]) => format!("{y}.atan2({x})"),
+                (f, [x]) => format!("{x}.{}()", f.name()),
+                _ => return Err(format!("`{}` with {} arguments", f.name(), a.len())),
+            }
+        }
+        Expr::Time | Expr::Input(_) | Expr::Coord(_) | Expr::Speed(_) | Expr::Kin { .. } => {
+            return Err(
+                "a calculated parameter depends on time, an input or the state".to_string(),
+            );
+        }
+    })
+}
