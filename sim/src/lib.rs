@@ -7,6 +7,7 @@ pub mod cli;
 /// Time integration (DOPRI5, DOP853, RK4): the `kanesim-integrate` crate, kept apart so
 /// that the FMUs `kanesim fmu` builds step with the same integrator.
 pub use kanesim_integrate as integrate;
+pub mod fmu;
 pub mod io;
 pub mod linear;
 pub mod model;

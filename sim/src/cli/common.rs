@@ -39,7 +39,7 @@ pub fn open_model(args: &ModelArgs) -> Result<Box<dyn Model>, String> {
 /// Runs the model's own checks (masses, inertias, …) at the parameter values set with
 /// `--set`, so that a value the model file could not have is refused with the line it
 /// breaks.
-fn check_overrides(args: &ModelArgs, ir: &modeldsl::Model) -> Result<(), String> {
+pub(super) fn check_overrides(args: &ModelArgs, ir: &modeldsl::Model) -> Result<(), String> {
     let overrides: Vec<(String, f64)> = args
         .set
         .iter()

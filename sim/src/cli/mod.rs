@@ -8,6 +8,7 @@ mod common;
 mod equations;
 mod eval;
 mod floquet;
+mod fmu;
 mod isolation;
 mod linearize;
 mod modes;
@@ -57,6 +58,8 @@ pub enum Command {
     Campbell(campbell::CampbellArgs),
     /// Floquet stability of a time-periodic model over one period.
     Floquet(floquet::FloquetArgs),
+    /// Export an FMI 2.0 FMU (Model Exchange and Co-Simulation) built from the generated code.
+    Fmu(fmu::FmuArgs),
     /// The studies of the paper (the main job: `study vibration`).
     Study {
         /// Which study.
@@ -127,6 +130,7 @@ pub fn main() -> ExitCode {
         Command::Modes(a) => modes::run(a),
         Command::Campbell(a) => campbell::run(a),
         Command::Floquet(a) => floquet::run(a),
+        Command::Fmu(a) => fmu::run(a),
         Command::Study { command } => study::run(command),
         Command::Isolation { command } => isolation::run(command),
         Command::Stability { command } => stability::run(command),

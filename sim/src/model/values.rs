@@ -80,6 +80,12 @@ impl Values {
         self.set(m, name.trim(), v)
     }
 
+    /// Whether parameter `i` was set explicitly (a derived one set so is no longer
+    /// computed from the others).
+    pub fn is_explicit(&self, i: usize) -> bool {
+        self.explicit.get(i).copied().unwrap_or(false)
+    }
+
     fn update_derived(&mut self, m: &Model) {
         for (i, p) in m.params.iter().enumerate() {
             let derived = p.expr.as_ref().filter(|_| !self.explicit[i]);

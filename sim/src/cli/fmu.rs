@@ -1,0 +1,96 @@
+//! `kanesim fmu MODEL.mdl --out NAME.fmu [--set NAME=VALUE]…`: an FMI 2.0 FMU (Model
+//! Exchange and Co-Simulation) whose binary is compiled, with cargo, from the model's
+//! generated Rust.
+
+use std::path::PathBuf;
+
+use clap::Args;
+
+use super::common::check_overrides;
+use super::{ModelArgs, check_out, user_error};
+use crate::fmu::{Platform, Runtime, build_library, package};
+use crate::model::{EngineChoice, Values};
+
+/// Arguments of `kanesim fmu`.
+#[derive(Debug, Args)]
+pub struct FmuArgs {
+    /// The model file (.mdl).
+    pub model: PathBuf,
+    /// Change a start value in the FMU: a parameter, input, or initial coordinate/speed,
+    /// NAME=VALUE (SI units); repeatable. A derived parameter set here becomes an ordinary
+    /// parameter of the FMU.
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
+    /// The FMU to write (its name must end in `.fmu`); replaced only by a complete FMU.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// Runs `kanesim fmu`.
+pub fn run(args: &FmuArgs) -> Result<(), String> {
+    if args.out.extension().is_none_or(|e| e != "fmu") {
+        return Err(format!(
+            "error: --out {}: an FMU's file name must end in .fmu",
+            args.out.display()
+        ));
+    }
+    let out = check_out(Some(&args.out), &[&args.model])?;
+    let platform = Platform::host()?;
+    let runtime = Runtime::of_source_tree()?;
+    let text = std::fs::read_to_string(&args.model)
+        .map_err(|e| format!("error: cannot read {}: {e}", args.model.display()))?;
+    let shown = args.model.display().to_string();
+    let generated = codegen::generate(&text, &shown).map_err(|e| e.to_string())?;
+    let starts = start_values(args, &generated.equations.model)?;
+    let tool = format!("kanesim {}", env!("CARGO_PKG_VERSION"));
+    let files = codegen::emit::emit_fmu(&generated, &starts, &runtime.crate_dir, &tool)
+        .map_err(user_error)?;
+    eprintln!(
+        "kanesim: compiling the FMU of `{}` (cargo build --release)",
+        files.identifier
+    );
+    let started = std::time::Instant::now();
+    let library = build_library(&files, platform)?;
+    let bytes = package(
+        &files.identifier,
+        &files.model_description,
+        &library,
+        platform,
+    )?;
+    out.write_all(&bytes)?;
+    eprintln!(
+        "kanesim: wrote {} (FMI 2.0 Model Exchange and Co-Simulation, {}, GUID {}) in {:.1} s",
+        out.shown().display(),
+        platform.folder,
+        files.guid,
+        started.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
+/// The model file's start values with the `--set` overrides, checked as every command
+/// checks them.
+fn start_values(args: &FmuArgs, ir: &modeldsl::Model) -> Result<codegen::emit::FmuStarts, String> {
+    let mut values = Values::defaults(ir);
+    for s in &args.set {
+        values.set_str(ir, s).map_err(user_error)?;
+    }
+    let model_args = ModelArgs {
+        model: args.model.clone(),
+        set: args.set.clone(),
+        engine: EngineChoice::Auto,
+    };
+    check_overrides(&model_args, ir)?;
+    let calculated = ir
+        .params
+        .iter()
+        .enumerate()
+        .map(|(i, p)| p.expr.is_some() && !values.is_explicit(i))
+        .collect();
+    Ok(codegen::emit::FmuStarts {
+        params: values.params,
+        calculated,
+        inputs: values.inputs,
+        states: values.initial,
+    })
+}

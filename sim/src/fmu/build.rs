@@ -1,0 +1,149 @@
+//! Compiling an FMU's shared library: its cargo project is written to a temporary folder
+//! (removed afterwards, also on failure) and built with `cargo build --release` against
+//! the `kanesim-fmi` run-time of the kanesim source tree this program was built from.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+use codegen::emit::FmuFiles;
+
+/// The FMI platform of the host: the `binaries/` folder and the library's file name.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Platform {
+    /// The folder under `binaries/` (`linux64`, `darwin64`, `win64`).
+    pub folder: &'static str,
+    /// What cargo puts before the crate name (`lib` on Unix).
+    pub cargo_prefix: &'static str,
+    /// The library's extension (`so`, `dylib`, `dll`).
+    pub extension: &'static str,
+}
+
+impl Platform {
+    /// The host's platform, or an error naming it when FMI 2.0 has no name for it.
+    pub fn host() -> Result<Platform, String> {
+        let (os, arch) = (std::env::consts::OS, std::env::consts::ARCH);
+        let bits64 = cfg!(target_pointer_width = "64");
+        match (os, bits64) {
+            ("linux", true) => Ok(Platform {
+                folder: "linux64",
+                cargo_prefix: "lib",
+                extension: "so",
+            }),
+            ("macos", true) => Ok(Platform {
+                folder: "darwin64",
+                cargo_prefix: "lib",
+                extension: "dylib",
+            }),
+            ("windows", true) => Ok(Platform {
+                folder: "win64",
+                cargo_prefix: "",
+                extension: "dll",
+            }),
+            _ => Err(format!(
+                "error: FMI 2.0 names no platform for this host ({os}, {arch})"
+            )),
+        }
+    }
+}
+
+/// Where the FMU's crate finds the `kanesim-fmi` run-time: the kanesim source tree this
+/// program was compiled from.
+#[derive(Clone, Debug)]
+pub struct Runtime {
+    /// The `sim/fmi` folder.
+    pub crate_dir: PathBuf,
+}
+
+impl Runtime {
+    /// The run-time of the source tree this binary was built from, or an error saying
+    /// that the tree is gone.
+    pub fn of_source_tree() -> Result<Runtime, String> {
+        let crate_dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("fmi");
+        if crate_dir.join("Cargo.toml").is_file() && crate_dir.join("../integrate/Cargo.toml").is_file() {
+            Ok(Runtime { crate_dir })
+        } else {
+            Err(format!(
+                "error: kanesim fmu builds the FMU against the kanesim source tree it was built from, but {} is missing (rebuild kanesim from a checkout of its source)",
+                crate_dir.display()
+            ))
+        }
+    }
+}
+
+/// A folder removed when dropped.
+struct TempDir(PathBuf);
+
+impl TempDir {
+    fn new(stem: &str) -> Result<TempDir, String> {
+        let nanos = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.subsec_nanos());
+        let dir = std::env::temp_dir().join(format!(
+            "kanesim-fmu-{stem}-{}-{nanos}",
+            std::process::id()
+        ));
+        std::fs::create_dir_all(dir.join("src"))
+            .map_err(|e| format!("error: cannot create {}: {e}", dir.display()))?;
+        Ok(TempDir(dir))
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// Builds the FMU's shared library and returns its bytes. Cargo's output is shown only
+/// when the build fails. `CARGO_TARGET_DIR`, when set, is used as cargo uses it (builds of
+/// several FMUs then share the compiled run-time); otherwise the build happens inside the
+/// temporary folder.
+pub fn build_library(
+    files: &FmuFiles,
+    platform: Platform,
+) -> Result<Vec<u8>, String> {
+    let dir = TempDir::new(&files.identifier)?;
+    let write = |rel: &str, text: &str| {
+        let path = dir.0.join(rel);
+        std::fs::write(&path, text).map_err(|e| format!("error: cannot write {}: {e}", path.display()))
+    };
+    write("Cargo.toml", &files.cargo_toml)?;
+    write("src/lib.rs", &files.lib_rs)?;
+    write("src/model.rs", &files.model_rs)?;
+    let target = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| dir.0.join("target"));
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    let output = Command::new(&cargo)
+        .args(["build", "--release", "--quiet", "--manifest-path"])
+        .arg(dir.0.join("Cargo.toml"))
+        .arg("--target-dir")
+        .arg(&target)
+        .stdin(Stdio::null())
+        .output()
+        .map_err(|e| {
+            format!(
+                "error: cannot run `{} build` (kanesim fmu compiles the FMU with cargo): {e}",
+                Path::new(&cargo).display()
+            )
+        })?;
+    if !output.status.success() {
+        let log = String::from_utf8_lossy(&output.stderr);
+        return Err(format!(
+            "error: cargo build of the FMU of `{}` failed ({}):\n{}",
+            files.identifier,
+            output.status,
+            log.trim_end()
+        ));
+    }
+    let library = target.join("release").join(format!(
+        "{}{}.{}",
+        platform.cargo_prefix, files.identifier, platform.extension
+    ));
+    std::fs::read(&library).map_err(|e| {
+        format!(
+            "error: cargo built the FMU but {} cannot be read: {e}",
+            library.display()
+        )
+    })
+}

@@ -1,0 +1,9 @@
+//! FMU export: the files `codegen::emit::fmu` writes for a model are built into a shared
+//! library with cargo ([`build`]) and zipped with `modelDescription.xml` into the `.fmu`
+//! ([`package`]). `kanesim fmu` (`sim::cli`) is the command.
+
+pub mod build;
+pub mod package;
+
+pub use build::{Platform, Runtime, build_library};
+pub use package::package;

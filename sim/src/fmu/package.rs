@@ -1,0 +1,62 @@
+//! The `.fmu` archive: `modelDescription.xml` and `binaries/<platform>/<id>.<ext>`,
+//! deflated, with fixed time stamps so that the same files give the same archive.
+
+use std::io::{Cursor, Write};
+
+use zip::write::SimpleFileOptions;
+use zip::{CompressionMethod, DateTime, ZipWriter};
+
+use super::build::Platform;
+
+/// The bytes of the `.fmu` holding `description` and the shared `library` of model
+/// `identifier` for `platform`.
+pub fn package(
+    identifier: &str,
+    description: &str,
+    library: &[u8],
+    platform: Platform,
+) -> Result<Vec<u8>, String> {
+    let mut zip = ZipWriter::new(Cursor::new(Vec::new()));
+    let options = SimpleFileOptions::default()
+        .compression_method(CompressionMethod::Deflated)
+        .last_modified_time(DateTime::default())
+        .unix_permissions(0o644);
+    let binary = format!(
+        "binaries/{}/{identifier}.{}",
+        platform.folder, platform.extension
+    );
+    let fail = |e: &dyn std::fmt::Display| format!("error: cannot write the FMU archive: {e}");
+    for (name, bytes) in [
+        ("modelDescription.xml", description.as_bytes()),
+        (binary.as_str(), library),
+    ] {
+        zip.start_file(name, options).map_err(|e| fail(&e))?;
+        zip.write_all(bytes).map_err(|e| fail(&e))?;
+    }
+    let cursor = zip.finish().map_err(|e| fail(&e))?;
+    Ok(cursor.into_inner())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_archive_holds_the_description_and_the_library_and_is_reproducible() {
+        let platform = Platform {
+            folder: "linux64",
+            cargo_prefix: "lib",
+            extension: "so",
+        };
+        let a = package("m", "<xml/>", b"\x7fELF...", platform).unwrap();
+        let b = package("m", "<xml/>", b"\x7fELF...", platform).unwrap();
+        assert_eq!(a, b, "same files, same bytes");
+        let mut archive = zip::ZipArchive::new(Cursor::new(a)).unwrap();
+        let names: Vec<String> = archive.file_names().map(str::to_string).collect();
+        assert_eq!(names, ["modelDescription.xml", "binaries/linux64/m.so"]);
+        let mut text = String::new();
+        std::io::Read::read_to_string(&mut archive.by_name("modelDescription.xml").unwrap(), &mut text)
+            .unwrap();
+        assert_eq!(text, "<xml/>");
+    }
+}
