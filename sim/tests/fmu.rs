@@ -1,0 +1,341 @@
+//! `kanesim fmu` checked by a real FMI importer: FMPy (PyPI `fmpy`) validates the FMUs and
+//! simulates them — Model Exchange with its CVode, Co-Simulation with the FMU's own
+//! integrator — and every state and output must match `kanesim simulate` to 1e-6 (relative
+//! to the value's size, at least 1) over 1 s, also with start values changed through FMI
+//! and with an input driven by a series.
+//!
+//! The client is `tests/fmu/fmpy_client.py`, run by the Python of `KANESIM_FMPY_PYTHON`
+//! (`.ci/run` makes a venv with FMPy and exports it) or else of `target/fmpy-venv`. Under
+//! `CI=true` a missing FMPy fails the tests; elsewhere they say loudly that they are
+//! skipped. Each FMU is built once per run, the builds sharing one cargo target folder.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::sync::Mutex;
+
+fn workspace() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn scratch() -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("fmu");
+    std::fs::create_dir_all(&dir).expect("scratch folder");
+    dir
+}
+
+fn kanesim(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_kanesim"))
+        .args(args)
+        .current_dir(workspace())
+        // The FMU builds share one target folder, so the run-time compiles once.
+        .env("CARGO_TARGET_DIR", scratch().join("cargo-target"))
+        .output()
+        .expect("kanesim runs")
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+/// The Python with FMPy, or `None` (a skip, said on stderr) outside CI.
+fn python() -> Option<PathBuf> {
+    let ci = std::env::var("CI").is_ok_and(|v| v == "true");
+    let candidate = std::env::var_os("KANESIM_FMPY_PYTHON")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| workspace().join("target/fmpy-venv/bin/python"));
+    let works = Command::new(&candidate)
+        .args(["-c", "import fmpy"])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if works {
+        return Some(candidate);
+    }
+    let why = format!(
+        "no Python with FMPy at {} (set KANESIM_FMPY_PYTHON or run .ci/run)",
+        candidate.display()
+    );
+    assert!(!ci, "CI=true but the FMU tests cannot run: {why}");
+    eprintln!("\n*** FMU test SKIPPED: {why} ***\n");
+    None
+}
+
+static BUILT: Mutex<Option<HashMap<String, PathBuf>>> = Mutex::new(None);
+
+/// The FMU of `models/STEM.mdl`, built on first use.
+fn fmu(stem: &str) -> PathBuf {
+    let mut built = BUILT.lock().unwrap_or_else(|e| e.into_inner());
+    let map = built.get_or_insert_with(HashMap::new);
+    if let Some(p) = map.get(stem) {
+        return p.clone();
+    }
+    let out = scratch().join(format!("{stem}.fmu"));
+    let model = format!("models/{stem}.mdl");
+    let o = kanesim(&["fmu", &model, "--out", out.to_str().unwrap()]);
+    assert!(
+        o.status.success(),
+        "kanesim fmu {model}: {}",
+        text(&o.stderr)
+    );
+    map.insert(stem.to_string(), out.clone());
+    out
+}
+
+/// Samples by column name, with the time column.
+struct Table {
+    names: Vec<String>,
+    rows: Vec<Vec<f64>>,
+}
+
+impl Table {
+    fn parse(csv: &str) -> Table {
+        let mut lines = csv.lines();
+        let names = lines
+            .next()
+            .expect("a header")
+            .split(',')
+            .map(str::to_string)
+            .collect();
+        let rows = lines
+            .map(|l| l.split(',').map(|v| v.parse().expect("a number")).collect())
+            .collect();
+        Table { names, rows }
+    }
+
+    fn column(&self, name: &str) -> Option<usize> {
+        self.names.iter().position(|n| n == name)
+    }
+}
+
+/// `kanesim simulate` over 1 s at tight tolerances, with extra arguments.
+fn reference(model: &str, extra: &[&str]) -> Table {
+    let mut args = vec![
+        "simulate", model, "--t-end", "1", "--dt-out", "0.01", "--rtol", "1e-11", "--atol", "1e-13",
+    ];
+    args.extend_from_slice(extra);
+    let o = kanesim(&args);
+    assert!(o.status.success(), "kanesim simulate: {}", text(&o.stderr));
+    Table::parse(&text(&o.stdout))
+}
+
+/// FMPy's simulation of `fmu` over 1 s: `kind` is `ModelExchange` (CVode at a relative
+/// tolerance of 1e-11, sampled every millisecond: CVode takes at most 500 steps between
+/// samples, and the Calibre 3's tail rotor needs more at that tolerance) or `CoSimulation`
+/// (the FMU's DOPRI5 at 1e-10, one communication step per 10 ms sample).
+fn fmpy(python: &Path, fmu: &Path, kind: &str, extra: &[&str]) -> Table {
+    let (interval, rtol) = if kind == "ModelExchange" {
+        ("0.001", "1e-11")
+    } else {
+        ("0.01", "1e-10")
+    };
+    let out = scratch().join(format!(
+        "{}-{kind}-{}.csv",
+        fmu.file_stem().unwrap().to_string_lossy(),
+        extra.join("_").replace(['/', '=', '.'], "-")
+    ));
+    let o = Command::new(python)
+        .arg(workspace().join("sim/tests/fmu/fmpy_client.py"))
+        .args(["simulate", fmu.to_str().unwrap(), "--fmi-type", kind])
+        .args(["--stop", "1", "--interval", interval, "--rtol", rtol])
+        .args(extra)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .expect("python runs");
+    assert!(
+        o.status.success(),
+        "FMPy {kind}: {}{}",
+        text(&o.stdout),
+        text(&o.stderr)
+    );
+    Table::parse(&std::fs::read_to_string(&out).expect("FMPy's CSV"))
+}
+
+/// Every column of `fmu` (FMPy) matches the same column of `reference` (kanesim) at the
+/// same time, to 1e-6 relative to the value's size (at least 1); every reference column
+/// is compared, at all 101 sample times of the reference.
+fn assert_matches(what: &str, fmu: &Table, reference: &Table) {
+    let mut compared = 0;
+    let mut worst = (0.0f64, String::new());
+    for row in &fmu.rows {
+        let t = row[0];
+        let Some(r) = reference.rows.iter().find(|r| (r[0] - t).abs() < 1e-9) else {
+            continue;
+        };
+        compared += 1;
+        for (k, name) in reference.names.iter().enumerate().skip(1) {
+            let j = fmu
+                .column(name)
+                .unwrap_or_else(|| panic!("{what}: FMPy recorded no `{name}`"));
+            let err = (row[j] - r[k]).abs() / r[k].abs().max(1.0);
+            if err > worst.0 {
+                worst = (
+                    err,
+                    format!("`{name}` at t = {t}: FMU {} vs kanesim {}", row[j], r[k]),
+                );
+            }
+        }
+    }
+    assert_eq!(compared, 101, "{what}: sample times in common");
+    assert!(
+        worst.0 <= 1e-6,
+        "{what}: worst difference {:.3e}, {}",
+        worst.0,
+        worst.1
+    );
+    eprintln!("{what}: worst relative difference {:.3e}", worst.0);
+}
+
+#[test]
+fn fmpy_finds_no_problem_in_the_fmus() {
+    let Some(py) = python() else { return };
+    for stem in ["pendulum", "calibre3", "pendulum_cart"] {
+        let path = fmu(stem);
+        let o = Command::new(&py)
+            .arg(workspace().join("sim/tests/fmu/fmpy_client.py"))
+            .arg("validate")
+            .arg(&path)
+            .output()
+            .expect("python runs");
+        assert!(
+            o.status.success() && o.stdout.is_empty(),
+            "{stem}: FMPy found problems:\n{}{}",
+            text(&o.stdout),
+            text(&o.stderr)
+        );
+    }
+}
+
+#[test]
+fn the_pendulum_in_fmpy_matches_kanesim_simulate() {
+    let Some(py) = python() else { return };
+    let path = fmu("pendulum");
+    let model = "models/pendulum.mdl";
+    let plain = reference(model, &[]);
+    let changed = reference(model, &["--set", "l=2", "--set", "theta=0.5"]);
+    for kind in ["ModelExchange", "CoSimulation"] {
+        assert_matches(
+            &format!("pendulum {kind}"),
+            &fmpy(&py, &path, kind, &[]),
+            &plain,
+        );
+        let set = ["--start", "l=2", "--start", "theta=0.5"];
+        let what = format!("pendulum {kind}, l and theta set through FMI");
+        assert_matches(&what, &fmpy(&py, &path, kind, &set), &changed);
+    }
+}
+
+#[test]
+fn calibre3_in_fmpy_matches_kanesim_simulate() {
+    let Some(py) = python() else { return };
+    let path = fmu("calibre3");
+    let model = "models/calibre3.mdl";
+    let plain = reference(model, &[]);
+    // Mb2 feeds the calculated parameters Ixx_b2, Iyy_b2, Izz_b2: the FMU recomputes them.
+    let changed = reference(model, &["--set", "Mb2=0.131"]);
+    for kind in ["ModelExchange", "CoSimulation"] {
+        assert_matches(
+            &format!("calibre3 {kind}"),
+            &fmpy(&py, &path, kind, &[]),
+            &plain,
+        );
+        let what = format!("calibre3 {kind}, Mb2 set through FMI");
+        let run = fmpy(&py, &path, kind, &["--start", "Mb2=0.131"]);
+        assert_matches(&what, &run, &changed);
+    }
+}
+
+/// Writes the samples `(t, F)` as a CSV with columns `t,F`.
+fn series(name: &str, samples: &[(f64, f64)]) -> PathBuf {
+    let path = scratch().join(name);
+    let mut csv = String::from("t,F\n");
+    for (t, f) in samples {
+        csv.push_str(&format!("{t:?},{f:?}\n"));
+    }
+    std::fs::write(&path, csv).expect("series written");
+    path
+}
+
+/// The piecewise-linear interpolant of `samples` at `t`.
+fn linear(samples: &[(f64, f64)], t: f64) -> f64 {
+    let k = samples.partition_point(|s| s.0 <= t).clamp(1, samples.len() - 1);
+    let ((t0, f0), (t1, f1)) = (samples[k - 1], samples[k]);
+    f0 + (f1 - f0) * (t - t0) / (t1 - t0)
+}
+
+#[test]
+fn an_input_driven_through_fmi_matches_simulate_with_the_same_series() {
+    let Some(py) = python() else { return };
+    let path = fmu("pendulum_cart");
+    let model = "models/pendulum_cart.mdl";
+    // FMPy 0.3.32 writes an input series into an FMU only at communication points (its
+    // CVode right-hand side does not set inputs, and `set_input_derivatives` fails for
+    // fewer than nine inputs), so the FMU holds each value over a step. Co-Simulation:
+    // a sampled sine, against kanesim driven by the staircase FMPy applies (each value
+    // held to 1 ns before the next communication point, then a linear ramp).
+    let wave: Vec<(f64, f64)> = (0..=20)
+        .map(|k| f64::from(k) * 0.05)
+        .map(|t| (t, 3.0 * (2.0 * std::f64::consts::PI * t).sin()))
+        .collect();
+    let wave_file = series("force-wave.csv", &wave);
+    let mut stairs = Vec::new();
+    for k in 0..100 {
+        let (t, next) = (f64::from(k) * 0.01, f64::from(k + 1) * 0.01);
+        let held = linear(&wave, t);
+        stairs.extend([(t, held), (next - 1e-9, held)]);
+    }
+    stairs.push((1.0, linear(&wave, 1.0)));
+    let stairs_file = series("force-stairs.csv", &stairs);
+    let stairs_arg = format!("F={}", stairs_file.display());
+    let expected = reference(model, &["--input", &stairs_arg, "--interp", "linear"]);
+    let wave_arg = format!("F={}", wave_file.display());
+    let run = fmpy(&py, &path, "CoSimulation", &["--input", &wave_arg]);
+    assert_matches("pendulum_cart CoSimulation, F from a series", &run, &expected);
+    // Model Exchange: a series that holds F = 2.5 N (the model's start value is 0).
+    let held = series("force-held.csv", &[(0.0, 2.5), (1.0, 2.5)]);
+    let held_arg = format!("F={}", held.display());
+    let expected = reference(model, &["--input", &held_arg]);
+    let run = fmpy(&py, &path, "ModelExchange", &["--input", &held_arg]);
+    assert_matches("pendulum_cart ModelExchange, F from a series", &run, &expected);
+}
+
+#[test]
+fn fmu_refuses_bad_arguments_before_any_work() {
+    let out = scratch().join("refused.fmu");
+    let out = out.to_str().unwrap();
+    let cases: [(&[&str], &str); 4] = [
+        (
+            &["fmu", "models/pendulum.mdl", "--out", "pendulum.zip"],
+            "must end in .fmu",
+        ),
+        (
+            &["fmu", "models/pendulum.mdl", "--out", "models"],
+            "must end in .fmu",
+        ),
+        (
+            &[
+                "fmu",
+                "models/pendulum.mdl",
+                "--out",
+                out,
+                "--set",
+                "nope=1",
+            ],
+            "`nope` is not a parameter",
+        ),
+        (
+            &["fmu", "models/pendulum.mdl", "--out", out, "--set", "m=-1"],
+            "the model is invalid with these values",
+        ),
+    ];
+    for (args, expected) in cases {
+        let o = kanesim(args);
+        let err = text(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{args:?}: {err}");
+        assert!(err.contains(expected), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+    }
+    assert!(!Path::new(out).exists(), "nothing written");
+    let o = kanesim(&["fmu", "models/nope.mdl", "--out", out]);
+    assert!(text(&o.stderr).contains("cannot read models/nope.mdl"));
+}
