@@ -258,7 +258,9 @@ fn series(name: &str, samples: &[(f64, f64)]) -> PathBuf {
 
 /// The piecewise-linear interpolant of `samples` at `t`.
 fn linear(samples: &[(f64, f64)], t: f64) -> f64 {
-    let k = samples.partition_point(|s| s.0 <= t).clamp(1, samples.len() - 1);
+    let k = samples
+        .partition_point(|s| s.0 <= t)
+        .clamp(1, samples.len() - 1);
     let ((t0, f0), (t1, f1)) = (samples[k - 1], samples[k]);
     f0 + (f1 - f0) * (t - t0) / (t1 - t0)
 }
@@ -290,13 +292,21 @@ fn an_input_driven_through_fmi_matches_simulate_with_the_same_series() {
     let expected = reference(model, &["--input", &stairs_arg, "--interp", "linear"]);
     let wave_arg = format!("F={}", wave_file.display());
     let run = fmpy(&py, &path, "CoSimulation", &["--input", &wave_arg]);
-    assert_matches("pendulum_cart CoSimulation, F from a series", &run, &expected);
+    assert_matches(
+        "pendulum_cart CoSimulation, F from a series",
+        &run,
+        &expected,
+    );
     // Model Exchange: a series that holds F = 2.5 N (the model's start value is 0).
     let held = series("force-held.csv", &[(0.0, 2.5), (1.0, 2.5)]);
     let held_arg = format!("F={}", held.display());
     let expected = reference(model, &["--input", &held_arg]);
     let run = fmpy(&py, &path, "ModelExchange", &["--input", &held_arg]);
-    assert_matches("pendulum_cart ModelExchange, F from a series", &run, &expected);
+    assert_matches(
+        "pendulum_cart ModelExchange, F from a series",
+        &run,
+        &expected,
+    );
 }
 
 #[test]

@@ -21,3 +21,24 @@ fn generated_rust() {
         insta::assert_snapshot!(format!("{name}_rust"), generate(name).rust);
     }
 }
+
+/// The FMU back end: `modelDescription.xml` of a model without inputs and of one with an
+/// input, and the FMU crate's `lib.rs` of calibre3 (its calculated parameters as Rust).
+#[test]
+fn fmu_files() {
+    let runtime = std::path::Path::new("/kanesim/sim/fmi");
+    for name in ["pendulum", "pendulum_cart", "calibre3"] {
+        let g = generate(name);
+        let starts = codegen::emit::FmuStarts::defaults(&g.equations.model);
+        let files = codegen::emit::emit_fmu(&g, &starts, runtime, "kanesim (snapshot)").unwrap();
+        assert_eq!(
+            files.model_rs, g.rust,
+            "the FMU compiles the generated module"
+        );
+        if name == "calibre3" {
+            insta::assert_snapshot!(format!("{name}_fmu_lib"), files.lib_rs);
+        } else {
+            insta::assert_snapshot!(format!("{name}_fmu_description"), files.model_description);
+        }
+    }
+}

@@ -59,7 +59,9 @@ impl Runtime {
     /// that the tree is gone.
     pub fn of_source_tree() -> Result<Runtime, String> {
         let crate_dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("fmi");
-        if crate_dir.join("Cargo.toml").is_file() && crate_dir.join("../integrate/Cargo.toml").is_file() {
+        if crate_dir.join("Cargo.toml").is_file()
+            && crate_dir.join("../integrate/Cargo.toml").is_file()
+        {
             Ok(Runtime { crate_dir })
         } else {
             Err(format!(
@@ -78,10 +80,8 @@ impl TempDir {
         let nanos = std::time::SystemTime::now()
             .duration_since(std::time::UNIX_EPOCH)
             .map_or(0, |d| d.subsec_nanos());
-        let dir = std::env::temp_dir().join(format!(
-            "kanesim-fmu-{stem}-{}-{nanos}",
-            std::process::id()
-        ));
+        let dir =
+            std::env::temp_dir().join(format!("kanesim-fmu-{stem}-{}-{nanos}", std::process::id()));
         std::fs::create_dir_all(dir.join("src"))
             .map_err(|e| format!("error: cannot create {}: {e}", dir.display()))?;
         Ok(TempDir(dir))
@@ -98,14 +98,12 @@ impl Drop for TempDir {
 /// when the build fails. `CARGO_TARGET_DIR`, when set, is used as cargo uses it (builds of
 /// several FMUs then share the compiled run-time); otherwise the build happens inside the
 /// temporary folder.
-pub fn build_library(
-    files: &FmuFiles,
-    platform: Platform,
-) -> Result<Vec<u8>, String> {
+pub fn build_library(files: &FmuFiles, platform: Platform) -> Result<Vec<u8>, String> {
     let dir = TempDir::new(&files.identifier)?;
     let write = |rel: &str, text: &str| {
         let path = dir.0.join(rel);
-        std::fs::write(&path, text).map_err(|e| format!("error: cannot write {}: {e}", path.display()))
+        std::fs::write(&path, text)
+            .map_err(|e| format!("error: cannot write {}: {e}", path.display()))
     };
     write("Cargo.toml", &files.cargo_toml)?;
     write("src/lib.rs", &files.lib_rs)?;

@@ -55,8 +55,11 @@ mod tests {
         let names: Vec<String> = archive.file_names().map(str::to_string).collect();
         assert_eq!(names, ["modelDescription.xml", "binaries/linux64/m.so"]);
         let mut text = String::new();
-        std::io::Read::read_to_string(&mut archive.by_name("modelDescription.xml").unwrap(), &mut text)
-            .unwrap();
+        std::io::Read::read_to_string(
+            &mut archive.by_name("modelDescription.xml").unwrap(),
+            &mut text,
+        )
+        .unwrap();
         assert_eq!(text, "<xml/>");
     }
 }

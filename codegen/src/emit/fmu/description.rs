@@ -65,7 +65,11 @@ fn variables(model: &modeldsl::Model, starts: &FmuStarts) -> Vec<Variable> {
         let calculated = starts.calculated[i];
         vars.push(Variable {
             name: p.name.clone(),
-            causality: if calculated { "calculatedParameter" } else { "parameter" },
+            causality: if calculated {
+                "calculatedParameter"
+            } else {
+                "parameter"
+            },
             variability: "tunable",
             initial: Some(if calculated { "calculated" } else { "exact" }),
             description: p.doc.clone(),
@@ -82,7 +86,11 @@ fn variables(model: &modeldsl::Model, starts: &FmuStarts) -> Vec<Variable> {
         vars.push(v);
     }
     for y in &model.outputs {
-        vars.push(Variable::continuous(y.name.clone(), "output", Some("calculated")));
+        vars.push(Variable::continuous(
+            y.name.clone(),
+            "output",
+            Some("calculated"),
+        ));
     }
     vars
 }
@@ -177,7 +185,10 @@ fn scalar_variable(x: &mut String, k: usize, v: &Variable) {
 /// in ascending order; each depends on every known (no `dependencies` attribute).
 fn model_structure(x: &mut String, vars: &[Variable]) {
     let indices = |keep: &dyn Fn(&Variable) -> bool| -> Vec<usize> {
-        (0..vars.len()).filter(|&k| keep(&vars[k])).map(|k| k + 1).collect()
+        (0..vars.len())
+            .filter(|&k| keep(&vars[k]))
+            .map(|k| k + 1)
+            .collect()
     };
     let outputs = indices(&|v| v.causality == "output");
     let derivatives = indices(&|v| v.derivative.is_some());

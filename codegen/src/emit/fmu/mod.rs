@@ -111,7 +111,10 @@ fn check_sizes(model: &modeldsl::Model, starts: &FmuStarts) -> Result<(), String
 /// not starting with a digit.
 fn identifier(name: &str) -> Result<String, String> {
     let valid = name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
-        && name.chars().next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_');
+        && name
+            .chars()
+            .next()
+            .is_some_and(|c| c.is_ascii_alphabetic() || c == '_');
     if valid {
         Ok(name.to_string())
     } else {
@@ -125,16 +128,18 @@ fn identifier(name: &str) -> Result<String, String> {
 /// exported with other `--set` values is another FMU), as `{8-4-4-4-12}` hex digits.
 pub fn guid(source_hash: u64, starts: &FmuStarts) -> String {
     let mut text = String::new();
-    for v in starts.params.iter().chain(&starts.inputs).chain(&starts.states) {
+    for v in starts
+        .params
+        .iter()
+        .chain(&starts.inputs)
+        .chain(&starts.states)
+    {
         text.push_str(&format!("{:016x}", v.to_bits()));
     }
     for c in &starts.calculated {
         text.push(if *c { 'c' } else { 'p' });
     }
-    let h = format!(
-        "{source_hash:016x}{:016x}",
-        crate::emit::source_hash(&text)
-    );
+    let h = format!("{source_hash:016x}{:016x}", crate::emit::source_hash(&text));
     format!(
         "{{{}-{}-{}-{}-{}}}",
         &h[0..8],

@@ -57,10 +57,12 @@ pub fn lib_rs(model: &modeldsl::Model, starts: &FmuStarts, guid: &str) -> Result
         if !starts.calculated[i] {
             continue;
         }
-        let expr = p
-            .expr
-            .as_ref()
-            .ok_or_else(|| format!("parameter `{}` is marked calculated but has no expression", p.name))?;
+        let expr = p.expr.as_ref().ok_or_else(|| {
+            format!(
+                "parameter `{}` is marked calculated but has no expression",
+                p.name
+            )
+        })?;
         let _ = writeln!(s, "    // {}", p.name);
         let _ = writeln!(s, "    p[{i}] = {};", rust_expr(expr)?);
     }

@@ -51,7 +51,11 @@ pub fn si_unit(written: &str) -> Option<String> {
         .filter(|(_, p)| *p < 0)
         .map(|(b, p)| term(b, -p))
         .collect();
-    let up = if up.is_empty() { "1".to_string() } else { up.join("*") };
+    let up = if up.is_empty() {
+        "1".to_string()
+    } else {
+        up.join("*")
+    };
     Some(if down.is_empty() {
         up
     } else {
