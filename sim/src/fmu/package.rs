@@ -52,7 +52,10 @@ mod tests {
         let b = package("m", "<xml/>", b"\x7fELF...", platform).unwrap();
         assert_eq!(a, b, "same files, same bytes");
         let mut archive = zip::ZipArchive::new(Cursor::new(a)).unwrap();
-        let names: Vec<String> = archive.file_names().map(str::to_string).collect();
+        let names: Vec<String> = archive
+            .file_names()
+            .map(|n| n.expect("a file name").into_owned())
+            .collect();
         assert_eq!(names, ["modelDescription.xml", "binaries/linux64/m.so"]);
         let mut text = String::new();
         std::io::Read::read_to_string(
