@@ -9,6 +9,7 @@ mod equations;
 mod equilibrium;
 mod eval;
 mod floquet;
+mod fmu;
 mod isolation;
 mod linearize;
 mod modes;
@@ -61,6 +62,8 @@ pub enum Command {
     Campbell(campbell::CampbellArgs),
     /// Floquet stability of a time-periodic model over one period.
     Floquet(floquet::FloquetArgs),
+    /// Export an FMI 2.0 FMU (Model Exchange and Co-Simulation) built from the generated code.
+    Fmu(fmu::FmuArgs),
     /// The studies of the paper (the main job: `study vibration`).
     Study {
         /// Which study.
@@ -137,6 +140,7 @@ pub fn main(compiled: &'static [model_registry::CompiledModel]) -> ExitCode {
         Command::Modes(a) => modes::run(a),
         Command::Campbell(a) => campbell::run(a),
         Command::Floquet(a) => floquet::run(a),
+        Command::Fmu(a) => fmu::run(a),
         Command::Study { command } => study::run(command),
         Command::Isolation { command } => isolation::run(command),
         Command::Stability { command } => stability::run(command),
