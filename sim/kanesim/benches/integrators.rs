@@ -131,14 +131,12 @@ fn main() {
         .collect();
     let grid = grid();
     let mut table: Vec<(String, Vec<Measured>)> = Vec::new();
+    sim::model::install_compiled(generated::REGISTRY);
     for compiled in generated::REGISTRY {
         if !filter.is_empty() && !filter.iter().any(|f| compiled.name.contains(f.as_str())) {
             continue;
         }
-        sim::model::install_compiled(generated::REGISTRY);
-        let path = format!("{}/../../{}", env!("CARGO_MANIFEST_DIR"), compiled.file);
-        let text = std::fs::read_to_string(&path).expect("the model file is readable");
-        let mut model = load_source(&text, compiled.file, EngineChoice::Generated)
+        let mut model = load_source(compiled.source, compiled.file, EngineChoice::Generated)
             .expect("the compiled model loads");
         let reference_setting = Setting {
             method: Method::Dop853,
