@@ -1,11 +1,17 @@
-//! SVG charts made with plotters: time histories, spectra (optionally on a logarithmic
-//! amplitude axis) and Campbell diagrams (points and lines), written atomically.
+//! Charts made with plotters: time histories, spectra (optionally on a logarithmic
+//! amplitude axis) and Campbell diagrams (points and lines), written atomically as SVG or
+//! PNG ([`picture`]).
+
+pub mod picture;
 
 use std::fmt;
 use std::path::Path;
 
+use plotters::coord::Shift;
 use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::prelude::*;
+
+pub use picture::{Drawing, ImageFormat, render, write_picture};
 
 /// How a series is drawn.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -80,27 +86,36 @@ impl fmt::Display for PlotError {
 
 impl std::error::Error for PlotError {}
 
-/// Renders the chart to SVG text. Axis labels should carry units, e.g. `"time (s)"`.
-pub fn line_plot_svg(
-    title: &str,
-    x_label: &str,
-    y_label: &str,
-    series: &[Series],
-    opts: &PlotOptions,
-) -> Result<String, PlotError> {
-    let data = visible_points(series, opts)?;
-    let (x0, x1) = match opts.x_range {
-        Some(r) => checked_range(r, "x")?,
-        None => widen(bounds(data.iter().flatten().map(|p| p.0))?, 0.0),
-    };
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, opts.size).into_drawing_area();
-        root.fill(&WHITE).map_err(draw_error)?;
-        let labels = Labels {
-            title,
-            x_label,
-            y_label,
+/// A line chart: what [`line_plot`] draws, as a [`Drawing`] for either format.
+struct LineChart<'a> {
+    labels: Labels<'a>,
+    series: &'a [Series],
+    data: Vec<Vec<(f64, f64)>>,
+    opts: &'a PlotOptions,
+}
+
+impl<'a> LineChart<'a> {
+    fn new(
+        labels: Labels<'a>,
+        series: &'a [Series],
+        opts: &'a PlotOptions,
+    ) -> Result<Self, PlotError> {
+        let data = visible_points(series, opts)?;
+        Ok(Self {
+            labels,
+            series,
+            data,
+            opts,
+        })
+    }
+}
+
+impl Drawing for LineChart<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
+        let (opts, data) = (self.opts, &self.data);
+        let (x0, x1) = match opts.x_range {
+            Some(r) => checked_range(r, "x")?,
+            None => widen(bounds(data.iter().flatten().map(|p| p.0))?, 0.0),
         };
         let ys = data.iter().flatten().map(|p| p.1);
         if opts.log_y {
@@ -115,21 +130,55 @@ pub fn line_plot_svg(
                     }
                 }
             };
-            draw(&root, &labels, series, &data, x0..x1, (y0..y1).log_scale())?;
+            draw(
+                root,
+                &self.labels,
+                self.series,
+                data,
+                x0..x1,
+                (y0..y1).log_scale(),
+            )
         } else {
             let (y0, y1) = match opts.y_range {
                 Some(r) => checked_range(r, "y")?,
                 None => widen(bounds(ys)?, 0.05),
             };
-            draw(&root, &labels, series, &data, x0..x1, y0..y1)?;
+            draw(root, &self.labels, self.series, data, x0..x1, y0..y1)
         }
-        root.present().map_err(draw_error)?;
     }
-    Ok(svg)
 }
 
-/// Renders the chart and writes it atomically to `path` (SVG; parent folders are
-/// created).
+/// Renders the chart in `format` (SVG text or PNG bytes). Axis labels should carry
+/// units, e.g. `"time (s)"`.
+pub fn line_plot_bytes(
+    labels: [&str; 3],
+    series: &[Series],
+    opts: &PlotOptions,
+    format: ImageFormat,
+) -> Result<Vec<u8>, PlotError> {
+    let [title, x_label, y_label] = labels;
+    let labels = Labels {
+        title,
+        x_label,
+        y_label,
+    };
+    render(&LineChart::new(labels, series, opts)?, opts.size, format)
+}
+
+/// Renders the chart to SVG text. Axis labels should carry units, e.g. `"time (s)"`.
+pub fn line_plot_svg(
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series],
+    opts: &PlotOptions,
+) -> Result<String, PlotError> {
+    let bytes = line_plot_bytes([title, x_label, y_label], series, opts, ImageFormat::Svg)?;
+    String::from_utf8(bytes).map_err(|e| PlotError(format!("SVG text is not UTF-8: {e}")))
+}
+
+/// Renders the chart and writes it atomically to `path`, as SVG or PNG by its extension
+/// (parent folders are created).
 pub fn line_plot(
     path: impl AsRef<Path>,
     title: &str,
@@ -138,34 +187,53 @@ pub fn line_plot(
     series: &[Series],
     opts: &PlotOptions,
 ) -> Result<(), PlotError> {
-    let path = path.as_ref();
-    let is_svg = path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("svg"));
-    if !is_svg {
-        return Err(PlotError(format!(
-            "{}: only SVG output is supported (use a .svg name)",
-            path.display()
-        )));
-    }
-    let svg = line_plot_svg(title, x_label, y_label, series, opts)?;
-    crate::io::write_atomic(path, svg.as_bytes())
-        .map_err(|e| PlotError(format!("{}: {e}", path.display())))
+    let labels = Labels {
+        title,
+        x_label,
+        y_label,
+    };
+    write_picture(path, &LineChart::new(labels, series, opts)?, opts.size)
 }
 
-/// [`line_plot`] into the file `file` of the folder `dir`, the error naming the file: how
-/// the studies write their pictures.
-pub fn line_plot_in(
-    dir: &Path,
-    file: &str,
-    title: &str,
-    x_label: &str,
-    y_label: &str,
-    series: &[Series],
-    opts: &PlotOptions,
-) -> Result<(), String> {
-    line_plot(dir.join(file), title, x_label, y_label, series, opts)
-        .map_err(|e| format!("{file}: {e}"))
+/// The folder a study writes its pictures into, and their format (`--plots`).
+#[derive(Debug, Clone, Copy)]
+pub struct PictureDir<'a> {
+    /// The output folder.
+    pub dir: &'a Path,
+    /// The format of every picture.
+    pub format: ImageFormat,
+}
+
+impl PictureDir<'_> {
+    /// The file name of the picture `stem` (`stem.svg` or `stem.png`).
+    pub fn file(&self, stem: &str) -> String {
+        self.format.file_name(stem)
+    }
+
+    /// [`line_plot`] into the file `file` (a name made by [`PictureDir::file`]) of the
+    /// folder, the error naming the file: how the studies write their charts.
+    pub fn line_plot(
+        &self,
+        file: &str,
+        title: &str,
+        x_label: &str,
+        y_label: &str,
+        series: &[Series],
+        opts: &PlotOptions,
+    ) -> Result<(), String> {
+        line_plot(self.dir.join(file), title, x_label, y_label, series, opts)
+            .map_err(|e| format!("{file}: {e}"))
+    }
+
+    /// Writes `drawing` into the file `file` of the folder, the error naming the file.
+    pub fn write(
+        &self,
+        file: &str,
+        drawing: &impl Drawing,
+        size: (u32, u32),
+    ) -> Result<(), String> {
+        write_picture(self.dir.join(file), drawing, size).map_err(|e| format!("{file}: {e}"))
+    }
 }
 
 struct Labels<'a> {
@@ -249,7 +317,7 @@ fn tick_label(v: &f64) -> String {
 }
 
 fn draw<DB, Y>(
-    root: &DrawingArea<DB, plotters::coord::Shift>,
+    root: &DrawingArea<DB, Shift>,
     labels: &Labels<'_>,
     series: &[Series],
     data: &[Vec<(f64, f64)>],
@@ -262,7 +330,7 @@ where
     Y::CoordDescType: ValueFormatter<f64>,
 {
     let mut chart = ChartBuilder::on(root)
-        .caption(labels.title, ("sans-serif", 22))
+        .caption(labels.title, (picture::FONT_FAMILY, 22))
         .margin(12)
         .x_label_area_size(45)
         .y_label_area_size(80)
@@ -273,8 +341,8 @@ where
         .x_desc(labels.x_label)
         .y_desc(labels.y_label)
         .light_line_style(WHITE.mix(0.0))
-        .label_style(("sans-serif", 13))
-        .axis_desc_style(("sans-serif", 15))
+        .label_style((picture::FONT_FAMILY, 13))
+        .axis_desc_style((picture::FONT_FAMILY, 15))
         .x_label_formatter(&tick_label)
         .y_label_formatter(&tick_label)
         .draw()
@@ -306,7 +374,7 @@ where
         .configure_series_labels()
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
-        .label_font(("sans-serif", 14))
+        .label_font((picture::FONT_FAMILY, 14))
         .position(SeriesLabelPosition::UpperRight)
         .draw()
         .map_err(draw_error)?;
@@ -448,7 +516,9 @@ mod tests {
         };
         assert!(line_plot_svg("t", "x", "y", &[negative], &log).is_err());
         let dir = tempfile::tempdir().unwrap();
-        let e = line_plot(dir.path().join("a.png"), "t", "x", "y", &[sine()], &o).unwrap_err();
-        assert!(e.0.contains("only SVG"));
+        let jpg = dir.path().join("a.jpg");
+        let e = line_plot(&jpg, "t", "x", "y", &[sine()], &o).unwrap_err();
+        assert!(e.0.contains("a.jpg") && e.0.contains("SVG or PNG"), "{e}");
+        assert!(!jpg.exists());
     }
 }

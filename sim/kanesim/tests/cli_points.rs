@@ -144,6 +144,34 @@ fn equilibrium_json_is_an_operating_point_for_linearize_modes_and_campbell() {
 }
 
 #[test]
+fn campbell_writes_svg_or_png_by_the_out_extension() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = model("pendulum");
+    let sweep = ["campbell", &p, "--param", "l", "--from", "1", "--to", "2"];
+    let mut pictures = Vec::new();
+    for name in ["c.svg", "c.png"] {
+        let out = dir.path().join(name).display().to_string();
+        let mut args = sweep.to_vec();
+        args.extend(["--steps", "3", "--out", &out]);
+        let o = kanesim(&args);
+        assert!(o.status.success(), "{name}: {}", stderr(&o));
+        pictures.push(std::fs::read(&out).unwrap());
+    }
+    assert!(pictures[0].starts_with(b"<svg width=\"1000\" height=\"650\""));
+    let png = &pictures[1];
+    assert!(png.starts_with(b"\x89PNG\r\n\x1a\n"), "PNG signature");
+    // The IHDR chunk: width and height, big-endian, after the signature and its header.
+    assert_eq!(&png[12..16], b"IHDR");
+    let be = |k: usize| u32::from_be_bytes(png[k..k + 4].try_into().unwrap());
+    assert_eq!((be(16), be(20)), (1000, 650));
+    let jpg = dir.path().join("c.jpg").display().to_string();
+    let mut args = sweep.to_vec();
+    args.extend(["--out", &jpg]);
+    assert_refused(&kanesim(&args), &["--out", "c.jpg", ".svg or .png"]);
+    assert!(!dir.path().join("c.jpg").exists());
+}
+
+#[test]
 fn equilibrium_holds_the_coordinates_not_named_in_free() {
     let o = kanesim(&[
         "equilibrium",
@@ -371,11 +399,23 @@ fn a_study_runs_from_any_directory_on_the_compiled_in_model() {
             "vib",
             "--set",
             "k_lag=900",
+            "--plots",
+            "png",
         ],
     );
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(dir.path().join("vib/report.md").exists());
+    // `--plots png`: PNG pictures, and the report shows those.
+    for stem in ["time_x", "time_z", "spectrum_x", "spectrum_z"] {
+        let png = std::fs::read(dir.path().join(format!("vib/{stem}.png"))).unwrap();
+        assert!(png.starts_with(b"\x89PNG\r\n\x1a\n"), "{stem}.png");
+        assert!(!dir.path().join(format!("vib/{stem}.svg")).exists());
+    }
+    let report = std::fs::read_to_string(dir.path().join("vib/report.md")).unwrap();
+    assert!(report.contains("(spectrum_x.png)") && !report.contains(".svg"));
     assert!(!stderr(&o).contains("error"), "{}", stderr(&o));
+    let o = kanesim_in(dir.path(), &["study", "stability", "--plots", "jpg"]);
+    assert_refused(&o, &["--plots", "jpg", "svg", "png"]);
     // A model that is not there is named, with one `error: `.
     let o = kanesim_in(dir.path(), &["study", "vibration", "--model", "nope.mdl"]);
     assert_refused(&o, &["cannot read nope.mdl"]);

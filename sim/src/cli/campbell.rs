@@ -1,4 +1,4 @@
-//! `kanesim campbell MODEL.mdl --param P --from A --to B --steps N [--out FILE.svg]
+//! `kanesim campbell MODEL.mdl --param P --from A --to B --steps N [--out FILE.svg|FILE.png]
 //! [--json]`: modal frequencies against a parameter (the rotor speed), modes tracked by
 //! mode-shape similarity, with the 1P, 2P, ... lines.
 
@@ -12,7 +12,7 @@ use super::modes::mode_json;
 use super::operating::{At, AtArgs, apply_at, warn_if_not_equilibrium};
 use super::{ModelArgs, open_model, write_output};
 use crate::linear::{CampbellResult, EquilibriumOptions, MAC_MIN, SweepPoint, campbell};
-use crate::plot::{PlotOptions, Series, SeriesStyle, line_plot};
+use crate::plot::{ImageFormat, PlotOptions, Series, SeriesStyle, line_plot};
 
 /// Arguments of `kanesim campbell`.
 #[derive(Debug, Args)]
@@ -38,7 +38,7 @@ pub struct CampbellArgs {
     /// The operating point: `equilibrium` solves for it at every value of the parameter.
     #[command(flatten)]
     pub at: AtArgs,
-    /// The plot (SVG).
+    /// The plot: SVG or PNG by the extension (`.svg`, `.png`).
     #[arg(long, default_value = "campbell.svg")]
     pub out: PathBuf,
     /// Per-revolution lines 1P ... NP drawn (the parameter read as rad/s); 0 for none.
@@ -92,16 +92,7 @@ pub const MAX_STEPS: u64 = 10_000;
 
 /// Runs `kanesim campbell`.
 pub fn run(args: &CampbellArgs) -> Result<(), String> {
-    let is_svg = args
-        .out
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("svg"));
-    if !is_svg {
-        return Err(format!(
-            "error: {}: the Campbell plot is written as SVG (use a .svg name)",
-            args.out.display()
-        ));
-    }
+    ImageFormat::of_path(&args.out).map_err(|e| format!("error: --out {e}"))?;
     let mut inputs = vec![args.model.model.as_path()];
     inputs.extend(args.at.file());
     super::check_out(Some(&args.out), &inputs)?;

@@ -5,6 +5,7 @@ use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
 
+use crate::plot::ImageFormat;
 use crate::spectrum::Window;
 use crate::study::isolation::platform::PlatformSource;
 use crate::study::isolation::{self, IsolationConfig, TableSource};
@@ -17,15 +18,15 @@ use crate::study::vibration::{VibrationConfig, run_study, write_outputs};
 pub enum StudyCommand {
     /// The Calibre 3 vibration study (paper §4): spectra of the fuselage motion with an
     /// imbalanced main rotor, their explanation, sweeps; writes report.md, summary.json,
-    /// CSV series and SVG plots.
+    /// CSV series and SVG (or PNG) plots.
     Vibration(VibrationArgs),
     /// The camera isolation study (paper §5-7): the reference table of the best damping,
     /// the ANFIS trained on it, the closed loop against passive, skyhook and oracle
-    /// strategies; writes report.md, summary.json, table.json, CSV series and SVG plots.
+    /// strategies; writes report.md, summary.json, table.json, CSV series and SVG (or PNG) plots.
     Isolation(IsolationArgs),
     /// The Calibre 3's stability maps: the largest Floquet multiplier over (roll inertia x
     /// second blade mass) and (flap damping x lag stiffness), free and on the skids, and
-    /// where a 16.36 Hz Z line appears; writes report.md, summary.json, JSON maps, SVGs.
+    /// where a 16.36 Hz Z line appears; writes report.md, summary.json, JSON maps, heat maps (SVG or PNG).
     Stability(StabilityArgs),
     /// Every study with its defaults: results/vibration, results/stability and
     /// results/isolation.
@@ -54,6 +55,9 @@ pub struct IsolationArgs {
     /// Length of each scenario (s), 1 to 60.
     #[arg(long, default_value_t = 5.0, allow_negative_numbers = true)]
     pub t_end: f64,
+    /// The format of the pictures: svg or png.
+    #[arg(long, value_enum, default_value = "svg")]
+    pub plots: ImageFormat,
     /// Worker threads (default: the available cores). The results do not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
@@ -72,6 +76,9 @@ pub struct StabilityArgs {
     /// Points per axis of every map (2 to 60).
     #[arg(long, default_value_t = 7)]
     pub points: usize,
+    /// The format of the pictures: svg or png.
+    #[arg(long, value_enum, default_value = "svg")]
+    pub plots: ImageFormat,
     /// Worker threads (default: the available cores). The results do not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
@@ -83,6 +90,9 @@ pub struct AllArgs {
     /// Parent folder of the two studies' folders.
     #[arg(long, default_value = "results")]
     pub out: PathBuf,
+    /// The format of the pictures: svg or png.
+    #[arg(long, value_enum, default_value = "svg")]
+    pub plots: ImageFormat,
     /// Worker threads (default: the available cores).
     #[arg(long)]
     pub threads: Option<usize>,
@@ -124,6 +134,9 @@ pub struct VibrationArgs {
     /// speed, everything else still, as in the paper).
     #[arg(long, default_value = "periodic")]
     pub start: Start,
+    /// The format of the pictures: svg or png.
+    #[arg(long, value_enum, default_value = "svg")]
+    pub plots: ImageFormat,
     /// Worker threads (default: the available cores).
     #[arg(long)]
     pub threads: Option<usize>,
@@ -145,10 +158,17 @@ pub fn run(cmd: &StudyCommand) -> Result<(), String> {
                 .unwrap_or_default();
             let args = |name: &str| {
                 let out = a.out.join(name).display().to_string();
-                [name.to_string(), "--out".into(), out]
-                    .into_iter()
-                    .chain(threads.clone())
-                    .collect::<Vec<String>>()
+                let plots = a.plots.extension().to_string();
+                [
+                    name.to_string(),
+                    "--out".into(),
+                    out,
+                    "--plots".into(),
+                    plots,
+                ]
+                .into_iter()
+                .chain(threads.clone())
+                .collect::<Vec<String>>()
             };
             vibration(&VibrationArgs::parse_from(args("vibration")))?;
             stability(&StabilityArgs::parse_from(args("stability")))?;
@@ -211,7 +231,7 @@ fn vibration(a: &VibrationArgs) -> Result<(), String> {
     }
     let started = std::time::Instant::now();
     let study = run_study(&config).map_err(super::user_error)?;
-    let report = write_outputs(&study, &a.out).map_err(super::user_error)?;
+    let report = write_outputs(&study, &a.out, a.plots).map_err(super::user_error)?;
     let checks = crate::study::vibration::checks_line(&study);
     eprintln!(
         "kanesim: vibration study done in {:.1} s",
@@ -263,7 +283,8 @@ fn stability(a: &StabilityArgs) -> Result<(), String> {
     };
     let started = std::time::Instant::now();
     let maps = stability::run_study(&config).map_err(|e| format!("error: {e}"))?;
-    let report = stability::write_outputs(&maps, &a.out).map_err(|e| format!("error: {e}"))?;
+    let report =
+        stability::write_outputs(&maps, &a.out, a.plots).map_err(|e| format!("error: {e}"))?;
     eprintln!(
         "kanesim: stability study done in {:.1} s",
         started.elapsed().as_secs_f64()
@@ -295,7 +316,7 @@ fn isolation(a: &IsolationArgs) -> Result<(), String> {
     }
     let started = std::time::Instant::now();
     let study = isolation::run_study(&config).map_err(super::user_error)?;
-    let report = isolation::write_outputs(&study, &a.out).map_err(super::user_error)?;
+    let report = isolation::write_outputs(&study, &a.out, a.plots).map_err(super::user_error)?;
     eprintln!(
         "kanesim: isolation study done in {:.1} s",
         started.elapsed().as_secs_f64()

@@ -25,6 +25,7 @@ mod tests;
 
 use std::path::{Path, PathBuf};
 
+use crate::plot::{ImageFormat, PictureDir};
 use rayon::prelude::*;
 
 use closed_loop::{LoopSettings, Plant, Strategy, StrategyRun};
@@ -348,14 +349,24 @@ fn build_scenarios(config: &IsolationConfig) -> Result<Vec<Scenario>, String> {
 
 /// Writes `report.md`, `summary.json`, `table.json`, the CSV series and the plots into
 /// `out` (created if needed); returns the report's path.
-pub fn write_outputs(study: &IsolationStudy, out: &Path) -> Result<PathBuf, String> {
+pub fn write_outputs(
+    study: &IsolationStudy,
+    out: &Path,
+    plots: ImageFormat,
+) -> Result<PathBuf, String> {
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let write = |name: &str, text: &str| {
         crate::io::write_atomic(out.join(name), text.as_bytes())
             .map_err(|e| format!("cannot write {}: {e}", out.join(name).display()))
     };
     write("table.json", &study.table.to_json())?;
-    let figures = plots::write_all(study, out)?;
+    let figures = plots::write_all(
+        study,
+        &PictureDir {
+            dir: out,
+            format: plots,
+        },
+    )?;
     for s in &study.scenarios {
         write_series(s, &out.join(format!("{}.csv", s.scenario.name)))?;
     }

@@ -1,12 +1,12 @@
-//! The isolation study's SVG pictures: analogues of the paper's Figs 9–11 (the camera
+//! The isolation study's pictures (SVG or PNG): analogues of the paper's Figs 9–11 (the camera
 //! without isolation, the dominant frequencies per window, ANFIS against passive), the
 //! reference table as a heat map of the best damping, and transmissibility curves.
 
-use std::path::Path;
-
+use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::plot::{PlotOptions, Series, SeriesStyle, colour, line_plot_in};
+use crate::plot::picture::FONT_FAMILY;
+use crate::plot::{Drawing, PictureDir, PlotError, PlotOptions, Series, SeriesStyle, colour};
 
 use super::closed_loop::Strategy;
 use super::metrics::detrend;
@@ -23,7 +23,7 @@ pub struct Figure {
 }
 
 /// Writes every picture; returns their names and captions.
-pub fn write_all(study: &IsolationStudy, out: &Path) -> Result<Vec<Figure>, String> {
+pub fn write_all(study: &IsolationStudy, out: &PictureDir) -> Result<Vec<Figure>, String> {
     let mut figures = Vec::new();
     if let Some(paper) = study.scenario("paper") {
         figures.push(camera_without_isolation(paper, out)?);
@@ -31,14 +31,14 @@ pub fn write_all(study: &IsolationStudy, out: &Path) -> Result<Vec<Figure>, Stri
         figures.push(anfis_against_passive(
             paper,
             out,
-            "fig11_anfis_vs_passive.svg",
+            &out.file("fig11_anfis_vs_passive"),
         )?);
     }
     if let Some(tt) = study.scenario("two_tone") {
         figures.push(anfis_against_passive(
             tt,
             out,
-            "two_tone_anfis_vs_passive.svg",
+            &out.file("two_tone_anfis_vs_passive"),
         )?);
     }
     figures.push(heat_map(study, out)?);
@@ -60,15 +60,14 @@ fn camera_z(s: &ScenarioResult, strategy: Strategy) -> Option<(Vec<f64>, Vec<f64
 
 /// Fig. 9: the camera's vertical displacement with the isolator replaced by a rigid mount,
 /// with the mount's own motion.
-fn camera_without_isolation(s: &ScenarioResult, out: &Path) -> Result<Figure, String> {
-    let file = "fig9_camera_z_rigid.svg";
+fn camera_without_isolation(s: &ScenarioResult, out: &PictureDir) -> Result<Figure, String> {
+    let file = &out.file("fig9_camera_z_rigid");
     let (t, z) = camera_z(s, Strategy::Rigid).ok_or("no rigid-mount run")?;
     let series = vec![
         Series::line("mount z", s.mount.t.clone(), mm(&s.mount.t, &s.mount.z)),
         Series::line("camera z, rigid mount", t, z),
     ];
-    line_plot_in(
-        out,
+    out.line_plot(
         file,
         "Camera vertical displacement without isolation (paper scenario)",
         "time (s)",
@@ -83,8 +82,8 @@ fn camera_without_isolation(s: &ScenarioResult, out: &Path) -> Result<Figure, St
 }
 
 /// Fig. 10: the dominant frequencies the FFT found per window.
-fn dominant_frequencies(s: &ScenarioResult, out: &Path) -> Result<Figure, String> {
-    let file = "fig10_dominant_frequency.svg";
+fn dominant_frequencies(s: &ScenarioResult, out: &PictureDir) -> Result<Figure, String> {
+    let file = &out.file("fig10_dominant_frequency");
     let run = s.run(Strategy::Anfis).ok_or("no ANFIS run")?;
     let pick = |f: fn(&super::closed_loop::Decision) -> Option<f64>| {
         let (mut ts, mut fs) = (Vec::new(), Vec::new());
@@ -112,8 +111,7 @@ fn dominant_frequencies(s: &ScenarioResult, out: &Path) -> Result<Figure, String
             style: SeriesStyle::LinePoints,
         },
     ];
-    line_plot_in(
-        out,
+    out.line_plot(
         file,
         "Dominant mount frequency of the window before each decision (paper scenario)",
         "decision time (s)",
@@ -129,7 +127,11 @@ fn dominant_frequencies(s: &ScenarioResult, out: &Path) -> Result<Figure, String
 }
 
 /// Fig. 11: camera z with the ANFIS schedule against the nominal and best passive dampers.
-fn anfis_against_passive(s: &ScenarioResult, out: &Path, file: &str) -> Result<Figure, String> {
+fn anfis_against_passive(
+    s: &ScenarioResult,
+    out: &PictureDir,
+    file: &str,
+) -> Result<Figure, String> {
     let mut series = Vec::new();
     for (strategy, label) in [
         (Strategy::PassiveNominal, "passive, nominal C"),
@@ -144,8 +146,7 @@ fn anfis_against_passive(s: &ScenarioResult, out: &Path, file: &str) -> Result<F
         "Camera vertical displacement, ANFIS against passive ({})",
         s.scenario.name
     );
-    line_plot_in(
-        out,
+    out.line_plot(
         file,
         &title,
         "time (s)",
@@ -165,8 +166,8 @@ fn anfis_against_passive(s: &ScenarioResult, out: &Path, file: &str) -> Result<F
 /// Transmissibility of the isolator alone, vertical axis, for several dampings (closed
 /// form; the test `the_isolator_alone_has_the_closed_form_transmissibility` checks the
 /// simulated platform against it).
-fn transmissibility(study: &IsolationStudy, out: &Path) -> Result<Figure, String> {
-    let file = "transmissibility.svg";
+fn transmissibility(study: &IsolationStudy, out: &PictureDir) -> Result<Figure, String> {
+    let file = &out.file("transmissibility");
     let (m, k) = (study.platform.payload_kg, study.platform.stiffness[1]);
     let freqs: Vec<f64> = (0..=600).map(|i| 0.5 + i as f64 * 0.1).collect();
     let series: Vec<Series> = [0.5, 2.0, 4.0, 8.0, 16.0, 32.0]
@@ -187,8 +188,7 @@ fn transmissibility(study: &IsolationStudy, out: &Path) -> Result<Figure, String
         log_y: true,
         ..PlotOptions::default()
     };
-    line_plot_in(
-        out,
+    out.line_plot(
         file,
         "Isolator transmissibility |Z/Z_mount|, vertical axis (closed form)",
         "frequency (Hz)",
@@ -203,78 +203,75 @@ fn transmissibility(study: &IsolationStudy, out: &Path) -> Result<Figure, String
 }
 
 /// The reference table: best damping per cell, colour on a log scale over the range.
-fn heat_map(study: &IsolationStudy, out: &Path) -> Result<Figure, String> {
-    let file = "table_best_c.svg";
+fn heat_map(study: &IsolationStudy, out: &PictureDir) -> Result<Figure, String> {
+    let file = &out.file("table_best_c");
     let t = &study.table;
-    let best = t.complete_best_c()?;
-    let [lo, hi] = t.provenance.settings.c_range;
-    let step = t.provenance.settings.f_step_hz;
-    let (f0, f1) = (
-        t.f_z_hz[0] - step / 2.0,
-        t.f_z_hz[t.f_z_hz.len() - 1] + step / 2.0,
-    );
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (820, 700)).into_drawing_area();
-        let draw_err = |e: DrawingAreaErrorKind<_>| format!("{file}: {e}");
-        root.fill(&WHITE).map_err(draw_err)?;
-        let (plot, legend) = root.split_horizontally(700);
-        let mut chart = ChartBuilder::on(&plot)
-            .caption(
-                "Reference table: best damping C (N s/m)",
-                ("sans-serif", 18),
-            )
-            .margin(10)
-            .x_label_area_size(40)
-            .y_label_area_size(50)
-            .build_cartesian_2d(f0..f1, f0..f1)
-            .map_err(draw_err)?;
-        chart
-            .configure_mesh()
-            .x_desc("vertical dominant frequency f_z (Hz)")
-            .y_desc("lateral dominant frequency f_y (Hz)")
-            .disable_mesh()
-            .draw()
-            .map_err(draw_err)?;
-        let scale = |c: f64| (c / lo).ln() / (hi / lo).ln();
-        chart
-            .draw_series(t.f_y_hz.iter().enumerate().flat_map(|(i, fy)| {
-                let best = &best;
-                t.f_z_hz.iter().enumerate().map(move |(j, fz)| {
-                    Rectangle::new(
-                        [
-                            (fz - step / 2.0, fy - step / 2.0),
-                            (fz + step / 2.0, fy + step / 2.0),
-                        ],
-                        colour(scale(best[i][j])).filled(),
-                    )
-                })
-            }))
-            .map_err(draw_err)?;
-        for k in 0..=6 {
-            let c = lo * (hi / lo).powf(k as f64 / 6.0);
-            let y = 620 - k * 90;
-            legend
-                .draw(&Rectangle::new(
-                    [(10, y - 30), (40, y + 30)],
-                    colour(scale(c)).filled(),
-                ))
-                .map_err(draw_err)?;
-            legend
-                .draw(&Text::new(
-                    format!("{c:.2}"),
-                    (46, y - 6),
-                    ("sans-serif", 14),
-                ))
-                .map_err(draw_err)?;
-        }
-        root.present().map_err(draw_err)?;
-    }
-    crate::io::write_atomic(out.join(file), svg.as_bytes())
-        .map_err(|e| format!("cannot write {file}: {e}"))?;
+    let drawing = TableHeatMap {
+        table: t,
+        best: t.complete_best_c()?,
+    };
+    out.write(file, &drawing, (820, 700))?;
     Ok(Figure {
         file: file.into(),
         caption: "The reference table: best C per pair of dominant frequencies (log colour scale)"
             .into(),
     })
+}
+
+/// The reference table's heat map with its colour legend.
+struct TableHeatMap<'a> {
+    table: &'a super::table::Table,
+    /// The best damping of every cell, [i_y][i_z].
+    best: Vec<Vec<f64>>,
+}
+
+impl Drawing for TableHeatMap<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
+        let (t, best) = (self.table, &self.best);
+        let [lo, hi] = t.provenance.settings.c_range;
+        let step = t.provenance.settings.f_step_hz;
+        let (f0, f1) = (
+            t.f_z_hz[0] - step / 2.0,
+            t.f_z_hz[t.f_z_hz.len() - 1] + step / 2.0,
+        );
+        let (plot, legend) = root.split_horizontally(700);
+        let mut chart = ChartBuilder::on(&plot)
+            .caption("Reference table: best damping C (N s/m)", (FONT_FAMILY, 18))
+            .margin(10)
+            .x_label_area_size(40)
+            .y_label_area_size(50)
+            .build_cartesian_2d(f0..f1, f0..f1)?;
+        chart
+            .configure_mesh()
+            .x_desc("vertical dominant frequency f_z (Hz)")
+            .y_desc("lateral dominant frequency f_y (Hz)")
+            .disable_mesh()
+            .draw()?;
+        let scale = |c: f64| (c / lo).ln() / (hi / lo).ln();
+        chart.draw_series(t.f_y_hz.iter().enumerate().flat_map(|(i, fy)| {
+            t.f_z_hz.iter().enumerate().map(move |(j, fz)| {
+                Rectangle::new(
+                    [
+                        (fz - step / 2.0, fy - step / 2.0),
+                        (fz + step / 2.0, fy + step / 2.0),
+                    ],
+                    colour(scale(best[i][j])).filled(),
+                )
+            })
+        }))?;
+        for k in 0..=6 {
+            let c = lo * (hi / lo).powf(k as f64 / 6.0);
+            let y = 620 - k * 90;
+            legend.draw(&Rectangle::new(
+                [(10, y - 30), (40, y + 30)],
+                colour(scale(c)).filled(),
+            ))?;
+            legend.draw(&Text::new(
+                format!("{c:.2}"),
+                (46, y - 6),
+                (FONT_FAMILY, 14),
+            ))?;
+        }
+        Ok(())
+    }
 }

@@ -431,6 +431,7 @@ fn a_first_order_anfis_learns_a_plane_exactly_and_lookup_a_bilinear_surface() {
 #[test]
 fn a_short_study_writes_every_promised_figure() {
     use super::{IsolationConfig, TableSource, run_study, write_outputs};
+    use crate::plot::ImageFormat;
     let helicopter =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/calibre3.mdl");
     let mut config = IsolationConfig::new(helicopter);
@@ -446,21 +447,34 @@ fn a_short_study_writes_every_promised_figure() {
     config.fit.epochs = 3;
     let study = run_study(&config).unwrap();
     let dir = tempfile::tempdir().unwrap();
-    write_outputs(&study, dir.path()).unwrap();
+    write_outputs(&study, dir.path(), ImageFormat::Svg).unwrap();
     for f in [
         "report.md",
         "summary.json",
         "table.json",
         "paper.csv",
         "speed_step.csv",
-        "table_best_c.svg",
-        "fig9_camera_z_rigid.svg",
-        "fig10_dominant_frequency.svg",
-        "fig11_anfis_vs_passive.svg",
-        "transmissibility.svg",
     ] {
         assert!(dir.path().join(f).is_file(), "{f} missing");
     }
+    let pngs = tempfile::tempdir().unwrap();
+    write_outputs(&study, pngs.path(), ImageFormat::Png).unwrap();
+    for stem in [
+        "table_best_c",
+        "fig9_camera_z_rigid",
+        "fig10_dominant_frequency",
+        "fig11_anfis_vs_passive",
+        "transmissibility",
+    ] {
+        let svg = std::fs::read_to_string(dir.path().join(format!("{stem}.svg")));
+        assert!(svg.unwrap().starts_with("<svg"), "{stem}.svg");
+        let png = std::fs::read(pngs.path().join(format!("{stem}.png"))).unwrap();
+        assert!(png.starts_with(b"\x89PNG\r\n\x1a\n"), "{stem}.png");
+        assert!(!pngs.path().join(format!("{stem}.svg")).exists());
+    }
+    // The report shows the pictures it was written with.
+    let report = std::fs::read_to_string(pngs.path().join("report.md")).unwrap();
+    assert!(report.contains("table_best_c.png") && !report.contains(".svg"));
     let text = std::fs::read_to_string(dir.path().join("summary.json")).unwrap();
     let s: serde_json::Value = serde_json::from_str(&text).unwrap();
     for key in [

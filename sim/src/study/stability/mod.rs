@@ -13,6 +13,7 @@ use std::path::{Path, PathBuf};
 
 use serde_json::json;
 
+use crate::plot::{ImageFormat, PictureDir};
 use crate::study::vibration::cases;
 use crate::study::vibration::names;
 use map::{GridAxis, MapSpec, Measure, StabilityMap};
@@ -216,14 +217,22 @@ pub fn run_study(config: &StabilityConfig) -> Result<Vec<MapResult>, String> {
 
 /// Writes each map's JSON and heat map, `summary.json` and `report.md` into `out`;
 /// returns the report's path.
-pub fn write_outputs(maps: &[MapResult], out: &Path) -> Result<PathBuf, String> {
+pub fn write_outputs(
+    maps: &[MapResult],
+    out: &Path,
+    plots: ImageFormat,
+) -> Result<PathBuf, String> {
+    let pictures = PictureDir {
+        dir: out,
+        format: plots,
+    };
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let mut figures = Vec::new();
     for m in maps {
         let name = &m.map.spec.name;
         crate::io::write_atomic(out.join(format!("{name}.json")), m.map.to_json().as_bytes())
             .map_err(|e| format!("cannot write {name}.json: {e}"))?;
-        figures.push(plots::heat_map(&m.map, out)?);
+        figures.push(plots::heat_map(&m.map, &pictures)?);
     }
     let summary = json!({
         "maps": maps.iter().map(report::summary).collect::<Vec<_>>(),

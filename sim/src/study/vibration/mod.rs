@@ -23,6 +23,7 @@ pub mod sweeps;
 
 use std::path::{Path, PathBuf};
 
+use crate::plot::{ImageFormat, PictureDir};
 use analysis::{AnalysisOptions, SignalSpectrum, analyse};
 use cases::{Run, RunSpec, Start};
 use rotor::RotorFrequencies;
@@ -432,9 +433,19 @@ pub(crate) fn rotor_lines(config: &VibrationConfig, run: &Run) -> Result<Vec<rot
 
 /// Writes the report, the summary, the CSV series and the plots into `out`; returns the
 /// report's path.
-pub fn write_outputs(study: &VibrationStudy, out: &Path) -> Result<PathBuf, String> {
+pub fn write_outputs(
+    study: &VibrationStudy,
+    out: &Path,
+    plots: ImageFormat,
+) -> Result<PathBuf, String> {
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
-    let figures = plots::write_all(study, out)?;
+    let figures = plots::write_all(
+        study,
+        &PictureDir {
+            dir: out,
+            format: plots,
+        },
+    )?;
     for case in &study.cases {
         write_series(case, &out.join(format!("{}.csv", case.name)))?;
     }

@@ -1,12 +1,10 @@
-//! The study's SVG pictures: time histories like the paper's Figures 7–8, spectra like
+//! The study's pictures (SVG or PNG): time histories like the paper's Figures 7–8, spectra like
 //! its Figures 3–4, and the sweeps.
-
-use std::path::Path;
 
 use super::VibrationStudy;
 use super::cases::{Axis, SignalId};
 use super::sweeps::SweepKind;
-use crate::plot::{PlotOptions, Series, SeriesStyle, line_plot_in};
+use crate::plot::{PictureDir, PlotOptions, Series, SeriesStyle};
 
 /// A written picture: file name (relative to the output folder) and caption.
 pub type Figure = (String, String);
@@ -15,7 +13,7 @@ pub type Figure = (String, String);
 const DRAWN: [&str; 3] = ["main_rotor_only", "paper_start", "balanced"];
 
 /// Writes every picture; returns their names and captions.
-pub fn write_all(study: &VibrationStudy, out: &Path) -> Result<Vec<Figure>, String> {
+pub fn write_all(study: &VibrationStudy, out: &PictureDir) -> Result<Vec<Figure>, String> {
     let mut figures = Vec::new();
     for axis in [Axis::X, Axis::Z] {
         figures.push(time_history(study, out, axis)?);
@@ -32,7 +30,7 @@ pub fn write_all(study: &VibrationStudy, out: &Path) -> Result<Vec<Figure>, Stri
 }
 
 /// Fuselage mass-centre displacement along one axis, mean removed, in millimetres.
-fn time_history(study: &VibrationStudy, out: &Path, axis: Axis) -> Result<Figure, String> {
+fn time_history(study: &VibrationStudy, out: &PictureDir, axis: Axis) -> Result<Figure, String> {
     let id = SignalId::cm_position(axis);
     let mut series = Vec::new();
     for name in DRAWN {
@@ -47,13 +45,12 @@ fn time_history(study: &VibrationStudy, out: &Path, axis: Axis) -> Result<Figure
         }
     }
     let a = id.axis_name();
-    let file = format!("time_{a}.svg");
+    let file = out.file(&format!("time_{a}"));
     let title = format!(
         "Fuselage vibration along {} (mass centre)",
         a.to_uppercase()
     );
-    line_plot_in(
-        out,
+    out.line_plot(
         &file,
         &title,
         "time (s)",
@@ -72,7 +69,7 @@ fn time_history(study: &VibrationStudy, out: &Path, axis: Axis) -> Result<Figure
 }
 
 /// Amplitude spectra of the mass-centre position along one axis, logarithmic amplitude.
-fn spectrum(study: &VibrationStudy, out: &Path, axis: Axis) -> Result<Figure, String> {
+fn spectrum(study: &VibrationStudy, out: &PictureDir, axis: Axis) -> Result<Figure, String> {
     let id = SignalId::cm_position(axis);
     let mut series = Vec::new();
     for name in DRAWN {
@@ -86,14 +83,13 @@ fn spectrum(study: &VibrationStudy, out: &Path, axis: Axis) -> Result<Figure, St
         }
     }
     let a = id.axis_name();
-    let file = format!("spectrum_{a}.svg");
+    let file = out.file(&format!("spectrum_{a}"));
     let opts = PlotOptions {
         log_y: true,
         x_range: Some((0.0, study.config.analysis.plot_max_hz)),
         ..PlotOptions::default()
     };
-    line_plot_in(
-        out,
+    out.line_plot(
         &file,
         &format!("Spectrum of the fuselage motion along {}", a.to_uppercase()),
         "frequency (Hz)",
@@ -111,7 +107,7 @@ fn spectrum(study: &VibrationStudy, out: &Path, axis: Axis) -> Result<Figure, St
     ))
 }
 
-fn imbalance(study: &VibrationStudy, out: &Path) -> Result<Figure, String> {
+fn imbalance(study: &VibrationStudy, out: &PictureDir) -> Result<Figure, String> {
     let sweep = study
         .sweeps
         .iter()
@@ -141,9 +137,8 @@ fn imbalance(study: &VibrationStudy, out: &Path) -> Result<Figure, String> {
                 .collect(),
         ));
     }
-    let file = "sweep_imbalance.svg".to_string();
-    line_plot_in(
-        out,
+    let file = out.file("sweep_imbalance");
+    out.line_plot(
         &file,
         "1P amplitude against the imbalance",
         "mass difference Mb2 - Mb (g)",
@@ -154,7 +149,7 @@ fn imbalance(study: &VibrationStudy, out: &Path) -> Result<Figure, String> {
     Ok((file, "The 1P amplitude of the fuselage's x motion against the blade mass difference, with its least-squares line.".into()))
 }
 
-fn rotor_speed(study: &VibrationStudy, out: &Path) -> Result<Figure, String> {
+fn rotor_speed(study: &VibrationStudy, out: &PictureDir) -> Result<Figure, String> {
     let sweep = study
         .sweeps
         .iter()
@@ -177,9 +172,8 @@ fn rotor_speed(study: &VibrationStudy, out: &Path) -> Result<Figure, String> {
         },
         Series::line("1P = Omega / 2 pi", xs.clone(), xs.clone()),
     ];
-    let file = "sweep_rotor_speed.svg".to_string();
-    line_plot_in(
-        out,
+    let file = out.file("sweep_rotor_speed");
+    out.line_plot(
         &file,
         "Dominant line against the rotor speed",
         "Omega / 2 pi (Hz)",

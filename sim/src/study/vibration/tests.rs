@@ -95,7 +95,8 @@ fn default_study_writes_its_outputs() {
     let started = std::time::Instant::now();
     let study = run_study(&config).expect("the study runs");
     let out = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../results/vibration");
-    let report = write_outputs(&study, &out).expect("outputs written");
+    let report =
+        write_outputs(&study, &out, crate::plot::ImageFormat::Svg).expect("outputs written");
     eprintln!(
         "{}\nreport: {} ({:.1} s)",
         checks_line(&study),
