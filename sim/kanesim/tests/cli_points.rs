@@ -421,6 +421,44 @@ fn a_study_runs_from_any_directory_on_the_compiled_in_model() {
     assert_refused(&o, &["cannot read nope.mdl"]);
     assert!(!stderr(&o).contains("error: error:"), "{}", stderr(&o));
     let o = kanesim_in(dir.path(), &["study", "vibration", "--set", "nope=1"]);
-    assert_refused(&o, &["`nope` is not a parameter"]);
+    assert_refused(&o, &["--set nope=1", "`nope` is not a parameter"]);
     assert!(!dir.path().join("results").exists());
+}
+
+#[test]
+fn stability_and_isolation_studies_refuse_a_set_by_name_before_any_work() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases: [(&[&str], &[&str]); 4] = [
+        (
+            &["study", "stability", "--set", "nope=1"],
+            &["--set nope=1", "`nope` is not a parameter", "`calibre3`"],
+        ),
+        (
+            &[
+                "stability",
+                "map",
+                "flap_lag_free",
+                "--set",
+                "k_gz=x",
+                "--out",
+                "m.json",
+            ],
+            &["--set k_gz=x", "`x` is not a number"],
+        ),
+        // The platform's isolator stiffness is no parameter of the helicopter.
+        (
+            &["study", "isolation", "--set", "k_z=4000"],
+            &["--set k_z=4000", "`k_z` is not a parameter", "`calibre3`"],
+        ),
+        (
+            &["study", "isolation", "--set", "Mb"],
+            &["--set Mb", "expected NAME=VALUE"],
+        ),
+    ];
+    for (args, needles) in cases {
+        let o = kanesim_in(dir.path(), args);
+        assert_refused(&o, needles);
+        assert!(!stderr(&o).contains("error: error:"), "{}", stderr(&o));
+    }
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
 }

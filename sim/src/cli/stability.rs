@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use clap::{Args, Subcommand};
 
-use super::study::threads_of;
+use super::study::{study_sets, threads_of};
 use crate::study::isolation::table::Shard;
 use crate::study::stability::{self, map};
 
@@ -27,6 +27,10 @@ pub struct MapArgs {
     /// The helicopter model.
     #[arg(long, default_value = "models/calibre3.mdl")]
     pub model: PathBuf,
+    /// Override a parameter of the model at every point: NAME=VALUE (SI units);
+    /// repeatable. The map's own settings have the last word (as in `study stability`).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
     /// Points per axis (2 to 60).
     #[arg(long, default_value_t = 7)]
     pub points: usize,
@@ -63,8 +67,9 @@ pub fn run(cmd: &StabilityCommand) -> Result<(), String> {
                 ));
             }
             let out = super::check_out(Some(&a.out), &[a.model.as_path()])?;
-            let spec =
-                stability::default_map(&a.model, &a.name, a.points).map_err(super::user_error)?;
+            let sets = study_sets(&a.model, &a.set)?;
+            let spec = stability::default_map(&a.model, &a.name, a.points, &sets)
+                .map_err(super::user_error)?;
             let threads = threads_of(a.threads)?;
             let m =
                 map::compute(&a.model, &spec, a.shard, threads, true).map_err(super::user_error)?;

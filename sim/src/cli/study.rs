@@ -40,6 +40,12 @@ pub struct IsolationArgs {
     /// models/calibre3.mdl as compiled in, when there is no such file).
     #[arg(long, default_value = "models/calibre3.mdl")]
     pub helicopter: PathBuf,
+    /// Override a parameter of the helicopter for the whole study: NAME=VALUE (SI units);
+    /// repeatable. It applies to the helicopter runs of the one-way scenarios and to the
+    /// coupled model (helicopter and platform); a scenario's own values (its blade mass,
+    /// rotor speeds) have the last word. The platform model is not changed (see --model).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
     /// The platform model of the one-way scenarios and the table (default:
     /// models/vision_platform.mdl as compiled in). The coupled scenarios always use the
     /// compiled-in models/calibre3_camera.mdl.
@@ -70,6 +76,10 @@ pub struct StabilityArgs {
     /// such file).
     #[arg(long, default_value = "models/calibre3.mdl")]
     pub model: PathBuf,
+    /// Override a parameter of the model in every map: NAME=VALUE (SI units); repeatable.
+    /// A map's own settings (its axes, the free maps' `support = 0`) have the last word.
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
     /// Output folder.
     #[arg(long, default_value = "results/stability")]
     pub out: PathBuf,
@@ -242,7 +252,10 @@ fn vibration(a: &VibrationArgs) -> Result<(), String> {
 
 /// The `--set NAME=VALUE` overrides of a study, each checked against the model: a name
 /// it does not have or a value that is not a number is refused by name.
-fn study_sets(model: &std::path::Path, sets: &[String]) -> Result<Vec<(String, f64)>, String> {
+pub(crate) fn study_sets(
+    model: &std::path::Path,
+    sets: &[String],
+) -> Result<Vec<(String, f64)>, String> {
     if sets.is_empty() {
         return Ok(Vec::new());
     }
@@ -250,7 +263,13 @@ fn study_sets(model: &std::path::Path, sets: &[String]) -> Result<Vec<(String, f
     let ir = m.ir().clone();
     let mut out = Vec::new();
     for s in sets {
-        m.values_mut().set_str(&ir, s).map_err(super::user_error)?;
+        m.values_mut().set_str(&ir, s).map_err(|e| {
+            if e.starts_with("`--set") {
+                super::user_error(e)
+            } else {
+                format!("error: --set {s}: {e}")
+            }
+        })?;
         let (name, value) = s.split_once('=').unwrap_or((s, ""));
         let value: f64 = value.trim().parse().map_err(super::user_error)?;
         out.push((name.trim().to_string(), value));
@@ -278,6 +297,7 @@ fn stability(a: &StabilityArgs) -> Result<(), String> {
     let config = stability::StabilityConfig {
         model: a.model.clone(),
         points: a.points,
+        sets: study_sets(&a.model, &a.set)?,
         threads: threads_of(a.threads)?,
         progress: true,
     };
@@ -302,6 +322,7 @@ fn isolation(a: &IsolationArgs) -> Result<(), String> {
     }
     super::common::check_out_dir(&a.out)?;
     let mut config = IsolationConfig::new(&a.helicopter);
+    config.sets = study_sets(&a.helicopter, &a.set)?;
     config.t_end = a.t_end;
     if let Some(m) = &a.model {
         config.platform = PlatformSource::File(m.clone());

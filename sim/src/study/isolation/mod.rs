@@ -53,6 +53,10 @@ pub struct IsolationConfig {
     /// The helicopter model whose fuselage motion drives the `paper` and `realistic`
     /// scenarios.
     pub helicopter: PathBuf,
+    /// Parameter values of the helicopter for the whole study (`--set`): set before a
+    /// scenario's own values (its blade mass, rotor speeds) in the helicopter runs and in
+    /// the coupled model. The platform model and the table are not changed.
+    pub sets: Vec<(String, f64)>,
     /// The reference table.
     pub table: TableSource,
     /// ANFIS training.
@@ -74,6 +78,7 @@ impl IsolationConfig {
         IsolationConfig {
             platform: PlatformSource::Builtin,
             helicopter: helicopter.into(),
+            sets: Vec::new(),
             table: TableSource::Compute(TableSettings::default()),
             fit: FitSettings::default(),
             t_end: 5.0,
@@ -294,17 +299,28 @@ fn mount_of(runs: &[StrategyRun], strategy: Strategy) -> Result<MountRecord, Str
 }
 
 /// The scenarios' mount motions (the helicopter runs in parallel).
-fn build_scenarios(config: &IsolationConfig) -> Result<Vec<Scenario>, String> {
+pub(crate) fn build_scenarios(config: &IsolationConfig) -> Result<Vec<Scenario>, String> {
     let dt = 1e-3;
-    let heli = crate::study::builtin::open_model(&config.helicopter)?;
+    let heli = crate::study::vibration::cases::open(&config.helicopter, &config.sets)?;
     let mb = crate::study::vibration::cases::param(heli.as_ref(), "Mb")?;
     let mb2 = crate::study::vibration::PAPER_MB2;
     let realistic = mb + config.realistic_imbalance_kg;
     let (paper, real) = rayon::join(
-        || scenarios::calibre3_mount(&config.helicopter, mb2, config.t_end, dt),
-        || scenarios::calibre3_mount(&config.helicopter, realistic, config.t_end, dt),
+        || scenarios::calibre3_mount(&config.helicopter, &config.sets, mb2, config.t_end, dt),
+        || {
+            scenarios::calibre3_mount(
+                &config.helicopter,
+                &config.sets,
+                realistic,
+                config.t_end,
+                dt,
+            )
+        },
     );
-    let coupled = |overrides: Vec<(String, f64)>| CoupledPlant::new(overrides, config.t_end);
+    let coupled = |own: Vec<(String, f64)>| {
+        let overrides = config.sets.iter().cloned().chain(own).collect();
+        CoupledPlant::new(overrides, config.t_end)
+    };
     let no_tail = ("Omega_t".to_string(), 0.0);
     Ok(vec![
         Scenario {

@@ -65,18 +65,20 @@ pub struct Scenario {
 }
 
 /// The Calibre 3 camera mount's lateral and vertical motion, started from rest with the
-/// second blade's mass `mb2`, over `t_end` seconds at `dt`: the inertial position of the
+/// parameter values `sets` (`--set`) and then the second blade's mass `mb2`, over `t_end` seconds at `dt`: the inertial position of the
 /// fuselage's camera point less its least-squares line (the free vehicle drifts: that is
 /// no vibration), shifted to start at 0.
 pub fn calibre3_mount(
     helicopter: &Path,
+    sets: &[(String, f64)],
     mb2: f64,
     t_end: f64,
     dt: f64,
 ) -> Result<MountRecord, String> {
+    let own = [("Mb2".to_string(), mb2), ("Omega_t".to_string(), 0.0)];
     let spec = RunSpec {
         name: format!("Mb2 = {mb2} kg"),
-        overrides: vec![("Mb2".into(), mb2), ("Omega_t".into(), 0.0)],
+        overrides: sets.iter().cloned().chain(own).collect(),
         start: Start::Rest,
         t_end,
         dt_out: dt,

@@ -607,3 +607,41 @@ fn skyhook_follows_the_karnopp_sign_rule() {
     }
     assert!(checked > 600, "{checked}");
 }
+
+#[test]
+fn a_set_blade_mass_scales_the_mount_motion_with_the_imbalance() {
+    // The paper scenario's second blade is 0.282 kg against Mb = 0.121 kg. `--set
+    // Mb=0.2015` halves the mass difference, and with it the 1P force that drives the
+    // fuselage from rest (m Omega^2 r of the difference): the lateral mount motion,
+    // where gravity adds no settling of its own, about halves. The scenario's own Mb2
+    // has the last word, and the set reaches the coupled model too.
+    let helicopter =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/calibre3.mdl");
+    let mut config = super::IsolationConfig::new(helicopter);
+    config.t_end = 1.0;
+    let lateral_std = |config: &super::IsolationConfig| {
+        let scenarios = super::build_scenarios(config).unwrap();
+        let paper = scenarios.iter().find(|s| s.name == "paper").unwrap();
+        let super::Drive::Recorded(m) = &paper.drive else {
+            panic!("the paper scenario is one-way")
+        };
+        let y = super::metrics::detrend(&m.t, &m.y);
+        let coupled = scenarios
+            .iter()
+            .find(|s| s.name == "paper_coupled")
+            .unwrap();
+        let super::Drive::Coupled(plant) = &coupled.drive else {
+            panic!("paper_coupled is coupled")
+        };
+        // Metres, about the least-squares line.
+        let rms = (y.iter().map(|v| v * v).sum::<f64>() / y.len() as f64).sqrt();
+        (rms, plant.overrides.clone())
+    };
+    let (base, _) = lateral_std(&config);
+    config.sets = vec![("Mb".into(), 0.2015)];
+    let (half, overrides) = lateral_std(&config);
+    let ratio = half / base;
+    assert!((0.4..0.6).contains(&ratio), "{half} / {base} = {ratio}");
+    assert_eq!(overrides[0], ("Mb".to_string(), 0.2015));
+    assert_eq!(overrides[1].0, "Mb2");
+}

@@ -28,6 +28,9 @@ pub struct StabilityConfig {
     pub model: PathBuf,
     /// Points per axis of every map.
     pub points: usize,
+    /// Parameter values for every map (`--set`): set first at every point, so a map's own
+    /// fixed values and its axes have the last word.
+    pub sets: Vec<(String, f64)>,
     /// Worker threads.
     pub threads: usize,
     /// Show progress bars on stderr.
@@ -48,10 +51,17 @@ fn free(model: &Path) -> Result<Vec<(String, f64)>, String> {
 
 /// The default maps with `n` points per axis: (roll inertia × second blade mass) and
 /// (flap damping × lag stiffness) for stability, free and supported, and (roll inertia ×
-/// second blade mass) for the 16.36 Hz line, free and supported.
-pub fn default_maps(model: &Path, n: usize) -> Result<Vec<MapSpec>, String> {
-    let free = free(model)?;
-    let supported = vec![(names::OMEGA_T.to_string(), 0.0)];
+/// second blade mass) for the 16.36 Hz line, free and supported. `sets` (the `--set`
+/// values) come first in every map's fixed values, so the map's own settings override
+/// them.
+pub fn default_maps(
+    model: &Path,
+    n: usize,
+    sets: &[(String, f64)],
+) -> Result<Vec<MapSpec>, String> {
+    let after_sets = |own: Vec<(String, f64)>| sets.iter().cloned().chain(own).collect();
+    let free: Vec<(String, f64)> = after_sets(free(model)?);
+    let supported: Vec<(String, f64)> = after_sets(vec![(names::OMEGA_T.to_string(), 0.0)]);
     let inertia = GridAxis::linear(names::IXX_F, 0.01, 0.12, n);
     let imbalance = GridAxis::linear(names::MB2, 0.121, 0.321, n);
     // The line maps leave out the balanced rotor, which has no 1P line to compare with.
@@ -129,9 +139,14 @@ pub fn default_maps(model: &Path, n: usize) -> Result<Vec<MapSpec>, String> {
     ])
 }
 
-/// The map named `name` among the defaults.
-pub fn default_map(model: &Path, name: &str, n: usize) -> Result<MapSpec, String> {
-    let maps = default_maps(model, n)?;
+/// The map named `name` among the defaults (with the `--set` values `sets`).
+pub fn default_map(
+    model: &Path,
+    name: &str,
+    n: usize,
+    sets: &[(String, f64)],
+) -> Result<MapSpec, String> {
+    let maps = default_maps(model, n, sets)?;
     let names: Vec<String> = maps.iter().map(|m| m.name.clone()).collect();
     maps.into_iter().find(|m| m.name == name).ok_or_else(|| {
         format!(
@@ -197,10 +212,10 @@ pub struct MapResult {
 
 /// Computes every default map.
 pub fn run_study(config: &StabilityConfig) -> Result<Vec<MapResult>, String> {
-    let model = cases::open(&config.model, &[])?;
+    let model = cases::open(&config.model, &config.sets)?;
     let one_p_hz = cases::param(model.as_ref(), names::OMEGA)? / (2.0 * std::f64::consts::PI);
     let mut out = Vec::new();
-    for spec in default_maps(&config.model, config.points)? {
+    for spec in default_maps(&config.model, config.points, &config.sets)? {
         let map = map::compute(&config.model, &spec, None, config.threads, config.progress)?;
         let nutation = match spec.measure {
             Measure::Line { .. } => comparable_nutation(&config.model, &map)?,
@@ -244,4 +259,58 @@ pub fn write_outputs(
     crate::io::write_atomic(&path, report::report(maps, &figures).as_bytes())
         .map_err(|e| format!("cannot write report.md: {e}"))?;
     Ok(path)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn calibre3() -> PathBuf {
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../models/calibre3.mdl")
+    }
+
+    /// The first point (lightest roll inertia, balanced rotor) of the supported
+    /// inertia x imbalance map with the `--set` values `sets`.
+    fn supported_corner(sets: &[(String, f64)]) -> map::PointResult {
+        let spec = default_map(&calibre3(), "inertia_imbalance_supported", 2, sets).unwrap();
+        map::evaluate(&calibre3(), &spec, 0)
+    }
+
+    #[test]
+    fn set_values_come_first_so_the_maps_own_settings_win() {
+        let sets = vec![("support".to_string(), 1.0), ("k_gz".to_string(), 3000.0)];
+        for spec in default_maps(&calibre3(), 2, &sets).unwrap() {
+            assert_eq!(spec.fixed[..2], sets[..], "{}", spec.name);
+            let o = spec.overrides(0);
+            let last = |name: &str| o.iter().rev().find(|(n, _)| n == name).map(|p| p.1);
+            assert_eq!(last("k_gz"), Some(3000.0));
+            // The free maps still free the helicopter from its skids.
+            let support = if spec.name.ends_with("_free") {
+                0.0
+            } else {
+                1.0
+            };
+            assert_eq!(last("support"), Some(support), "{}", spec.name);
+        }
+    }
+
+    #[test]
+    fn the_skids_set_move_the_largest_multiplier_as_a_damped_mode_predicts() {
+        // On the skids with a balanced rotor the least-damped motion is a fuselage mode on
+        // the skid contacts (1.54 Hz). Doubling the contacts' vertical damping about
+        // doubles its decay rate (ln |mu| / T), the rest of its damping being smaller
+        // (air, the horizontal contacts), and keeps its frequency; doubling their
+        // stiffness raises its frequency (here by between sqrt 2 and 2).
+        let base = supported_corner(&[]);
+        let damped = supported_corner(&[("c_gz".to_string(), 11.0)]);
+        let stiff = supported_corner(&[("k_gz".to_string(), 3000.0)]);
+        let rate = |p: &map::PointResult| p.value.unwrap_or_else(|| panic!("{p:?}")).ln();
+        let freq = |p: &map::PointResult| p.frequency_hz.unwrap();
+        let ratio = rate(&damped) / rate(&base);
+        assert!(rate(&base) < 0.0, "stable on the skids: {base:?}");
+        assert!((1.5..=2.0).contains(&ratio), "decay rate x{ratio}");
+        assert!((freq(&damped) - freq(&base)).abs() < 0.05 * freq(&base));
+        let up = freq(&stiff) / freq(&base);
+        assert!((2f64.sqrt()..2.0).contains(&up), "frequency x{up}");
+    }
 }
