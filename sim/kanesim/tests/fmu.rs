@@ -207,6 +207,111 @@ fn fmpy_finds_no_problem_in_the_fmus() {
 }
 
 #[test]
+fn fmpy_reads_the_units_of_the_states_and_their_derivatives() {
+    let Some(py) = python() else { return };
+    let expected: [(&str, &[(&str, &str)]); 3] = [
+        (
+            "pendulum",
+            &[
+                ("theta", "rad"),
+                ("omega", "rad/s"),
+                ("der(theta)", "rad/s"),
+                ("der(omega)", "rad/s^2"),
+                ("l", "m"),
+            ],
+        ),
+        (
+            "pendulum_cart",
+            &[
+                ("s", "m"),
+                ("v", "m/s"),
+                ("der(s)", "m/s"),
+                ("der(v)", "m/s^2"),
+                ("q1", "rad"),
+                ("der(u1)", "rad/s^2"),
+            ],
+        ),
+        // The free fuselage: translations in m, Euler angles in rad; the speeds are the
+        // velocity (m/s) and the body's angular velocity (rad/s).
+        (
+            "calibre3",
+            &[
+                ("fuselage_x", "m"),
+                ("fuselage_roll", "rad"),
+                ("fuselage_vz", "m/s"),
+                ("der(fuselage_vz)", "m/s^2"),
+                ("xi1", "rad"),
+            ],
+        ),
+    ];
+    for (stem, units) in expected {
+        let o = Command::new(&py)
+            .arg(workspace().join("sim/kanesim/tests/fmu/fmpy_client.py"))
+            .arg("units")
+            .arg(fmu(stem))
+            .output()
+            .expect("python runs");
+        assert!(o.status.success(), "{stem}: {}", text(&o.stderr));
+        let out = text(&o.stdout);
+        let read: HashMap<&str, &str> = out.lines().filter_map(|l| l.split_once(' ')).collect();
+        for (name, unit) in units {
+            assert_eq!(read.get(name), Some(unit), "{stem}: the unit of {name}");
+        }
+        // Every unit a variable uses is defined in UnitDefinitions.
+        for line in out.lines().filter(|l| !l.starts_with("unit ")) {
+            let (_, unit) = line.split_once(' ').unwrap();
+            assert!(
+                unit == "-" || out.contains(&format!("unit {unit}\n")),
+                "{line}"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_fmu_ships_the_rust_its_binary_was_compiled_from() {
+    // No FMPy needed: the archive itself.
+    let path = fmu("pendulum");
+    let file = std::fs::File::open(&path).expect("the FMU");
+    let mut zip = zip::ZipArchive::new(file).expect("a zip archive");
+    let names: Vec<String> = zip
+        .file_names()
+        .map(|n| n.expect("a file name").into_owned())
+        .collect();
+    for want in [
+        "modelDescription.xml",
+        "sources/README.md",
+        "sources/Cargo.toml",
+        "sources/src/lib.rs",
+        "sources/src/model.rs",
+    ] {
+        assert!(names.iter().any(|n| n == want), "{want} not in {names:?}");
+    }
+    let read = |zip: &mut zip::ZipArchive<std::fs::File>, name: &str| {
+        let mut s = String::new();
+        std::io::Read::read_to_string(&mut zip.by_name(name).unwrap(), &mut s).unwrap();
+        s
+    };
+    // The module is the one `kanesim equations --format rust` prints.
+    let o = kanesim(&["equations", "models/pendulum.mdl", "--format", "rust"]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    assert_eq!(read(&mut zip, "sources/src/model.rs"), text(&o.stdout));
+    let lib = read(&mut zip, "sources/src/lib.rs");
+    let description = read(&mut zip, "modelDescription.xml");
+    let guid = description
+        .split("guid=\"")
+        .nth(1)
+        .unwrap()
+        .split('"')
+        .next()
+        .unwrap();
+    assert!(lib.contains(guid), "lib.rs carries the GUID {guid}");
+    assert!(read(&mut zip, "sources/README.md").contains(guid));
+    assert!(read(&mut zip, "sources/Cargo.toml").contains("name = \"pendulum\""));
+    assert!(!description.contains("<SourceFiles"));
+}
+
+#[test]
 fn the_pendulum_in_fmpy_matches_kanesim_simulate() {
     let Some(py) = python() else { return };
     let path = fmu("pendulum");

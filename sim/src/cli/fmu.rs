@@ -56,6 +56,7 @@ pub fn run(args: &FmuArgs) -> Result<(), String> {
         &files.model_description,
         &library,
         platform,
+        &files.archive_sources(),
     )?;
     out.write_all(&bytes)?;
     eprintln!(

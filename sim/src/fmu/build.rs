@@ -105,9 +105,9 @@ pub fn build_library(files: &FmuFiles, platform: Platform) -> Result<Vec<u8>, St
         std::fs::write(&path, text)
             .map_err(|e| format!("error: cannot write {}: {e}", path.display()))
     };
-    write("Cargo.toml", &files.cargo_toml)?;
-    write("src/lib.rs", &files.lib_rs)?;
-    write("src/model.rs", &files.model_rs)?;
+    for (rel, text) in files.project_files() {
+        write(rel, text)?;
+    }
     let target = std::env::var_os("CARGO_TARGET_DIR")
         .map(PathBuf::from)
         .unwrap_or_else(|| dir.0.join("target"));

@@ -5,7 +5,7 @@
 use std::fmt::Write;
 
 use super::FmuStarts;
-use super::units::si_unit;
+use super::units::{si_unit, state_units};
 
 /// One `ScalarVariable`.
 struct Variable {
@@ -44,10 +44,22 @@ fn variables(model: &modeldsl::Model, starts: &FmuStarts) -> Vec<Variable> {
         .map(|s| model.coords[s.coord].name.clone())
         .collect();
     state_names.extend(model.speeds.iter().map(|s| s.name.clone()));
+    // Per state: its unit and its derivative's.
+    let units: Vec<(Option<&str>, Option<&str>)> = (0..2 * n)
+        .map(|i| {
+            let u = state_units(model, model.speeds[i % n].coord);
+            if i < n {
+                (u.map(|u| u.coordinate), u.map(|u| u.speed))
+            } else {
+                (u.map(|u| u.speed), u.map(|u| u.acceleration))
+            }
+        })
+        .collect();
     let mut vars = Vec::new();
     for (i, name) in state_names.iter().enumerate() {
         let mut v = Variable::continuous(name.clone(), "local", Some("exact"));
         v.start = Some(starts.states[i]);
+        v.unit = units[i].0.map(str::to_string);
         v.description = Some(if i < n {
             format!("free coordinate of body `{}`", body_of(model, i))
         } else {
@@ -59,6 +71,7 @@ fn variables(model: &modeldsl::Model, starts: &FmuStarts) -> Vec<Variable> {
     for (i, name) in state_names.iter().enumerate() {
         let mut v = Variable::continuous(format!("der({name})"), "local", Some("calculated"));
         v.derivative = Some(i + 1);
+        v.unit = units[i].1.map(str::to_string);
         vars.push(v);
     }
     for (i, p) in model.params.iter().enumerate() {
@@ -119,6 +132,9 @@ pub fn model_description(
         esc(guid),
         esc(description),
         esc(tool)
+    );
+    x.push_str(
+        "  <!-- sources/ holds the Rust the binaries were compiled from, as their record: no C sources, so no SourceFiles (see sources/README.md). -->\n",
     );
     let _ = writeln!(
         x,

@@ -4,8 +4,11 @@
 //! - [`description`]: `modelDescription.xml` (variables, units, `ModelStructure`);
 //! - [`sources`]: the FMU's cargo project — its `Cargo.toml`, and a `lib.rs` holding the
 //!   generated module, the calculated parameters and the model table that the
-//!   `kanesim-fmi` run-time (`sim/fmi`) exports through the FMI C interface;
-//! - [`units`]: the SI unit a parameter's value is in (the language scales values to SI).
+//!   `kanesim-fmi` run-time (`sim/fmi`) exports through the FMI C interface — shipped in
+//!   the archive's `sources/` folder with a README, as the record of what the binary was
+//!   compiled from (Rust, not C: the description lists no `SourceFiles`);
+//! - [`units`]: the SI unit a parameter's value is in (the language scales values to SI),
+//!   and the units of the states (from the joints that own them).
 //!
 //! Both files number the variables the same way (`kanesim-fmi`'s `Layout`): the states
 //! (free coordinates, then speeds), their derivatives, the parameters, the inputs, the
@@ -66,6 +69,35 @@ pub struct FmuFiles {
     pub lib_rs: String,
     /// The project's `src/model.rs`: the generated Rust module.
     pub model_rs: String,
+    /// `sources/README.md` of the archive: what its `sources/` folder holds.
+    pub sources_readme: String,
+}
+
+impl FmuFiles {
+    /// The cargo project's files, by path relative to the project folder: what the
+    /// shared library is compiled from.
+    pub fn project_files(&self) -> [(&'static str, &str); 3] {
+        [
+            ("Cargo.toml", &self.cargo_toml),
+            ("src/lib.rs", &self.lib_rs),
+            ("src/model.rs", &self.model_rs),
+        ]
+    }
+
+    /// The files of the archive's `sources/` folder, by path inside the archive: the
+    /// project's files and a README saying what they are.
+    pub fn archive_sources(&self) -> Vec<(String, &str)> {
+        let mut files = vec![(
+            "sources/README.md".to_string(),
+            self.sources_readme.as_str(),
+        )];
+        files.extend(
+            self.project_files()
+                .into_iter()
+                .map(|(path, text)| (format!("sources/{path}"), text)),
+        );
+        files
+    }
 }
 
 /// The FMU of the generated model `g` with start values `starts`; `runtime` is the path
@@ -86,6 +118,7 @@ pub fn emit_fmu(
         cargo_toml: sources::cargo_toml(&identifier, runtime),
         lib_rs: sources::lib_rs(model, starts, &guid)?,
         model_rs: g.rust.clone(),
+        sources_readme: sources::readme(&identifier, &guid, tool),
         identifier,
         guid,
     })

@@ -38,6 +38,27 @@ debug = false
     )
 }
 
+/// `sources/README.md` of the archive of FMU `identifier` (GUID `guid`, made by `tool`).
+pub fn readme(identifier: &str, guid: &str, tool: &str) -> String {
+    format!(
+        r#"# The sources of FMU `{identifier}`
+
+This folder holds the Rust from which `binaries/` was compiled, written by {tool} for
+the FMU with GUID `{guid}`:
+
+- `Cargo.toml`: the `cdylib` crate `{identifier}`; it depends on `kanesim-fmi`, the FMI 2.0
+  run-time in the kanesim source tree (folder `sim/fmi`), by the path the tree had on
+  the machine that built the FMU;
+- `src/lib.rs`: the model table with the start values, and the calculated parameters;
+- `src/model.rs`: the module kanesim generated from the model's equations.
+
+They document the binary. They are not C sources: `modelDescription.xml` lists no
+`SourceFiles`, so an importer does not try to compile them. To rebuild the library,
+export the model again with `kanesim fmu`.
+"#
+    )
+}
+
 /// `src/lib.rs`: the model table with the start values, and the calculated parameters.
 pub fn lib_rs(model: &modeldsl::Model, starts: &FmuStarts, guid: &str) -> Result<String, String> {
     let mut s = String::new();

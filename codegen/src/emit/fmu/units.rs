@@ -63,6 +63,48 @@ pub fn si_unit(written: &str) -> Option<String> {
     })
 }
 
+/// The units of a state pair: a free coordinate, its generalized speed, and the speed's
+/// rate (the unit of the speed's derivative).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct StateUnits {
+    /// The coordinate's unit (`rad` or `m`).
+    pub coordinate: &'static str,
+    /// The speed's unit, also the coordinate's derivative's (`rad/s` or `m/s`).
+    pub speed: &'static str,
+    /// The speed's derivative's unit (`rad/s^2` or `m/s^2`).
+    pub acceleration: &'static str,
+}
+
+const ANGLE: StateUnits = StateUnits {
+    coordinate: "rad",
+    speed: "rad/s",
+    acceleration: "rad/s^2",
+};
+
+const LENGTH: StateUnits = StateUnits {
+    coordinate: "m",
+    speed: "m/s",
+    acceleration: "m/s^2",
+};
+
+/// The units of the free coordinate with index `coord` and of its speed, known from the
+/// joint that owns it: a revolute joint's angle and a free joint's three Euler angles are
+/// in rad (their speeds, the joint rate and the body's angular velocity components, in
+/// rad/s); a prismatic joint's and a free joint's translations are in m (m/s). `None`
+/// for a coordinate no joint names.
+pub fn state_units(model: &modeldsl::Model, coord: usize) -> Option<StateUnits> {
+    let body = model.bodies.get(model.coords.get(coord)?.body)?;
+    match &body.joint {
+        modeldsl::Joint::Revolute { coord: c, .. } if *c == coord => Some(ANGLE),
+        modeldsl::Joint::Prismatic { coord: c, .. } if *c == coord => Some(LENGTH),
+        modeldsl::Joint::Free { coords } => match coords.iter().position(|&c| c == coord)? {
+            0..=2 => Some(LENGTH),
+            _ => Some(ANGLE),
+        },
+        _ => None,
+    }
+}
+
 /// The SI base units of one unit name, with their powers.
 fn base_of(name: &str) -> Option<&'static [(&'static str, i32)]> {
     Some(match name {
@@ -78,7 +120,33 @@ fn base_of(name: &str) -> Option<&'static [(&'static str, i32)]> {
 
 #[cfg(test)]
 mod tests {
-    use super::si_unit;
+    use super::{si_unit, state_units};
+
+    #[test]
+    fn states_take_the_unit_of_their_joint() {
+        let text = "model m\n\
+            body drone {\n  parent N\n  joint free\n  mass 1\n  inertia (1, 1, 1)\n}\n\
+            body slider {\n  parent drone\n  joint prismatic x coord s\n  mass 1\n}\n\
+            body arm {\n  parent slider\n  joint lag coord xi\n  mass 1\n  cm (1, 0, 0)\n}\n";
+        let model = modeldsl::compile(text, "m.mdl").unwrap();
+        let unit_of = |name: &str| {
+            let c = model.coords.iter().position(|c| c.name == name).unwrap();
+            state_units(&model, c).map(|u| (u.coordinate, u.speed, u.acceleration))
+        };
+        let free: Vec<String> = model
+            .coords
+            .iter()
+            .take(6)
+            .map(|c| c.name.clone())
+            .collect();
+        for (k, name) in free.iter().enumerate() {
+            let want = if k < 3 { "m" } else { "rad" };
+            assert_eq!(unit_of(name).map(|u| u.0), Some(want), "{name}");
+        }
+        assert_eq!(unit_of("s"), Some(("m", "m/s", "m/s^2")));
+        assert_eq!(unit_of("xi"), Some(("rad", "rad/s", "rad/s^2")));
+        assert_eq!(state_units(&model, model.coords.len()), None);
+    }
 
     #[test]
     fn units_in_si_are_kept_as_written() {

@@ -3,6 +3,9 @@
     fmpy_client.py validate FMU
         Prints each problem fmpy.validation and read_model_description find, one per
         line; exit status 1 if there is any.
+    fmpy_client.py units FMU
+        Prints `NAME UNIT` for each variable as FMPy reads it (`-` for none), and the
+        unit definitions as `unit NAME`.
     fmpy_client.py simulate FMU --fmi-type ModelExchange|CoSimulation --stop T
             --interval H --rtol R [--start NAME=VALUE]... [--input NAME=FILE.csv]
             --out FILE.csv
@@ -30,6 +33,15 @@ def validate(path):
     for p in problems:
         print(p)
     return 1 if problems else 0
+
+
+def units(path):
+    md = read_model_description(path, validate=True)
+    for v in md.modelVariables:
+        print(v.name, v.unit or "-")
+    for u in md.unitDefinitions:
+        print("unit", u.name)
+    return 0
 
 
 def read_series(spec):
@@ -77,6 +89,8 @@ def main():
     sub = parser.add_subparsers(dest="command", required=True)
     v = sub.add_parser("validate")
     v.add_argument("fmu")
+    u = sub.add_parser("units")
+    u.add_argument("fmu")
     s = sub.add_parser("simulate")
     s.add_argument("fmu")
     s.add_argument("--fmi-type", required=True, choices=["ModelExchange", "CoSimulation"])
@@ -89,6 +103,8 @@ def main():
     args = parser.parse_args()
     if args.command == "validate":
         return validate(args.fmu)
+    if args.command == "units":
+        return units(args.fmu)
     return simulate(args)
 
 
