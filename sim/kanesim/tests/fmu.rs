@@ -412,6 +412,34 @@ fn an_input_driven_through_fmi_matches_simulate_with_the_same_series() {
         &run,
         &expected,
     );
+    // Model Exchange with a ramp F = a t. The states cannot be compared at 1e-6: FMPy sets
+    // the input only when CVode returns at a communication point (every h = 1 ms), and
+    // CVode, which overshoots a communication point and interpolates back, integrates past
+    // it on the old value, so where the held value changes depends on CVode's own steps.
+    // The cart's horizontal momentum can: F is its only horizontal external force, so
+    // p_x(t) = p_x(0) + a t^2 / 2 exactly with the ramp, and a value held from a point
+    // t_k <= tau lags the ramp by between the time since the last grid point and that
+    // plus CVode's largest step (FMPy sets it to the run's length / 50): the deficit of
+    // p_x lies in [a h t / 2, a (h + 1/50) t].
+    let a = 2.0;
+    let ramp = series("force-ramp.csv", &[(0.0, 0.0), (1.0, a)]);
+    let ramp_arg = format!("F={}", ramp.display());
+    let run = fmpy(&py, &path, "ModelExchange", &["--input", &ramp_arg]);
+    let (t, p) = (run.column("time").unwrap(), run.column("p_x").unwrap());
+    let p0 = run.rows[0][p];
+    let (h, longest_step) = (1e-3, 1.0 / 50.0);
+    let mut worst_lag = 0.0f64;
+    for row in &run.rows[1..] {
+        let deficit = p0 + a * row[t] * row[t] / 2.0 - row[p];
+        let (low, high) = (a * h * row[t] / 2.0, a * (h + longest_step) * row[t]);
+        assert!(
+            deficit >= low - 1e-9 && deficit <= high + 1e-9,
+            "t = {}: p_x deficit {deficit:e} outside [{low:e}, {high:e}]",
+            row[t]
+        );
+        worst_lag = worst_lag.max(deficit / (a * row[t]));
+    }
+    eprintln!("pendulum_cart ModelExchange, F a ramp: mean input lag at most {worst_lag:.3e} s");
 }
 
 #[test]
