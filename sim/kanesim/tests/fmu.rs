@@ -207,6 +207,111 @@ fn fmpy_finds_no_problem_in_the_fmus() {
 }
 
 #[test]
+fn fmpy_reads_the_units_of_the_states_and_their_derivatives() {
+    let Some(py) = python() else { return };
+    let expected: [(&str, &[(&str, &str)]); 3] = [
+        (
+            "pendulum",
+            &[
+                ("theta", "rad"),
+                ("omega", "rad/s"),
+                ("der(theta)", "rad/s"),
+                ("der(omega)", "rad/s^2"),
+                ("l", "m"),
+            ],
+        ),
+        (
+            "pendulum_cart",
+            &[
+                ("s", "m"),
+                ("v", "m/s"),
+                ("der(s)", "m/s"),
+                ("der(v)", "m/s^2"),
+                ("q1", "rad"),
+                ("der(u1)", "rad/s^2"),
+            ],
+        ),
+        // The free fuselage: translations in m, Euler angles in rad; the speeds are the
+        // velocity (m/s) and the body's angular velocity (rad/s).
+        (
+            "calibre3",
+            &[
+                ("fuselage_x", "m"),
+                ("fuselage_roll", "rad"),
+                ("fuselage_vz", "m/s"),
+                ("der(fuselage_vz)", "m/s^2"),
+                ("xi1", "rad"),
+            ],
+        ),
+    ];
+    for (stem, units) in expected {
+        let o = Command::new(&py)
+            .arg(workspace().join("sim/kanesim/tests/fmu/fmpy_client.py"))
+            .arg("units")
+            .arg(fmu(stem))
+            .output()
+            .expect("python runs");
+        assert!(o.status.success(), "{stem}: {}", text(&o.stderr));
+        let out = text(&o.stdout);
+        let read: HashMap<&str, &str> = out.lines().filter_map(|l| l.split_once(' ')).collect();
+        for (name, unit) in units {
+            assert_eq!(read.get(name), Some(unit), "{stem}: the unit of {name}");
+        }
+        // Every unit a variable uses is defined in UnitDefinitions.
+        for line in out.lines().filter(|l| !l.starts_with("unit ")) {
+            let (_, unit) = line.split_once(' ').unwrap();
+            assert!(
+                unit == "-" || out.contains(&format!("unit {unit}\n")),
+                "{line}"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_fmu_ships_the_rust_its_binary_was_compiled_from() {
+    // No FMPy needed: the archive itself.
+    let path = fmu("pendulum");
+    let file = std::fs::File::open(&path).expect("the FMU");
+    let mut zip = zip::ZipArchive::new(file).expect("a zip archive");
+    let names: Vec<String> = zip
+        .file_names()
+        .map(|n| n.expect("a file name").into_owned())
+        .collect();
+    for want in [
+        "modelDescription.xml",
+        "sources/README.md",
+        "sources/Cargo.toml",
+        "sources/src/lib.rs",
+        "sources/src/model.rs",
+    ] {
+        assert!(names.iter().any(|n| n == want), "{want} not in {names:?}");
+    }
+    let read = |zip: &mut zip::ZipArchive<std::fs::File>, name: &str| {
+        let mut s = String::new();
+        std::io::Read::read_to_string(&mut zip.by_name(name).unwrap(), &mut s).unwrap();
+        s
+    };
+    // The module is the one `kanesim equations --format rust` prints.
+    let o = kanesim(&["equations", "models/pendulum.mdl", "--format", "rust"]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    assert_eq!(read(&mut zip, "sources/src/model.rs"), text(&o.stdout));
+    let lib = read(&mut zip, "sources/src/lib.rs");
+    let description = read(&mut zip, "modelDescription.xml");
+    let guid = description
+        .split("guid=\"")
+        .nth(1)
+        .unwrap()
+        .split('"')
+        .next()
+        .unwrap();
+    assert!(lib.contains(guid), "lib.rs carries the GUID {guid}");
+    assert!(read(&mut zip, "sources/README.md").contains(guid));
+    assert!(read(&mut zip, "sources/Cargo.toml").contains("name = \"pendulum\""));
+    assert!(!description.contains("<SourceFiles"));
+}
+
+#[test]
 fn the_pendulum_in_fmpy_matches_kanesim_simulate() {
     let Some(py) = python() else { return };
     let path = fmu("pendulum");
@@ -307,6 +412,34 @@ fn an_input_driven_through_fmi_matches_simulate_with_the_same_series() {
         &run,
         &expected,
     );
+    // Model Exchange with a ramp F = a t. The states cannot be compared at 1e-6: FMPy sets
+    // the input only when CVode returns at a communication point (every h = 1 ms), and
+    // CVode, which overshoots a communication point and interpolates back, integrates past
+    // it on the old value, so where the held value changes depends on CVode's own steps.
+    // The cart's horizontal momentum can: F is its only horizontal external force, so
+    // p_x(t) = p_x(0) + a t^2 / 2 exactly with the ramp, and a value held from a point
+    // t_k <= tau lags the ramp by between the time since the last grid point and that
+    // plus CVode's largest step (FMPy sets it to the run's length / 50): the deficit of
+    // p_x lies in [a h t / 2, a (h + 1/50) t].
+    let a = 2.0;
+    let ramp = series("force-ramp.csv", &[(0.0, 0.0), (1.0, a)]);
+    let ramp_arg = format!("F={}", ramp.display());
+    let run = fmpy(&py, &path, "ModelExchange", &["--input", &ramp_arg]);
+    let (t, p) = (run.column("time").unwrap(), run.column("p_x").unwrap());
+    let p0 = run.rows[0][p];
+    let (h, longest_step) = (1e-3, 1.0 / 50.0);
+    let mut worst_lag = 0.0f64;
+    for row in &run.rows[1..] {
+        let deficit = p0 + a * row[t] * row[t] / 2.0 - row[p];
+        let (low, high) = (a * h * row[t] / 2.0, a * (h + longest_step) * row[t]);
+        assert!(
+            deficit >= low - 1e-9 && deficit <= high + 1e-9,
+            "t = {}: p_x deficit {deficit:e} outside [{low:e}, {high:e}]",
+            row[t]
+        );
+        worst_lag = worst_lag.max(deficit / (a * row[t]));
+    }
+    eprintln!("pendulum_cart ModelExchange, F a ramp: mean input lag at most {worst_lag:.3e} s");
 }
 
 #[test]

@@ -5,6 +5,7 @@ use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
 
+use crate::plot::ImageFormat;
 use crate::spectrum::Window;
 use crate::study::isolation::platform::PlatformSource;
 use crate::study::isolation::{self, IsolationConfig, TableSource};
@@ -17,15 +18,15 @@ use crate::study::vibration::{VibrationConfig, run_study, write_outputs};
 pub enum StudyCommand {
     /// The Calibre 3 vibration study (paper §4): spectra of the fuselage motion with an
     /// imbalanced main rotor, their explanation, sweeps; writes report.md, summary.json,
-    /// CSV series and SVG plots.
+    /// CSV series and SVG (or PNG) plots.
     Vibration(VibrationArgs),
     /// The camera isolation study (paper §5-7): the reference table of the best damping,
     /// the ANFIS trained on it, the closed loop against passive, skyhook and oracle
-    /// strategies; writes report.md, summary.json, table.json, CSV series and SVG plots.
+    /// strategies; writes report.md, summary.json, table.json, CSV series and SVG (or PNG) plots.
     Isolation(IsolationArgs),
     /// The Calibre 3's stability maps: the largest Floquet multiplier over (roll inertia x
     /// second blade mass) and (flap damping x lag stiffness), free and on the skids, and
-    /// where a 16.36 Hz Z line appears; writes report.md, summary.json, JSON maps, SVGs.
+    /// where a 16.36 Hz Z line appears; writes report.md, summary.json, JSON maps, heat maps (SVG or PNG).
     Stability(StabilityArgs),
     /// Every study with its defaults: results/vibration, results/stability and
     /// results/isolation.
@@ -39,6 +40,12 @@ pub struct IsolationArgs {
     /// models/calibre3.mdl as compiled in, when there is no such file).
     #[arg(long, default_value = "models/calibre3.mdl")]
     pub helicopter: PathBuf,
+    /// Override a parameter of the helicopter for the whole study: NAME=VALUE (SI units);
+    /// repeatable. It applies to the helicopter runs of the one-way scenarios and to the
+    /// coupled model (helicopter and platform); a scenario's own values (its blade mass,
+    /// rotor speeds) have the last word. The platform model is not changed (see --model).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
     /// The platform model of the one-way scenarios and the table (default:
     /// models/vision_platform.mdl as compiled in). The coupled scenarios always use the
     /// compiled-in models/calibre3_camera.mdl.
@@ -54,6 +61,9 @@ pub struct IsolationArgs {
     /// Length of each scenario (s), 1 to 60.
     #[arg(long, default_value_t = 5.0, allow_negative_numbers = true)]
     pub t_end: f64,
+    /// The format of the pictures: svg or png.
+    #[arg(long, value_enum, default_value = "svg")]
+    pub plots: ImageFormat,
     /// Worker threads (default: the available cores). The results do not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
@@ -66,12 +76,19 @@ pub struct StabilityArgs {
     /// such file).
     #[arg(long, default_value = "models/calibre3.mdl")]
     pub model: PathBuf,
+    /// Override a parameter of the model in every map: NAME=VALUE (SI units); repeatable.
+    /// A map's own settings (its axes, the free maps' `support = 0`) have the last word.
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
     /// Output folder.
     #[arg(long, default_value = "results/stability")]
     pub out: PathBuf,
     /// Points per axis of every map (2 to 60).
     #[arg(long, default_value_t = 7)]
     pub points: usize,
+    /// The format of the pictures: svg or png.
+    #[arg(long, value_enum, default_value = "svg")]
+    pub plots: ImageFormat,
     /// Worker threads (default: the available cores). The results do not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
@@ -83,6 +100,9 @@ pub struct AllArgs {
     /// Parent folder of the two studies' folders.
     #[arg(long, default_value = "results")]
     pub out: PathBuf,
+    /// The format of the pictures: svg or png.
+    #[arg(long, value_enum, default_value = "svg")]
+    pub plots: ImageFormat,
     /// Worker threads (default: the available cores).
     #[arg(long)]
     pub threads: Option<usize>,
@@ -124,6 +144,9 @@ pub struct VibrationArgs {
     /// speed, everything else still, as in the paper).
     #[arg(long, default_value = "periodic")]
     pub start: Start,
+    /// The format of the pictures: svg or png.
+    #[arg(long, value_enum, default_value = "svg")]
+    pub plots: ImageFormat,
     /// Worker threads (default: the available cores).
     #[arg(long)]
     pub threads: Option<usize>,
@@ -145,10 +168,17 @@ pub fn run(cmd: &StudyCommand) -> Result<(), String> {
                 .unwrap_or_default();
             let args = |name: &str| {
                 let out = a.out.join(name).display().to_string();
-                [name.to_string(), "--out".into(), out]
-                    .into_iter()
-                    .chain(threads.clone())
-                    .collect::<Vec<String>>()
+                let plots = a.plots.extension().to_string();
+                [
+                    name.to_string(),
+                    "--out".into(),
+                    out,
+                    "--plots".into(),
+                    plots,
+                ]
+                .into_iter()
+                .chain(threads.clone())
+                .collect::<Vec<String>>()
             };
             vibration(&VibrationArgs::parse_from(args("vibration")))?;
             stability(&StabilityArgs::parse_from(args("stability")))?;
@@ -211,7 +241,7 @@ fn vibration(a: &VibrationArgs) -> Result<(), String> {
     }
     let started = std::time::Instant::now();
     let study = run_study(&config).map_err(super::user_error)?;
-    let report = write_outputs(&study, &a.out).map_err(super::user_error)?;
+    let report = write_outputs(&study, &a.out, a.plots).map_err(super::user_error)?;
     let checks = crate::study::vibration::checks_line(&study);
     eprintln!(
         "kanesim: vibration study done in {:.1} s",
@@ -222,7 +252,10 @@ fn vibration(a: &VibrationArgs) -> Result<(), String> {
 
 /// The `--set NAME=VALUE` overrides of a study, each checked against the model: a name
 /// it does not have or a value that is not a number is refused by name.
-fn study_sets(model: &std::path::Path, sets: &[String]) -> Result<Vec<(String, f64)>, String> {
+pub(crate) fn study_sets(
+    model: &std::path::Path,
+    sets: &[String],
+) -> Result<Vec<(String, f64)>, String> {
     if sets.is_empty() {
         return Ok(Vec::new());
     }
@@ -230,7 +263,13 @@ fn study_sets(model: &std::path::Path, sets: &[String]) -> Result<Vec<(String, f
     let ir = m.ir().clone();
     let mut out = Vec::new();
     for s in sets {
-        m.values_mut().set_str(&ir, s).map_err(super::user_error)?;
+        m.values_mut().set_str(&ir, s).map_err(|e| {
+            if e.starts_with("`--set") {
+                super::user_error(e)
+            } else {
+                format!("error: --set {s}: {e}")
+            }
+        })?;
         let (name, value) = s.split_once('=').unwrap_or((s, ""));
         let value: f64 = value.trim().parse().map_err(super::user_error)?;
         out.push((name.trim().to_string(), value));
@@ -258,12 +297,14 @@ fn stability(a: &StabilityArgs) -> Result<(), String> {
     let config = stability::StabilityConfig {
         model: a.model.clone(),
         points: a.points,
+        sets: study_sets(&a.model, &a.set)?,
         threads: threads_of(a.threads)?,
         progress: true,
     };
     let started = std::time::Instant::now();
     let maps = stability::run_study(&config).map_err(|e| format!("error: {e}"))?;
-    let report = stability::write_outputs(&maps, &a.out).map_err(|e| format!("error: {e}"))?;
+    let report =
+        stability::write_outputs(&maps, &a.out, a.plots).map_err(|e| format!("error: {e}"))?;
     eprintln!(
         "kanesim: stability study done in {:.1} s",
         started.elapsed().as_secs_f64()
@@ -281,6 +322,7 @@ fn isolation(a: &IsolationArgs) -> Result<(), String> {
     }
     super::common::check_out_dir(&a.out)?;
     let mut config = IsolationConfig::new(&a.helicopter);
+    config.sets = study_sets(&a.helicopter, &a.set)?;
     config.t_end = a.t_end;
     if let Some(m) = &a.model {
         config.platform = PlatformSource::File(m.clone());
@@ -295,7 +337,7 @@ fn isolation(a: &IsolationArgs) -> Result<(), String> {
     }
     let started = std::time::Instant::now();
     let study = isolation::run_study(&config).map_err(super::user_error)?;
-    let report = isolation::write_outputs(&study, &a.out).map_err(super::user_error)?;
+    let report = isolation::write_outputs(&study, &a.out, a.plots).map_err(super::user_error)?;
     eprintln!(
         "kanesim: isolation study done in {:.1} s",
         started.elapsed().as_secs_f64()

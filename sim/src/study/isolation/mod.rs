@@ -25,6 +25,7 @@ mod tests;
 
 use std::path::{Path, PathBuf};
 
+use crate::plot::{ImageFormat, PictureDir};
 use rayon::prelude::*;
 
 use closed_loop::{LoopSettings, Plant, Strategy, StrategyRun};
@@ -52,6 +53,10 @@ pub struct IsolationConfig {
     /// The helicopter model whose fuselage motion drives the `paper` and `realistic`
     /// scenarios.
     pub helicopter: PathBuf,
+    /// Parameter values of the helicopter for the whole study (`--set`): set before a
+    /// scenario's own values (its blade mass, rotor speeds) in the helicopter runs and in
+    /// the coupled model. The platform model and the table are not changed.
+    pub sets: Vec<(String, f64)>,
     /// The reference table.
     pub table: TableSource,
     /// ANFIS training.
@@ -73,6 +78,7 @@ impl IsolationConfig {
         IsolationConfig {
             platform: PlatformSource::Builtin,
             helicopter: helicopter.into(),
+            sets: Vec::new(),
             table: TableSource::Compute(TableSettings::default()),
             fit: FitSettings::default(),
             t_end: 5.0,
@@ -293,17 +299,28 @@ fn mount_of(runs: &[StrategyRun], strategy: Strategy) -> Result<MountRecord, Str
 }
 
 /// The scenarios' mount motions (the helicopter runs in parallel).
-fn build_scenarios(config: &IsolationConfig) -> Result<Vec<Scenario>, String> {
+pub(crate) fn build_scenarios(config: &IsolationConfig) -> Result<Vec<Scenario>, String> {
     let dt = 1e-3;
-    let heli = crate::study::builtin::open_model(&config.helicopter)?;
+    let heli = crate::study::vibration::cases::open(&config.helicopter, &config.sets)?;
     let mb = crate::study::vibration::cases::param(heli.as_ref(), "Mb")?;
     let mb2 = crate::study::vibration::PAPER_MB2;
     let realistic = mb + config.realistic_imbalance_kg;
     let (paper, real) = rayon::join(
-        || scenarios::calibre3_mount(&config.helicopter, mb2, config.t_end, dt),
-        || scenarios::calibre3_mount(&config.helicopter, realistic, config.t_end, dt),
+        || scenarios::calibre3_mount(&config.helicopter, &config.sets, mb2, config.t_end, dt),
+        || {
+            scenarios::calibre3_mount(
+                &config.helicopter,
+                &config.sets,
+                realistic,
+                config.t_end,
+                dt,
+            )
+        },
     );
-    let coupled = |overrides: Vec<(String, f64)>| CoupledPlant::new(overrides, config.t_end);
+    let coupled = |own: Vec<(String, f64)>| {
+        let overrides = config.sets.iter().cloned().chain(own).collect();
+        CoupledPlant::new(overrides, config.t_end)
+    };
     let no_tail = ("Omega_t".to_string(), 0.0);
     Ok(vec![
         Scenario {
@@ -348,14 +365,24 @@ fn build_scenarios(config: &IsolationConfig) -> Result<Vec<Scenario>, String> {
 
 /// Writes `report.md`, `summary.json`, `table.json`, the CSV series and the plots into
 /// `out` (created if needed); returns the report's path.
-pub fn write_outputs(study: &IsolationStudy, out: &Path) -> Result<PathBuf, String> {
+pub fn write_outputs(
+    study: &IsolationStudy,
+    out: &Path,
+    plots: ImageFormat,
+) -> Result<PathBuf, String> {
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let write = |name: &str, text: &str| {
         crate::io::write_atomic(out.join(name), text.as_bytes())
             .map_err(|e| format!("cannot write {}: {e}", out.join(name).display()))
     };
     write("table.json", &study.table.to_json())?;
-    let figures = plots::write_all(study, out)?;
+    let figures = plots::write_all(
+        study,
+        &PictureDir {
+            dir: out,
+            format: plots,
+        },
+    )?;
     for s in &study.scenarios {
         write_series(s, &out.join(format!("{}.csv", s.scenario.name)))?;
     }

@@ -431,6 +431,7 @@ fn a_first_order_anfis_learns_a_plane_exactly_and_lookup_a_bilinear_surface() {
 #[test]
 fn a_short_study_writes_every_promised_figure() {
     use super::{IsolationConfig, TableSource, run_study, write_outputs};
+    use crate::plot::ImageFormat;
     let helicopter =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/calibre3.mdl");
     let mut config = IsolationConfig::new(helicopter);
@@ -446,21 +447,34 @@ fn a_short_study_writes_every_promised_figure() {
     config.fit.epochs = 3;
     let study = run_study(&config).unwrap();
     let dir = tempfile::tempdir().unwrap();
-    write_outputs(&study, dir.path()).unwrap();
+    write_outputs(&study, dir.path(), ImageFormat::Svg).unwrap();
     for f in [
         "report.md",
         "summary.json",
         "table.json",
         "paper.csv",
         "speed_step.csv",
-        "table_best_c.svg",
-        "fig9_camera_z_rigid.svg",
-        "fig10_dominant_frequency.svg",
-        "fig11_anfis_vs_passive.svg",
-        "transmissibility.svg",
     ] {
         assert!(dir.path().join(f).is_file(), "{f} missing");
     }
+    let pngs = tempfile::tempdir().unwrap();
+    write_outputs(&study, pngs.path(), ImageFormat::Png).unwrap();
+    for stem in [
+        "table_best_c",
+        "fig9_camera_z_rigid",
+        "fig10_dominant_frequency",
+        "fig11_anfis_vs_passive",
+        "transmissibility",
+    ] {
+        let svg = std::fs::read_to_string(dir.path().join(format!("{stem}.svg")));
+        assert!(svg.unwrap().starts_with("<svg"), "{stem}.svg");
+        let png = std::fs::read(pngs.path().join(format!("{stem}.png"))).unwrap();
+        assert!(png.starts_with(b"\x89PNG\r\n\x1a\n"), "{stem}.png");
+        assert!(!pngs.path().join(format!("{stem}.svg")).exists());
+    }
+    // The report shows the pictures it was written with.
+    let report = std::fs::read_to_string(pngs.path().join("report.md")).unwrap();
+    assert!(report.contains("table_best_c.png") && !report.contains(".svg"));
     let text = std::fs::read_to_string(dir.path().join("summary.json")).unwrap();
     let s: serde_json::Value = serde_json::from_str(&text).unwrap();
     for key in [
@@ -592,4 +606,42 @@ fn skyhook_follows_the_karnopp_sign_rule() {
         }
     }
     assert!(checked > 600, "{checked}");
+}
+
+#[test]
+fn a_set_blade_mass_scales_the_mount_motion_with_the_imbalance() {
+    // The paper scenario's second blade is 0.282 kg against Mb = 0.121 kg. `--set
+    // Mb=0.2015` halves the mass difference, and with it the 1P force that drives the
+    // fuselage from rest (m Omega^2 r of the difference): the lateral mount motion,
+    // where gravity adds no settling of its own, about halves. The scenario's own Mb2
+    // has the last word, and the set reaches the coupled model too.
+    let helicopter =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/calibre3.mdl");
+    let mut config = super::IsolationConfig::new(helicopter);
+    config.t_end = 1.0;
+    let lateral_std = |config: &super::IsolationConfig| {
+        let scenarios = super::build_scenarios(config).unwrap();
+        let paper = scenarios.iter().find(|s| s.name == "paper").unwrap();
+        let super::Drive::Recorded(m) = &paper.drive else {
+            panic!("the paper scenario is one-way")
+        };
+        let y = super::metrics::detrend(&m.t, &m.y);
+        let coupled = scenarios
+            .iter()
+            .find(|s| s.name == "paper_coupled")
+            .unwrap();
+        let super::Drive::Coupled(plant) = &coupled.drive else {
+            panic!("paper_coupled is coupled")
+        };
+        // Metres, about the least-squares line.
+        let rms = (y.iter().map(|v| v * v).sum::<f64>() / y.len() as f64).sqrt();
+        (rms, plant.overrides.clone())
+    };
+    let (base, _) = lateral_std(&config);
+    config.sets = vec![("Mb".into(), 0.2015)];
+    let (half, overrides) = lateral_std(&config);
+    let ratio = half / base;
+    assert!((0.4..0.6).contains(&ratio), "{half} / {base} = {ratio}");
+    assert_eq!(overrides[0], ("Mb".to_string(), 0.2015));
+    assert_eq!(overrides[1].0, "Mb2");
 }
