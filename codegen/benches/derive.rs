@@ -81,6 +81,8 @@ fn counts(eq: &Equations) -> (OpCount, OpCount, usize, OpCount) {
     let dag = op_count(&eq.pool, &r);
     let tree = op_count_tree(&eq.pool, &r);
     let mut pool = eq.pool.clone();
+    // As the emitters evaluate them: sines and cosines of angle sums by the addition formulas.
+    let r = pool.split_trig_sums(&r);
     let c = cse(&mut pool, &r, 1);
     (dag, c.op_count(&pool), c.defs.len(), tree)
 }
@@ -132,7 +134,8 @@ fn dump_cse(name: &str, eq: &Equations) {
         return;
     };
     let mut pool = eq.pool.clone();
-    let c = cse(&mut pool, &roots(eq), 1);
+    let r = pool.split_trig_sums(&roots(eq));
+    let c = cse(&mut pool, &r, 1);
     let mut out = String::new();
     for &(v, e) in &c.defs {
         let _ = writeln!(out, "z{v} = {}", text(&pool, e, &plain_name));
@@ -182,6 +185,12 @@ fn print_counts() {
             dag_pts.push((n as f64, d as f64));
             cse_pts.push((n as f64, c as f64));
         }
+    }
+    // The sizes of the C-to-C comparison with PyDy (bench/peers/c_core.sh) not measured above.
+    for n in [3] {
+        let eq =
+            derive(&compile(&pendulum_cart_source(n), "pendulum_cart_n.mdl")).expect("derives");
+        dump_cse(&format!("pendulum_cart_{n}"), &eq);
     }
     let eq = derive(&compile(&calibre3_source(), "calibre3.mdl")).expect("derives");
     row("calibre3", &eq);

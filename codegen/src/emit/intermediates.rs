@@ -54,6 +54,7 @@ impl Intermediates {
             roots.extend_from_slice(&eq.mass[r][r..]);
         }
         roots.extend_from_slice(&eq.forcing);
+        let roots = pool.split_trig_sums(&roots);
         let dynamics = cse(&mut pool, &roots, 1);
         let outputs = cse(&mut pool, &eq.outputs, 1);
         let names = dynamics
@@ -144,6 +145,7 @@ impl Intermediates {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::sym::Node;
 
     fn equations(src: &str) -> Equations {
         let model = modeldsl::compile(src, "test.mdl").unwrap();
@@ -180,21 +182,26 @@ mod tests {
             let v = eval(e, &output_vals);
             output_vals.insert(k, v);
         }
+        // Named shared sub-products re-associate products: equal to rounding.
+        let same = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs().max(1.0);
         for r in 0..n {
             for s in 0..n {
                 let want = eq.pool.eval(eq.mass[r][s], &env);
-                assert_eq!(eval(z.mass(r, s), &vals), want, "M[{r}][{s}]");
+                let got = eval(z.mass(r, s), &vals);
+                assert!(same(got, want), "M[{r}][{s}]: {got} vs {want}");
             }
-            assert_eq!(
+            let (got, want) = (
                 eval(z.forcing()[r], &vals),
-                eq.pool.eval(eq.forcing[r], &env)
+                eq.pool.eval(eq.forcing[r], &env),
             );
+            assert!(same(got, want), "f[{r}]: {got} vs {want}");
             assert_eq!(eval(z.qdot()[r], &vals), eq.pool.eval(eq.qdot[r], &env));
         }
-        assert_eq!(
+        let (got, want) = (
             eval(z.outputs()[0], &output_vals),
-            eq.pool.eval(eq.outputs[0], &env)
+            eq.pool.eval(eq.outputs[0], &env),
         );
+        assert!(same(got, want), "output 0: {got} vs {want}");
         // The outputs' names are shown after the dynamics'.
         let last = z.dynamics_defs().last().map_or(0, |d| d.0);
         assert!(z.output_defs().iter().all(|d| z.output_number(d.0) > last));
@@ -207,10 +214,15 @@ mod tests {
     fn rewriting_uses_the_dynamics_names_and_keeps_the_value() {
         let eq = equations(PENDULUM_CART);
         let mut z = Intermediates::of(&eq);
-        let Some(&(k, _)) = z.dynamics_defs().first() else {
+        // A name of a whole node (a named factor pair is found only as that pair).
+        let Some((&(k, _), &node)) = z
+            .dynamics_defs()
+            .iter()
+            .zip(&z.dynamics.named)
+            .find(|&(_, &node)| !matches!(z.pool.node(node), Node::Mul(_)))
+        else {
             panic!("the pendulum on a cart has shared subexpressions");
         };
-        let node = z.dynamics.named[0];
         let v = z.pool.sym(Sym::Var(k));
         assert_eq!(z.rewrite(node), v);
         let two = z.pool.int(2);

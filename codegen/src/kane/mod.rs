@@ -143,14 +143,28 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
 
     let zero = p.zero();
     let mut mass = vec![vec![zero; n]; n];
+    let mut upper = Vec::with_capacity(n * (n + 1) / 2);
     for r in 0..n {
         for s in r..n {
-            let e = p.sum(&m_terms[r][s]);
+            upper.push(p.sum(&m_terms[r][s]));
+        }
+    }
+    let summed: Vec<Id> = f_terms.iter().map(|t| p.sum(t)).collect();
+    // Like terms across bodies and forces cancel where a product of sums is multiplied out.
+    upper.extend(summed);
+    let cancelled = p.cancel(&upper);
+    let (upper, forcing) = cancelled.split_at(upper.len() - n);
+    let mut entries = upper.iter();
+    for r in 0..n {
+        for s in r..n {
+            let e = *entries
+                .next()
+                .expect("one entry per upper-triangle position");
             mass[r][s] = e;
             mass[s][r] = e;
         }
     }
-    let forcing: Vec<Id> = f_terms.iter().map(|t| p.sum(t)).collect();
+    let forcing = forcing.to_vec();
     let qdot: Vec<Id> = model.speeds.iter().map(|s| rates.rate[s.coord]).collect();
     let coord_values: Vec<(usize, Id)> = model
         .coords
@@ -182,3 +196,7 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
         rates,
     })
 }
+
+#[cfg(test)]
+#[path = "ops_tests.rs"]
+mod ops_tests;

@@ -1,4 +1,5 @@
-//! Common-subexpression elimination: names every non-trivial node used more than once.
+//! Common-subexpression elimination: names every non-trivial node used more than once,
+//! then the factor pairs that several products share ([`super::pairs`]).
 
 use super::hash::FxMap;
 use super::pool::{Id, Node, Pool, Sym};
@@ -66,11 +67,12 @@ pub fn cse(pool: &mut Pool, roots: &[Id], first_var: u32) -> Cse {
             new.insert(n, e);
         }
     }
-    Cse {
+    let identical = Cse {
         defs,
         roots: roots.iter().map(|r| new[r]).collect(),
         named: originals,
-    }
+    };
+    super::pairs::name_shared_products(pool, identical, first_var)
 }
 
 #[cfg(test)]

@@ -36,6 +36,8 @@
 //! assert!((x - (0.6f64).sin()).abs() < 1e-15);
 //! ```
 
+mod angle_sum;
+mod cancel;
 mod cse;
 mod diff;
 mod eval;
@@ -43,10 +45,12 @@ mod expand;
 mod func;
 mod hash;
 mod num;
+mod pairs;
 mod pool;
 mod product;
 mod subs;
 mod sum;
+mod trig_split;
 pub mod walk;
 
 #[cfg(test)]
