@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
-# One benchmark run for BENCHMARKS.md: the machine, the load, the commit, then the four
-# criterion benches (derivation, right-hand side, calibre3 simulation, solve), the sympy
-# comparison, kanesim's CSE'd equations counted with sympy's count_ops, and the Markdown
-# tables of the medians of THIS run.
+# One benchmark run for BENCHMARKS.md: the machine, the load, the commit, then the five
+# criterion benches (derivation, right-hand side, calibre3 simulation, solve, ANFIS), the
+# peers in the same run (sympy KanesMethod; PyDy's generated C core against kanesim's
+# generated code from one C driver, and PyDy's right-hand side as a user calls it;
+# anfis-toolbox on Jang's Example 4), kanesim's CSE'd equations counted with sympy's
+# count_ops, and the Markdown tables of the medians of THIS run (tables.md, peers.md).
 #
 # Usage (from anywhere):  bench/run_all.sh [OUT_DIR]      default OUT_DIR: bench/results
 # Environment:
@@ -10,6 +12,7 @@
 #              machine this keeps other processes from taking the benchmark's core.
 #   SYMPY_NS="1 2 4 8 16"  link counts for sympy (default: 1 2 4 8 16 32, capped by CAP)
 #   CAP=120    seconds allowed per sympy link count (bench/run_sympy.sh)
+#   ANFIS_REPEATS=3  anfis-toolbox's 500-epoch runs (about 10 s each on a quiet machine)
 #   KANESIM_COMMIT  the commit to record when the tree is not a git checkout
 #   CARGO_TARGET_DIR  as usual; criterion's output goes to $OUT_DIR/criterion
 set -euo pipefail
@@ -35,8 +38,9 @@ cd "$root"
 
 load() { echo "load $1: $(cut -d' ' -f1-3 /proc/loadavg)" | tee -a "$out/machine.txt"; }
 
+"$here/peers/install.sh"
 cargo bench -p codegen --bench derive --no-run
-cargo bench -p sim --bench rhs --bench simulate --bench solve --no-run
+cargo bench -p sim --bench rhs --bench simulate --bench solve --bench anfis --no-run
 
 export CRITERION_HOME="$out/criterion"
 load "before derive"
@@ -47,6 +51,13 @@ load "before simulate"
 nice -n "$nice_level" cargo bench -p sim --bench simulate | tee "$out/simulate.txt"
 load "before solve"
 nice -n "$nice_level" cargo bench -p sim --bench solve | tee "$out/solve.txt"
+load "before anfis"
+nice -n "$nice_level" cargo bench -p sim --bench anfis -- anfis_full_run | tee "$out/anfis.txt"
+load "before anfis-toolbox"
+OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 nice -n "$nice_level" "$here/.venv/bin/python" \
+    "$here/peers/anfis_peer.py" "${ANFIS_REPEATS:-3}" | tee "$out/anfis_peer.json"
+load "before pydy"
+NICE="$nice_level" "$here/peers/c_core.sh" "$out" 3 8
 load "before sympy"
 # shellcheck disable=SC2086
 nice -n "$nice_level" "$here/run_sympy.sh" ${SYMPY_NS:-1 2 4 8 16 32} 2>"$out/sympy_notes.txt" | tee "$out/sympy.jsonl"
@@ -56,3 +67,4 @@ load "after sympy"
 
 python3 "$here/criterion_medians.py" --criterion "$out/criterion" --sympy "$out/sympy.jsonl" \
     --derive-log "$out/derive.txt" --kanesim-sympy-ops "$out/kanesim_ops_sympy_measure.jsonl" | tee "$out/tables.md"
+python3 "$here/peers/tables.py" "$out" | tee "$out/peers.md"

@@ -63,6 +63,26 @@ fn benches(c: &mut Criterion) {
     });
     g.finish();
 
+    // The errors of the timed 500-epoch run, for the side-by-side table with
+    // anfis-toolbox (bench/peers/anfis_peer.py trains on the same pairs).
+    let mut m = mg.clone();
+    let opts = TrainOptions {
+        epochs: 500,
+        ..Default::default()
+    };
+    let report = train(&mut m, &trn, Some(&chk), &opts, |_| {}).expect("training runs");
+    let best = &report.epochs[report.best_epoch - 1];
+    let checksum: f64 = [&trn.x, &trn.y, &chk.x, &chk.y]
+        .iter()
+        .flat_map(|v| v.iter())
+        .sum();
+    println!(
+        "example4_500_epochs errors: train_rmse {:.6} check_rmse {:.6} best_epoch {} data_checksum {checksum:.12}",
+        best.train_rmse,
+        best.check_rmse.unwrap_or(f64::NAN),
+        report.best_epoch
+    );
+
     let mut g = c.benchmark_group("anfis_full_run");
     g.sample_size(10);
     g.bench_function("example4_500_epochs", |b| {

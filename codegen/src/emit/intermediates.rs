@@ -214,12 +214,13 @@ mod tests {
     fn rewriting_uses_the_dynamics_names_and_keeps_the_value() {
         let eq = equations(PENDULUM_CART);
         let mut z = Intermediates::of(&eq);
-        // A name of a whole node (a named factor pair is found only as that pair).
+        // A name of a whole node, here a sine or cosine (a named pair of factors or terms
+        // is found only as that pair).
         let Some((&(k, _), &node)) = z
             .dynamics_defs()
             .iter()
             .zip(&z.dynamics.named)
-            .find(|&(_, &node)| !matches!(z.pool.node(node), Node::Mul(_)))
+            .find(|&(_, &node)| matches!(z.pool.node(node), Node::Call(..)))
         else {
             panic!("the pendulum on a cart has shared subexpressions");
         };

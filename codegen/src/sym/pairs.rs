@@ -1,7 +1,8 @@
-//! Shared sub-products: after [`super::cse`] has named the identical nodes, a pair of
-//! factors that several products have in common (`m l` in `m l cos a` and `m l u²`) is
-//! named once and the products use the name, most frequent pair first. Each name costs
-//! one multiplication and saves one in every product that uses it.
+//! Shared sub-products and sub-sums: after [`super::cse`] has named the identical nodes, a
+//! pair of factors that several products have in common (`m l` in `m l cos a` and
+//! `m l u²`), or a pair of terms that several sums have in common, is named once and the
+//! products or sums use the name, most frequent pair first. Each name costs one operation
+//! and saves one in every product or sum that uses it.
 
 use std::collections::HashMap;
 
@@ -16,6 +17,13 @@ const MAX_FACTORS: usize = 12;
 
 /// A factor pair, the smaller `Id` first.
 type Pair = (Id, Id);
+
+/// Whether a pair is of a product's factors or of a sum's terms.
+#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+enum Kind {
+    Product,
+    Sum,
+}
 
 /// `c` with shared factor pairs of its products named, the definitions renumbered
 /// consecutively from `first_var` in dependency order.
@@ -35,23 +43,31 @@ pub(crate) fn name_shared_products(pool: &mut Pool, mut c: Cse, first_var: u32) 
             .map(|d| d.1)
             .chain(c.roots.iter().copied())
             .collect();
-        let Some((a, b)) = best_pair(pool, &exprs) else {
+        let Some((kind, (a, b))) = best_pair(pool, &exprs) else {
             break;
         };
         let w = pool.sym(Sym::Var(next));
-        let ab = pool.mul(a, b);
+        let ab = match kind {
+            Kind::Product => pool.mul(a, b),
+            Kind::Sum => pool.add(a, b),
+        };
         let mut new: FxMap<Id, Id> = FxMap::default();
         for n in postorder(pool, &exprs) {
             let node = pool.node(n).clone();
             let e = match &node {
-                Node::Mul(k) if k.contains(&a) && k.contains(&b) => {
+                Node::Mul(k) | Node::Add(k)
+                    if kind_of(&node) == Some(kind) && k.contains(&a) && k.contains(&b) =>
+                {
                     let rest: Vec<Id> = k
                         .iter()
                         .filter(|&&f| f != a && f != b)
                         .map(|&f| new[&f])
                         .chain(std::iter::once(w))
                         .collect();
-                    pool.product(&rest)
+                    match kind {
+                        Kind::Product => pool.product(&rest),
+                        Kind::Sum => pool.sum(&rest),
+                    }
                 }
                 _ if node.children().iter().any(|k| new[k] != *k) => {
                     pool.rebuild(&node, &|k| new[&k])
@@ -81,11 +97,23 @@ pub(crate) fn name_shared_products(pool: &mut Pool, mut c: Cse, first_var: u32) 
     renumber(pool, c, &originals, first_var)
 }
 
-/// The factor pair shared by the most products of `exprs` (at least two), if any.
-fn best_pair(pool: &Pool, exprs: &[Id]) -> Option<Pair> {
-    let mut counts: FxMap<Pair, usize> = FxMap::default();
+fn kind_of(node: &Node) -> Option<Kind> {
+    match node {
+        Node::Mul(_) => Some(Kind::Product),
+        Node::Add(_) => Some(Kind::Sum),
+        _ => None,
+    }
+}
+
+/// The factor or term pair shared by the most products or sums of `exprs` (at least
+/// two), if any.
+fn best_pair(pool: &Pool, exprs: &[Id]) -> Option<(Kind, Pair)> {
+    let mut counts: FxMap<(Kind, Pair), usize> = FxMap::default();
     for n in postorder(pool, exprs) {
-        let Node::Mul(k) = pool.node(n) else { continue };
+        let node = pool.node(n);
+        let (Some(kind), Node::Mul(k) | Node::Add(k)) = (kind_of(node), node) else {
+            continue;
+        };
         let f: Vec<Id> = k
             .iter()
             .copied()
@@ -94,7 +122,8 @@ fn best_pair(pool: &Pool, exprs: &[Id]) -> Option<Pair> {
             .collect();
         for i in 0..f.len() {
             for j in i + 1..f.len() {
-                *counts.entry((f[i].min(f[j]), f[i].max(f[j]))).or_default() += 1;
+                let pair = (f[i].min(f[j]), f[i].max(f[j]));
+                *counts.entry((kind, pair)).or_default() += 1;
             }
         }
     }
