@@ -186,12 +186,9 @@ fn print_counts() {
             cse_pts.push((n as f64, c as f64));
         }
     }
-    // The sizes of the C-to-C comparison with PyDy (bench/peers/c_core.sh) not measured above.
-    for n in [3] {
-        let eq =
-            derive(&compile(&pendulum_cart_source(n), "pendulum_cart_n.mdl")).expect("derives");
-        dump_cse(&format!("pendulum_cart_{n}"), &eq);
-    }
+    // n = 3, the other size of the C-to-C comparison with PyDy (bench/peers/c_core.sh).
+    let eq = derive(&compile(&pendulum_cart_source(3), "pendulum_cart_n.mdl")).expect("derives");
+    dump_cse("pendulum_cart_3", &eq);
     let eq = derive(&compile(&calibre3_source(), "calibre3.mdl")).expect("derives");
     row("calibre3", &eq);
     dump_cse("calibre3", &eq);

@@ -143,26 +143,20 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
 
     let zero = p.zero();
     let mut mass = vec![vec![zero; n]; n];
-    let mut upper = Vec::with_capacity(n * (n + 1) / 2);
-    for r in 0..n {
-        for s in r..n {
-            upper.push(p.sum(&m_terms[r][s]));
-        }
-    }
+    // The upper triangle's positions, row by row, and their summed terms.
+    let positions: Vec<(usize, usize)> = (0..n).flat_map(|r| (r..n).map(move |s| (r, s))).collect();
+    let mut upper: Vec<Id> = positions
+        .iter()
+        .map(|&(r, s)| p.sum(&m_terms[r][s]))
+        .collect();
     let summed: Vec<Id> = f_terms.iter().map(|t| p.sum(t)).collect();
     // Like terms across bodies and forces cancel where a product of sums is multiplied out.
     upper.extend(summed);
     let cancelled = p.cancel(&upper);
-    let (upper, forcing) = cancelled.split_at(upper.len() - n);
-    let mut entries = upper.iter();
-    for r in 0..n {
-        for s in r..n {
-            let e = *entries
-                .next()
-                .expect("one entry per upper-triangle position");
-            mass[r][s] = e;
-            mass[s][r] = e;
-        }
+    let (upper, forcing) = cancelled.split_at(positions.len());
+    for (&(r, s), &e) in positions.iter().zip(upper) {
+        mass[r][s] = e;
+        mass[s][r] = e;
     }
     let forcing = forcing.to_vec();
     let qdot: Vec<Id> = model.speeds.iter().map(|s| rates.rate[s.coord]).collect();
