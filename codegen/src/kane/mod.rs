@@ -143,14 +143,22 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
 
     let zero = p.zero();
     let mut mass = vec![vec![zero; n]; n];
-    for r in 0..n {
-        for s in r..n {
-            let e = p.sum(&m_terms[r][s]);
-            mass[r][s] = e;
-            mass[s][r] = e;
-        }
+    // The upper triangle's positions, row by row, and their summed terms.
+    let positions: Vec<(usize, usize)> = (0..n).flat_map(|r| (r..n).map(move |s| (r, s))).collect();
+    let mut upper: Vec<Id> = positions
+        .iter()
+        .map(|&(r, s)| p.sum(&m_terms[r][s]))
+        .collect();
+    let summed: Vec<Id> = f_terms.iter().map(|t| p.sum(t)).collect();
+    // Like terms across bodies and forces cancel where a product of sums is multiplied out.
+    upper.extend(summed);
+    let cancelled = p.cancel(&upper);
+    let (upper, forcing) = cancelled.split_at(positions.len());
+    for (&(r, s), &e) in positions.iter().zip(upper) {
+        mass[r][s] = e;
+        mass[s][r] = e;
     }
-    let forcing: Vec<Id> = f_terms.iter().map(|t| p.sum(t)).collect();
+    let forcing = forcing.to_vec();
     let qdot: Vec<Id> = model.speeds.iter().map(|s| rates.rate[s.coord]).collect();
     let coord_values: Vec<(usize, Id)> = model
         .coords
@@ -182,3 +190,7 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
         rates,
     })
 }
+
+#[cfg(test)]
+#[path = "ops_tests.rs"]
+mod ops_tests;
