@@ -1,5 +1,6 @@
 //! Common-subexpression elimination: names every non-trivial node used more than once,
-//! then the factor pairs that several products share ([`super::pairs`]).
+//! takes common factors out of sums ([`super::factor`]), then names the factor pairs
+//! that several products share ([`super::pairs`]).
 
 use super::hash::FxMap;
 use super::pool::{Id, Node, Pool, Sym};
@@ -72,7 +73,8 @@ pub fn cse(pool: &mut Pool, roots: &[Id], first_var: u32) -> Cse {
         roots: roots.iter().map(|r| new[r]).collect(),
         named: originals,
     };
-    super::pairs::name_shared_products(pool, identical, first_var)
+    let factored = super::factor::factor_sums(pool, identical);
+    super::pairs::name_shared_products(pool, factored, first_var)
 }
 
 #[cfg(test)]

@@ -42,6 +42,7 @@ mod cse;
 mod diff;
 mod eval;
 mod expand;
+mod factor;
 mod func;
 mod hash;
 mod num;
