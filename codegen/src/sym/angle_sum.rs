@@ -93,10 +93,12 @@ impl Pool {
         let same = cx == cy;
         let joined = self.joined(tx, ty, same)?;
         let (c, trig) = joined;
+        // `trig` may carry a sign of its own (sin(−x) = −sin x): the product collects it
+        // with the coefficient.
         let mut factors = common;
         factors.push(trig);
-        let r = self.product(&factors);
-        Some(self.scaled(c * cx, r))
+        factors.push(self.constant(c * cx));
+        Some(self.product(&factors))
     }
 
     /// `coef · trig(a ± b)` for `X + s Y` where `X = tx[0] tx[1]`, `Y = ty[0] ty[1]` and
@@ -131,5 +133,44 @@ impl Pool {
     fn cos_of(&mut self, a: Id, b: Id, plus: bool) -> Id {
         let d = if plus { self.add(a, b) } else { self.sub(a, b) };
         self.cos(d)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::pool::Sym;
+    use super::*;
+
+    /// True if no product below `e` has more than one numeric factor.
+    fn one_coefficient_each(p: &Pool, e: Id) -> bool {
+        super::super::walk::postorder(p, &[e])
+            .iter()
+            .all(|&n| match p.node(n) {
+                Node::Mul(k) => k.iter().filter(|&&f| p.as_num(f).is_some()).count() <= 1,
+                _ => true,
+            })
+    }
+
+    #[test]
+    fn a_joined_sine_of_a_negative_difference_keeps_one_coefficient() {
+        // 3 m (sin b cos a − cos b sin a) = 3 m sin(b − a) = −3 m sin(a − b): the sine's
+        // own sign meets the coefficient (it once gave a product with two numbers).
+        let mut p = Pool::new();
+        let (a, b, m) = (
+            p.sym(Sym::Coord(0)),
+            p.sym(Sym::Coord(1)),
+            p.sym(Sym::Param(0)),
+        );
+        let (sa, ca, sb, cb) = (p.sin(a), p.cos(a), p.sin(b), p.cos(b));
+        let three = p.int(3);
+        let x = p.product(&[three, m, sb, ca]);
+        let y = p.product(&[three, m, cb, sa]);
+        let e = p.sub(x, y);
+        let joined = p.join_angles(e);
+        let d = p.sub(b, a);
+        let sd = p.sin(d);
+        let want = p.product(&[three, m, sd]);
+        assert_eq!(joined, want);
+        assert!(one_coefficient_each(&p, joined));
     }
 }

@@ -32,7 +32,7 @@ impl Pool {
         self.scaled(c.neg(), r)
     }
 
-    /// `c * rest` for a coefficient-free `rest`, in canonical form.
+    /// `c * rest` in canonical form (a coefficient `rest` carries is folded into `c`).
     pub fn scaled(&mut self, c: Num, rest: Id) -> Id {
         // 0 * x = 0
         if c.is_zero() {
@@ -41,6 +41,11 @@ impl Pool {
         // c * 1 = c
         if rest == ONE {
             return self.constant(c);
+        }
+        // c * (k x) = (c k) x: `rest` may carry a coefficient of its own
+        let (k, bare) = self.coef_rest(rest);
+        if !k.is_one() {
+            return self.scaled(c.mul(k), bare);
         }
         // 1 * x = x
         if c.is_one() {
