@@ -81,6 +81,8 @@ fn counts(eq: &Equations) -> (OpCount, OpCount, usize, OpCount) {
     let dag = op_count(&eq.pool, &r);
     let tree = op_count_tree(&eq.pool, &r);
     let mut pool = eq.pool.clone();
+    // As the emitters evaluate them: sines and cosines of angle sums by the addition formulas.
+    let r = pool.split_trig_sums(&r);
     let c = cse(&mut pool, &r, 1);
     (dag, c.op_count(&pool), c.defs.len(), tree)
 }
@@ -132,7 +134,8 @@ fn dump_cse(name: &str, eq: &Equations) {
         return;
     };
     let mut pool = eq.pool.clone();
-    let c = cse(&mut pool, &roots(eq), 1);
+    let r = pool.split_trig_sums(&roots(eq));
+    let c = cse(&mut pool, &r, 1);
     let mut out = String::new();
     for &(v, e) in &c.defs {
         let _ = writeln!(out, "z{v} = {}", text(&pool, e, &plain_name));
@@ -183,6 +186,9 @@ fn print_counts() {
             cse_pts.push((n as f64, c as f64));
         }
     }
+    // n = 3, the other size of the C-to-C comparison with PyDy (bench/peers/c_core.sh).
+    let eq = derive(&compile(&pendulum_cart_source(3), "pendulum_cart_n.mdl")).expect("derives");
+    dump_cse("pendulum_cart_3", &eq);
     let eq = derive(&compile(&calibre3_source(), "calibre3.mdl")).expect("derives");
     row("calibre3", &eq);
     dump_cse("calibre3", &eq);

@@ -1,4 +1,6 @@
-//! Common-subexpression elimination: names every non-trivial node used more than once.
+//! Common-subexpression elimination: names every non-trivial node used more than once,
+//! takes common factors out of sums ([`super::factor`]), then names the factor pairs
+//! that several products share ([`super::pairs`]).
 
 use super::hash::FxMap;
 use super::pool::{Id, Node, Pool, Sym};
@@ -66,11 +68,13 @@ pub fn cse(pool: &mut Pool, roots: &[Id], first_var: u32) -> Cse {
             new.insert(n, e);
         }
     }
-    Cse {
+    let identical = Cse {
         defs,
         roots: roots.iter().map(|r| new[r]).collect(),
         named: originals,
-    }
+    };
+    let factored = super::factor::factor_sums(pool, identical);
+    super::pairs::name_shared_products(pool, factored, first_var)
 }
 
 #[cfg(test)]

@@ -36,17 +36,22 @@
 //! assert!((x - (0.6f64).sin()).abs() < 1e-15);
 //! ```
 
+mod angle_sum;
+mod cancel;
 mod cse;
 mod diff;
 mod eval;
 mod expand;
+mod factor;
 mod func;
 mod hash;
 mod num;
+mod pairs;
 mod pool;
 mod product;
 mod subs;
 mod sum;
+mod trig_split;
 pub mod walk;
 
 #[cfg(test)]
