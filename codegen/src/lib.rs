@@ -15,9 +15,6 @@ pub mod sym;
 pub mod tape;
 
 mod generate;
-/// The sine and cosine of the model code, the same in the generated modules (the Rust
-/// emitter copies the file's items) and in the tape evaluator.
-mod trig;
 
 pub use generate::{GenerateError, Generated, generate, generate_model};
 pub use kane::{DeriveError, Equations, derive};

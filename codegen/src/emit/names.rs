@@ -30,27 +30,8 @@ pub fn speed_dot_name(speed: &str) -> String {
 
 // ---- Rust ----
 
-/// Names the generated function bodies use for themselves, and the items of the module's
-/// own sine and cosine (`crate::trig`).
-const RESERVED: &[&str] = &[
-    "t",
-    "x",
-    "p",
-    "inputs",
-    "dx",
-    "udot",
-    "sin",
-    "cos",
-    "sin_cos",
-    "sin_poly",
-    "cos_poly",
-    "PIO2_HI",
-    "PIO2_MID",
-    "PIO2_LO",
-    "REDUCTION_LIMIT",
-    "ROUND_MAGIC",
-    "TINY",
-];
+/// Names the generated function bodies use for themselves.
+const RESERVED: &[&str] = &["t", "x", "p", "inputs", "dx", "udot"];
 
 /// Allocates unique, valid Rust identifiers for model names.
 #[derive(Debug, Default)]

@@ -231,8 +231,8 @@ impl Code {
                 Kind::PowI => each!(|i| r[i.a as usize].powi(i.c as i32)),
                 Kind::PowF => each!(|i| pow_f64(r[i.a as usize], r[i.b as usize])),
                 Kind::Sqrt => each!(|i| r[i.a as usize].sqrt()),
-                Kind::Call1(Func::Sin) => each!(|i| crate::trig::sin(r[i.a as usize])),
-                Kind::Call1(Func::Cos) => each!(|i| crate::trig::cos(r[i.a as usize])),
+                Kind::Call1(Func::Sin) => each!(|i| r[i.a as usize].sin()),
+                Kind::Call1(Func::Cos) => each!(|i| r[i.a as usize].cos()),
                 Kind::Call1(f) => each!(|i| f.apply(&[r[i.a as usize]])),
                 Kind::Call2(f) => each!(|i| f.apply(&[r[i.a as usize], r[i.b as usize]])),
             }

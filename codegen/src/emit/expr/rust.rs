@@ -1,4 +1,4 @@
-//! Rust token printing: valid f64 expressions (`sin(x)`, `x.powi(n)`, `y.atan2(x)`),
+//! Rust token printing: valid f64 expressions (`x.sin()`, `x.powi(n)`, `y.atan2(x)`),
 //! numbers as f64 literals, parenthesised by precedence.
 
 use super::print::{Exp, Item, Prec, Style, print};
@@ -136,12 +136,6 @@ impl Style for Rust<'_> {
         Item::new(quote!(#b.sqrt()), Prec::Atom)
     }
     fn call(&self, f: Func, mut args: Vec<Item<TokenStream>>) -> Item<TokenStream> {
-        // The generated module's own sine and cosine (see `crate::trig`).
-        if matches!(f, Func::Sin | Func::Cos) && args.len() == 1 {
-            let m = Ident::new(f.name(), Span::call_site());
-            let x = args.remove(0).out;
-            return Item::new(quote!(#m(#x)), Prec::Atom);
-        }
         let m = Ident::new(method(f), Span::call_site());
         let rest: Vec<TokenStream> = args.drain(1..).map(|a| a.out).collect();
         let b = receiver(args.remove(0));
@@ -191,17 +185,6 @@ mod tests {
                     BinOp::Mul(_) => l * r,
                     BinOp::Div(_) => l / r,
                     _ => panic!("unexpected operator"),
-                }
-            }
-            Expr::Call(c) => {
-                let Expr::Path(f) = &*c.func else {
-                    panic!("unexpected callee")
-                };
-                let x = run(&c.args[0], p);
-                match f.path.segments[0].ident.to_string().as_str() {
-                    "sin" => crate::trig::sin(x),
-                    "cos" => crate::trig::cos(x),
-                    f => panic!("unexpected function {f}"),
                 }
             }
             Expr::MethodCall(m) => {
