@@ -426,9 +426,13 @@ fn a_study_runs_from_any_directory_on_the_compiled_in_model() {
 }
 
 #[test]
-fn stability_and_isolation_studies_refuse_a_set_by_name_before_any_work() {
+fn stability_isolation_and_all_studies_refuse_a_set_by_name_before_any_work() {
     let dir = tempfile::tempdir().unwrap();
-    let cases: [(&[&str], &[&str]); 4] = [
+    let cases: [(&[&str], &[&str]); 5] = [
+        (
+            &["study", "all", "--set", "nope=1"],
+            &["--set nope=1", "`nope` is not a parameter", "`calibre3`"],
+        ),
         (
             &["study", "stability", "--set", "nope=1"],
             &["--set nope=1", "`nope` is not a parameter", "`calibre3`"],

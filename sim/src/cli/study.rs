@@ -106,6 +106,10 @@ pub struct AllArgs {
     /// Worker threads (default: the available cores).
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Override a parameter of the helicopter model in every study: NAME=VALUE (SI
+    /// units); repeatable. Passed to each study's own `--set`.
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
 }
 
 /// Arguments of `kanesim study vibration`.
@@ -178,6 +182,7 @@ pub fn run(cmd: &StudyCommand) -> Result<(), String> {
                 ]
                 .into_iter()
                 .chain(threads.clone())
+                .chain(a.set.iter().flat_map(|v| ["--set".to_string(), v.clone()]))
                 .collect::<Vec<String>>()
             };
             vibration(&VibrationArgs::parse_from(args("vibration")))?;
