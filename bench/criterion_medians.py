@@ -66,7 +66,7 @@ def load_counts(path):
     counts, exponent = {}, None
     if not path:
         return counts, exponent
-    pat = re.compile(r"^(pendulum_cart \d+|calibre3)\s+(\d+)\s+(\d+)\s+(\d+)\s+(\d+)\s+(\d+)\s+(\d+)\s*$")
+    pat = re.compile(r"^(pendulum_cart \d+|calibre3)\s+(\d+)\s+(\d+)\s+(\d+)\s+(\d+)\s+(\d+)\s+(\d+)(?:\s+(\d+))?\s*$")
     with open(path) as f:
         for line in f:
             m = pat.match(line)

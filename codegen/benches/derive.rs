@@ -75,8 +75,22 @@ fn roots(eq: &Equations) -> Vec<Id> {
     r
 }
 
-/// Operation counts of M and f: (over the DAG, after CSE with its definition count, as trees).
-fn counts(eq: &Equations) -> (OpCount, OpCount, usize, OpCount) {
+/// Operation counts of M and f.
+struct Counts {
+    /// Over the shared expression graph.
+    dag: OpCount,
+    /// After CSE, as the emitters evaluate them.
+    cse: OpCount,
+    /// CSE's definitions.
+    defs: usize,
+    /// Of those operations, the ones in definitions that depend on parameters only: what
+    /// hoisting parameter-only subexpressions out of the per-call code would save.
+    param_only: usize,
+    /// As trees (no sharing).
+    tree: OpCount,
+}
+
+fn counts(eq: &Equations) -> Counts {
     let r = roots(eq);
     let dag = op_count(&eq.pool, &r);
     let tree = op_count_tree(&eq.pool, &r);
@@ -84,7 +98,26 @@ fn counts(eq: &Equations) -> (OpCount, OpCount, usize, OpCount) {
     // As the emitters evaluate them: sines and cosines of angle sums by the addition formulas.
     let r = pool.split_trig_sums(&r);
     let c = cse(&mut pool, &r, 1);
-    (dag, c.op_count(&pool), c.defs.len(), tree)
+    let mut param_vars = std::collections::HashSet::new();
+    let mut param_only = 0;
+    for &(v, e) in &c.defs {
+        let only_params = pool.free_syms(e).iter().all(|s| match s {
+            Sym::Param(_) => true,
+            Sym::Var(w) => param_vars.contains(w),
+            _ => false,
+        });
+        if only_params {
+            param_vars.insert(v);
+            param_only += op_count(&pool, &[e]).total();
+        }
+    }
+    Counts {
+        dag,
+        cse: c.op_count(&pool),
+        defs: c.defs.len(),
+        param_only,
+        tree,
+    }
 }
 
 /// Least-squares slope of ln(y) against ln(x).
@@ -153,28 +186,29 @@ fn dump_cse(name: &str, eq: &Equations) {
 fn print_counts() {
     println!("op counts of M (upper triangle) and f   [ops = add+sub, mul, div, func, pow]");
     println!(
-        "{:<16} {:>6} {:>10} {:>10} {:>6} {:>16} {:>8}",
-        "model", "speeds", "dag", "cse", "defs", "tree", "M zeros"
+        "{:<16} {:>6} {:>10} {:>10} {:>6} {:>16} {:>8} {:>10}",
+        "model", "speeds", "dag", "cse", "defs", "tree", "M zeros", "param-only"
     );
     let mut dag_pts = Vec::new();
     let mut cse_pts = Vec::new();
     let row = |name: &str, eq: &Equations| {
-        let (dag, c, defs, tree) = counts(eq);
+        let c = counts(eq);
         println!(
-            "{:<16} {:>6} {:>10} {:>10} {:>6} {:>16} {:>8}",
+            "{:<16} {:>6} {:>10} {:>10} {:>6} {:>16} {:>8} {:>10}",
             name,
             eq.mass.len(),
-            dag.total(),
-            c.total(),
-            defs,
-            tree.total(),
+            c.dag.total(),
+            c.cse.total(),
+            c.defs,
+            c.tree.total(),
             eq.mass
                 .iter()
                 .flatten()
                 .filter(|&&e| eq.pool.is_zero(e))
-                .count()
+                .count(),
+            c.param_only
         );
-        (dag.total(), c.total())
+        (c.dag.total(), c.cse.total())
     };
     for n in LINKS {
         let eq =
