@@ -18,6 +18,17 @@ pub struct Cse {
     pub named: Vec<Id>,
 }
 
+impl Cse {
+    /// The definitions' expressions, then the roots: every expression the result holds.
+    pub fn exprs(&self) -> Vec<Id> {
+        self.defs
+            .iter()
+            .map(|d| d.1)
+            .chain(self.roots.iter().copied())
+            .collect()
+    }
+}
+
 /// True for `c * x` with a number `c` (a "cheap" multiple, never named on its own).
 fn is_scaled(pool: &Pool, n: Id) -> bool {
     matches!(pool.node(n), Node::Mul(k) if k.len() == 2 && pool.as_num(k[0]).is_some())

@@ -25,12 +25,7 @@ struct Term {
 
 /// `c` with the common factors of every sum in its definitions and roots taken out.
 pub(crate) fn factor_sums(pool: &mut Pool, mut c: Cse) -> Cse {
-    let exprs: Vec<Id> = c
-        .defs
-        .iter()
-        .map(|d| d.1)
-        .chain(c.roots.iter().copied())
-        .collect();
+    let exprs = c.exprs();
     let mut new: FxMap<Id, Id> = FxMap::default();
     for n in postorder(pool, &exprs) {
         let node = pool.node(n).clone();

@@ -105,12 +105,7 @@ impl Counts {
 /// `c` with shared factor pairs of its products and term pairs of its sums named, the
 /// definitions renumbered consecutively from `first_var` in dependency order.
 pub(crate) fn name_shared_products(pool: &mut Pool, mut c: Cse, first_var: u32) -> Cse {
-    let exprs: Vec<Id> = c
-        .defs
-        .iter()
-        .map(|d| d.1)
-        .chain(c.roots.iter().copied())
-        .collect();
+    let exprs = c.exprs();
     let order = postorder(pool, &exprs);
     let mut sites = read_sites(pool, &order);
     // Names made here start far above the CSE's own and are renumbered at the end.
@@ -275,12 +270,7 @@ fn renumber(pool: &mut Pool, c: Cse, originals: &HashMap<Sym, Id>, first_var: u3
         .enumerate()
         .map(|(i, d)| (Sym::Var(d.0), pool.sym(Sym::Var(first_var + i as u32))))
         .collect();
-    let exprs: Vec<Id> = c
-        .defs
-        .iter()
-        .map(|d| d.1)
-        .chain(c.roots.iter().copied())
-        .collect();
+    let exprs = c.exprs();
     let renamed = pool.subs_many(&exprs, &map);
     let (defs, roots) = renamed.split_at(c.defs.len());
     Cse {

@@ -114,12 +114,6 @@ pub fn op_count_tree(pool: &Pool, roots: &[Id]) -> OpCount {
 impl Cse {
     /// Operation count of evaluating the definitions and then the roots.
     pub fn op_count(&self, pool: &Pool) -> OpCount {
-        let all: Vec<Id> = self
-            .defs
-            .iter()
-            .map(|d| d.1)
-            .chain(self.roots.iter().copied())
-            .collect();
-        op_count(pool, &all)
+        op_count(pool, &self.exprs())
     }
 }
