@@ -1,6 +1,7 @@
 //! The syntax tree: the shape of the text, with a span on everything a diagnostic may point at.
 
 use crate::diag::Span;
+use crate::func::Cmp;
 
 /// A name and where it was written.
 #[derive(Clone, Debug, PartialEq)]
@@ -48,6 +49,8 @@ pub enum ExprKind {
     Bin(BinOp, Box<Expr>, Box<Expr>),
     /// A function call `f(a, ...)`.
     Call(Ident, Vec<Expr>),
+    /// The conditional `if(l OP r, then, otherwise)`.
+    If(Box<IfAst>),
     /// A kinematic term `pos(P).x in FRAME`.
     Kin {
         /// `pos`, `vel`, `acc`, `angvel` or `angacc`.
@@ -59,6 +62,21 @@ pub enum ExprKind {
         /// The frame after `in`, if given.
         frame: Option<Ident>,
     },
+}
+
+/// A conditional `if(l OP r, then, otherwise)` as written.
+#[derive(Clone, Debug, PartialEq)]
+pub struct IfAst {
+    /// The comparison.
+    pub cmp: Cmp,
+    /// Its left side.
+    pub lhs: Expr,
+    /// Its right side.
+    pub rhs: Expr,
+    /// The value where the comparison holds.
+    pub then: Expr,
+    /// The value where it does not.
+    pub otherwise: Expr,
 }
 
 /// A point as written: `body`, `body.cm`, `body.NAME` or `N`.

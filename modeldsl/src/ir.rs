@@ -8,6 +8,8 @@
 
 use serde::{Deserialize, Serialize};
 
+pub use crate::func::{Cmp, Func, sign};
+
 /// A whole model: the result of parsing and checking one `.mdl` file.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Model {
@@ -333,96 +335,6 @@ pub enum Quantity {
     AngAcc,
 }
 
-/// A built-in function.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub enum Func {
-    /// sine
-    Sin,
-    /// cosine
-    Cos,
-    /// tangent
-    Tan,
-    /// arc sine
-    Asin,
-    /// arc cosine
-    Acos,
-    /// arc tangent
-    Atan,
-    /// two-argument arc tangent `atan2(y, x)`
-    Atan2,
-    /// square root
-    Sqrt,
-    /// exponential
-    Exp,
-    /// natural logarithm
-    Ln,
-    /// absolute value
-    Abs,
-}
-
-impl Func {
-    /// The function's name in the language.
-    pub fn name(self) -> &'static str {
-        match self {
-            Func::Sin => "sin",
-            Func::Cos => "cos",
-            Func::Tan => "tan",
-            Func::Asin => "asin",
-            Func::Acos => "acos",
-            Func::Atan => "atan",
-            Func::Atan2 => "atan2",
-            Func::Sqrt => "sqrt",
-            Func::Exp => "exp",
-            Func::Ln => "ln",
-            Func::Abs => "abs",
-        }
-    }
-
-    /// How many arguments it takes.
-    pub fn arity(self) -> usize {
-        match self {
-            Func::Atan2 => 2,
-            _ => 1,
-        }
-    }
-
-    /// Looks a function up by its name in the language.
-    pub fn from_name(name: &str) -> Option<Func> {
-        Some(match name {
-            "sin" => Func::Sin,
-            "cos" => Func::Cos,
-            "tan" => Func::Tan,
-            "asin" => Func::Asin,
-            "acos" => Func::Acos,
-            "atan" => Func::Atan,
-            "atan2" => Func::Atan2,
-            "sqrt" => Func::Sqrt,
-            "exp" => Func::Exp,
-            "ln" => Func::Ln,
-            "abs" => Func::Abs,
-            _ => return None,
-        })
-    }
-
-    /// Applies the function to numbers (`args.len()` must equal [`Func::arity`]).
-    pub fn apply(self, args: &[f64]) -> f64 {
-        let x = args[0];
-        match self {
-            Func::Sin => x.sin(),
-            Func::Cos => x.cos(),
-            Func::Tan => x.tan(),
-            Func::Asin => x.asin(),
-            Func::Acos => x.acos(),
-            Func::Atan => x.atan(),
-            Func::Atan2 => x.atan2(args[1]),
-            Func::Sqrt => x.sqrt(),
-            Func::Exp => x.exp(),
-            Func::Ln => x.ln(),
-            Func::Abs => x.abs(),
-        }
-    }
-}
-
 /// A resolved expression tree.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Expr {
@@ -452,7 +364,8 @@ pub enum Expr {
     Div(Box<Expr>, Box<Expr>),
     /// Power `a ^ b`.
     Pow(Box<Expr>, Box<Expr>),
-    /// A function call; the argument count matches [`Func::arity`].
+    /// A function call; the argument count matches [`Func::arity`]. The conditional
+    /// `if(l OP r, a, b)` is `Call(Func::If(OP), [l, r, a, b])`.
     Call(Func, Vec<Expr>),
     /// A kinematic term: a component of a point's position, velocity or acceleration, or
     /// of a body's angular velocity or acceleration, resolved in `frame`.

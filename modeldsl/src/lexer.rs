@@ -42,6 +42,14 @@ pub enum Tok {
     Slash,
     /// `^`
     Caret,
+    /// `<`
+    Lt,
+    /// `<=`
+    Le,
+    /// `>`
+    Gt,
+    /// `>=`
+    Ge,
     /// The end of a statement: a line break or `;`.
     Newline,
     /// The end of the file.
@@ -69,6 +77,10 @@ impl Tok {
             Tok::Star => "`*`".into(),
             Tok::Slash => "`/`".into(),
             Tok::Caret => "`^`".into(),
+            Tok::Lt => "`<`".into(),
+            Tok::Le => "`<=`".into(),
+            Tok::Gt => "`>`".into(),
+            Tok::Ge => "`>=`".into(),
             Tok::Newline => "the end of the line".into(),
             Tok::Eof => "the end of the file".into(),
         }
@@ -133,6 +145,20 @@ pub fn lex(src: &str) -> (Vec<Token>, Vec<Diagnostic>) {
                 };
                 toks.push(single(t));
                 i += 1;
+            }
+            b'<' | b'>' => {
+                let or_equal = bytes.get(i + 1) == Some(&b'=');
+                let tok = match (c, or_equal) {
+                    (b'<', false) => Tok::Lt,
+                    (b'<', true) => Tok::Le,
+                    (_, false) => Tok::Gt,
+                    (_, true) => Tok::Ge,
+                };
+                i += if or_equal { 2 } else { 1 };
+                toks.push(Token {
+                    tok,
+                    span: Span::new(start, i),
+                });
             }
             b'"' => {
                 i += 1;
@@ -278,6 +304,17 @@ mod tests {
                 Tok::Eof
             ]
         );
+    }
+
+    #[test]
+    fn comparisons() {
+        let (t, e) = lex("a<b <= c>d>=e");
+        assert!(e.is_empty());
+        let kinds: Vec<&Tok> = t.iter().map(|t| &t.tok).collect();
+        assert_eq!(kinds[1], &Tok::Lt);
+        assert_eq!((kinds[3], t[3].span), (&Tok::Le, Span::new(4, 6)));
+        assert_eq!(kinds[5], &Tok::Gt);
+        assert_eq!((kinds[7], t[7].span), (&Tok::Ge, Span::new(10, 12)));
     }
 
     #[test]

@@ -11,6 +11,7 @@ mod coords;
 mod diag;
 mod eval;
 mod forces;
+mod func;
 pub mod ir;
 mod lexer;
 mod lower;

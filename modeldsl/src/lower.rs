@@ -581,5 +581,10 @@ pub fn names_in(e: &ast::Expr, f: &mut dyn FnMut(&str, Span)) {
             names_in(b, f);
         }
         ast::ExprKind::Call(_, args) => args.iter().for_each(|a| names_in(a, f)),
+        ast::ExprKind::If(c) => {
+            for a in [&c.lhs, &c.rhs, &c.then, &c.otherwise] {
+                names_in(a, f);
+            }
+        }
     }
 }

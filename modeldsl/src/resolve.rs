@@ -276,15 +276,20 @@ impl Scope<'_> {
                             e.span,
                         )
                         .label("wrong number of arguments")
-                        .help(if func == Func::Atan2 {
-                            "write `atan2(y, x)`".to_string()
-                        } else {
-                            format!("write `{}(x)`", f.name)
+                        .help(match func {
+                            Func::Atan2 => "write `atan2(y, x)`".to_string(),
+                            Func::Min | Func::Max => format!("write `{}(a, b)`", f.name),
+                            _ => format!("write `{}(x)`", f.name),
                         }),
                     );
                     return Expr::zero();
                 }
                 Expr::Call(func, args)
+            }
+            ExprKind::If(c) => {
+                let args = [&c.lhs, &c.rhs, &c.then, &c.otherwise];
+                let args = args.map(|a| self.conv(a, ctx, errs)).into();
+                Expr::Call(Func::If(c.cmp), args)
             }
             ExprKind::Kin {
                 func,
@@ -470,9 +475,10 @@ fn signal_rate_refused(n: &str, order: u8, span: Span, ctx: Ctx) -> Diagnostic {
     ))
 }
 
-/// The names of the built-in functions.
-pub const FUNCS: [&str; 11] = [
-    "sin", "cos", "tan", "asin", "acos", "atan", "atan2", "sqrt", "exp", "ln", "abs",
+/// The names of the built-in functions (`if` is the conditional `if(a < b, x, y)`).
+pub const FUNCS: [&str; 15] = [
+    "sin", "cos", "tan", "asin", "acos", "atan", "atan2", "sqrt", "exp", "ln", "abs", "min", "max",
+    "sign", "if",
 ];
 
 fn cap(s: &str) -> String {

@@ -1,6 +1,8 @@
 //! Human-readable text for a model: the `kanesim check` summary and an expression printer.
 
-use crate::ir::{CoordKind, Expr, ForceKind, Frame, Joint, Model, PointKind, PointRef, Quantity};
+use crate::ir::{
+    CoordKind, Expr, ForceKind, Frame, Func, Joint, Model, PointKind, PointRef, Quantity,
+};
 use std::fmt::Write;
 
 /// Prints an IR expression with names (parameters, inputs, coordinates, speeds, points).
@@ -52,6 +54,17 @@ fn write_expr(m: &Model, e: &Expr, min: u8, out: &mut String) {
         Expr::Mul(a, b) => bin(a, "*", b, out, 2, 3),
         Expr::Div(a, b) => bin(a, "/", b, out, 2, 3),
         Expr::Pow(a, b) => bin(a, "^", b, out, 5, 4),
+        Expr::Call(Func::If(cmp), args) if args.len() == 4 => {
+            out.push_str("if(");
+            write_expr(m, &args[0], 0, out);
+            let _ = write!(out, " {} ", cmp.symbol());
+            write_expr(m, &args[1], 0, out);
+            for a in &args[2..] {
+                out.push_str(", ");
+                write_expr(m, a, 0, out);
+            }
+            out.push(')');
+        }
         Expr::Call(f, args) => {
             out.push_str(f.name());
             out.push('(');

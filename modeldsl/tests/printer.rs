@@ -39,6 +39,12 @@ fn tricky_expressions() {
         ("atan2(q, -u) + sin(t)*pi", "atan2(q, -u) + sin(t)*pi"),
         ("pos(k.p).x in k - vel(k).y", "pos(k.p).x in k - vel(k).y"),
         ("acc(k.cm).z in N * 2", "acc(k.cm).z*2"),
+        ("max(0, -q) * 2 + min(a, b)", "max(0, -q)*2 + min(a, b)"),
+        (
+            "if(q - a >= -b, sign(u), abs(u))",
+            "if(q - a >= -b, sign(u), abs(u))",
+        ),
+        ("-if(q < 1, 2, 3)^2", "-if(q < 1, 2, 3)^2"),
     ];
     for (text, want) in cases {
         assert_eq!(round_trip(text), want, "{text}");
@@ -67,7 +73,14 @@ fn expr_text() -> impl Strategy<Value = String> {
             }),
             inner.clone().prop_map(|x| format!("-({x})")),
             inner.clone().prop_map(|x| format!("cos({x})")),
-            (inner.clone(), inner).prop_map(|(x, y)| format!("atan2({x}, {y})")),
+            (inner.clone(), inner.clone()).prop_map(|(x, y)| format!("atan2({x}, {y})")),
+            (inner.clone(), inner.clone(), 0..2usize)
+                .prop_map(|(x, y, f)| { format!("{}({x}, {y})", ["min", "max"][f]) }),
+            inner.clone().prop_map(|x| format!("sign({x})")),
+            (inner.clone(), inner.clone(), inner.clone(), 0..4usize).prop_map(|(x, y, z, c)| {
+                let c = ["<", "<=", ">", ">="][c];
+                format!("if({x} {c} {y}, {z}, {x})")
+            }),
         ]
     })
 }

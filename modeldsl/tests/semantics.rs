@@ -296,3 +296,49 @@ fn gravity_from_parameters_keeps_its_expression() {
     assert!(close(m.gravity[0], 1.2, 1e-12) && close(m.gravity[1], 1.6, 1e-12));
     assert_eq!(m.gravity[2], 0.0);
 }
+
+#[test]
+fn branch_functions_evaluate_in_parameters() {
+    let m = compile(
+        "model m\nparam k = 3\n\
+         param a = max(2, k)\nparam b = min(-1, k)\nparam z = sign(k - 3)\n\
+         param s = sign(2 - k)\nparam lt = if(k < 3, 1, 2)\nparam le = if(k <= 3, 1, 2)\n\
+         param gt = if(k > 2, 10 * k, -1)\nparam ge = if(k - 4 >= 0, 1, 2)\n",
+        "b.mdl",
+    )
+    .unwrap_or_else(|d| panic!("{d}"));
+    let want = [
+        ("a", 3.0),
+        ("b", -1.0),
+        ("z", 0.0), // sign(0) = 0, not 1 as f64::signum would give
+        ("s", -1.0),
+        ("lt", 2.0),
+        ("le", 1.0),
+        ("gt", 30.0),
+        ("ge", 2.0),
+    ];
+    for (n, v) in want {
+        assert_eq!(param(&m, n), v, "{n}");
+    }
+    let ge = &m.params[m.param_index("ge").unwrap()];
+    let text = expr_to_string(&m, ge.expr.as_ref().unwrap());
+    assert_eq!(text, "if(k - 4 >= 0, 1, 2)");
+}
+
+#[test]
+fn comparisons_are_refused_outside_the_condition() {
+    for (text, col) in [
+        ("if(1 < 2, 3 > 4, 5)", 23),
+        ("if(1 < 2, 3, 4 >= 5)", 26),
+        ("(1 < 2)", 14),
+        ("sin(1 < 2)", 17),
+    ] {
+        let d = compile(&format!("model m\nparam a = {text}\n"), "c.mdl").unwrap_err();
+        assert_eq!(d.len(), 1, "{text}: {d}");
+        assert_eq!(d.line_col(0), Some((2, col)), "{text}: {d}");
+        assert!(
+            d.message(0).unwrap().contains("comparison outside `if`"),
+            "{text}: {d}"
+        );
+    }
+}

@@ -1,10 +1,13 @@
 //! Expressions and the small pieces statements are built from: points, axes, vectors,
 //! quantities with units. Precedence, loosest first: `+ -`, `* /`, unary `-`, `^` (right
 //! associative), then numbers, names, calls, `pos(..).x in F` terms and parentheses.
+//! Comparisons (`<`, `<=`, `>`, `>=`) are no operators of their own: one comparison is the
+//! first argument of the conditional `if(l OP r, a, b)`, and nowhere else.
 
 use super::{PResult, Parser};
 use crate::ast::*;
 use crate::diag::{Diagnostic, Span};
+use crate::func::Cmp;
 use crate::lexer::Tok;
 
 /// Expressions nested deeper than this (parentheses, calls, signs, powers inside one
@@ -160,7 +163,31 @@ impl Parser<'_> {
         ))
     }
 
+    /// A sum, which a comparison may not follow (comparisons are parsed only as the
+    /// first argument of `if`, by [`Parser::conditional`]).
     fn sum(&mut self, depth: usize) -> PResult<(Expr, usize)> {
+        let e = self.terms(depth)?;
+        match self.comparison() {
+            Some(_) => Err(Diagnostic::new("comparison outside `if`", self.peek().span)
+                .label("a comparison is only allowed as the first argument of `if`")
+                .help("write `if(a < b, x, y)` for `x` where `a < b` holds, else `y`")),
+            None => Ok(e),
+        }
+    }
+
+    /// The comparison operator at the cursor, if any.
+    fn comparison(&self) -> Option<Cmp> {
+        Some(match self.peek().tok {
+            Tok::Lt => Cmp::Lt,
+            Tok::Le => Cmp::Le,
+            Tok::Gt => Cmp::Gt,
+            Tok::Ge => Cmp::Ge,
+            _ => return None,
+        })
+    }
+
+    /// Terms joined by `+` and `-`.
+    fn terms(&mut self, depth: usize) -> PResult<(Expr, usize)> {
         let mut lhs = self.product(depth)?;
         loop {
             let op = match self.peek().tok {
@@ -260,6 +287,9 @@ impl Parser<'_> {
                 if KIN_FUNCS.contains(&id.name.as_str()) {
                     return self.kinematic(id);
                 }
+                if id.name == "if" {
+                    return self.conditional(id, depth);
+                }
                 self.bump();
                 let mut args = Vec::new();
                 let mut d = 1;
@@ -284,6 +314,62 @@ impl Parser<'_> {
             }
             _ => Err(self.expected("an expression")),
         }
+    }
+
+    /// `(l OP r, then, otherwise)` after `if`.
+    fn conditional(&mut self, name: Ident, depth: usize) -> PResult<(Expr, usize)> {
+        let arity = |span: Span| {
+            Diagnostic::new("`if` takes 3 arguments", span)
+                .label("wrong number of arguments")
+                .help("write `if(a < b, x, y)`: a comparison, then two values")
+        };
+        self.expect(Tok::LParen, "`(`")?;
+        let (lhs, dl) = self.terms(depth + 1)?;
+        let Some(cmp) = self.comparison() else {
+            return Err(Diagnostic::new(
+                "the first argument of `if` must be a comparison",
+                lhs.span,
+            )
+            .label("not a comparison")
+            .help("compare two values with `<`, `<=`, `>` or `>=`, e.g. `if(a < b, x, y)`"));
+        };
+        self.bump();
+        let (rhs, dr) = self.terms(depth + 1)?;
+        if self.comparison().is_some() {
+            return Err(
+                Diagnostic::new("comparisons cannot be chained", self.peek().span)
+                    .label("a second comparison")
+                    .help("nest conditionals instead: `if(a < b, if(b < c, x, y), y)`"),
+            );
+        }
+        self.expect(Tok::Comma, "`,`")?;
+        let (then, dt) = self.sum(depth + 1)?;
+        if !self.eat(&Tok::Comma) {
+            return Err(arity(name.span.to(self.peek().span)));
+        }
+        let (otherwise, doth) = self.sum(depth + 1)?;
+        if matches!(self.peek().tok, Tok::Comma) {
+            return Err(arity(name.span.to(self.peek().span)));
+        }
+        let close = self.expect(Tok::RParen, "`)`")?;
+        let d = dl.max(dr).max(dt).max(doth) + 1;
+        if d > MAX_TREE_DEPTH {
+            return Err(self.too_long(name.span.to(close)));
+        }
+        let cond = IfAst {
+            cmp,
+            lhs,
+            rhs,
+            then,
+            otherwise,
+        };
+        Ok((
+            Expr {
+                kind: ExprKind::If(Box::new(cond)),
+                span: name.span.to(close),
+            },
+            d,
+        ))
     }
 
     /// `pos(P).x [in FRAME]` after the function name.
