@@ -9,7 +9,7 @@
 //! The model modules depend on nothing but `core`.
 #![warn(missing_docs)]
 
-pub use model_registry::{CompiledModel, OutputsFn, RhsFn, TermsFn};
+pub use model_registry::{CompiledModel, OutputsFn, RhsFn, SwitchesFn, TermsFn};
 
 include!(concat!(env!("OUT_DIR"), "/registry.rs"));
 

@@ -174,6 +174,25 @@ impl Doc<'_> {
         }
     }
 
+    /// The switching functions, when the right-hand side has branches.
+    fn switches(&mut self) {
+        if self.eq.switches.is_empty() {
+            return;
+        }
+        let _ = writeln!(
+            self.out,
+            "## Switching functions
+
+The right-hand side changes branch only where one of \
+             these changes sign (`switches` in the generated module, in this order):\n"
+        );
+        let m = &self.eq.model;
+        for (k, &g) in self.eq.switches.iter().enumerate() {
+            let rhs = latex(&self.eq.pool, g, &|s: Sym| tex_sym(m, s));
+            math(&mut self.out, &format!("g_{{{k}}}"), &rhs);
+        }
+    }
+
     fn intermediates(&mut self) {
         let (dynamics, outputs) = (self.z.dynamics_defs(), self.z.output_defs());
         let _ = writeln!(
@@ -286,6 +305,7 @@ pub fn emit_markdown(eq: &Equations, z: &Intermediates, source_file: &str) -> St
     doc.kinematical_equations();
     doc.mass_and_forcing();
     doc.outputs();
+    doc.switches();
     doc.intermediates();
     doc.kinematics();
     doc.model_data();

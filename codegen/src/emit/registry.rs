@@ -57,6 +57,7 @@ pub fn emit_registry(entries: &[RegistryEntry]) -> Result<String, String> {
                 n_params: #m::N_PARAMS,
                 n_inputs: #m::N_INPUTS,
                 n_outputs: #m::N_OUTPUTS,
+                n_switches: #m::N_SWITCHES,
                 coordinates: &#m::COORDINATES,
                 speeds: &#m::SPEEDS,
                 params: &#m::PARAMS,
@@ -68,6 +69,7 @@ pub fn emit_registry(entries: &[RegistryEntry]) -> Result<String, String> {
                 rhs: #m::rhs_dyn,
                 terms: #m::terms_dyn,
                 outputs_fn: #m::outputs_dyn,
+                switches: #m::switches_dyn,
                 markdown: include_str!(concat!(env!("OUT_DIR"), "/", #md)),
                 source: include_str!(concat!(env!("OUT_DIR"), "/", #src)),
             }

@@ -49,6 +49,11 @@ pub struct Equations {
     pub forcing: Vec<Id>,
     /// The model's outputs, in model order; may contain `SpeedDot` symbols.
     pub outputs: Vec<Id>,
+    /// The switching functions of the right-hand side (`qdot`, `mass`, `forcing` and the
+    /// values of the driven and dependent coordinates), see [`Pool::switching_functions`]:
+    /// the right-hand side changes branch only where one of them changes sign. Empty for
+    /// a model without `abs`, `min`, `max`, `sign` or conditionals.
+    pub switches: Vec<Id>,
     /// Per-body kinematics (for documents and further analysis).
     pub kinematics: Kinematics,
     /// Coordinate rates (for documents and further analysis).
@@ -172,6 +177,11 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
             )
         })
         .collect();
+    let mut rhs: Vec<Id> = qdot.clone();
+    rhs.extend(positions.iter().map(|&(r, s)| mass[r][s]));
+    rhs.extend_from_slice(&forcing);
+    rhs.extend(coord_values.iter().map(|&(_, e)| e));
+    let switches = p.switching_functions(&rhs);
     let mut ctx = KinCtx { model, kin: &kin };
     let outputs: Vec<Id> = model
         .outputs
@@ -186,6 +196,7 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
         mass,
         forcing,
         outputs,
+        switches,
         kinematics: kin,
         rates,
     })

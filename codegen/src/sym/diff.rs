@@ -4,7 +4,7 @@
 use super::hash::FxMap;
 use super::num::Num;
 use super::pool::{Id, NEG_ONE, Node, ONE, Pool, Sym, ZERO, sym_bit};
-use modeldsl::Func;
+use modeldsl::{Cmp, Func};
 
 impl Pool {
     /// Partial derivative `∂e/∂s`, memoised per `(node, s)` for the pool's lifetime.
@@ -124,64 +124,88 @@ impl Pool {
                     self.mul(n, s)
                 }
             }
-            Node::Call(f, args) => {
-                let a = args[0];
-                let da = d(&a);
-                let outer = match f {
-                    // sin' = cos
-                    Func::Sin => self.cos(a),
-                    // cos' = -sin
-                    Func::Cos => {
-                        let s = self.sin(a);
-                        self.neg(s)
-                    }
-                    // tan' = 1 + tan^2
-                    Func::Tan => {
-                        let t2 = self.powi(n, 2);
-                        self.add(ONE, t2)
-                    }
-                    // asin' = (1 - x^2)^(-1/2)
-                    Func::Asin | Func::Acos => {
-                        let x2 = self.powi(a, 2);
-                        let one_m = self.sub(ONE, x2);
-                        let mh = self.constant(Num::Rat(-1, 2));
-                        let r = self.pow(one_m, mh);
-                        // acos' = -(1 - x^2)^(-1/2)
-                        if *f == Func::Acos { self.neg(r) } else { r }
-                    }
-                    // atan' = 1 / (1 + x^2)
-                    Func::Atan => {
-                        let x2 = self.powi(a, 2);
-                        let den = self.add(ONE, x2);
-                        self.powi(den, -1)
-                    }
-                    // atan2(y, x)' = (x y' - y x') / (x^2 + y^2)
-                    Func::Atan2 => {
-                        let x = args[1];
-                        let dx = d(&x);
-                        let t1 = self.mul(x, da);
-                        let t2 = self.mul(a, dx);
-                        let numer = self.sub(t1, t2);
-                        let x2 = self.powi(x, 2);
-                        let y2 = self.powi(a, 2);
-                        let den = self.add(x2, y2);
-                        return self.div(numer, den);
-                    }
-                    // sqrt is stored as a power; kept for completeness: sqrt' = 1/(2 sqrt)
-                    Func::Sqrt => {
-                        let two = self.int(2);
-                        let two_s = self.mul(two, n);
-                        self.powi(two_s, -1)
-                    }
-                    // exp' = exp
-                    Func::Exp => n,
-                    // ln' = 1/x
-                    Func::Ln => self.powi(a, -1),
-                    // |x|' = x/|x|
-                    Func::Abs => self.div(a, n),
-                };
-                self.mul(outer, da)
+            Node::Call(f, args) => self.derive_call(*f, args, n, memo),
+        }
+    }
+
+    /// The derivative of `f(args)` (the node `n`) by the chain rule, given its
+    /// arguments' derivatives in `memo`.
+    fn derive_call(&mut self, f: Func, args: &[Id], n: Id, memo: &FxMap<Id, Id>) -> Id {
+        let d = |c: &Id| memo[c];
+        let a = args[0];
+        let da = d(&a);
+        let outer = match f {
+            // the branch functions: one-sided, the derivative of the branch taken
+            Func::Sign | Func::Min | Func::Max | Func::If(_) => {
+                return self.derive_branch(f, args, memo);
             }
+            // sin' = cos
+            Func::Sin => self.cos(a),
+            // cos' = -sin
+            Func::Cos => {
+                let s = self.sin(a);
+                self.neg(s)
+            }
+            // tan' = 1 + tan^2
+            Func::Tan => {
+                let t2 = self.powi(n, 2);
+                self.add(ONE, t2)
+            }
+            // asin' = (1 - x^2)^(-1/2)
+            Func::Asin | Func::Acos => {
+                let x2 = self.powi(a, 2);
+                let one_m = self.sub(ONE, x2);
+                let mh = self.constant(Num::Rat(-1, 2));
+                let r = self.pow(one_m, mh);
+                // acos' = -(1 - x^2)^(-1/2)
+                if f == Func::Acos { self.neg(r) } else { r }
+            }
+            // atan' = 1 / (1 + x^2)
+            Func::Atan => {
+                let x2 = self.powi(a, 2);
+                let den = self.add(ONE, x2);
+                self.powi(den, -1)
+            }
+            // atan2(y, x)' = (x y' - y x') / (x^2 + y^2)
+            Func::Atan2 => {
+                let x = args[1];
+                let dx = d(&x);
+                let t1 = self.mul(x, da);
+                let t2 = self.mul(a, dx);
+                let numer = self.sub(t1, t2);
+                let x2 = self.powi(x, 2);
+                let y2 = self.powi(a, 2);
+                let den = self.add(x2, y2);
+                return self.div(numer, den);
+            }
+            // sqrt is stored as a power; kept for completeness: sqrt' = 1/(2 sqrt)
+            Func::Sqrt => {
+                let two = self.int(2);
+                let two_s = self.mul(two, n);
+                self.powi(two_s, -1)
+            }
+            // exp' = exp
+            Func::Exp => n,
+            // ln' = 1/x
+            Func::Ln => self.powi(a, -1),
+            // |x|' = sign(x), 0 at x = 0
+            Func::Abs => self.sign(a),
+        };
+        self.mul(outer, da)
+    }
+
+    /// The derivative of a branch function given its arguments' derivatives in `memo`:
+    /// `sign' = 0` (away from 0; at 0 the jump has no derivative),
+    /// `max(a, b)' = if(a >= b, a', b')`, `min(a, b)' = if(a <= b, a', b')`,
+    /// `if(c, a, b)' = if(c, a', b')`. At a tie this is the derivative of the branch the
+    /// function takes there, so linearising at a kink gives that branch's slope.
+    fn derive_branch(&mut self, f: Func, args: &[Id], memo: &FxMap<Id, Id>) -> Id {
+        let d = |c: &Id| memo[c];
+        match f {
+            Func::Max => self.cond(Cmp::Ge, args[0], args[1], d(&args[0]), d(&args[1])),
+            Func::Min => self.cond(Cmp::Le, args[0], args[1], d(&args[0]), d(&args[1])),
+            Func::If(cmp) => self.cond(cmp, args[0], args[1], d(&args[2]), d(&args[3])),
+            _ => ZERO,
         }
     }
 }

@@ -51,9 +51,12 @@ mod pool;
 mod product;
 mod subs;
 mod sum;
+mod switches;
 mod trig_split;
 pub mod walk;
 
+#[cfg(test)]
+mod branch_tests;
 #[cfg(test)]
 mod canon_tests;
 #[cfg(test)]

@@ -35,7 +35,7 @@ impl OpCount {
             }
             Op::Div(..) => c.div = 1,
             Op::PowI(..) | Op::PowF(..) => c.pow = 1,
-            Op::Sqrt(_) | Op::Call1(..) | Op::Call2(..) => c.func = 1,
+            Op::Sqrt(_) | Op::Call1(..) | Op::Call2(..) | Op::Select { .. } => c.func = 1,
         }
         c
     }

@@ -7,7 +7,7 @@
 
 use super::tape::Op;
 use crate::sym::pow_f64;
-use modeldsl::Func;
+use modeldsl::{Cmp, Func};
 
 /// The shape of an instruction: what a batch's loop computes for each of its entries.
 /// `r` is the register file, `a`, `b`, `c` the entry's operand registers, `k` its
@@ -54,6 +54,9 @@ pub(crate) enum Kind {
     Call1(Func),
     /// `f(r[a], r[b])`.
     Call2(Func),
+    /// The conditional: with `[l, m, x, y] = args[a..a+4]`, `r[x]` where `r[l] OP r[m]`
+    /// holds, else `r[y]`.
+    Select(Cmp),
 }
 
 /// The kind an allocated or virtual `op` lowers to (it depends on the shape only).
@@ -83,6 +86,7 @@ pub(crate) fn kind_of(op: &Op) -> Kind {
         Op::Sqrt(_) => Kind::Sqrt,
         Op::Call1(f, _) => Kind::Call1(f),
         Op::Call2(f, ..) => Kind::Call2(f),
+        Op::Select { cmp, .. } => Kind::Select(cmp),
     }
 }
 
@@ -128,6 +132,7 @@ impl Code {
                 Op::Load(s) => (vec![s], 0.0),
                 Op::Add { pos, neg } => ([list(pos), list(neg)].concat(), 0.0),
                 Op::Mul { coef, args: r } => (list(r).to_vec(), coef),
+                Op::Select { args: r, .. } => (list(r).to_vec(), 0.0),
                 Op::Div(a, b) | Op::PowF(a, b) | Op::Call2(_, a, b) => (vec![a, b], 0.0),
                 Op::PowI(a, n) => (vec![a, 0, n as u32], 0.0),
                 Op::Neg(a) | Op::Sqrt(a) | Op::Call1(_, a) => (vec![a], 0.0),
@@ -146,7 +151,8 @@ impl Code {
                         k,
                     }
                 }
-                (Kind::MulN, &Op::Mul { args: r, .. }) => {
+                (Kind::MulN, &Op::Mul { args: r, .. })
+                | (Kind::Select(_), &Op::Select { args: r, .. }) => {
                     let start = code.args.len() as u32;
                     code.args.extend_from_slice(&regs);
                     Ins {
@@ -235,6 +241,10 @@ impl Code {
                 Kind::Call1(Func::Cos) => each!(|i| r[i.a as usize].cos()),
                 Kind::Call1(f) => each!(|i| f.apply(&[r[i.a as usize]])),
                 Kind::Call2(f) => each!(|i| f.apply(&[r[i.a as usize], r[i.b as usize]])),
+                Kind::Select(c) => each!(|i| {
+                    let [l, m, x, y] = [0, 1, 2, 3].map(|k| r[args[(i.a + k) as usize] as usize]);
+                    if c.holds(l, m) { x } else { y }
+                }),
             }
         }
     }

@@ -96,6 +96,8 @@ pub struct Program {
     /// qdot (n), upper-triangular M row by row (n(n+1)/2), forcing (n).
     dynamics: Tape,
     outputs: Tape,
+    /// The switching functions (see [`Equations::switches`]).
+    switches: Tape,
 }
 
 /// Reusable buffers for [`Program`] evaluation (allocated once).
@@ -142,18 +144,25 @@ impl Program {
         let outputs = pool.subs_many(&eq.outputs, &values);
         let dynamics = Tape::compile(&pool, &roots, &slot).map_err(|e| format!("{e:?}"))?;
         let outputs = Tape::compile(&pool, &outputs, &slot).map_err(|e| format!("{e:?}"))?;
+        let switches = pool.subs_many(&eq.switches, &values);
+        let switches = Tape::compile(&pool, &switches, &slot).map_err(|e| format!("{e:?}"))?;
         Ok(Program {
             free_coords: eq.model.speeds.iter().map(|s| s.coord).collect(),
             layout,
             dynamics,
             outputs,
+            switches,
         })
     }
 
     /// Buffers sized for this program.
     pub fn workspace(&self) -> Workspace {
         let n = self.layout.n_speeds;
-        let scratch = self.dynamics.scratch_len().max(self.outputs.scratch_len());
+        let scratch = [&self.dynamics, &self.outputs, &self.switches]
+            .iter()
+            .map(|t| t.scratch_len())
+            .max()
+            .unwrap_or(0);
         Workspace {
             slots: vec![0.0; self.layout.len()],
             scratch: vec![0.0; scratch],
@@ -188,6 +197,17 @@ impl Program {
             mass_upper,
             forcing,
         }
+    }
+
+    /// Number of switching functions.
+    pub fn n_switches(&self) -> usize {
+        self.switches.outputs_len()
+    }
+
+    /// Evaluates the switching functions at the loaded state into `g`
+    /// (`g.len() == n_switches()`).
+    pub fn switches(&self, ws: &mut Workspace, g: &mut [f64]) {
+        self.switches.eval(&ws.slots, &mut ws.scratch, g);
     }
 
     /// Evaluates the outputs at the loaded state, given the speed derivatives.

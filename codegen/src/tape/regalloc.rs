@@ -17,7 +17,7 @@ pub(crate) fn operands(op: &mut Op, args: &mut [u32], f: &mut dyn FnMut(&mut u32
             range(*pos, f);
             range(*neg, f);
         }
-        Op::Mul { args: a, .. } => range(*a, f),
+        Op::Mul { args: a, .. } | Op::Select { args: a, .. } => range(*a, f),
         Op::Div(a, b) | Op::PowF(a, b) | Op::Call2(_, a, b) => {
             f(a);
             f(b);

@@ -4,7 +4,7 @@
 
 use super::exec::Code;
 use crate::sym::{FxMap, Id, Node, Num, Pool, Sym};
-use modeldsl::Func;
+use modeldsl::{Cmp, Func};
 use std::fmt;
 use std::ops::Neg as _;
 
@@ -33,6 +33,9 @@ pub(crate) enum Op {
     Call1(Func, u32),
     /// `f(a, b)`.
     Call2(Func, u32, u32),
+    /// The conditional: `args = [l, r, a, b]` (a range into the argument list), the
+    /// value `a` where `l OP r` holds, else `b`. Both branches are evaluated.
+    Select { cmp: Cmp, args: (u32, u32) },
 }
 
 /// Why a tape could not be compiled.
@@ -280,14 +283,19 @@ impl Compiler<'_> {
                     }
                 }
             }
-            Node::Call(f, kids) => match kids.len() {
-                1 => {
-                    let a = self.reg[&kids[0]];
-                    self.emit(Op::Call1(*f, a))
+            Node::Call(f, kids) => match (*f, kids.len()) {
+                (Func::If(cmp), _) => {
+                    let regs: Vec<u32> = kids.iter().map(|k| self.reg[k]).collect();
+                    let args = self.range(&regs);
+                    self.emit(Op::Select { cmp, args })
                 }
-                _ => {
+                (f, 1) => {
+                    let a = self.reg[&kids[0]];
+                    self.emit(Op::Call1(f, a))
+                }
+                (f, _) => {
                     let (a, b) = (self.reg[&kids[0]], self.reg[&kids[1]]);
-                    self.emit(Op::Call2(*f, a, b))
+                    self.emit(Op::Call2(f, a, b))
                 }
             },
         })

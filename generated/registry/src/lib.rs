@@ -16,6 +16,9 @@ pub type TermsFn =
 /// Outputs over slices: `(t, x, udot, params, inputs, out)`.
 pub type OutputsFn = fn(f64, &[f64], &[f64], &[f64], &[f64], &mut [f64]) -> Result<(), usize>;
 
+/// Switching functions over slices: `(t, x, params, inputs, g)`.
+pub type SwitchesFn = fn(f64, &[f64], &[f64], &[f64], &mut [f64]) -> Result<(), usize>;
+
 /// A model compiled into this crate, described for the simulator.
 #[derive(Debug)]
 pub struct CompiledModel {
@@ -33,6 +36,8 @@ pub struct CompiledModel {
     pub n_inputs: usize,
     /// Number of outputs.
     pub n_outputs: usize,
+    /// Number of switching functions (0 for a smooth right-hand side).
+    pub n_switches: usize,
     /// Names of the free coordinates (state order).
     pub coordinates: &'static [&'static str],
     /// Names of the speeds (state order).
@@ -57,6 +62,10 @@ pub struct CompiledModel {
     pub terms: TermsFn,
     /// Outputs: `(t, x, udot, params, inputs, out)`.
     pub outputs_fn: OutputsFn,
+    /// Switching functions: `(t, x, params, inputs, g)`, `g` of length `n_switches`; the
+    /// right-hand side changes branch only where one changes sign. `Err(usize::MAX)` on
+    /// a size mismatch.
+    pub switches: SwitchesFn,
     /// The Markdown equations document.
     pub markdown: &'static str,
     /// The model file's text as compiled (its FNV-1a hash is `source_hash`): what a study

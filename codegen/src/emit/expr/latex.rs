@@ -1,9 +1,11 @@
 //! LaTeX printing (GitHub-renderable): `\sin`, `\cos`, `\frac` for short divisions,
-//! `^{}`, `\left( \right)`, and `\,` between factors.
+//! `^{}`, `\left( \right)`, and `\,` between factors. The branch functions print as
+//! `\left|x\right|`, `\min(a, b)`, `\max(a, b)`, `\operatorname{sign}(x)` and
+//! `\operatorname{if}(l \lt r,\ a,\ b)`.
 
 use super::print::{Exp, Item, Prec, Style, print};
 use crate::sym::{Id, Num, Pool, Sym};
-use modeldsl::Func;
+use modeldsl::{Cmp, Func};
 
 /// Divisions whose numerator and denominator print shorter than this use `\frac`.
 const FRAC_MAX: usize = 60;
@@ -48,6 +50,21 @@ fn func_tex(f: Func) -> &'static str {
         Func::Exp => "\\exp",
         Func::Ln => "\\ln",
         Func::Abs => "\\operatorname{abs}",
+        Func::Min => "\\min",
+        Func::Max => "\\max",
+        Func::Sign => "\\operatorname{sign}",
+        Func::If(_) => "\\operatorname{if}",
+    }
+}
+
+/// A comparison in LaTeX (`\lt` and `\gt`, not `<` and `>`, which Markdown may read as
+/// HTML).
+fn cmp_tex(c: Cmp) -> &'static str {
+    match c {
+        Cmp::Lt => "\\lt",
+        Cmp::Le => "\\le",
+        Cmp::Gt => "\\gt",
+        Cmp::Ge => "\\ge",
     }
 }
 
@@ -122,6 +139,16 @@ impl Style for Latex<'_> {
             Func::Abs => format!("\\left|{}\\right|", a[0]),
             Func::Sqrt => format!("\\sqrt{{{}}}", a[0]),
             Func::Exp => format!("e^{{{}}}", a[0]),
+            // if(l < r, a, b) keeps the language's form: \operatorname{if}(l \lt r,\ a,\ b)
+            Func::If(c) => format!(
+                "{}\\left({} {} {},\\ {},\\ {}\\right)",
+                func_tex(f),
+                a[0],
+                cmp_tex(c),
+                a[1],
+                a[2],
+                a[3]
+            ),
             _ => format!("{}\\left({}\\right)", func_tex(f), a.join(", ")),
         };
         let prec = if f == Func::Exp {

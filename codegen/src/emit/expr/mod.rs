@@ -8,5 +8,5 @@ mod rust;
 mod text;
 
 pub use latex::latex;
-pub use rust::rust_tokens;
-pub use text::text;
+pub use rust::{SIGN_FN, rust_tokens, uses_sign};
+pub use text::{text, text_with_conditional};

@@ -10,6 +10,8 @@ use std::ops::Neg as _;
 /// Binding strength of a printed item, weakest first.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub(crate) enum Prec {
+    /// a Rust `if l < r { a } else { b }` (binds weaker than any operator)
+    Cond,
     /// `a + b`
     Sum,
     /// `a * b`, `a / b`

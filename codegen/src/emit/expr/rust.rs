@@ -1,9 +1,12 @@
 //! Rust token printing: valid f64 expressions (`x.sin()`, `x.powi(n)`, `y.atan2(x)`),
-//! numbers as f64 literals, parenthesised by precedence.
+//! numbers as f64 literals, parenthesised by precedence. The branch functions print as
+//! `x.abs()`, `a.min(b)`, `a.max(b)` (a number last: `x.max(0.0)`), `sign(x)` (the
+//! generated module's own `sign`, 0 at 0, since `f64::signum(0.0)` is 1, see
+//! [`SIGN_FN`]) and `if l < r { a } else { b }`, parenthesised inside operators.
 
 use super::print::{Exp, Item, Prec, Style, print};
-use crate::sym::{Id, Num, Pool, Sym};
-use modeldsl::Func;
+use crate::sym::{Id, Node, Num, Pool, Sym};
+use modeldsl::{Cmp, Func};
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::quote;
 
@@ -54,6 +57,16 @@ fn receiver(i: Item<TokenStream>) -> TokenStream {
     }
 }
 
+/// The `sign` function of a generated module that uses `sign` (see [`uses_sign`]).
+pub const SIGN_FN: &str = "sign";
+
+/// True if `roots` use `sign`, which the generated module then defines.
+pub fn uses_sign(pool: &Pool, roots: &[Id]) -> bool {
+    crate::sym::walk::postorder(pool, roots)
+        .into_iter()
+        .any(|n| matches!(pool.node(n), Node::Call(Func::Sign, _)))
+}
+
 fn method(f: Func) -> &'static str {
     match f {
         Func::Ln => "ln",
@@ -93,7 +106,7 @@ impl Style for Rust<'_> {
         rest: Vec<(bool, Item<TokenStream>)>,
     ) -> Item<TokenStream> {
         // extend in place: re-quoting the accumulated stream would be quadratic
-        let mut s = first.out;
+        let mut s = par(first, Prec::Sum);
         for (minus, t) in rest {
             s.extend(if minus { quote!(-) } else { quote!(+) });
             s.extend(par(t, Prec::Prod));
@@ -136,11 +149,39 @@ impl Style for Rust<'_> {
         Item::new(quote!(#b.sqrt()), Prec::Atom)
     }
     fn call(&self, f: Func, mut args: Vec<Item<TokenStream>>) -> Item<TokenStream> {
+        match f {
+            Func::Sign => {
+                let (s, x) = (Ident::new(SIGN_FN, Span::call_site()), args.remove(0).out);
+                return Item::new(quote!(#s(#x)), Prec::Atom);
+            }
+            Func::If(c) => return conditional(c, args),
+            // `x.max(0.0)` reads better than `0.0_f64.max(x)`; both give the same value
+            Func::Min | Func::Max if args[0].num.is_some() && args[1].num.is_none() => {
+                args.swap(0, 1);
+            }
+            _ => {}
+        }
         let m = Ident::new(method(f), Span::call_site());
         let rest: Vec<TokenStream> = args.drain(1..).map(|a| a.out).collect();
         let b = receiver(args.remove(0));
         Item::new(quote!(#b.#m(#(#rest),*)), Prec::Atom)
     }
+}
+
+/// `if l OP r { a } else { b }` from the items `[l, r, a, b]`.
+fn conditional(c: Cmp, args: Vec<Item<TokenStream>>) -> Item<TokenStream> {
+    let [l, r, a, b]: [Item<TokenStream>; 4] = match args.try_into() {
+        Ok(v) => v,
+        Err(_) => unreachable!("a conditional has four arguments"),
+    };
+    let (l, r, a, b) = (par(l, Prec::Sum), par(r, Prec::Sum), a.out, b.out);
+    let op: TokenStream = match c {
+        Cmp::Lt => quote!(<),
+        Cmp::Le => quote!(<=),
+        Cmp::Gt => quote!(>),
+        Cmp::Ge => quote!(>=),
+    };
+    Item::new(quote!(if #l #op #r { #a } else { #b }), Prec::Cond)
 }
 
 /// Rust f64 expression tokens for `e`; `name` gives each symbol's tokens.

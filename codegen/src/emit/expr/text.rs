@@ -1,4 +1,5 @@
-//! Plain infix printing, for messages and tests: `2*x^2 - sin(y)/3`.
+//! Plain infix printing, for messages and tests: `2*x^2 - sin(y)/3`, functions by their
+//! names in the language (`max(a, b)`, `if(a < b, x, y)`).
 
 use super::print::{Exp, Item, Prec, Style, print};
 use crate::sym::{Id, Num, Pool, Sym};
@@ -6,6 +7,9 @@ use modeldsl::Func;
 
 struct Text<'a> {
     name: &'a dyn Fn(Sym) -> String,
+    /// The name the conditional prints with: `if` (the language), or a function of the
+    /// target's where `if` is a keyword.
+    cond: &'a str,
 }
 
 /// `n`, `n/d` or the shortest round-trip float.
@@ -75,13 +79,37 @@ impl Style for Text<'_> {
     }
     fn call(&self, f: Func, args: Vec<Item<String>>) -> Item<String> {
         let a: Vec<String> = args.into_iter().map(|i| i.out).collect();
-        Item::new(format!("{}({})", f.name(), a.join(", ")), Prec::Atom)
+        let out = match f {
+            // the language's own form: `if(l < r, a, b)`
+            Func::If(c) => format!(
+                "{}({} {} {}, {}, {})",
+                self.cond,
+                a[0],
+                c.symbol(),
+                a[1],
+                a[2],
+                a[3]
+            ),
+            f => format!("{}({})", f.name(), a.join(", ")),
+        };
+        Item::new(out, Prec::Atom)
     }
 }
 
 /// Plain infix text of `e`; `name` prints each symbol.
 pub fn text(pool: &Pool, e: Id, name: &dyn Fn(Sym) -> String) -> String {
-    print(pool, e, &Text { name })
+    print(pool, e, &Text { name, cond: "if" })
+}
+
+/// Plain infix text of `e` with the conditional written `cond(l < r, a, b)`, for targets
+/// (MATLAB) where `if` is a keyword and `cond` is a function the caller defines.
+pub fn text_with_conditional(
+    pool: &Pool,
+    e: Id,
+    name: &dyn Fn(Sym) -> String,
+    cond: &str,
+) -> String {
+    print(pool, e, &Text { name, cond })
 }
 
 #[cfg(test)]

@@ -128,7 +128,16 @@ fn rust_expr(e: &Expr) -> Result<String, String> {
         Expr::Call(f, args) => {
             let a: Vec<String> = args.iter().map(r).collect::<Result<_, _>>()?;
             match (f, a.as_slice()) {
-                (Func::Atan2, [y, x]) => format!("{y}.atan2({x})"),
+                (Func::Atan2 | Func::Min | Func::Max, [y, x]) => {
+                    format!("{y}.{}({x})", f.name())
+                }
+                // sign(0) = 0 (f64::signum(0.0) is 1)
+                (Func::Sign, [x]) => format!(
+                    "{{ let s = {x}; if s > 0.0 {{ 1.0 }} else if s < 0.0 {{ -1.0 }} else {{ s * 0.0 }} }}"
+                ),
+                (Func::If(c), [l, r, x, y]) => {
+                    format!("(if {l} {} {r} {{ {x} }} else {{ {y} }})", c.symbol())
+                }
                 (f, [x]) => format!("{x}.{}()", f.name()),
                 _ => return Err(format!("`{}` with {} arguments", f.name(), a.len())),
             }

@@ -12,11 +12,19 @@ use std::collections::HashSet;
 use std::fmt::Write;
 
 use super::LinearIntermediates;
-use crate::emit::expr::text;
+use crate::emit::expr::text_with_conditional;
 use crate::emit::names::MatlabNames;
 use crate::jacobian::Jacobians;
 use crate::kane::lower_plain;
 use crate::sym::{Id, Pool, Sym};
+
+/// The local function the M-file writes a conditional with (`if` is a MATLAB keyword).
+const IF_ELSE: &str = "if_else";
+
+/// MATLAB text of `e`: a conditional is `if_else(l < r, a, b)`.
+fn text(pool: &Pool, e: Id, name: &dyn Fn(Sym) -> String) -> String {
+    text_with_conditional(pool, e, name, IF_ELSE)
+}
 
 /// A full-precision MATLAB number literal.
 fn num(x: f64) -> String {
@@ -366,7 +374,7 @@ fn blocks(f: &mut MFile) {
     }
 }
 
-/// `A, B, C, D` from the blocks, and the `ln` helper if used.
+/// `A, B, C, D` from the blocks, and the `ln` and `if_else` helpers if used.
 fn linear_model(f: &mut MFile) {
     let MFile { jac, out, .. } = f;
     let n = jac.n_speeds();
@@ -378,6 +386,12 @@ fn linear_model(f: &mut MFile) {
     let _ = writeln!(out, "end");
     if out.contains("ln(") {
         let _ = writeln!(out, "\nfunction y = ln(v)\ny = log(v);\nend");
+    }
+    if out.contains(&format!("{IF_ELSE}(")) {
+        let _ = writeln!(
+            out,
+            "\nfunction y = {IF_ELSE}(c, a, b)\nif c, y = a; else, y = b; end\nend"
+        );
     }
 }
 

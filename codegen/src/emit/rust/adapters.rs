@@ -4,7 +4,7 @@
 use proc_macro2::TokenStream;
 use quote::quote;
 
-/// `rhs`, `rhs_dyn`, `terms_dyn` and `outputs_dyn`.
+/// `rhs`, `rhs_dyn`, `terms_dyn`, `outputs_dyn` and `switches_dyn`.
 pub(super) fn adapters() -> TokenStream {
     quote! {
         /// The state derivative `[q', u']`; `Err(k)` if the mass matrix is not positive
@@ -66,6 +66,22 @@ pub(super) fn adapters() -> TokenStream {
                 return Err(usize::MAX);
             }
             out.copy_from_slice(&outputs(t, x, udot, p, inputs));
+            Ok(())
+        }
+
+        /// `switches` over slices (for the registry).
+        pub fn switches_dyn(t: f64, x: &[f64], p: &[f64], inputs: &[f64], g: &mut [f64]) -> Result<(), usize> {
+            let (Ok(x), Ok(p), Ok(inputs)) = (
+                <&[f64; N_STATES]>::try_from(x),
+                <&[f64; N_PARAMS]>::try_from(p),
+                <&[f64; N_INPUTS]>::try_from(inputs),
+            ) else {
+                return Err(usize::MAX);
+            };
+            if g.len() != N_SWITCHES {
+                return Err(usize::MAX);
+            }
+            g.copy_from_slice(&switches(t, x, p, inputs));
             Ok(())
         }
     }

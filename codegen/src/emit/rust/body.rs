@@ -4,7 +4,7 @@
 use proc_macro2::TokenStream;
 use quote::quote;
 
-use super::super::expr::rust_tokens;
+use super::super::expr::{SIGN_FN, rust_tokens, text, uses_sign};
 use super::super::names::intermediate;
 use super::{Module, index};
 use crate::sym::Id;
@@ -196,6 +196,73 @@ pub(super) fn outputs(module: &mut Module) -> Result<TokenStream, String> {
             #(#lets)*
             #(#values)*
             [#(#names),*]
+        }
+    })
+}
+
+/// The `switches` function: the switching functions of the right-hand side, each
+/// documented in the language's notation.
+pub(super) fn switches(module: &Module) -> TokenStream {
+    let eq = module.eq;
+    if eq.switches.is_empty() {
+        return quote! {
+            /// The switching functions at one state: none, the right-hand side is smooth
+            /// (`N_SWITCHES` is 0).
+            pub fn switches(t: f64, x: &[f64; N_STATES], p: &[f64; N_PARAMS], inputs: &[f64; N_INPUTS]) -> [f64; N_SWITCHES] {
+                []
+            }
+        };
+    }
+    let unpack = unpack(module, false);
+    let name = |s| module.names.sym(s);
+    let values: Vec<TokenStream> = eq
+        .switches
+        .iter()
+        .map(|&g| rust_tokens(&eq.pool, g, &name))
+        .collect();
+    let mut doc = vec![
+        " The switching functions at one state: the right-hand side changes branch only"
+            .to_string(),
+        " where one of them changes sign (see `N_SWITCHES`).".to_string(),
+    ];
+    doc.push(String::new());
+    for (k, &g) in eq.switches.iter().enumerate() {
+        let shown = text(&eq.pool, g, &|s| name(s).to_string());
+        doc.push(format!(" {k}. `{shown}`"));
+    }
+    quote! {
+        #(#[doc = #doc])*
+        pub fn switches(t: f64, x: &[f64; N_STATES], p: &[f64; N_PARAMS], inputs: &[f64; N_INPUTS]) -> [f64; N_SWITCHES] {
+            #unpack
+            [#(#values),*]
+        }
+    }
+}
+
+/// The module's `sign` (0 at 0, unlike `f64::signum`), if its expressions use `sign`.
+pub(super) fn sign_fn(module: &Module) -> Option<TokenStream> {
+    let eq = module.eq;
+    let mut roots: Vec<Id> = eq.qdot.clone();
+    roots.extend(eq.mass.iter().flatten());
+    roots.extend(&eq.forcing);
+    roots.extend(&eq.outputs);
+    roots.extend(&eq.switches);
+    roots.extend(eq.coord_values.iter().map(|&(_, e)| e));
+    if !uses_sign(&eq.pool, &roots) {
+        return None;
+    }
+    let f = proc_macro2::Ident::new(SIGN_FN, proc_macro2::Span::call_site());
+    Some(quote! {
+        /// The sign of `x`: 1 if positive, -1 if negative, 0 at zero (where `f64::signum`
+        /// gives 1), NaN for NaN.
+        fn #f(x: f64) -> f64 {
+            if x > 0.0 {
+                1.0
+            } else if x < 0.0 {
+                -1.0
+            } else {
+                x
+            }
         }
     })
 }

@@ -72,6 +72,7 @@ pub(super) fn constants(module: &Module) -> Result<TokenStream, String> {
     let n_inputs = index(m.inputs.len());
     let n_outputs = index(m.outputs.len());
     let n_coords = index(m.coords.len());
+    let n_switches = index(module.eq.switches.len());
     let name = &m.name;
     let file = &module.opts.source_file;
     let hash: Literal = format!("{:#018x}", module.opts.source_hash)
@@ -114,6 +115,8 @@ pub(super) fn constants(module: &Module) -> Result<TokenStream, String> {
         pub const N_OUTPUTS: usize = #n_outputs;
         /// Number of coordinates of every kind (free, driven, dependent).
         pub const N_COORDS: usize = #n_coords;
+        /// Number of switching functions (see `switches`); 0 for a smooth right-hand side.
+        pub const N_SWITCHES: usize = #n_switches;
         /// Names of the free coordinates, in state order.
         pub const COORDINATES: [&str; N_SPEEDS] = [#(#free_names),*];
         /// Names of the generalized speeds, in state order.

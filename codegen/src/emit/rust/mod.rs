@@ -4,7 +4,8 @@
 //! constants naming the state, parameters, inputs and outputs, with their defaults
 //! ([`header`]); `terms` (kinematical equations, the mass matrix row by row with its
 //! structural zeros left implicit, the forcing entry of each speed, with the model's
-//! [`Intermediates`] as `let` bindings) and `outputs` ([`body`]); `solve` (`M u' = f` by
+//! [`Intermediates`] as `let` bindings), `outputs` and `switches` (the switching
+//! functions, with the module's `sign` where it is used) ([`body`]); `solve` (`M u' = f` by
 //! an LDLᵀ factorisation unrolled for the model's mass-matrix pattern, see
 //! [`crate::tape::SolvePlan`]); `rhs` (the state derivative) and the slice adapters for
 //! the registry ([`adapters`]).
@@ -80,12 +81,16 @@ pub fn emit_rust(eq: &Equations, z: &Intermediates, opts: &RustOptions) -> Resul
     let header = header::constants(&module)?;
     let terms = body::terms(&mut module)?;
     let outputs = body::outputs(&mut module)?;
+    let switches = body::switches(&module);
+    let sign = body::sign_fn(&module);
     let solve = solve::emit_solve(&SolvePlan::of(eq), &speed_names);
     let adapters = adapters::adapters();
     let tokens = quote! {
         #header
         #terms
         #outputs
+        #switches
+        #sign
         #solve
         #adapters
     };
