@@ -1,7 +1,9 @@
 //! The run driver shared by all methods: argument checks, the even sample grid, the
-//! step loop with step-size control, breakpoint restarts and dense-output sampling.
+//! step loop with step-size control, breakpoint and switch restarts and dense-output
+//! sampling.
 
-use super::stepper::{self, Controller, Failure, Rhs, Step, Stepper, Tolerances};
+use super::stepper::{self, Controller, Failure, Fallible, Rhs, Step, Stepper, Tolerances};
+use super::switching::{OnSwitch, Switching};
 use super::{Method, OdeSystem, Options, Stats};
 
 /// What a run covers: the initial time and state, the breakpoints, the end time and the
@@ -77,6 +79,15 @@ pub(crate) fn validate(dim: usize, span: &Span<'_>, opts: &Options) -> Result<()
     if opts.max_steps == 0 {
         return Err("max_steps must be at least 1".to_string());
     }
+    if opts.switch_repeat == 0 {
+        return Err("switch_repeat must be at least 1".to_string());
+    }
+    if !(opts.switch_window.is_finite() && opts.switch_window >= 0.0) {
+        return Err(format!(
+            "switch_window must be finite and not negative, got {}",
+            opts.switch_window
+        ));
+    }
     Ok(())
 }
 
@@ -146,12 +157,14 @@ fn decimal_form(v: f64) -> Option<(u128, i32)> {
     Some((digits, exp - i32::try_from(frac.len()).ok()?))
 }
 
-/// Where a run is: the current time, the size of the next step, and the step-size
-/// controller that proposes it.
-struct Clock {
+/// Where a run is: the current time, the size of the next step, the step-size
+/// controller that proposes it, and the switching functions' sides (if the system has
+/// any).
+struct Clock<'a> {
     t: f64,
     h: f64,
     control: Controller,
+    switching: Option<Switching<'a>>,
 }
 
 /// The mutable state of one run: counters, sample grid and work vectors.
@@ -185,8 +198,9 @@ impl Run {
         }
     }
 
-    /// Integrates over `span` with `stepper`, delivering samples and calling `on_break` at
-    /// each breakpoint.
+    /// Integrates over `span` with `stepper`, delivering samples, calling `on_break` at
+    /// each breakpoint and `on_switch` at each located switch.
+    #[allow(clippy::too_many_arguments)] // the run's parts and its three callbacks
     pub fn drive<S: OdeSystem, M: Stepper>(
         &mut self,
         rhs: &mut Rhs<'_, S>,
@@ -195,6 +209,7 @@ impl Run {
         opts: &Options,
         on_sample: &mut impl FnMut(f64, &mut S, &[f64]) -> Result<(), String>,
         on_break: &mut impl FnMut(f64, &mut S, &mut [f64]),
+        on_switch: OnSwitch<'_>,
     ) -> Result<(), Failure> {
         let Span {
             t0,
@@ -204,6 +219,11 @@ impl Run {
         } = *span;
         let t = t0;
         rhs.eval(t, &self.x, &mut self.f)?;
+        let count = rhs.sys.switch_count();
+        let mut switching = Switching::new(count, self.x.len(), opts, t_end - t0, on_switch);
+        if let Some(sw) = &mut switching {
+            sw.restart(rhs, t, &self.x)?;
+        }
         if self.grid.peek().is_some_and(|ts| ts <= t0) {
             sampled(on_sample(t0, rhs.sys, &self.x), t0, &self.x)?;
             self.grid.next += 1;
@@ -228,6 +248,7 @@ impl Run {
             t,
             h,
             control: Controller::new(M::CONTROL),
+            switching,
         };
         let ends = breakpoints
             .iter()
@@ -249,6 +270,9 @@ impl Run {
                     });
                 }
                 rhs.eval(clock.t, &self.x, &mut self.f)?;
+                if let Some(sw) = &mut clock.switching {
+                    sw.restart(rhs, clock.t, &self.x)?;
+                }
                 clock.control = Controller::new(M::CONTROL);
             }
         }
@@ -260,12 +284,17 @@ impl Run {
         &mut self,
         rhs: &mut Rhs<'_, S>,
         stepper: &mut M,
-        clock: &mut Clock,
+        clock: &mut Clock<'_>,
         seg_end: f64,
         opts: &Options,
         on_sample: &mut impl FnMut(f64, &mut S, &[f64]) -> Result<(), String>,
     ) -> Result<(), Failure> {
-        let Clock { t, h, control } = clock;
+        let Clock {
+            t,
+            h,
+            control,
+            switching,
+        } = clock;
         if seg_end - *t <= 16.0 * f64::EPSILON * t.abs().max(1.0) {
             // Two breakpoints closer than the time resolution: nothing to integrate.
             while let Some(ts) = self.grid.peek().filter(|&ts| ts <= seg_end) {
@@ -286,20 +315,7 @@ impl Run {
                 ));
             }
             let remaining = seg_end - *t;
-            let step = if M::ADAPTIVE {
-                let proposed = h.min(opts.h_max);
-                // As in Hairer's codes: stretch a step by up to 1 % rather than leave a
-                // sliver before the segment end.
-                if 1.01 * proposed >= remaining {
-                    remaining
-                } else {
-                    proposed
-                }
-            } else {
-                // Equal fixed steps no longer than dt that land exactly on the segment end.
-                let count = (remaining / *h - 1e-9).ceil().max(1.0);
-                remaining / count
-            };
+            let step = step_length::<M>(*h, remaining, opts.h_max);
             if step <= 16.0 * f64::EPSILON * t.abs().max(1.0) {
                 return Err(self.stopped(*t, format!("step size underflow (h = {step:e})")));
             }
@@ -326,42 +342,93 @@ impl Run {
                 } else {
                     *t + step
                 };
-                self.deliver(rhs, stepper, *t, t_new, on_sample)?;
-                std::mem::swap(&mut self.x, &mut self.y);
-                std::mem::swap(&mut self.f, &mut self.fy);
-                *t = t_new;
+                let switched;
+                (*t, switched) = self.advance(rhs, stepper, switching, *t, t_new, on_sample)?;
                 if M::ADAPTIVE {
                     let next = step * control.accept(err);
                     // A clamped last step says nothing about the right step size.
                     *h = if step == remaining { h.max(next) } else { next };
                 }
+                if switched {
+                    // As at a breakpoint: the step history is that of the old branch.
+                    *control = Controller::new(M::CONTROL);
+                    if seg_end - *t <= 16.0 * f64::EPSILON * t.abs().max(1.0) {
+                        // A switch within the time resolution of the segment end is at it.
+                        *t = seg_end;
+                    }
+                }
             } else {
                 self.stats.rejected += 1;
                 *h = step * control.reject(err);
+                if let Some(sw) = switching
+                    && let Some(fraction) = sw.crossing_fraction(rhs, *t + step, &self.y)?
+                {
+                    // A switch in the rejected attempt bends its error estimate: retry no
+                    // further than the secant estimate of the crossing (no less than 2 %
+                    // of the attempt), where the old branch alone acts.
+                    *h = h.min(step * fraction.max(0.02));
+                }
             }
         }
         Ok(())
     }
 
-    /// Emits every pending sample in `(t, t_new]` from the accepted step's dense output.
+    /// Completes the accepted step from `t` to `t_new`: locates the earliest switch in it
+    /// (which may redo it shorter), delivers the samples up to where it ends and moves the
+    /// state there. Returns that time and whether a switch was located.
+    fn advance<S: OdeSystem, M: Stepper>(
+        &mut self,
+        rhs: &mut Rhs<'_, S>,
+        stepper: &mut M,
+        switching: &mut Option<Switching<'_>>,
+        t: f64,
+        t_new: f64,
+        on_sample: &mut impl FnMut(f64, &mut S, &[f64]) -> Result<(), String>,
+    ) -> Fallible<(f64, bool)> {
+        let mut dense = false;
+        let mut reached = (t_new, false);
+        let mut h = t_new - t;
+        if let Some(sw) = switching {
+            let accepted = Step {
+                t,
+                h: t_new - t,
+                x: &self.x,
+                f: &self.f,
+                y: &mut self.y,
+                fy: &mut self.fy,
+            };
+            let found =
+                sw.after_step(rhs, stepper, &mut dense, (accepted, t_new), &mut self.stats)?;
+            if let Some(cut) = found {
+                (reached, h) = ((cut.t, cut.switched), cut.h);
+            }
+        }
+        self.deliver(rhs, stepper, (t, h), reached.0, &mut dense, on_sample)?;
+        std::mem::swap(&mut self.x, &mut self.y);
+        std::mem::swap(&mut self.f, &mut self.fy);
+        Ok(reached)
+    }
+
+    /// Emits every pending sample in `(t, t_upto]` from the dense output of the accepted
+    /// step `(t, h)` (`t_upto` is its end, or the switch that cut it; the state there is in
+    /// `y`). `dense` says whether the stepper's dense output is built.
     fn deliver<S: OdeSystem, M: Stepper>(
         &mut self,
         rhs: &mut Rhs<'_, S>,
         stepper: &mut M,
-        t: f64,
-        t_new: f64,
+        (t, h): (f64, f64),
+        t_upto: f64,
+        dense: &mut bool,
         on_sample: &mut impl FnMut(f64, &mut S, &[f64]) -> Result<(), String>,
     ) -> Result<(), Failure> {
-        let h = t_new - t;
-        let mut prepared = false;
         while let Some(ts) = self.grid.peek() {
-            if ts > t_new + 1e-12 * h {
+            if ts > t_upto + 1e-12 * h {
                 break;
             }
-            if (t_new - ts).abs() <= 1e-12 * h {
+            if (t_upto - ts).abs() <= 1e-12 * h {
                 sampled(on_sample(ts, rhs.sys, &self.y), ts, &self.y)?;
             } else {
-                if !prepared {
+                if !*dense {
                     let accepted = Step {
                         t,
                         h,
@@ -371,7 +438,7 @@ impl Run {
                         fy: &mut self.fy,
                     };
                     stepper.prepare_dense(rhs, &accepted)?;
-                    prepared = true;
+                    *dense = true;
                 }
                 stepper.interpolate((ts - t) / h, &mut self.buf);
                 sampled(on_sample(ts, rhs.sys, &self.buf), ts, &self.buf)?;
@@ -387,6 +454,25 @@ impl Run {
             state: self.x.clone(),
             message,
         }
+    }
+}
+
+/// The next step of a method whose proposed step is `h` (the fixed step, for a fixed-step
+/// method), with `remaining` left to the segment end.
+fn step_length<M: Stepper>(h: f64, remaining: f64, h_max: f64) -> f64 {
+    if M::ADAPTIVE {
+        let proposed = h.min(h_max);
+        // As in Hairer's codes: stretch a step by up to 1 % rather than leave a sliver
+        // before the segment end.
+        if 1.01 * proposed >= remaining {
+            remaining
+        } else {
+            proposed
+        }
+    } else {
+        // Equal fixed steps no longer than dt that land exactly on the segment end.
+        let count = (remaining / h - 1e-9).ceil().max(1.0);
+        remaining / count
     }
 }
 

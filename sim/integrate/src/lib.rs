@@ -39,7 +39,41 @@
 //! additionally stops exactly at given breakpoints (times where the caller switches an
 //! input), lets the caller change the system there, and restarts the method, so a
 //! discontinuity in the right-hand side is never stepped over.
+//!
+//! # Switching functions
+//!
+//! A right-hand side with branches inside the state space (a contact that only pushes,
+//! `max(0, k d + c v)`; friction `sign(v)`; a conditional) declares switching functions
+//! ([`OdeSystem::switch_count`], [`OdeSystem::switches`]) whose signs select the branch.
+//! After each accepted step (all three methods) they are evaluated at the step's end; if
+//! one changed side (`g < 0` against `g >= 0`: an exact zero counts as positive), the
+//! earliest crossing in the step is located on the dense output by a bracketing root
+//! finder (Illinois regula falsi with bisection) to `max(16 ε max(|t|, 1), 1e-12 h)` in
+//! time, the step is redone to just before it (so no stage of the step sees the new
+//! branch), and the method restarts at the switch, as at a breakpoint, with the function
+//! on its new side. Samples are delivered up to the switch from the redone step's dense
+//! output and after it from the steps on the new branch. [`Stats::switches`] counts the
+//! located switches, and [`integrate_switched`] reports each one (time, function, state).
+//! A function that changes sign twice within one step is not seen: the step-size control
+//! resolves the solution, not the functions.
+//!
+//! A function that chatters (Coulomb friction at stick, `x' = -sign(x)` at 0: each
+//! restart on one side is pushed straight back across) would make the located switches
+//! creep on by the time tolerance. So after [`Options::switch_repeat`] (8) located
+//! switches of one function in a row, each within [`Options::switch_window`] (`1e-9` of
+//! the run's length) of the one before, that function is suspended: its sign changes are
+//! stepped over as if it had none, until its side has stayed the same at the ends of
+//! `switch_repeat` consecutive accepted steps. [`Stats::suspensions`] counts how often.
+//! While suspended the step-size control alone copes with the chattering right-hand
+//! side: the run stays near the sliding surface (within 33 times the absolute tolerance
+//! in the tests) but its steps stay short there (10 to 100 times the absolute tolerance
+//! in the tests).
+//!
+//! A system without switching functions (the default) runs exactly as before: no extra
+//! evaluation, bit-identical samples and counters.
 
+#[cfg(test)]
+mod chatter_tests;
 mod dop853;
 mod dopri5;
 mod driver;
@@ -47,6 +81,9 @@ mod rk4;
 #[cfg(test)]
 mod segment_tests;
 mod stepper;
+mod switching;
+#[cfg(test)]
+mod switching_tests;
 #[cfg(test)]
 mod tests;
 
@@ -63,6 +100,29 @@ pub trait OdeSystem {
     /// Writes `f(t, x)` into `dxdt` (both of length [`dim`](OdeSystem::dim)); an error (for
     /// example a singular mass matrix) stops the integration.
     fn rhs(&mut self, t: f64, x: &[f64], dxdt: &mut [f64]) -> Result<(), RhsError>;
+
+    /// Number of switching functions: 0 (the default) for a smooth right-hand side. A
+    /// right-hand side with branches (`max`, `min`, `abs`, `sign`, a conditional) has one
+    /// per branch point; the integrators end a step where one changes sign and restart
+    /// there, so a branch switch is never stepped over (see "Switching functions" in the
+    /// crate documentation).
+    fn switch_count(&self) -> usize {
+        0
+    }
+
+    /// Writes the switching functions `g(t, x)` (length [`switch_count`](OdeSystem::switch_count))
+    /// into `g`: the right-hand side changes branch where a component changes sign. Each
+    /// should be continuous in `t` and `x` (the argument of the branch, `k d + c v` for
+    /// `max(0, k d + c v)`, not the branch's value), with `g >= 0` on one branch and
+    /// `g < 0` on the other; where `g` is exactly 0 the right-hand side should take the
+    /// branch of `g > 0` (the integrators count zero as positive, and a restart after a
+    /// switch to that side may sit exactly on it). It is evaluated at the end of every accepted step and at
+    /// interpolated states while a crossing is located; an error, or a value that is not
+    /// finite, stops the run as a failing right-hand side does.
+    fn switches(&mut self, t: f64, x: &[f64], g: &mut [f64]) -> Result<(), RhsError> {
+        let _ = (t, x, g);
+        Ok(())
+    }
 }
 
 /// A failure of a right-hand-side evaluation, with a human-readable reason.
@@ -152,6 +212,16 @@ pub struct Options {
     pub max_steps: u64,
     /// Also sample at `t_end` when the grid `t0 + k dt_out` does not reach it.
     pub end_sample: bool,
+    /// Chattering guard: after this many located switches of one switching function in a
+    /// row, each within [`switch_window`](Options::switch_window) of the one before, that
+    /// function's switches are no longer located until its sign has stayed the same over
+    /// this many accepted steps (see "Switching functions" in the crate documentation).
+    /// At least 1; no effect on a system without switching functions.
+    pub switch_repeat: u32,
+    /// The chattering guard's window, relative to the run's length `t_end - t0`: located
+    /// switches of one function closer than this in time count as repeated. Finite and not
+    /// negative; 0 counts only switches at the same instant.
+    pub switch_window: f64,
 }
 
 /// The default is DOP853 at rtol 1e-9, atol 1e-11, chosen by measurement
@@ -168,6 +238,8 @@ impl Default for Options {
             h_max: f64::INFINITY,
             max_steps: 1_000_000,
             end_sample: false,
+            switch_repeat: 8,
+            switch_window: 1e-9,
         }
     }
 }
@@ -181,15 +253,31 @@ pub struct Stats {
     pub rejected: u64,
     /// Right-hand-side evaluations.
     pub rhs_evals: u64,
+    /// Located switches: sign changes of a switching function at which a step was cut
+    /// (or ended) and the method restarted; each function that switched counts.
+    pub switches: u64,
+    /// How often the chattering guard stopped locating a switching function
+    /// ([`Options::switch_repeat`]).
+    pub suspensions: u64,
 }
 
+/// Lists the switches only when there were any (a system without switching functions
+/// reads as before).
 impl fmt::Display for Stats {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
             "steps: {}, rejected: {}, rhs evaluations: {}",
             self.steps, self.rejected, self.rhs_evals
-        )
+        )?;
+        if self.switches > 0 || self.suspensions > 0 {
+            write!(
+                f,
+                ", switches: {}, suspensions: {}",
+                self.switches, self.suspensions
+            )?;
+        }
+        Ok(())
     }
 }
 
@@ -296,8 +384,39 @@ pub fn integrate_observed<S: OdeSystem>(
     t_end: f64,
     dt_out: f64,
     opts: &Options,
+    on_sample: impl FnMut(f64, &mut S, &[f64]) -> Result<(), String>,
+    on_break: impl FnMut(f64, &mut S, &mut [f64]),
+) -> Result<Stats, IntegrationError> {
+    integrate_switched(
+        sys,
+        t0,
+        x0,
+        breakpoints,
+        t_end,
+        dt_out,
+        opts,
+        on_sample,
+        on_break,
+        |_, _, _| {},
+    )
+}
+
+/// Like [`integrate_observed`], and `on_switch(t, i, x)` is called at each located switch
+/// of switching function `i` (see [`OdeSystem::switches`]) with the time and state at
+/// which the method restarts, as soon as it is located (before the samples of the step
+/// that ends there). A system without switching functions never calls it.
+#[allow(clippy::too_many_arguments)] // the time span, grid and the three callbacks are all needed
+pub fn integrate_switched<S: OdeSystem>(
+    sys: &mut S,
+    t0: f64,
+    x0: &[f64],
+    breakpoints: &[f64],
+    t_end: f64,
+    dt_out: f64,
+    opts: &Options,
     mut on_sample: impl FnMut(f64, &mut S, &[f64]) -> Result<(), String>,
     mut on_break: impl FnMut(f64, &mut S, &mut [f64]),
+    mut on_switch: impl FnMut(f64, usize, &[f64]),
 ) -> Result<Stats, IntegrationError> {
     let fail = |message: String| IntegrationError {
         t: t0,
@@ -326,6 +445,7 @@ pub fn integrate_observed<S: OdeSystem>(
                 opts,
                 &mut on_sample,
                 &mut on_break,
+                &mut on_switch,
             )
         };
     }

@@ -124,7 +124,8 @@ pub(crate) trait Stepper {
     const CONTROL: ControlParams;
 
     /// Attempts `step`: writes the new state to `step.y` and its derivative to `step.fy`;
-    /// returns the error norm (0 for fixed-step methods).
+    /// returns the error norm (0 for fixed-step methods). The dense output of the step
+    /// last prepared stays as it was (the switch location relies on it).
     fn attempt<S: OdeSystem>(&mut self, rhs: &mut Rhs<'_, S>, step: Step<'_>) -> Fallible<f64>;
 
     /// Builds the dense output of the step just accepted; called at most once per step,
@@ -167,6 +168,23 @@ impl<S: OdeSystem> Rhs<'_, S> {
         }
         if let Some(i) = out.iter().position(|v| !v.is_finite()) {
             return Err(fail(format!("derivative component {i} is {}", out[i])));
+        }
+        Ok(())
+    }
+
+    /// Evaluates the switching functions `g(t, x)` into `out`, turning an error or a
+    /// non-finite component into a [`Failure`] at `(t, x)` (as [`eval`](Rhs::eval) does).
+    pub fn switches(&mut self, t: f64, x: &[f64], out: &mut [f64]) -> Fallible<()> {
+        let fail = |message: String| Failure {
+            t,
+            state: x.to_vec(),
+            message,
+        };
+        if let Err(e) = self.sys.switches(t, x, out) {
+            return Err(fail(format!("switching functions failed: {e}")));
+        }
+        if let Some(i) = out.iter().position(|v| !v.is_finite()) {
+            return Err(fail(format!("switching function {i} is {}", out[i])));
         }
         Ok(())
     }
