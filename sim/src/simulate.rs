@@ -123,6 +123,19 @@ impl OdeSystem for ModelOde<'_> {
             .rhs(t, x, dxdt)
             .map_err(|e| RhsError::new(e.to_string()))
     }
+
+    fn switch_count(&self) -> usize {
+        self.model.switch_count()
+    }
+
+    /// The model's switching functions, with the bound series' inputs at `t` (a switch
+    /// inside the model's expressions; a step of an input is a breakpoint instead).
+    fn switches(&mut self, t: f64, x: &[f64], g: &mut [f64]) -> Result<(), RhsError> {
+        self.drive_inputs(t).map_err(RhsError::new)?;
+        self.model
+            .switches(t, x, g)
+            .map_err(|e| RhsError::new(e.to_string()))
+    }
 }
 
 /// Simulates `model` from its initial state.

@@ -441,7 +441,7 @@ fn stability_isolation_and_all_studies_refuse_a_set_by_name_before_any_work() {
             &[
                 "stability",
                 "map",
-                "flap_lag_free",
+                "lag_damping_flap_hover",
                 "--set",
                 "k_gz=x",
                 "--out",

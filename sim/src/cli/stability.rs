@@ -21,8 +21,9 @@ pub enum StabilityCommand {
 /// Arguments of `kanesim stability map`.
 #[derive(Debug, Args)]
 pub struct MapArgs {
-    /// Which map: inertia_imbalance_free, inertia_imbalance_supported, flap_lag_free,
-    /// flap_lag_supported, line_16hz_free or line_16hz_supported.
+    /// Which map: inertia_imbalance_hover, inertia_imbalance_paper_literal,
+    /// lag_damping_flap_hover, lag_damping_skids_ground, line_16hz_hover or
+    /// line_16hz_paper_literal.
     pub name: String,
     /// The helicopter model.
     #[arg(long, default_value = "models/calibre3.mdl")]

@@ -187,7 +187,10 @@ pub fn run(cmd: &StudyCommand) -> Result<(), String> {
             };
             vibration(&VibrationArgs::parse_from(args("vibration")))?;
             stability(&StabilityArgs::parse_from(args("stability")))?;
-            isolation(&IsolationArgs::parse_from(args("isolation")))
+            isolation(&IsolationArgs::parse_from(args("isolation")))?;
+            let path = crate::study::headline::write_headline(&a.out)?;
+            eprintln!("kanesim: headline: {}", path.display());
+            Ok(())
         }
     }
 }

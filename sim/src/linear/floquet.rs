@@ -95,6 +95,19 @@ impl OdeSystem for Variational<'_> {
         dphi.copy_from_slice(prod.as_slice());
         Ok(())
     }
+
+    /// The model's switching functions of the state part: the Jacobian changes branch
+    /// where the model does, so the integrator ends a step there as in a simulation.
+    fn switch_count(&self) -> usize {
+        self.model.switch_count()
+    }
+
+    fn switches(&mut self, t: f64, y: &[f64], g: &mut [f64]) -> Result<(), RhsError> {
+        let m = self.model.n_states();
+        self.model
+            .switches(t, &y[..m], g)
+            .map_err(|e| RhsError::new(e.to_string()))
+    }
 }
 
 /// The Floquet multipliers of `model` over `period`, about the trajectory from its

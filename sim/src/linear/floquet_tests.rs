@@ -176,21 +176,38 @@ fn period_of_a_driven_rotor() {
 }
 
 #[test]
-fn the_default_helicopter_with_a_balanced_rotor_is_stable_and_the_paper_setup_is_not() {
-    // On its skids with rotor aerodynamic damping (the model as it is) every multiplier
-    // of the balanced rotor's steady state (the rest state) lies inside the unit circle;
-    // free in space with no air (the paper's setup) the fuselage's nutation grows.
+fn dissipation_inside_the_rotor_feeds_a_free_fuselages_nutation_and_the_air_or_the_controller_holds_it()
+ {
+    // Hovering (the defaults: free, the air damping the blades' motion through it, the
+    // flight controller holding the attitude) the balanced rotor's steady state (the rest
+    // state) is stable. In the paper's set-up (free in space, no air, no controller) it is
+    // neutral with the model's small structural flap damping, and a large damper inside
+    // the rotating blades (c_flap = 0.5 N m s/rad) makes the nutation of the fuselage
+    // carrying the spinning rotor grow: energy taken out in the rotating frame feeds it.
+    // Damping in the fixed frame takes it out again: the air alone, or the controller
+    // alone, makes the same rotor stable.
     let mut heli = open("calibre3.mdl");
     let mb = heli.values().params[heli.ir().param_index("Mb").unwrap()];
     set(heli.as_mut(), "Mb2", mb);
     set(heli.as_mut(), "Omega_t", 0.0);
     let period = period_of(heli.as_ref(), "psi").unwrap();
-    let on_skids = floquet(heli.as_mut(), period).unwrap();
-    assert!(on_skids.stable, "{:?}", on_skids.multipliers[0]);
-    assert!(on_skids.multipliers[0].modulus < 0.999);
-    set(heli.as_mut(), "support", 0.0);
-    let free = floquet(heli.as_mut(), period).unwrap();
-    let top = &free.multipliers[0];
-    assert!(!free.stable && top.modulus > 1.001, "{top:?}");
-    assert!(top.frequency_hz > 5.0, "{top:?}");
+    let top = |heli: &mut dyn crate::model::Model, sets: &[(&str, f64)]| {
+        for (name, value) in sets {
+            set(heli, name, *value);
+        }
+        let f = floquet(heli, period).unwrap();
+        (f.stable, f.multipliers[0].clone())
+    };
+    let (hover_stable, hover) = top(heli.as_mut(), &[]);
+    assert!(hover_stable && hover.modulus <= 1.0 + 1e-6, "{hover:?}");
+    let literal = [("aero", 0.0), ("ctrl", 0.0)];
+    let (neutral_stable, neutral) = top(heli.as_mut(), &literal);
+    assert!(neutral_stable, "{neutral:?}");
+    let (sink_stable, sink) = top(heli.as_mut(), &[("c_flap", 0.5)]);
+    assert!(!sink_stable && sink.modulus > 1.01, "{sink:?}");
+    assert!(sink.frequency_hz > 1.0, "an oscillation: {sink:?}");
+    let (air_stable, air) = top(heli.as_mut(), &[("aero", 1.0)]);
+    assert!(air_stable, "the air holds it: {air:?}");
+    let (ctrl_stable, ctrl) = top(heli.as_mut(), &[("aero", 0.0), ("ctrl", 1.0)]);
+    assert!(ctrl_stable, "the controller holds it: {ctrl:?}");
 }

@@ -87,4 +87,12 @@ impl Model for GeneratedModel {
         (self.code.outputs_fn)(t, x, udot, &self.values.params, &self.values.inputs, out)
             .map_err(err)
     }
+
+    fn switch_count(&self) -> usize {
+        self.code.n_switches
+    }
+
+    fn switches(&mut self, t: f64, x: &[f64], g: &mut [f64]) -> Result<(), EvalError> {
+        (self.code.switches)(t, x, &self.values.params, &self.values.inputs, g).map_err(err)
+    }
 }

@@ -133,4 +133,18 @@ impl Model for InterpretedModel {
         self.program.outputs(&mut self.ws, udot, out);
         Ok(())
     }
+
+    fn switch_count(&self) -> usize {
+        self.program.n_switches()
+    }
+
+    fn switches(&mut self, t: f64, x: &[f64], g: &mut [f64]) -> Result<(), EvalError> {
+        self.check(x)?;
+        if g.len() != self.program.n_switches() {
+            return Err(EvalError::Size);
+        }
+        self.load(t, x);
+        self.program.switches(&mut self.ws, g);
+        Ok(())
+    }
 }

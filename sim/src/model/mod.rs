@@ -97,6 +97,15 @@ pub trait Model {
         out: &mut [f64],
     ) -> Result<(), EvalError>;
 
+    /// Number of switching functions of the right-hand side: 0 for a smooth one; one per
+    /// distinct branch point of `abs`, `min`, `max`, `sign` and the conditionals.
+    fn switch_count(&self) -> usize;
+    /// The switching functions at `(t, x)` (`g.len() == switch_count()`): the argument of
+    /// `abs` and `sign`, `a - b` of `min(a, b)` and `max(a, b)`, `l - r` of
+    /// `if(l OP r, ..)`, with the current parameters and inputs. The right-hand side
+    /// changes branch only where one of them changes sign.
+    fn switches(&mut self, t: f64, x: &[f64], g: &mut [f64]) -> Result<(), EvalError>;
+
     /// Number of generalized speeds.
     fn n_speeds(&self) -> usize {
         self.ir().speeds.len()

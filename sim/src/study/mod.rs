@@ -2,6 +2,8 @@
 //! report with its tables, data and pictures.
 
 pub mod builtin;
+pub mod configuration;
+pub mod headline;
 pub mod isolation;
 pub mod stability;
 pub mod vibration;

@@ -26,6 +26,7 @@ mod tests;
 use std::path::{Path, PathBuf};
 
 use crate::plot::{ImageFormat, PictureDir};
+use crate::study::configuration::Configuration;
 use rayon::prelude::*;
 
 use closed_loop::{LoopSettings, Plant, Strategy, StrategyRun};
@@ -295,40 +296,55 @@ fn mount_of(runs: &[StrategyRun], strategy: Strategy) -> Result<MountRecord, Str
         t: run.trajectory.t.clone(),
         y: axis(platform::names::MOUNT[0])?,
         z: axis(platform::names::MOUNT[1])?,
+        max_attitude_rad: None,
     })
 }
 
 /// The scenarios' mount motions (the helicopter runs in parallel).
+/// An imbalance in grams, to 0.1 g.
+fn format_g(kg: f64) -> String {
+    format!("{:.1}", kg * 1e3)
+}
+
+/// The scenarios of the study (the helicopter hovering, as its configuration says).
 pub(crate) fn build_scenarios(config: &IsolationConfig) -> Result<Vec<Scenario>, String> {
     let dt = 1e-3;
     let heli = crate::study::vibration::cases::open(&config.helicopter, &config.sets)?;
     let mb = crate::study::vibration::cases::param(heli.as_ref(), "Mb")?;
-    let mb2 = crate::study::vibration::PAPER_MB2;
+    // Hovering, whatever `--set` says of the configuration's switches.
+    let sets: Vec<(String, f64)> = config
+        .sets
+        .iter()
+        .cloned()
+        .chain(Configuration::Hover.overrides(heli.as_ref()))
+        .collect();
     let realistic = mb + config.realistic_imbalance_kg;
-    let (paper, real) = rayon::join(
-        || scenarios::calibre3_mount(&config.helicopter, &config.sets, mb2, config.t_end, dt),
-        || {
-            scenarios::calibre3_mount(
-                &config.helicopter,
-                &config.sets,
-                realistic,
-                config.t_end,
-                dt,
-            )
-        },
-    );
+    let real = scenarios::calibre3_mount(&config.helicopter, &sets, realistic, config.t_end, dt)?;
+    let free = scenarios::free_drive(
+        &config.helicopter,
+        &sets,
+        mb,
+        config.realistic_imbalance_kg,
+        &real,
+        config.t_end,
+        dt,
+    )?;
+    let mb2 = free.mb2;
     let coupled = |own: Vec<(String, f64)>| {
-        let overrides = config.sets.iter().cloned().chain(own).collect();
+        let overrides = sets.iter().cloned().chain(own).collect();
         CoupledPlant::new(overrides, config.t_end)
     };
     let no_tail = ("Omega_t".to_string(), 0.0);
+    let found = free.tries.last().map_or(f64::NAN, |t| t.1);
     Ok(vec![
         Scenario {
-            name: "paper".into(),
+            name: "paper_free".into(),
             title: format!(
-                "Calibre 3 fuselage from rest, the paper's imbalance (Mb2 = {mb2} kg against Mb = {mb} kg), one-way"
+                "Calibre 3 hovering from rest at Mb2 = Mb + {} g, the largest imbalance that keeps pitch and roll below {} degrees (reached: {found:.2}), one-way",
+                format_g(free.imbalance_kg),
+                scenarios::MAX_ATTITUDE_DEG
             ),
-            drive: Drive::Recorded(paper?),
+            drive: Drive::Recorded(free.mount),
         },
         Scenario {
             name: "realistic".into(),
@@ -336,7 +352,7 @@ pub(crate) fn build_scenarios(config: &IsolationConfig) -> Result<Vec<Scenario>,
                 "Calibre 3 fuselage from rest, a realistic imbalance (Mb2 = Mb + {} g), one-way",
                 config.realistic_imbalance_kg * 1e3
             ),
-            drive: Drive::Recorded(real?),
+            drive: Drive::Recorded(real),
         },
         Scenario {
             name: "two_tone".into(),
@@ -346,13 +362,13 @@ pub(crate) fn build_scenarios(config: &IsolationConfig) -> Result<Vec<Scenario>,
         Scenario {
             name: "paper_coupled".into(),
             title: format!(
-                "the paper scenario with the platform riding on the helicopter (coupled, Mb2 = {mb2} kg)"
+                "the paper_free scenario with the platform riding on the helicopter (coupled, Mb2 = {mb2:.4} kg)"
             ),
             drive: Drive::Coupled(coupled(vec![("Mb2".into(), mb2), no_tail.clone()])?),
         },
         Scenario {
             name: "speed_step".into(),
-            title: "coupled, the paper's imbalance, main rotor speed 150 -> 178 rad/s around 2.5 s".into(),
+            title: "coupled, the paper_free imbalance, main rotor speed 150 -> 178 rad/s around 2.5 s".into(),
             drive: Drive::Coupled(coupled(vec![
                 ("Mb2".into(), mb2),
                 no_tail,

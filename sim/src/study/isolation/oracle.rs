@@ -130,4 +130,6 @@ fn append(all: &mut Trajectory, next: Trajectory) {
     all.stats.steps += next.stats.steps;
     all.stats.rejected += next.stats.rejected;
     all.stats.rhs_evals += next.stats.rhs_evals;
+    all.stats.switches += next.stats.switches;
+    all.stats.suspensions += next.stats.suspensions;
 }

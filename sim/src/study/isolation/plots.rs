@@ -25,7 +25,7 @@ pub struct Figure {
 /// Writes every picture; returns their names and captions.
 pub fn write_all(study: &IsolationStudy, out: &PictureDir) -> Result<Vec<Figure>, String> {
     let mut figures = Vec::new();
-    if let Some(paper) = study.scenario("paper") {
+    if let Some(paper) = study.scenario("paper_free") {
         figures.push(camera_without_isolation(paper, out)?);
         figures.push(dominant_frequencies(paper, out)?);
         figures.push(anfis_against_passive(
@@ -69,7 +69,7 @@ fn camera_without_isolation(s: &ScenarioResult, out: &PictureDir) -> Result<Figu
     ];
     out.line_plot(
         file,
-        "Camera vertical displacement without isolation (paper scenario)",
+        "Camera vertical displacement without isolation (paper_free scenario)",
         "time (s)",
         "displacement about its trend (mm)",
         &series,
@@ -77,7 +77,8 @@ fn camera_without_isolation(s: &ScenarioResult, out: &PictureDir) -> Result<Figu
     )?;
     Ok(Figure {
         file: file.into(),
-        caption: "Fig. 9 analogue: camera z without isolation (rigid mount), paper scenario".into(),
+        caption: "Fig. 9 analogue: camera z without isolation (rigid mount), paper_free scenario"
+            .into(),
     })
 }
 
@@ -113,7 +114,7 @@ fn dominant_frequencies(s: &ScenarioResult, out: &PictureDir) -> Result<Figure, 
     ];
     out.line_plot(
         file,
-        "Dominant mount frequency of the window before each decision (paper scenario)",
+        "Dominant mount frequency of the window before each decision (paper_free scenario)",
         "decision time (s)",
         "frequency (Hz)",
         &series,
@@ -121,7 +122,7 @@ fn dominant_frequencies(s: &ScenarioResult, out: &PictureDir) -> Result<Figure, 
     )?;
     Ok(Figure {
         file: file.into(),
-        caption: "Fig. 10 analogue: dominant frequencies from the 0.5 s FFTs, paper scenario"
+        caption: "Fig. 10 analogue: dominant frequencies from the 0.5 s FFTs, paper_free scenario"
             .into(),
     })
 }

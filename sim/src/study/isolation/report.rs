@@ -262,7 +262,10 @@ fn oracle_comparison(s: &mut String, sc: &ScenarioResult) {
 
 /// One-way (recorded motion) against coupled (the platform riding on the helicopter).
 fn coupling_section(s: &mut String, study: &IsolationStudy) {
-    let (Some(one), Some(two)) = (study.scenario("paper"), study.scenario("paper_coupled")) else {
+    let (Some(one), Some(two)) = (
+        study.scenario("paper_free"),
+        study.scenario("paper_coupled"),
+    ) else {
         return;
     };
     let _ = writeln!(
@@ -307,7 +310,7 @@ fn coupling_section(s: &mut String, study: &IsolationStudy) {
 
 fn paper_section(s: &mut String, study: &IsolationStudy) {
     let _ = writeln!(s, "## Against the paper's Figs 9–11\n");
-    let Some(sc) = study.scenario("paper") else {
+    let Some(sc) = study.scenario("paper_free") else {
         return;
     };
     let (Some(rigid), Some(anfis), Some(nominal), Some(best)) = (
@@ -322,7 +325,7 @@ fn paper_section(s: &mut String, study: &IsolationStudy) {
     let _ = writeln!(
         s,
         "- **Fig. 9 (no isolation).** Paper: the camera's z reaches {PAPER_RIGID_FIRST_HALF_MM} mm in \
-         the first 0.5 s, then ~{PAPER_RIGID_RESIDUAL_MM} mm. Here (rigid mount, paper scenario): \
+         the first 0.5 s, then ~{PAPER_RIGID_RESIDUAL_MM} mm. Here (rigid mount, paper_free scenario): \
          peak {:.3} mm in 0–0.5 s, peak {:.3} mm from 1 s on. {}",
         rz.peak_0_0p5_m * 1e3,
         rz.peak_steady_m * 1e3,

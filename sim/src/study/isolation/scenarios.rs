@@ -1,10 +1,12 @@
 //! The scenarios of the closed loop: the mount motion each one drives the platform with.
 //!
-//! - `paper`: the Calibre 3 fuselage started from rest with the paper's imbalance
-//!   (Mb2 = 0.282 kg), the motion of its camera mount point, lateral and vertical;
+//! - `paper_free`: the hovering Calibre 3 (free fuselage, attitude held by its flight
+//!   controller) started from rest at the largest imbalance that keeps its pitch and roll
+//!   below 5° ([`free_drive`]; the paper's 161 g would tumble it), the motion of its
+//!   camera mount point, lateral and vertical;
 //! - `realistic`: the same with a realistic imbalance (5 g more on one blade);
 //! - `two_tone`: a synthetic mount motion whose frequencies switch half-way;
-//! - `paper_coupled`: the `paper` case with the platform riding on the helicopter
+//! - `paper_coupled`: the `paper_free` case with the platform riding on the helicopter
 //!   (`models/calibre3_camera.mdl`), reacting back on it;
 //! - `speed_step`: coupled, the main rotor's speed changing from 150 to 178 rad/s.
 //!
@@ -35,6 +37,9 @@ pub struct MountRecord {
     pub y: Vec<f64>,
     /// Vertical displacement (m), 0 at `t = 0`.
     pub z: Vec<f64>,
+    /// The helicopter's largest pitch or roll over the record (rad); `None` for a
+    /// synthetic motion.
+    pub max_attitude_rad: Option<f64>,
 }
 
 impl MountRecord {
@@ -95,11 +100,78 @@ pub fn calibre3_mount(
         let d0 = d.first().copied().unwrap_or(0.0);
         d.iter().map(|v| v - d0).collect::<Vec<f64>>()
     };
+    let max_abs = |name: &str| {
+        r.angle(name)
+            .map_or(0.0, |v| v.iter().fold(0.0f64, |m, a| m.max(a.abs())))
+    };
     Ok(MountRecord {
         t: r.t.clone(),
         y: axis(Axis::Y),
         z: axis(Axis::Z),
+        max_attitude_rad: Some(max_abs("fuselage_pitch").max(max_abs("fuselage_roll"))),
     })
+}
+
+/// The largest pitch or roll the paper-like drive may reach (degrees): beyond a few
+/// degrees the hovering helicopter is no longer a vibrating vehicle but a tumbling one.
+pub const MAX_ATTITUDE_DEG: f64 = 5.0;
+
+/// The `paper_free` drive: the hovering fuselage at the largest imbalance whose pitch and
+/// roll stay below [`MAX_ATTITUDE_DEG`] over the run, and how it was found.
+#[derive(Clone, Debug)]
+pub struct FreeDrive {
+    /// The second blade's mass chosen (kg).
+    pub mb2: f64,
+    /// The imbalance Mb2 − Mb (kg).
+    pub imbalance_kg: f64,
+    /// Every imbalance tried (kg) with the largest attitude it gave (degrees), in order.
+    pub tries: Vec<(f64, f64)>,
+    /// The mount motion at the chosen imbalance.
+    pub mount: MountRecord,
+}
+
+/// Finds the [`FreeDrive`]. At these amplitudes the attitude is close to linear in the
+/// imbalance, so the first try scales the reference run's imbalance (`reference`, at
+/// `reference_kg` over `mb`) to 95 % of the limit; a try over the limit is scaled down by
+/// the same rule, at most four times.
+pub fn free_drive(
+    helicopter: &Path,
+    sets: &[(String, f64)],
+    mb: f64,
+    reference_kg: f64,
+    reference: &MountRecord,
+    t_end: f64,
+    dt: f64,
+) -> Result<FreeDrive, String> {
+    let limit = MAX_ATTITUDE_DEG;
+    let attitude = |m: &MountRecord| m.max_attitude_rad.unwrap_or(f64::NAN).to_degrees();
+    let mut tries = vec![(reference_kg, attitude(reference))];
+    let mut imbalance = reference_kg;
+    let mut last = attitude(reference);
+    for _ in 0..4 {
+        if last.is_nan() || last <= 0.0 {
+            return Err(format!(
+                "the hovering helicopter does not move in attitude at {} g: no imbalance to scale",
+                imbalance * 1e3
+            ));
+        }
+        imbalance *= 0.95 * limit / last;
+        let mount = calibre3_mount(helicopter, sets, mb + imbalance, t_end, dt)?;
+        last = attitude(&mount);
+        tries.push((imbalance, last));
+        if last < limit {
+            return Ok(FreeDrive {
+                mb2: mb + imbalance,
+                imbalance_kg: imbalance,
+                tries,
+                mount,
+            });
+        }
+    }
+    Err(format!(
+        "no imbalance keeps pitch and roll below {limit} degrees after {} tries: {tries:?}",
+        tries.len() - 1
+    ))
 }
 
 /// A synthetic two-tone mount motion: lateral `f_y` then `f_y2`, vertical `f_z` then
@@ -130,6 +202,7 @@ pub fn two_tone(
         y: tone(f_y, f_y2),
         z: tone(f_z, f_z2),
         t,
+        max_attitude_rad: None,
     }
 }
 

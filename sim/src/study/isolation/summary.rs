@@ -99,6 +99,7 @@ fn scenario(s: &ScenarioResult) -> Value {
             "z_std_m": super::metrics::std_about_trend(&s.mount.t, &s.mount.z),
             "y_peak_m": super::metrics::peak(&s.mount.y),
             "z_peak_m": super::metrics::peak(&s.mount.z),
+            "max_attitude_deg": s.mount.max_attitude_rad.map(f64::to_degrees),
         },
         "schedule": schedule,
         "table_schedule": table_schedule,

@@ -452,7 +452,7 @@ fn a_short_study_writes_every_promised_figure() {
         "report.md",
         "summary.json",
         "table.json",
-        "paper.csv",
+        "paper_free.csv",
         "speed_step.csv",
     ] {
         assert!(dir.path().join(f).is_file(), "{f} missing");
@@ -489,7 +489,7 @@ fn a_short_study_writes_every_promised_figure() {
     }
     assert_eq!(s["anfis"]["rules"], 9);
     for name in [
-        "paper",
+        "paper_free",
         "realistic",
         "two_tone",
         "paper_coupled",
@@ -609,39 +609,45 @@ fn skyhook_follows_the_karnopp_sign_rule() {
 }
 
 #[test]
-fn a_set_blade_mass_scales_the_mount_motion_with_the_imbalance() {
-    // The paper scenario's second blade is 0.282 kg against Mb = 0.121 kg. `--set
-    // Mb=0.2015` halves the mass difference, and with it the 1P force that drives the
-    // fuselage from rest (m Omega^2 r of the difference): the lateral mount motion,
-    // where gravity adds no settling of its own, about halves. The scenario's own Mb2
-    // has the last word, and the set reaches the coupled model too.
+fn the_mount_motion_scales_with_the_imbalance_and_paper_free_stays_below_its_attitude_limit() {
+    // Hovering, the 1P force that drives the fuselage from rest is m Omega^2 r of the
+    // blades' mass difference, and at these amplitudes the response is linear: halving the
+    // realistic scenario's imbalance halves its lateral mount motion. The `paper_free`
+    // scenario's imbalance is the largest found to keep pitch and roll below 5 degrees,
+    // and a `--set` reaches the coupled model too, before the scenario's own Mb2.
     let helicopter =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/calibre3.mdl");
     let mut config = super::IsolationConfig::new(helicopter);
     config.t_end = 1.0;
-    let lateral_std = |config: &super::IsolationConfig| {
+    config.sets = vec![("c_lag".into(), 0.6)];
+    let lateral_rms = |config: &super::IsolationConfig, name: &str| {
         let scenarios = super::build_scenarios(config).unwrap();
-        let paper = scenarios.iter().find(|s| s.name == "paper").unwrap();
-        let super::Drive::Recorded(m) = &paper.drive else {
-            panic!("the paper scenario is one-way")
+        let sc = scenarios.iter().find(|s| s.name == name).unwrap();
+        let super::Drive::Recorded(m) = &sc.drive else {
+            panic!("{name} is one-way")
         };
         let y = super::metrics::detrend(&m.t, &m.y);
-        let coupled = scenarios
-            .iter()
-            .find(|s| s.name == "paper_coupled")
-            .unwrap();
-        let super::Drive::Coupled(plant) = &coupled.drive else {
-            panic!("paper_coupled is coupled")
-        };
-        // Metres, about the least-squares line.
         let rms = (y.iter().map(|v| v * v).sum::<f64>() / y.len() as f64).sqrt();
-        (rms, plant.overrides.clone())
+        (rms, m.max_attitude_rad, scenarios)
     };
-    let (base, _) = lateral_std(&config);
-    config.sets = vec![("Mb".into(), 0.2015)];
-    let (half, overrides) = lateral_std(&config);
+    let (base, _, scenarios) = lateral_rms(&config, "realistic");
+    config.realistic_imbalance_kg /= 2.0;
+    let (half, _, _) = lateral_rms(&config, "realistic");
     let ratio = half / base;
-    assert!((0.4..0.6).contains(&ratio), "{half} / {base} = {ratio}");
-    assert_eq!(overrides[0], ("Mb".to_string(), 0.2015));
-    assert_eq!(overrides[1].0, "Mb2");
+    assert!((0.48..0.52).contains(&ratio), "{half} / {base} = {ratio}");
+    let free = scenarios.iter().find(|s| s.name == "paper_free").unwrap();
+    let super::Drive::Recorded(m) = &free.drive else {
+        panic!("paper_free is one-way")
+    };
+    let attitude = m.max_attitude_rad.unwrap().to_degrees();
+    assert!((3.0..5.0).contains(&attitude), "{attitude} degrees");
+    let coupled = scenarios
+        .iter()
+        .find(|s| s.name == "paper_coupled")
+        .unwrap();
+    let super::Drive::Coupled(plant) = &coupled.drive else {
+        panic!("paper_coupled is coupled")
+    };
+    assert_eq!(plant.overrides[0], ("c_lag".to_string(), 0.6));
+    assert!(plant.overrides.iter().any(|(n, _)| n == "Mb2"));
 }

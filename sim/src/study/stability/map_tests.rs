@@ -76,14 +76,18 @@ fn points_follow_the_grid_row_major() {
 
 #[test]
 fn a_map_point_agrees_with_a_floquet_run_of_its_parameters() {
-    // A balanced rotor on its skids: the orbit the map's shooting finds is the rest state,
+    // A balanced rotor on the ground: the orbit the map's shooting finds is the rest state,
     // and its largest multiplier (finite-difference monodromy) must match the one of the
     // variational equations (`kanesim floquet`) at the same parameters.
     let model = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../models/calibre3.mdl");
     let spec = MapSpec {
         name: "check".into(),
         title: "t".into(),
-        fixed: vec![("Omega_t".into(), 0.0)],
+        fixed: vec![
+            ("Omega_t".into(), 0.0),
+            ("support".into(), 1.0),
+            ("ctrl".into(), 0.0),
+        ],
         x: GridAxis::linear("Ixx_f", 0.03, 0.03, 1),
         y: GridAxis::linear("Mb2", 0.121, 0.121, 1),
         measure: Measure::Stability,
@@ -92,6 +96,10 @@ fn a_map_point_agrees_with_a_floquet_run_of_its_parameters() {
     let from_map = point.value.unwrap_or_else(|| panic!("{point:?}"));
     let mut m = cases::open(&model, &spec.overrides(0)).unwrap();
     let period = crate::linear::period_of(m.as_ref(), "psi").unwrap();
+    // With gravity on, the helicopter settles on its skids: the variational equations are
+    // taken about the same orbit the map found.
+    let (orbit, _) = crate::study::vibration::steady::shoot(m.as_mut(), period).unwrap();
+    m.values_mut().initial = orbit.x0;
     let f = crate::linear::floquet(m.as_mut(), period).unwrap();
     let top = f.multipliers[0].modulus;
     assert!(

@@ -1,10 +1,11 @@
 //! The Calibre 3's stability maps (`kanesim study stability`, `kanesim stability map`):
 //! where in the space of its uncertain parameters the rotor's steady state exists and is
-//! stable, for the helicopter free in space (the paper's setup: no support, no air) and
-//! standing on its skids with rotor aerodynamic damping (the model as it is); and where a
+//! stable, hovering under its flight controller (the model as it is), in the paper's
+//! set-up (free in space, no air, no controller) and on the ground; and where a
 //! run from rest shows a Z line near the paper's 16.36 Hz, with the mechanism predicted
 //! there (the 1P sideband of the free fuselage's nutation) set against the line found.
 
+pub mod lag_line;
 pub mod map;
 mod plots;
 mod report;
@@ -14,12 +15,16 @@ use std::path::{Path, PathBuf};
 use serde_json::json;
 
 use crate::plot::{ImageFormat, PictureDir};
+use crate::study::configuration::Configuration;
 use crate::study::vibration::cases;
 use crate::study::vibration::names;
 use map::{GridAxis, MapSpec, Measure, StabilityMap};
 
 /// The paper's Z line (Hz) the line maps look for.
 pub const PAPER_LINE_HZ: f64 = 16.36;
+
+/// Half the width of the paper's frequency bin (Hz): 1 kHz / 4096 points / 2.
+pub const PAPER_LINE_HALF_WIDTH_HZ: f64 = 0.12;
 
 /// Everything `study stability` needs.
 #[derive(Clone, Debug, PartialEq)]
@@ -37,41 +42,49 @@ pub struct StabilityConfig {
     pub progress: bool,
 }
 
-/// The parameter values of the paper's setup: free in space, no air.
-fn free(model: &Path) -> Result<Vec<(String, f64)>, String> {
+/// The parameter values of `configuration` in the model, with the tail rotor stopped.
+fn configured(model: &Path, configuration: Configuration) -> Result<Vec<(String, f64)>, String> {
     let m = cases::open(model, &[])?;
-    let mut o = vec![(names::OMEGA_T.to_string(), 0.0)];
-    for p in [names::SUPPORT, names::AERO] {
-        if m.ir().param_index(p).is_some() {
-            o.push((p.to_string(), 0.0));
-        }
-    }
+    let mut o = configuration.overrides(m.as_ref());
+    o.push((names::OMEGA_T.to_string(), 0.0));
     Ok(o)
 }
 
-/// The default maps with `n` points per axis: (roll inertia × second blade mass) and
-/// (flap damping × lag stiffness) for stability, free and supported, and (roll inertia ×
-/// second blade mass) for the 16.36 Hz line, free and supported. `sets` (the `--set`
-/// values) come first in every map's fixed values, so the map's own settings override
-/// them.
+/// The default maps with `n` points per axis, the tail rotor stopped: (roll inertia ×
+/// second blade mass) for stability, hovering and in the paper's set-up; (lag damping ×
+/// flap stiffness) hovering, where the regressive lag mode could meet a body mode (air
+/// resonance); (lag damping × skid stiffness) on the ground (ground resonance); and (roll
+/// inertia × second blade mass) for the 16.36 Hz line, hovering and in the paper's
+/// set-up. `sets` (the `--set` values) come first in every map's fixed values, so the
+/// map's configuration, its own values and its axes override them.
 pub fn default_maps(
     model: &Path,
     n: usize,
     sets: &[(String, f64)],
 ) -> Result<Vec<MapSpec>, String> {
-    let after_sets = |own: Vec<(String, f64)>| sets.iter().cloned().chain(own).collect();
-    let free: Vec<(String, f64)> = after_sets(free(model)?);
-    let supported: Vec<(String, f64)> = after_sets(vec![(names::OMEGA_T.to_string(), 0.0)]);
+    let with_sets = |configuration| -> Result<Vec<(String, f64)>, String> {
+        Ok(sets
+            .iter()
+            .cloned()
+            .chain(configured(model, configuration)?)
+            .collect())
+    };
+    let hover = with_sets(Configuration::Hover)?;
+    let ground = with_sets(Configuration::Ground)?;
+    let literal = with_sets(Configuration::PaperLiteral)?;
     let inertia = GridAxis::linear(names::IXX_F, 0.01, 0.12, n);
     let imbalance = GridAxis::linear(names::MB2, 0.121, 0.321, n);
     // The line maps leave out the balanced rotor, which has no 1P line to compare with.
     let imbalanced = GridAxis::linear(names::MB2, 0.131, 0.321, n);
-    let flap = GridAxis::linear("c_flap", 0.0, 2.0, n);
-    let lag = GridAxis::linear(names::rotor::K_LAG, 0.0, 2000.0, n);
+    let lag_damping = GridAxis::linear(names::rotor::C_LAG, 0.0, 2.0, n);
+    let flap = GridAxis::linear(names::rotor::K_FLAP, 0.0, 200.0, n);
+    let skids = GridAxis::linear(names::K_SUPPORT_VERTICAL, 1000.0, 13000.0, n);
+    // The paper's line is bin 67 of a 4096-point FFT at 1 kHz: 16.36 ± 0.12 Hz, from runs
+    // of 5 s as the paper's.
     let line = Measure::Line {
         target_hz: PAPER_LINE_HZ,
-        half_width_hz: 1.0,
-        t_end: 3.0,
+        half_width_hz: PAPER_LINE_HALF_WIDTH_HZ,
+        t_end: 5.0,
     };
     let spec = |name: &str,
                 title: &str,
@@ -89,49 +102,49 @@ pub fn default_maps(
     let st = Measure::Stability;
     Ok(vec![
         spec(
-            "inertia_imbalance_free",
-            "largest Floquet multiplier, free in space, no air",
-            &free,
+            "inertia_imbalance_hover",
+            "largest Floquet multiplier, hovering under the flight controller",
+            &hover,
             &inertia,
             &imbalance,
             &st,
         ),
         spec(
-            "inertia_imbalance_supported",
-            "largest Floquet multiplier, on the skids, with rotor aerodynamic damping",
-            &supported,
+            "inertia_imbalance_paper_literal",
+            "largest Floquet multiplier, the paper's set-up: free in space, no air, no controller",
+            &literal,
             &inertia,
             &imbalance,
             &st,
         ),
         spec(
-            "flap_lag_free",
-            "largest Floquet multiplier, free in space, no air",
-            &free,
+            "lag_damping_flap_hover",
+            "largest Floquet multiplier, hovering: air resonance over lag damping and flap stiffness",
+            &hover,
+            &lag_damping,
             &flap,
-            &lag,
             &st,
         ),
         spec(
-            "flap_lag_supported",
-            "largest Floquet multiplier, on the skids, with rotor aerodynamic damping",
-            &supported,
-            &flap,
-            &lag,
+            "lag_damping_skids_ground",
+            "largest Floquet multiplier, on the ground: ground resonance over lag damping and skid stiffness",
+            &ground,
+            &lag_damping,
+            &skids,
             &st,
         ),
         spec(
-            "line_16hz_free",
-            "Z line near 16.36 Hz over the 1P line, from rest, free in space, no air",
-            &free,
+            "line_16hz_hover",
+            "Z line near 16.36 Hz over the 1P line, from rest, hovering",
+            &hover,
             &inertia,
             &imbalanced,
             &line,
         ),
         spec(
-            "line_16hz_supported",
-            "Z line near 16.36 Hz over the 1P line, from rest, on the skids",
-            &supported,
+            "line_16hz_paper_literal",
+            "Z line near 16.36 Hz over the 1P line, from rest, the paper's set-up",
+            &literal,
             &inertia,
             &imbalanced,
             &line,
@@ -208,6 +221,9 @@ pub struct MapResult {
     pub nutation: Vec<Nutation>,
     /// The 1P frequency of the model (Hz).
     pub one_p_hz: f64,
+    /// Line maps: the regressive lag line at the map's fixed values, set against the
+    /// paper's line; `None` for stability maps.
+    pub lag_line: Option<lag_line::LagLine>,
 }
 
 /// Computes every default map.
@@ -217,14 +233,21 @@ pub fn run_study(config: &StabilityConfig) -> Result<Vec<MapResult>, String> {
     let mut out = Vec::new();
     for spec in default_maps(&config.model, config.points, &config.sets)? {
         let map = map::compute(&config.model, &spec, None, config.threads, config.progress)?;
-        let nutation = match spec.measure {
-            Measure::Line { .. } => comparable_nutation(&config.model, &map)?,
-            Measure::Stability => Vec::new(),
+        let (nutation, lag) = match spec.measure {
+            Measure::Line { target_hz, .. } => {
+                let fixed = cases::open(&config.model, &spec.fixed)?;
+                (
+                    comparable_nutation(&config.model, &map)?,
+                    Some(lag_line::lag_line(fixed.as_ref(), target_hz)?),
+                )
+            }
+            Measure::Stability => (Vec::new(), None),
         };
         out.push(MapResult {
             map,
             nutation,
             one_p_hz,
+            lag_line: lag,
         });
     }
     Ok(out)
@@ -269,13 +292,6 @@ mod tests {
         PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../models/calibre3.mdl")
     }
 
-    /// The first point (lightest roll inertia, balanced rotor) of the supported
-    /// inertia x imbalance map with the `--set` values `sets`.
-    fn supported_corner(sets: &[(String, f64)]) -> map::PointResult {
-        let spec = default_map(&calibre3(), "inertia_imbalance_supported", 2, sets).unwrap();
-        map::evaluate(&calibre3(), &spec, 0)
-    }
-
     #[test]
     fn set_values_come_first_so_the_maps_own_settings_win() {
         let sets = vec![("support".to_string(), 1.0), ("k_gz".to_string(), 3000.0)];
@@ -283,34 +299,16 @@ mod tests {
             assert_eq!(spec.fixed[..2], sets[..], "{}", spec.name);
             let o = spec.overrides(0);
             let last = |name: &str| o.iter().rev().find(|(n, _)| n == name).map(|p| p.1);
-            assert_eq!(last("k_gz"), Some(3000.0));
-            // The free maps still free the helicopter from its skids.
-            let support = if spec.name.ends_with("_free") {
-                0.0
-            } else {
+            if spec.y.parameter != "k_gz" {
+                assert_eq!(last("k_gz"), Some(3000.0), "{}", spec.name);
+            }
+            // Only the ground map stands on the skids, whatever `--set` says.
+            let support = if spec.name.ends_with("_ground") {
                 1.0
+            } else {
+                0.0
             };
             assert_eq!(last("support"), Some(support), "{}", spec.name);
         }
-    }
-
-    #[test]
-    fn the_skids_set_move_the_largest_multiplier_as_a_damped_mode_predicts() {
-        // On the skids with a balanced rotor the least-damped motion is a fuselage mode on
-        // the skid contacts (1.54 Hz). Doubling the contacts' vertical damping about
-        // doubles its decay rate (ln |mu| / T), the rest of its damping being smaller
-        // (air, the horizontal contacts), and keeps its frequency; doubling their
-        // stiffness raises its frequency (here by between sqrt 2 and 2).
-        let base = supported_corner(&[]);
-        let damped = supported_corner(&[("c_gz".to_string(), 11.0)]);
-        let stiff = supported_corner(&[("k_gz".to_string(), 3000.0)]);
-        let rate = |p: &map::PointResult| p.value.unwrap_or_else(|| panic!("{p:?}")).ln();
-        let freq = |p: &map::PointResult| p.frequency_hz.unwrap();
-        let ratio = rate(&damped) / rate(&base);
-        assert!(rate(&base) < 0.0, "stable on the skids: {base:?}");
-        assert!((1.5..=2.0).contains(&ratio), "decay rate x{ratio}");
-        assert!((freq(&damped) - freq(&base)).abs() < 0.05 * freq(&base));
-        let up = freq(&stiff) / freq(&base);
-        assert!((2f64.sqrt()..2.0).contains(&up), "frequency x{up}");
     }
 }

@@ -7,7 +7,7 @@ use std::fmt::Write;
 use serde_json::{Value, json};
 
 use super::map::{Measure, PointResult};
-use super::{MapResult, PAPER_LINE_HZ};
+use super::{MapResult, PAPER_LINE_HALF_WIDTH_HZ, PAPER_LINE_HZ};
 use crate::study::isolation::plots::Figure;
 
 /// Largest multiplier modulus still called stable: the neutral rigid-body directions of
@@ -122,6 +122,19 @@ pub fn summary(m: &MapResult) -> Value {
         }
         Measure::Line { .. } => {
             let r = line_region(m);
+            v["points_with_line"] =
+                json!(m.map.points.iter().filter(|p| p.value.is_some()).count());
+            v["regressive_lag"] = match &m.lag_line {
+                Some(l) => json!({
+                    "nu_rad_s": l.nu_rad_s,
+                    "sigma_per_s": l.sigma_per_s,
+                    "undamped_hz": l.undamped_hz,
+                    "damped_hz": l.damped_hz,
+                    "sigma_for_target_per_s": l.sigma_for_target_per_s,
+                    "decay_time_for_target_s": l.decay_time_for_target_s(),
+                }),
+                None => Value::Null,
+            };
             v["comparable_points"] = json!(r.comparable.len());
             v["agreeing_with_nutation_sideband"] = json!(r.agreeing);
             v["comparable"] = json!(r.comparable.iter().map(|c| json!({
@@ -150,10 +163,11 @@ pub fn report(maps: &[MapResult], figures: &[Figure]) -> String {
          stability point is the periodic orbit of the driven model (tail rotor stopped), found \
          by shooting from rest; its value is the largest Floquet multiplier modulus (stable: at \
          most {STABLE_MODULUS}, the neutral rigid-body directions of a free fuselage sitting at 1). \
-         A line point is a 3 s run from rest (0.5 s skipped): the strongest Z line of the mass \
-         centre within 1 Hz of {PAPER_LINE_HZ} Hz, over the 1P line. \"Free\" is the paper's \
-         setup (`support = 0`, `aero = 0`); \"supported\" is the model as it is (on its skids, \
-         with rotor aerodynamic damping).\n"
+         A line point is a 5 s run from rest, as the paper's (0.5 s skipped): the strongest Z \
+         line of the mass centre within {PAPER_LINE_HALF_WIDTH_HZ} Hz of {PAPER_LINE_HZ} Hz \
+         (the paper's frequency bin), over the 1P line. Each map runs in a configuration: \
+         `hover` (the model as it is: free, the air, the flight controller), `ground` (on the \
+         skids with gravity on) or `paper_literal` (free in space, no air, no controller).\n"
     );
     for (m, fig) in maps.iter().zip(figures) {
         let spec = &m.map.spec;
@@ -187,9 +201,18 @@ pub fn report(maps: &[MapResult], figures: &[Figure]) -> String {
 
 fn line_section(s: &mut String, m: &MapResult) {
     let r = line_region(m);
+    let found = m.map.points.iter().filter(|p| p.value.is_some()).count();
     let _ = writeln!(
         s,
-        "A Z line within 1 Hz of {PAPER_LINE_HZ} Hz of at least {COMPARABLE} × the 1P line at {} points; \
+        "A Z line within {PAPER_LINE_HALF_WIDTH_HZ} Hz of {PAPER_LINE_HZ} Hz at {found} of {} points.\n",
+        m.map.spec.len()
+    );
+    if let Some(l) = &m.lag_line {
+        lag_words(s, l);
+    }
+    let _ = writeln!(
+        s,
+        "A Z line within {PAPER_LINE_HALF_WIDTH_HZ} Hz of {PAPER_LINE_HZ} Hz of at least {COMPARABLE} × the 1P line at {} points; \
          at {} of them the line lies within {SIDEBAND_TOLERANCE_HZ} Hz of 1P − f_nutation, the \
          lower 1P sideband of the fuselage's nutation (the least-damped oscillatory \
          Floquet mode of the balanced rotor of the same mass at that point).\n",
@@ -210,5 +233,41 @@ fn line_section(s: &mut String, m: &MapResult) {
             );
         }
         s.push('\n');
+    }
+}
+
+/// What the regressive lag line of the articulated rotor says of the paper's line.
+fn lag_words(s: &mut String, l: &super::lag_line::LagLine) {
+    let _ = write!(
+        s,
+        "**The regressive lag line.** The articulated lag hinge rings at ν_ζ = {:.2} rad/s in the \
+         rotating frame, so its regressive line lies at (Ω − ν_ζ)/2π = {:.2} Hz undamped and at \
+         {:.2} Hz with the model's lag damping (decay rate σ = {:.1} 1/s: the mode has decayed \
+         by e^{:.0} before the analysed window starts at 0.5 s). ",
+        l.nu_rad_s,
+        l.undamped_hz,
+        l.damped_hz,
+        l.sigma_per_s,
+        -(l.sigma_per_s * 0.5)
+    );
+    match (l.sigma_for_target_per_s, l.decay_time_for_target_s()) {
+        (Some(sigma), Some(tau)) => {
+            let _ = writeln!(
+                s,
+                "For the damped line to sit at {} Hz the mode must decay at σ* = {:.1} 1/s, by a \
+                 factor e in {:.3} s: a mode that fast cannot make a line in a 5 s record \
+                 comparable to the sustained 1P line, and a lightly damped one, which could, \
+                 puts its line at {:.2} Hz, outside the paper's bin. The regressive lag line \
+                 does not explain the paper's 16.36 Hz.\n",
+                l.target_hz, sigma, tau, l.undamped_hz
+            );
+        }
+        _ => {
+            let _ = writeln!(
+                s,
+                "No damping puts the damped line at {} Hz.\n",
+                l.target_hz
+            );
+        }
     }
 }

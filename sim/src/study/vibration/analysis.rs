@@ -1,10 +1,12 @@
 //! Spectra of a run's fuselage signals: the dominant peaks, the once-per-revolution line
-//! tracked at `Ω / 2π`, and each peak's explanation by the rotor's lines.
+//! tracked at `Ω / 2π`, each peak's decay rate and window leakage, and each peak's
+//! candidate lines (tested by [`super::evidence`]).
 
 use std::f64::consts::PI;
 
 use super::cases::{Run, SignalId};
-use super::evidence::Evidence;
+use super::evidence::{self, Evidence, Support};
+use super::leakage::{DecayingLine, Leakage, decay_rate, leakage_of};
 use super::rotor::Line;
 use crate::spectrum::{Peak, PeakOptions, Spectrum, SpectrumOptions, peak_near, peaks, spectrum};
 
@@ -43,26 +45,34 @@ impl Default for AnalysisOptions {
 pub struct Attribution {
     /// The candidate line (label, frequency at the run's parameters, cause).
     pub line: Line,
-    /// One entry per perturbed run (empty when the case was not perturbed).
+    /// One entry per perturbed parameter (empty when the case was not perturbed).
     pub evidence: Vec<Evidence>,
 }
 
 impl Attribution {
-    /// Whether every perturbation moved the peak as the line predicts (false when the
-    /// case was not perturbed).
+    /// What the evidence says of the candidate ([`evidence::support`]).
+    pub fn support(&self) -> Support {
+        evidence::support(&self.evidence)
+    }
+
+    /// Whether at least one testable perturbation agrees and none counts against it.
     pub fn confirmed(&self) -> bool {
-        !self.evidence.is_empty() && self.evidence.iter().all(|e| e.agrees)
+        self.support() == Support::Confirmed
     }
 }
 
 /// What the study concludes about a peak.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Verdict {
-    /// A candidate line is near and every perturbation agrees with it.
+    /// A candidate line is near, at least one testable perturbation agrees with it and
+    /// none refutes it: the peak carries that evidence.
     Explained,
     /// Candidates are near, but the perturbations refute every one of them.
     Unexplained,
-    /// A candidate line is near; the case was not perturbed, so it is untested.
+    /// The peak is a side lobe of a stronger line (see [`super::leakage`]).
+    Leakage,
+    /// A candidate line is near, and no perturbation could test it (the case was not
+    /// perturbed, or every predicted shift is below three bins) nor refuted them all.
     Untested,
     /// No candidate line is near the peak.
     NoCandidate,
@@ -74,6 +84,7 @@ impl Verdict {
         match self {
             Verdict::Explained => "explained",
             Verdict::Unexplained => "unexplained",
+            Verdict::Leakage => "leakage",
             Verdict::Untested => "untested",
             Verdict::NoCandidate => "no_candidate",
         }
@@ -85,54 +96,84 @@ impl Verdict {
 pub struct ExplainedPeak {
     /// The measured line.
     pub peak: Peak,
+    /// Its decay rate over the record (1/s, [`super::leakage::decay_rate`]; 0 when it
+    /// could not be measured).
+    pub decay_per_s: f64,
+    /// The stronger line it is a side lobe of, if it is one.
+    pub leakage: Option<Leakage>,
     /// The candidate lines within the matching tolerance, nearest first.
     pub candidates: Vec<Attribution>,
 }
 
 impl ExplainedPeak {
-    /// The study's verdict on the peak.
+    /// The study's verdict on the peak: leakage first (a side lobe is no line of its own,
+    /// whatever is near it), then the candidates' evidence.
     pub fn verdict(&self) -> Verdict {
-        if self.candidates.is_empty() {
+        if self.leakage.is_some() {
+            Verdict::Leakage
+        } else if self.candidates.is_empty() {
             Verdict::NoCandidate
-        } else if self.candidates.iter().all(|c| c.evidence.is_empty()) {
-            Verdict::Untested
         } else if self.candidates.iter().any(Attribution::confirmed) {
             Verdict::Explained
-        } else {
+        } else if self
+            .candidates
+            .iter()
+            .all(|c| c.support() == Support::Refuted)
+        {
             Verdict::Unexplained
+        } else {
+            Verdict::Untested
         }
     }
 
-    /// The explanation the study gives: the nearest confirmed candidate, or the nearest
-    /// one when none was tested; `None` when there is none or every one was refuted.
+    /// The explanation: the nearest confirmed candidate, only when the peak is explained.
     pub fn explanation(&self) -> Option<&Attribution> {
         match self.verdict() {
             Verdict::Explained => self.candidates.iter().find(|c| c.confirmed()),
-            Verdict::Untested => self.candidates.first(),
-            Verdict::Unexplained | Verdict::NoCandidate => None,
+            _ => None,
         }
     }
 
-    /// The label of the explanation with the other untested candidates near it (`a ≈ b`),
-    /// or what the verdict says.
+    /// The candidates the verdict concerns: the confirmed one when explained, else those
+    /// not refuted (every one when all are).
+    pub fn shown_candidates(&self) -> Vec<&Attribution> {
+        if let Some(a) = self.explanation() {
+            return vec![a];
+        }
+        let open: Vec<&Attribution> = self
+            .candidates
+            .iter()
+            .filter(|c| c.support() != Support::Refuted)
+            .collect();
+        if open.is_empty() {
+            self.candidates.iter().collect()
+        } else {
+            open
+        }
+    }
+
+    /// A short label: the explanation, the untested candidates (`a ≈ b`), the stronger
+    /// line of a side lobe, or what the verdict says.
     pub fn label(&self) -> String {
-        match (self.explanation(), self.verdict()) {
-            (Some(_), Verdict::Untested) => self
-                .candidates
-                .iter()
-                .map(|c| c.line.label.clone())
-                .collect::<Vec<_>>()
-                .join(" ≈ "),
-            (Some(a), _) => a.line.label.clone(),
-            (None, Verdict::Unexplained) => format!(
+        let names = |v: Vec<&Attribution>| {
+            let mut labels: Vec<&str> = Vec::new();
+            for c in v {
+                if !labels.contains(&c.line.label.as_str()) {
+                    labels.push(&c.line.label);
+                }
+            }
+            labels.join(" ≈ ")
+        };
+        match self.verdict() {
+            Verdict::Explained | Verdict::Untested => names(self.shown_candidates()),
+            Verdict::Leakage => self.leakage.map_or(String::new(), |l| {
+                format!("side lobe of the {:.3} Hz line", l.of_hz)
+            }),
+            Verdict::Unexplained => format!(
                 "unexplained (refuted: {})",
-                self.candidates
-                    .iter()
-                    .map(|c| c.line.label.clone())
-                    .collect::<Vec<_>>()
-                    .join(", ")
+                names(self.candidates.iter().collect()).replace(" ≈ ", ", ")
             ),
-            (None, _) => "unexplained".to_string(),
+            Verdict::NoCandidate => "no candidate".to_string(),
         }
     }
 }
@@ -156,7 +197,7 @@ pub struct SignalSpectrum {
 }
 
 /// The lenient peak pick of [`SignalSpectrum::tracking`].
-const TRACKING_PEAKS: PeakOptions = PeakOptions {
+pub const TRACKING_PEAKS: PeakOptions = PeakOptions {
     threshold: 1e-3,
     min_separation_hz: None,
     max_peaks: 40,
@@ -194,11 +235,21 @@ pub fn analyse_signal(
     let spec: Spectrum = spectrum(run.signal(id), dt, &opts.spectrum)
         .map_err(|e| format!("{}: {} spectrum: {e}", run.spec.name, id.column()))?;
     let tol = match_tolerance(spec.resolution_hz());
-    let found = peaks(&spec, &opts.peaks)
+    let samples = run.signal(id);
+    let measured: Vec<DecayingLine> = peaks(&spec, &opts.peaks)
         .into_iter()
-        .map(|peak| ExplainedPeak {
+        .map(|peak| DecayingLine {
             peak,
-            candidates: candidates(lines, peak.frequency_hz, tol)
+            decay_per_s: decay_rate(samples, dt, &opts.spectrum, peak.frequency_hz).unwrap_or(0.0),
+        })
+        .collect();
+    let found = measured
+        .iter()
+        .map(|m| ExplainedPeak {
+            peak: m.peak,
+            decay_per_s: m.decay_per_s,
+            leakage: leakage_of(&m.peak, &measured, samples.len(), dt, &opts.spectrum),
+            candidates: candidates(lines, m.peak.frequency_hz, tol)
                 .into_iter()
                 .map(|line| Attribution {
                     line: line.clone(),
@@ -274,6 +325,68 @@ mod tests {
             .collect();
         assert_eq!(near, ["b", "a"]);
         assert!(candidates(&lines, 12.0, 0.5).is_empty());
+    }
+
+    #[test]
+    fn explained_needs_evidence_and_leakage_comes_first() {
+        use crate::study::vibration::evidence::Outcome;
+        let ev = |outcome| Evidence {
+            parameter: "Omega".into(),
+            delta: 5.0,
+            predicted_shift_hz: Some(0.8),
+            measured_shift_hz: Some(0.8),
+            amplitude_ratio: None,
+            outcome,
+        };
+        let cand = |label: &str, evidence: Vec<Evidence>| Attribution {
+            line: Line {
+                label: label.into(),
+                frequency_hz: 28.3,
+                cause: String::new(),
+            },
+            evidence,
+        };
+        let mut p = ExplainedPeak {
+            peak: Peak {
+                frequency_hz: 28.3,
+                amplitude: 1.0,
+                phase: 0.0,
+            },
+            decay_per_s: 0.0,
+            leakage: None,
+            candidates: vec![cand("1P", vec![ev(Outcome::Untestable)])],
+        };
+        // Near a candidate, but nothing could test it: untested, no explanation.
+        assert_eq!(p.verdict(), Verdict::Untested);
+        assert!(p.explanation().is_none());
+        p.candidates = vec![cand("1P", Vec::new())];
+        assert_eq!(p.verdict(), Verdict::Untested);
+        // One testable perturbation agrees: explained, and the explanation carries it.
+        p.candidates = vec![cand(
+            "1P",
+            vec![ev(Outcome::Untestable), ev(Outcome::Agrees)],
+        )];
+        assert_eq!(p.verdict(), Verdict::Explained);
+        assert!(
+            p.explanation()
+                .unwrap()
+                .evidence
+                .iter()
+                .any(Evidence::agrees)
+        );
+        // One against it: refuted; all refuted: unexplained.
+        p.candidates = vec![cand("1P", vec![ev(Outcome::Agrees), ev(Outcome::Lost)])];
+        assert_eq!(p.verdict(), Verdict::Unexplained);
+        // A side lobe is leakage whatever is near it.
+        p.candidates = vec![cand("1P", vec![ev(Outcome::Agrees)])];
+        p.leakage = Some(Leakage {
+            of_hz: 27.8,
+            of_amplitude: 100.0,
+            decay_per_s: 0.0,
+            expected_amplitude: 1.0,
+        });
+        assert_eq!(p.verdict(), Verdict::Leakage);
+        assert_eq!(p.verdict().name(), "leakage");
     }
 
     #[test]

@@ -220,6 +220,68 @@ impl SignalId {
     }
 }
 
+/// What the skid contacts did over a whole run (from its first sample): present when the
+/// model has the contact outputs ([`names::CONTACT_NORMALS`], [`names::CONTACT_UPLIFTS`])
+/// and stands on its skids.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Contacts {
+    /// The largest height of a contact point above the ground (m).
+    pub max_uplift_m: f64,
+    /// The smallest normal force of a contact (N): never below 0 for contacts that only push.
+    pub min_force_n: f64,
+    /// The mean normal force of each contact (N), in the order of the names.
+    pub mean_force_n: [f64; 4],
+    /// The smallest normal force of each contact (N).
+    pub min_force_each_n: [f64; 4],
+    /// The first time a contact that carried load carries none (s); `None` when every
+    /// loaded contact stays loaded.
+    pub first_lift_off_s: Option<f64>,
+}
+
+/// The contact figures of a trajectory, when it has the contact columns.
+fn contacts(traj: &crate::simulate::Trajectory, supported: bool) -> Option<Contacts> {
+    if !supported {
+        return None;
+    }
+    let normals: Vec<Vec<f64>> = names::CONTACT_NORMALS
+        .iter()
+        .map(|c| traj.series(c))
+        .collect::<Option<_>>()?;
+    let uplifts: Vec<Vec<f64>> = names::CONTACT_UPLIFTS
+        .iter()
+        .map(|c| traj.series(c))
+        .collect::<Option<_>>()?;
+    let fold = |v: &[f64], init: f64, f: fn(f64, f64) -> f64| v.iter().copied().fold(init, f);
+    let mut mean_force_n = [0.0; 4];
+    let mut min_force_each_n = [0.0; 4];
+    for (k, n) in normals.iter().enumerate() {
+        mean_force_n[k] = n.iter().sum::<f64>() / n.len().max(1) as f64;
+        min_force_each_n[k] = fold(n, f64::INFINITY, f64::min);
+    }
+    // A contact lifts when it carried load and carries none: a run from rest starts with
+    // the contacts touching the ground unloaded, which is no lift-off.
+    let mut loaded = [false; 4];
+    let first_lift_off_s = (0..traj.t.len())
+        .find(|&k| {
+            normals.iter().zip(loaded.iter_mut()).any(|(n, was)| {
+                let lifted = *was && n[k] <= 0.0;
+                *was |= n[k] > 0.0;
+                lifted
+            })
+        })
+        .map(|k| traj.t[k]);
+    Some(Contacts {
+        max_uplift_m: uplifts
+            .iter()
+            .map(|u| fold(u, 0.0, f64::max))
+            .fold(0.0, f64::max),
+        min_force_n: fold(&min_force_each_n, f64::INFINITY, f64::min),
+        mean_force_n,
+        min_force_each_n,
+        first_lift_off_s,
+    })
+}
+
 /// Motion figures over the analysed span (after the skipped start-up).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Motion {
@@ -266,6 +328,8 @@ pub struct Run {
     pub angles: Vec<(String, Vec<f64>)>,
     /// Motion figures after `skip`.
     pub motion: Motion,
+    /// The skid contacts over the whole run, on the ground.
+    pub contacts: Option<Contacts>,
     /// Integrator work.
     pub stats: Stats,
 }
@@ -426,6 +490,7 @@ pub fn run(model_path: &Path, spec: &RunSpec, skip: f64) -> Result<Run, String> 
         }
     }
     let motion = motion(&traj.t, &angles, skip);
+    let contacts = contacts(&traj, super::steady::supported(model.as_ref()));
     Ok(Run {
         spec: spec.clone(),
         omega,
@@ -436,6 +501,7 @@ pub fn run(model_path: &Path, spec: &RunSpec, skip: f64) -> Result<Run, String> 
         signals,
         angles,
         motion,
+        contacts,
         stats: traj.stats,
     })
 }

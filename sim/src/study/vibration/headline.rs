@@ -12,11 +12,13 @@ use super::summary::{PAPER_Z_HZ, two_p_scaling};
 use super::{CaseResult, VibrationStudy};
 
 /// The cases of the side-by-side table, in order.
-const HEADLINE_CASES: [&str; 5] = [
+const HEADLINE_CASES: [&str; 7] = [
     "main_rotor_only",
     "imbalance_0p5g",
     "paper_double",
     "paper_imbalance",
+    "ground",
+    "ground_paper_imbalance",
     "paper_literal",
 ];
 
@@ -65,6 +67,7 @@ fn short_label(p: &ExplainedPeak) -> String {
         Verdict::Explained => format!("{}, confirmed", p.label()),
         Verdict::Untested => format!("{}, untested", p.label()),
         Verdict::Unexplained => "unexplained".into(),
+        Verdict::Leakage => p.label(),
         Verdict::NoCandidate => "no candidate".into(),
     }
 }
@@ -74,9 +77,11 @@ pub fn headline(s: &mut String, study: &VibrationStudy) {
     let _ = writeln!(s, "## The model as it is and the paper's setup\n");
     let _ = writeln!(
         s,
-        "The model stands on its skids with rotor aerodynamic damping in hover; the paper \
-         simulated the helicopter free in space with no air (`paper_literal`: `support = 0`, \
-         `aero = 0`). \"Tumbles at\": the first time pitch or roll exceeds 30°.\n"
+        "Each case runs in a configuration: `hover` (the model as it is: free, gravity balanced \
+         by the thrust, the air's damping, the attitude held by the flight controller), `ground` \
+         (on the skids with gravity on, contacts that only push) or `paper_literal` (the paper's \
+         simulation: free in space, no air, no controller). \"Tumbles at\": the first time \
+         pitch or roll exceeds 30°.\n"
     );
     let _ = writeln!(
         s,

@@ -9,13 +9,18 @@
 
 pub mod analysis;
 pub mod cases;
+pub mod controller;
 pub mod evidence;
+mod evidence_runs;
+pub mod ground;
 mod headline;
+pub mod leakage;
 pub mod names;
 pub mod periodic;
 mod plots;
 mod report;
 pub mod rotor;
+pub mod sidebands;
 pub mod specs;
 pub mod steady;
 mod summary;
@@ -24,11 +29,13 @@ pub mod sweeps;
 use std::path::{Path, PathBuf};
 
 use crate::plot::{ImageFormat, PictureDir};
+use crate::study::configuration::Configuration;
 use analysis::{AnalysisOptions, SignalSpectrum, analyse};
 use cases::{Run, RunSpec, Start};
+use evidence_runs::{EvidenceRun, attach_evidence, enlargements};
 use rotor::RotorFrequencies;
 pub use specs::{CaseSpec, PAPER_MB2, default_perturbations};
-use specs::{Defaults, case_specs, perturbed_specs};
+use specs::{Defaults, PerturbedSpec, case_specs, perturbed_specs};
 use sweeps::Sweep;
 
 /// Everything the study needs to know.
@@ -82,6 +89,7 @@ impl VibrationConfig {
             perturbations: default_perturbations(),
             evidence_cases: vec![
                 "main_rotor_only".into(),
+                "both_rotors".into(),
                 "paper_start".into(),
                 "paper_literal".into(),
             ],
@@ -101,6 +109,8 @@ pub struct CaseResult {
     pub name: String,
     /// One-line description.
     pub title: String,
+    /// The configuration the case ran in.
+    pub configuration: Configuration,
     /// The run.
     pub run: Run,
     /// The spectra of every signal.
@@ -157,6 +167,9 @@ pub struct VibrationStudy {
     pub failed: Vec<FailedCase>,
     /// The sweeps.
     pub sweeps: Vec<Sweep>,
+    /// On the ground: the imbalance at which a contact first lifts, or why it could not be
+    /// computed.
+    pub lift_off: Result<ground::LiftOff, String>,
 }
 
 impl VibrationStudy {
@@ -206,8 +219,11 @@ pub fn run_study(config: &VibrationConfig) -> Result<VibrationStudy, String> {
         mb: cases::param(model.as_ref(), names::MB)?,
         mb2: cases::param(model.as_ref(), names::MB2)?,
         omega_t: cases::param(model.as_ref(), names::OMEGA_T)?,
-        has_support: model.ir().param_index(names::SUPPORT).is_some(),
-        has_aero: model.ir().param_index(names::AERO).is_some(),
+        w_ctrl: cases::param(model.as_ref(), names::W_CTRL).unwrap_or(0.0),
+        switches: Configuration::ALL
+            .into_iter()
+            .map(|c| (c, c.overrides(model.as_ref())))
+            .collect(),
     };
     let omega = cases::param(model.as_ref(), names::OMEGA)?;
     let parameters = model
@@ -238,7 +254,7 @@ pub fn run_study(config: &VibrationConfig) -> Result<VibrationStudy, String> {
     jobs.extend(
         perturbed
             .iter()
-            .flat_map(|(_, runs)| runs.iter().map(|(_, _, s)| s.clone())),
+            .flat_map(|(_, runs)| runs.iter().map(|p| p.run.clone())),
     );
     jobs.extend(
         sweep_plan
@@ -259,30 +275,15 @@ pub fn run_study(config: &VibrationConfig) -> Result<VibrationStudy, String> {
             }),
         }
     }
+    let mut evidence = Vec::new();
     for (case_name, runs) in perturbed {
-        let mut evidence_runs = Vec::new();
-        for (perturbation, delta, _) in runs {
-            match outcomes.next().ok_or("a run is missing")? {
-                Ok(run) => {
-                    let lines = case_lines(config, &run)?;
-                    let spectra = analyse(&run, &lines, &config.analysis)?;
-                    evidence_runs.push(EvidenceRun {
-                        parameter: perturbation.parameter,
-                        delta,
-                        lines,
-                        spectra,
-                    });
-                }
-                Err(error) => failed.push(FailedCase {
-                    name: format!("{case_name}: {} perturbed", perturbation.parameter),
-                    title: "a perturbed run of the evidence".into(),
-                    error,
-                }),
-            }
+        let mut analysed = Vec::new();
+        let wobble = case_wobble(&cases_out, &case_name);
+        for p in runs {
+            let outcome = outcomes.next().ok_or("a run is missing")?;
+            collect_evidence_run(config, p, outcome, wobble, &mut analysed, &mut failed)?;
         }
-        if let Some(case) = cases_out.iter_mut().find(|c| c.name == case_name) {
-            attach_evidence(case, &evidence_runs, config.analysis.spectrum.pad_factor);
-        }
+        evidence.push((case_name, analysed));
     }
     let mut sweeps_out = Vec::new();
     for (kind, runs) in sweep_plan {
@@ -292,7 +293,8 @@ pub fn run_study(config: &VibrationConfig) -> Result<VibrationStudy, String> {
         }
         sweeps_out.push(sweeps::evaluate(kind, points, config)?);
     }
-    Ok(VibrationStudy {
+    enlarge_and_attach(config, &mut cases_out, evidence, &mut failed)?;
+    let mut study = VibrationStudy {
         config: config.clone(),
         parameters,
         rotor,
@@ -301,7 +303,10 @@ pub fn run_study(config: &VibrationConfig) -> Result<VibrationStudy, String> {
         cases: cases_out,
         failed,
         sweeps: sweeps_out,
-    })
+        lift_off: Err("not computed".into()),
+    };
+    study.lift_off = ground::lift_off(config, &study);
+    Ok(study)
 }
 
 /// Runs `jobs` on the configured threads with a progress bar; results in job order.
@@ -329,37 +334,56 @@ fn run_all(config: &VibrationConfig, jobs: Vec<RunSpec>) -> Vec<Result<Run, Stri
 
 /// A case's run with its spectra and the candidate lines of its own parameters.
 fn analysed_case(config: &VibrationConfig, spec: CaseSpec, run: Run) -> Result<CaseResult, String> {
-    let lines = case_lines(config, &run)?;
+    let lines = case_lines(config, &run, None)?;
     let spectra = analyse(&run, &lines, &config.analysis)?;
     Ok(CaseResult {
         name: spec.name,
         title: spec.title,
+        configuration: spec.configuration,
         run,
         spectra,
         lines,
     })
 }
 
-/// The candidate lines of a run: the rotor's closed-form lines at its parameters and the
-/// lines of its periodic orbit's Floquet modes; when the run has no orbit (the forced
-/// response has none), those of the balanced rotor's steady state at its parameters.
-fn case_lines(config: &VibrationConfig, run: &Run) -> Result<Vec<rotor::Line>, String> {
+/// The candidate lines of a run: the rotor's closed-form lines at its parameters, the
+/// lines of its periodic orbit's Floquet modes (when the run has no orbit — the forced
+/// response has none — those of the balanced rotor's steady state at its parameters),
+/// and the 1P sidebands of the fuselage's wobble measured in the run ([`sidebands`];
+/// a perturbed run's wobble is sought near the unperturbed run's, `wobble_hint`).
+pub(crate) fn case_lines(
+    config: &VibrationConfig,
+    run: &Run,
+    wobble_hint: Option<sidebands::WobbleHint>,
+) -> Result<Vec<rotor::Line>, String> {
     let mut lines = rotor_lines(config, run)?;
     match &run.orbit {
         Some(o) => lines.extend(o.mode_lines()),
         None => lines.extend(balanced_mode_lines(config, run)?),
     }
+    if let Some(w) = sidebands::wobble(run, &config.analysis, wobble_hint) {
+        let one_p = sidebands::measured_one_p(run, &config.analysis);
+        lines.extend(sidebands::sideband_lines(one_p, w.frequency_hz));
+    }
     Ok(lines)
 }
 
 /// The Floquet modes of the balanced rotor of the same mass at a run's parameters (both
-/// blades at the mean of `Mb` and `Mb2`; its steady state is the rest state): each
-/// lightly damped mode at `f_F` and its 1P sidebands `1/T ± f_F`.
+/// blades at the mean of `Mb` and `Mb2`; free, its steady state is the rest state): each
+/// lightly damped mode at `f_F` and its 1P sidebands `1/T ± f_F`. On the ground the rest
+/// state is not the steady state (the helicopter sags onto its skids), so there are none;
+/// nor are there when the variational equations cannot be integrated (the candidates are
+/// then only the others).
 fn balanced_mode_lines(config: &VibrationConfig, run: &Run) -> Result<Vec<rotor::Line>, String> {
     let mut model = cases::open(&config.model, &run.spec.overrides)?;
+    if steady::supported(model.as_ref()) {
+        return Ok(Vec::new());
+    }
     cases::balance_rotor(model.as_mut())?;
     let period = 2.0 * std::f64::consts::PI / run.omega;
-    let f = crate::linear::floquet(model.as_mut(), period)?;
+    let Ok(f) = crate::linear::floquet(model.as_mut(), period) else {
+        return Ok(Vec::new());
+    };
     let f1 = 1.0 / period;
     let mut lines = Vec::new();
     for m in f
@@ -387,42 +411,61 @@ fn balanced_mode_lines(config: &VibrationConfig, run: &Run) -> Result<Vec<rotor:
     Ok(lines)
 }
 
-/// A perturbed run of a case, analysed.
-struct EvidenceRun {
-    /// The parameter changed.
-    parameter: String,
-    /// Its absolute change.
-    delta: f64,
-    /// The candidate lines at the perturbed parameters.
-    lines: Vec<rotor::Line>,
-    /// The spectra of the run.
-    spectra: Vec<SignalSpectrum>,
+/// The wobble (Hz) of the case `name`, if it ran and has one.
+fn case_wobble(cases_out: &[CaseResult], name: &str) -> Option<f64> {
+    cases_out
+        .iter()
+        .find(|c| c.name == name)
+        .and_then(evidence_runs::case_wobble_hz)
 }
 
-/// Tests every candidate of every peak of `case` against the perturbed runs.
-fn attach_evidence(case: &mut CaseResult, runs: &[EvidenceRun], pad_factor: usize) {
-    for spec in &mut case.spectra {
-        let perturbed: Vec<evidence::PerturbedPeaks> = runs
-            .iter()
-            .filter_map(|r| {
-                let s = r.spectra.iter().find(|s| s.id == spec.id)?;
-                Some(evidence::PerturbedPeaks {
-                    parameter: r.parameter.clone(),
-                    delta: r.delta,
-                    lines: r.lines.clone(),
-                    peaks: s.tracking.clone(),
-                })
-            })
-            .collect();
-        let tol = evidence::Tolerance::new(spec.resolution_hz, pad_factor);
-        let resolution = spec.resolution_hz;
-        for peak in &mut spec.peaks {
-            let window = evidence::window(peak.peak.frequency_hz, resolution);
-            for c in &mut peak.candidates {
-                c.evidence = evidence::test_all(&peak.peak, &c.line, &perturbed, &tol, window);
-            }
+/// Analyses one perturbed run into `runs` (its wobble sought near `wobble_hz`, the
+/// case's), or records its failure.
+fn collect_evidence_run(
+    config: &VibrationConfig,
+    spec: PerturbedSpec,
+    outcome: Result<Run, String>,
+    wobble_hz: Option<f64>,
+    runs: &mut Vec<EvidenceRun>,
+    failed: &mut Vec<FailedCase>,
+) -> Result<(), String> {
+    match outcome {
+        Ok(run) => runs.push(EvidenceRun::new(config, spec, &run, wobble_hz)?),
+        Err(error) => failed.push(FailedCase {
+            name: spec.run.name,
+            title: "a perturbed run of the evidence".into(),
+            error,
+        }),
+    }
+    Ok(())
+}
+
+/// Reruns each evidence case's perturbations at the enlarged sizes its candidates need
+/// (the sizing rule of [`evidence`]), then attaches the evidence of every size to the
+/// case's peaks.
+fn enlarge_and_attach(
+    config: &VibrationConfig,
+    cases_out: &mut [CaseResult],
+    mut evidence: Vec<(String, Vec<EvidenceRun>)>,
+    failed: &mut Vec<FailedCase>,
+) -> Result<(), String> {
+    let mut second: Vec<(usize, PerturbedSpec)> = Vec::new();
+    for (k, (name, runs)) in evidence.iter().enumerate() {
+        if let Some(case) = cases_out.iter().find(|c| &c.name == name) {
+            second.extend(enlargements(case, runs).into_iter().map(|s| (k, s)));
         }
     }
+    let outcomes = run_all(config, second.iter().map(|(_, s)| s.run.clone()).collect());
+    for ((k, spec), outcome) in second.into_iter().zip(outcomes) {
+        let wobble = case_wobble(cases_out, &evidence[k].0);
+        collect_evidence_run(config, spec, outcome, wobble, &mut evidence[k].1, failed)?;
+    }
+    for (name, runs) in &evidence {
+        if let Some(case) = cases_out.iter_mut().find(|c| &c.name == name) {
+            attach_evidence(case, runs);
+        }
+    }
+    Ok(())
 }
 
 /// The candidate lines of a run's own parameter values.

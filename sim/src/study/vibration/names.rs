@@ -10,8 +10,12 @@ pub const OMEGA_T: &str = "Omega_t";
 pub const MB: &str = "Mb";
 /// Mass of the second main blade (kg): the imbalance.
 pub const MB2: &str = "Mb2";
-/// The scale of the fuselage's skid supports (0: free in space).
+/// Whether the helicopter stands on its skids with gravity on (1) or is free (0).
 pub const SUPPORT: &str = "support";
+/// Whether the flight controller holds the fuselage's attitude (1) or not (0).
+pub const CTRL: &str = "ctrl";
+/// The attitude loop's closed-loop natural frequency (rad/s).
+pub const W_CTRL: &str = "w_c";
 /// The scale of the rotor's aerodynamic damping (0: no air).
 pub const AERO: &str = "aero";
 /// Horizontal stiffness of each skid contact (N/m).
@@ -28,6 +32,11 @@ pub const CAMERA: &str = "camera";
 pub const FUSELAGE_POSITION: [&str; 3] = ["fuselage_x", "fuselage_y", "fuselage_z"];
 /// The fuselage's velocity speeds (inertial components).
 pub const FUSELAGE_SPEEDS: [&str; 3] = ["fuselage_vx", "fuselage_vy", "fuselage_vz"];
+/// Outputs: the normal force of each skid contact (N), front left, front right, rear
+/// left, rear right.
+pub const CONTACT_NORMALS: [&str; 4] = ["normal_fl", "normal_fr", "normal_rl", "normal_rr"];
+/// Outputs: the height of each skid contact above the ground (m), in the same order.
+pub const CONTACT_UPLIFTS: [&str; 4] = ["uplift_fl", "uplift_fr", "uplift_rl", "uplift_rr"];
 /// Fuselage yaw, pitch, roll (3-2-1 angles).
 pub const ANGLES: [&str; 3] = ["fuselage_yaw", "fuselage_pitch", "fuselage_roll"];
 /// Main blade angles: lag 1, lag 2, flap 1, flap 2, feather 1, feather 2.
@@ -54,6 +63,8 @@ pub mod rotor {
     pub const K_LAG: &str = "k_lag";
     /// Flap hinge spring (N m/rad).
     pub const K_FLAP: &str = "k_flap";
+    /// Lag hinge damper (N m s/rad).
+    pub const C_LAG: &str = "c_lag";
     /// Pitch link stiffness (N m/rad).
     pub const K_PITCH: &str = "k_pitch";
     /// Blade grip inertia (kg m^2).

@@ -13,7 +13,9 @@
 //!
 //! In the fixed frame a blade motion at `ν` in the rotating frame moves the hub at
 //! `Ω ± ν`: the regressive line `|Ω − ν|` and the progressive line `Ω + ν`. Collective
-//! (vertical) flapping also shows at `ν_β` itself. The rotor harmonics are `n Ω`.
+//! (vertical) flapping also shows at `ν_β` itself. The rotor harmonics are `n Ω` up to
+//! 8P, and the tail rotor's `n Ω_t` (1T, 2T): with a 5:1 tail gear 1T sits on 5P, and only
+//! a run with the tail rotor stopped tells them apart (`evidence`, removal).
 
 use std::f64::consts::PI;
 
@@ -120,32 +122,46 @@ pub fn frequencies(model: &dyn Model) -> Result<RotorFrequencies, String> {
     })
 }
 
-impl RotorFrequencies {
-    /// The candidate lines: rotor harmonics up to 4P, the tail rotor's 1T and 2T when it
-    /// turns, and each blade's lag and flap lines in the fixed frame.
-    pub fn lines(&self) -> Vec<Line> {
-        let hz = |w: f64| w / (2.0 * PI);
-        let mut v = Vec::new();
-        for n in 1..=4 {
+/// The highest main-rotor harmonic among the candidate lines (`8P`).
+pub const MAIN_HARMONICS: usize = 8;
+/// The highest tail-rotor harmonic among the candidate lines (`2T`).
+pub const TAIL_HARMONICS: usize = 2;
+
+/// The rotor harmonics at main rotor speed `omega` and tail rotor speed `omega_t` (rad/s):
+/// `1P` to [`MAIN_HARMONICS`]`P`, and `1T` to [`TAIL_HARMONICS`]`T` when the tail rotor
+/// turns (a stopped tail rotor has no lines, so a removal of it predicts their absence).
+pub fn harmonic_lines(omega: f64, omega_t: f64) -> Vec<Line> {
+    let hz = |w: f64| w / (2.0 * PI);
+    let mut v = Vec::new();
+    for n in 1..=MAIN_HARMONICS {
+        v.push(Line {
+            label: format!("{n}P"),
+            frequency_hz: hz(n as f64 * omega),
+            cause: if n == 1 {
+                "the main rotor's once-per-revolution harmonic (the imbalance's rotating centrifugal force)".into()
+            } else {
+                format!("the main rotor's {n}-per-revolution harmonic")
+            },
+        });
+    }
+    if omega_t != 0.0 {
+        for n in 1..=TAIL_HARMONICS {
             v.push(Line {
-                label: format!("{n}P"),
-                frequency_hz: hz(n as f64 * self.omega),
-                cause: if n == 1 {
-                    "the main rotor's once-per-revolution harmonic (the imbalance's rotating centrifugal force)".into()
-                } else {
-                    format!("the main rotor's {n}-per-revolution harmonic")
-                },
+                label: format!("{n}T"),
+                frequency_hz: hz(n as f64 * omega_t),
+                cause: format!("the tail rotor's {n}-per-revolution harmonic"),
             });
         }
-        if self.omega_t != 0.0 {
-            for n in 1..=2 {
-                v.push(Line {
-                    label: format!("{n}T"),
-                    frequency_hz: hz(n as f64 * self.omega_t),
-                    cause: format!("the tail rotor's {n}-per-revolution harmonic"),
-                });
-            }
-        }
+    }
+    v
+}
+
+impl RotorFrequencies {
+    /// The candidate lines: the rotor harmonics of [`harmonic_lines`], and each blade's
+    /// lag and flap lines in the fixed frame.
+    pub fn lines(&self) -> Vec<Line> {
+        let hz = |w: f64| w / (2.0 * PI);
+        let mut v = harmonic_lines(self.omega, self.omega_t);
         let same = (self.blades[0].lag - self.blades[1].lag).abs() < 1e-9 * self.blades[0].lag;
         for (b, f) in self.blades.iter().enumerate() {
             if b == 1 && same {

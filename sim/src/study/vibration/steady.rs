@@ -28,15 +28,27 @@ pub fn period(omega: f64, omega_t: f64) -> Result<f64, String> {
     ))
 }
 
-/// Whether the model's fuselage stands on supports: a parameter `support` (the skid
-/// contacts' scale, [`names::SUPPORT`]) that is not zero. A supported fuselage has no
-/// neutral rigid-body motion: nothing drifts, and its whole state repeats on a periodic
-/// orbit. A model without the parameter is free.
-pub fn supported(model: &dyn Model) -> bool {
+/// Whether the switch parameter `name` of the model is on (present and not zero).
+fn switched_on(model: &dyn Model, name: &str) -> bool {
     model
         .ir()
-        .param_index(names::SUPPORT)
+        .param_index(name)
         .is_some_and(|i| model.values().params[i] != 0.0)
+}
+
+/// Whether the model's fuselage stands on its skids: a parameter `support`
+/// ([`names::SUPPORT`]) that is not zero. A supported fuselage has no neutral rigid-body
+/// motion: nothing drifts, and its whole state repeats on a periodic orbit. A model
+/// without the parameter is free.
+pub fn supported(model: &dyn Model) -> bool {
+    switched_on(model, names::SUPPORT)
+}
+
+/// Whether a flight controller holds the free fuselage's attitude: a parameter `ctrl`
+/// ([`names::CTRL`]) that is not zero. A held attitude repeats on a periodic orbit and is
+/// solved for; only the position of a free vehicle stays neutral.
+pub fn attitude_held(model: &dyn Model) -> bool {
+    switched_on(model, names::CTRL)
 }
 
 /// Removes the drift of a model with the Calibre 3 fuselage from the initial state `x0`
@@ -76,7 +88,8 @@ fn remove_drift(
 
 /// The periodic orbit of period `period` near `x0`. A free fuselage: every state but the
 /// fuselage position repeats, and the fuselage attitude is pinned (the neutral families of
-/// a free vehicle). A supported one: the whole state repeats and is solved for.
+/// a free vehicle) unless a controller holds it. A supported one: the whole state repeats
+/// and is solved for.
 pub fn steady_orbit(
     model: &mut dyn Model,
     x0: &[f64],
@@ -124,6 +137,12 @@ fn orbit_sets(model: &dyn Model) -> Result<OrbitSets, String> {
         .map(|c| state_index(model, c))
         .collect::<Result<_, _>>()?;
     let repeat: Vec<usize> = (0..n_states).filter(|i| !pos.contains(i)).collect();
+    if attitude_held(model) {
+        return Ok(OrbitSets {
+            repeat: repeat.clone(),
+            unknown: repeat,
+        });
+    }
     let unknown = repeat
         .iter()
         .copied()

@@ -4,11 +4,12 @@
 use serde_json::{Map, Value, json};
 
 use super::analysis::{Attribution, ExplainedPeak, SignalSpectrum};
-use super::cases::{Axis, Motion, Point, Quantity, SignalId};
-use super::evidence::Evidence;
-use super::rotor::RotorFrequencies;
+use super::cases::{Axis, Contacts, Motion, Point, Quantity, SignalId};
+use super::evidence::{self, Evidence};
+use super::rotor::{self, RotorFrequencies};
 use super::sweeps::Sweep;
 use super::{CaseResult, VibrationStudy, names};
+use super::{leakage, sidebands};
 use crate::spectrum::Peak;
 
 /// The paper's reported lines (§4): X spectrum and Z spectrum (Hz).
@@ -26,7 +27,9 @@ fn evidence(e: &Evidence) -> Value {
         "delta": e.delta,
         "predicted_shift_hz": e.predicted_shift_hz,
         "measured_shift_hz": e.measured_shift_hz,
-        "agrees": e.agrees,
+        "amplitude_ratio": e.amplitude_ratio,
+        "outcome": e.outcome.name(),
+        "agrees": e.agrees(),
     })
 }
 
@@ -35,24 +38,36 @@ fn attribution(a: &Attribution) -> Value {
         "line": a.line.label,
         "line_hz": a.line.frequency_hz,
         "cause": a.line.cause,
+        "support": a.support().name(),
         "confirmed": a.confirmed(),
         "evidence": a.evidence.iter().map(evidence).collect::<Vec<_>>(),
     })
 }
 
-/// A peak with its verdict, its explanation (`explained_by`), the evidence for it (or,
-/// when every candidate was refuted, against the nearest one) and every candidate tried.
+/// A peak with its verdict, its explanation (`explained_by`, only when explained), the
+/// evidence (of the explanation; otherwise of the nearest candidate the verdict concerns),
+/// the side lobe it is (`leakage`), its decay rate and every candidate tried.
 fn explained(p: &ExplainedPeak) -> Value {
     let mut v = peak(&p.peak);
     if let Value::Object(m) = &mut v {
         m.insert("verdict".into(), json!(p.verdict().name()));
+        m.insert("decay_per_s".into(), json!(p.decay_per_s));
         if let Some(a) = p.explanation() {
             m.insert(
                 "explained_by".into(),
                 json!({"line": a.line.label, "line_hz": a.line.frequency_hz, "cause": a.line.cause}),
             );
         }
-        let shown = p.explanation().or(p.candidates.first());
+        if let Some(l) = &p.leakage {
+            m.insert(
+                "leakage".into(),
+                json!({
+                    "of_hz": l.of_hz, "of_amplitude": l.of_amplitude,
+                    "of_decay_per_s": l.decay_per_s, "expected_amplitude": l.expected_amplitude,
+                }),
+            );
+        }
+        let shown = p.shown_candidates().first().copied();
         m.insert(
             "evidence".into(),
             json!(shown.map_or(Vec::new(), |a| a.evidence.iter().map(evidence).collect())),
@@ -65,11 +80,53 @@ fn explained(p: &ExplainedPeak) -> Value {
     v
 }
 
+/// The raw resolution of the case spectra, `1 / (N dt)` (Hz; the first case's, which all
+/// share when their records are as long).
+pub fn spectrum_resolution_hz(study: &VibrationStudy) -> Option<f64> {
+    study
+        .cases
+        .first()
+        .and_then(|c| c.spectra.first())
+        .map(|s| s.resolution_hz)
+}
+
+/// The paper's spectral resolution (Hz): 1 kHz sampling over 4096 points.
+pub const PAPER_RESOLUTION_HZ: f64 = 1000.0 / 4096.0;
+
+/// The rules of the attribution, as used.
+fn attribution_rules() -> Value {
+    json!({
+        "min_shift_bins": evidence::MIN_SHIFT_BINS,
+        "max_relative_change": evidence::MAX_RELATIVE,
+        "enlargement_margin": evidence::ENLARGEMENT_MARGIN,
+        "agreement_relative": 0.2,
+        "agreement_absolute_bins": 1.0,
+        "removal_kept_amplitude": evidence::KEPT_AMPLITUDE,
+        "removal_gone_amplitude": evidence::GONE_AMPLITUDE,
+        "leakage_bins": leakage::LEAKAGE_BINS,
+        "leakage_margin": leakage::LEAKAGE_MARGIN,
+        "highest_main_harmonic": rotor::MAIN_HARMONICS,
+        "highest_tail_harmonic": rotor::TAIL_HARMONICS,
+        "wobble_max_of_one_p": sidebands::WOBBLE_MAX_OF_ONE_P,
+    })
+}
+
 fn spectrum(s: &SignalSpectrum) -> Value {
     json!({
         "peaks": s.peaks.iter().map(explained).collect::<Vec<_>>(),
         "one_p": s.one_p.as_ref().map(peak),
         "resolution_hz": s.resolution_hz,
+    })
+}
+
+/// The skid contacts of a case on the ground.
+fn contacts(c: &Contacts) -> Value {
+    json!({
+        "max_uplift_m": c.max_uplift_m,
+        "min_force_n": c.min_force_n,
+        "mean_force_n": c.mean_force_n,
+        "min_force_each_n": c.min_force_each_n,
+        "first_lift_off_s": c.first_lift_off_s,
     })
 }
 
@@ -84,6 +141,7 @@ fn motion(m: &Motion) -> Value {
 fn case(c: &CaseResult) -> Value {
     let mut m = Map::new();
     m.insert("title".into(), json!(c.title));
+    m.insert("configuration".into(), json!(c.configuration.name()));
     m.insert("start".into(), json!(c.run.spec.start.name()));
     m.insert(
         "overrides".into(),
@@ -112,6 +170,9 @@ fn case(c: &CaseResult) -> Value {
         m.insert("orbit_error".into(), json!(e));
     }
     m.insert("motion".into(), motion(&c.run.motion));
+    if let Some(k) = &c.run.contacts {
+        m.insert("contacts".into(), contacts(k));
+    }
     for s in &c.spectra {
         if s.id.point == Point::MassCentre && s.id.quantity == Quantity::Position {
             m.insert(s.id.axis_name().into(), spectrum(s));
@@ -161,6 +222,20 @@ fn sweep(s: &Sweep) -> Value {
     })
 }
 
+fn perturbation(p: &evidence::Perturbation) -> Value {
+    match p.change {
+        evidence::Change::Step {
+            relative,
+            zero_step,
+        } => json!({
+            "parameter": p.parameter, "change": "step", "relative": relative,
+            "max_relative": evidence::MAX_RELATIVE,
+            "zero_step": zero_step.map(|z| json!({"nominal": z.nominal, "max": z.max})),
+        }),
+        evidence::Change::Removal => json!({"parameter": p.parameter, "change": "removal"}),
+    }
+}
+
 /// The whole summary.
 pub fn summary(study: &VibrationStudy) -> Value {
     let c = &study.config;
@@ -178,15 +253,61 @@ pub fn summary(study: &VibrationStudy) -> Value {
             "detrend": c.analysis.spectrum.detrend, "peak_threshold": c.analysis.peaks.threshold,
             "imbalance_masses_kg": c.imbalance_masses, "omegas_rad_s": c.omegas, "lag_springs_n_m_per_rad": c.lag_springs,
             "parameters": parameters,
-            "perturbations": c.perturbations.iter().map(|p| json!({"parameter": p.parameter, "relative": p.relative})).collect::<Vec<_>>(),
+            "perturbations": c.perturbations.iter().map(perturbation).collect::<Vec<_>>(),
             "evidence_cases": c.evidence_cases,
+            "attribution_rules": attribution_rules(),
         },
-        "paper": {"x_hz": PAPER_X_HZ, "z_hz": PAPER_Z_HZ},
+        "spectrum_resolution_hz": spectrum_resolution_hz(study),
+        "paper": {"x_hz": PAPER_X_HZ, "z_hz": PAPER_Z_HZ, "resolution_hz": PAPER_RESOLUTION_HZ},
         "rotor": rotor(&study.rotor),
         "cases": study.cases.iter().map(|k| (k.name.clone(), case(k))).collect::<Map<String, Value>>(),
         "failed": study.failed.iter().map(|f| json!({"name": f.name, "title": f.title, "error": f.error})).collect::<Vec<_>>(),
         "sweeps": study.sweeps.iter().map(|s| (s.kind.name().to_string(), sweep(s))).collect::<Map<String, Value>>(),
         "checks": checks(study),
+        "controller_effect": controller_effect(study),
+        "lift_off": lift_off(study),
+    })
+}
+
+/// On the ground: the imbalance at which a contact first lifts, with its two check runs.
+fn lift_off(study: &VibrationStudy) -> Value {
+    match &study.lift_off {
+        Ok(l) => json!({
+            "reference_imbalance_kg": l.reference_imbalance_kg,
+            "predicted_imbalance_kg": l.predicted_imbalance_kg,
+            "first_contact": names::CONTACT_NORMALS[l.first_contact],
+            "check_factor": super::ground::CHECK_FACTOR,
+            "check": contacts(&l.below),
+            "check_margin": l.check_margin(),
+            "confirmed": l.confirmed(),
+        }),
+        Err(e) => json!({ "error": e }),
+    }
+}
+
+/// The flight controller's effect on the 1P–3P lines of the mass centre's acceleration
+/// (`super::controller`): each harmonic under the model's controller and one of half its
+/// bandwidth, and the largest relative
+/// change; null when a case is missing.
+fn controller_effect(study: &VibrationStudy) -> Value {
+    let Some(changes) = super::controller::controller_effect(study) else {
+        return Value::Null;
+    };
+    let max = changes
+        .iter()
+        .map(|c| c.relative_change())
+        .fold(0.0f64, f64::max);
+    json!({
+        "nominal": super::controller::WITH_CONTROLLER,
+        "slower": super::controller::SLOWER_CONTROLLER,
+        "max_relative_change": max,
+        "harmonics": changes.iter().map(|c| json!({
+            "axis": c.axis.name(),
+            "order": c.order,
+            "nominal_m_s2": c.nominal,
+            "slower_m_s2": c.slower,
+            "relative_change": c.relative_change(),
+        })).collect::<Vec<_>>(),
     })
 }
 

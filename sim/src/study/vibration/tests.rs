@@ -42,16 +42,17 @@ fn short_study_meets_the_issue_checks() {
         (top.peak.frequency_hz - one_p).abs() < 0.05,
         "dominant X line {top:?}, 1P = {one_p} Hz"
     );
-    // The 1P attribution is tested and confirmed: the rotor speed moves it by 2 % of 1P,
-    // the roll inertia not at all.
+    // The 1P attribution is tested and confirmed: the rotor speed moves it by its change
+    // over 2π (enlarged from 2 % until that is three bins of the 1 s record), the roll
+    // inertia not at all.
     assert_eq!(top.verdict(), analysis::Verdict::Explained, "{top:?}");
     let ev = &top.explanation().expect("explained").evidence;
     let speed = ev
         .iter()
         .find(|e| e.parameter == names::OMEGA)
         .expect("Omega");
-    assert!((speed.predicted_shift_hz.unwrap() - 0.02 * one_p).abs() < 1e-9);
-    assert!(speed.agrees, "{speed:?}");
+    assert!((speed.predicted_shift_hz.unwrap() - speed.delta / (2.0 * PI)).abs() < 1e-9);
+    assert!(speed.agrees(), "{speed:?}");
     // The 2P line on Z is quadratic in the imbalance (5 g against 0.5 g: 100 times).
     let k = summary::two_p_scaling(&study).expect("2P on Z in both cases");
     assert!((k - 2.0).abs() < 0.2, "2P exponent {k}");
@@ -81,10 +82,44 @@ fn short_study_meets_the_issue_checks() {
     let (r2, slope, _) = sweep.fit.expect("a fit");
     assert!(r2 > 0.999, "R^2 = {r2}");
     // Independent scale: the fuselage circles the vehicle's fixed mass centre with radius
-    // (Mb2 - Mb) r_cm / M_total, r_cm = d + e + l/2 = 0.345 m, M_total about 3.07 kg, so the
-    // slope of the 1P amplitude is near 0.345 / 3.07 = 0.112 m/kg (within 30 %: the rotor's
-    // other masses and the fuselage's rocking move it).
-    assert!((slope - 0.112).abs() < 0.3 * 0.112, "slope {slope} m/kg");
+    // (Mb2 - Mb) r_cm / M_total, r_cm = d + e + l/2 = 0.345 m, M_total = 2.916 kg, so the
+    // slope of the 1P amplitude is near 0.345 / 2.916 = 0.118 m/kg (within 30 %: the
+    // rotor's other masses and the fuselage's rocking move it).
+    assert!((slope - 0.118).abs() < 0.3 * 0.118, "slope {slope} m/kg");
+    ground_and_controller_checks(&study);
+}
+
+/// On the ground the contacts only push, whatever the imbalance; the paper's imbalance
+/// lifts them, the model's 5 g does not, and the lift-off imbalance predicted from the 5 g
+/// case is confirmed by its check run. Hovering, halving the flight controller's bandwidth
+/// (crossover 0.77 -> 0.39 Hz, both far below 1P) changes the rotor's 1P-3P lines by less
+/// than 2 %.
+fn ground_and_controller_checks(study: &VibrationStudy) {
+    let contacts = |name: &str| {
+        study
+            .case(name)
+            .and_then(|c| c.run.contacts.clone())
+            .unwrap_or_else(|| panic!("{name} has contacts"))
+    };
+    let ground = contacts("ground");
+    assert!(ground.first_lift_off_s.is_none(), "{ground:?}");
+    assert!(ground.min_force_n > 0.0, "{ground:?}");
+    let paper = contacts("ground_paper_imbalance");
+    assert!(paper.min_force_n >= 0.0, "a contact pulled: {paper:?}");
+    assert!(
+        paper.first_lift_off_s.is_some() && paper.max_uplift_m > 0.0,
+        "{paper:?}"
+    );
+    // The static share of the weight: the four mean forces carry M_total g = 28.6 N.
+    let weight: f64 = ground.mean_force_n.iter().sum();
+    assert!((weight - 2.916 * 9.81).abs() < 0.02 * weight, "{weight} N");
+    let lift = study.lift_off.as_ref().expect("a lift-off imbalance");
+    assert!(lift.confirmed(), "{lift:?}");
+    assert!(lift.predicted_imbalance_kg > 0.005, "{lift:?}");
+    let changes = controller::controller_effect(study).expect("both controller cases");
+    for c in &changes {
+        assert!(c.relative_change() < 0.02, "{c:?}");
+    }
 }
 
 /// The full default study, written to `results/vibration/` (run with `--ignored`).
