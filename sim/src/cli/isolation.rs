@@ -42,7 +42,11 @@ pub struct TableArgs {
     /// Grid step (Hz).
     #[arg(long, default_value_t = TableSettings::default().f_step_hz, allow_negative_numbers = true)]
     pub f_step: f64,
-    /// Simulated time per damping candidate, from rest (s).
+    /// Each candidate's run: `steady` (the platform's periodic steady response) or
+    /// `from-rest` (a run of --duration seconds from rest, the start-up transient included).
+    #[arg(long, default_value = "steady")]
+    pub response: table::CellRun,
+    /// Simulated time per damping candidate with `--response from-rest` (s).
     #[arg(long, default_value_t = TableSettings::default().duration_s, allow_negative_numbers = true)]
     pub duration: f64,
     /// Number of log-spaced damping candidates.
@@ -79,6 +83,7 @@ fn run_table(a: &TableArgs) -> Result<(), String> {
         f_min_hz: a.f_min,
         f_max_hz: a.f_max,
         f_step_hz: a.f_step,
+        response: a.response,
         duration_s: a.duration,
         n_candidates: a.candidates,
         refine_iterations: a.refine,

@@ -14,7 +14,9 @@ use crate::model::Model;
 use crate::simulate::{SimOptions, Trajectory};
 use crate::spectrum::{PeakOptions, SpectrumOptions, Window, peaks, spectrum};
 
-use super::metrics::{AxisMetrics, Camera, LosMetrics, peak, span, std_about_trend};
+use super::metrics::{
+    AxisMetrics, Camera, LosMetrics, STEADY_FROM, peak, span, steady_jitter, window_jitter,
+};
 use super::platform::{self, Damping, names};
 use super::search::refine_log;
 
@@ -201,10 +203,11 @@ pub struct StrategyMetrics {
     pub stroke_peak_m: [f64; 2],
     /// Largest damper force, lateral and vertical (N).
     pub damper_force_peak_n: [f64; 2],
-    /// The table's criterion per window, about each window's own trend:
-    /// `sqrt(std(y)² + std(z)²)` (m).
+    /// Per window of the run from its start: `sqrt(std(y)² + std(z)²)` about each
+    /// window's own trend (m).
     pub window_criterion_m: Vec<f64>,
-    /// The same over the whole run (m).
+    /// The study's criterion ([`super::metrics::JITTER_DEFINITION`]): the RMS of the
+    /// windows from 1 s on (m).
     pub criterion_m: f64,
 }
 
@@ -216,6 +219,7 @@ fn column(traj: &Trajectory, name: &str) -> Result<Vec<f64>, String> {
 /// The figures of a run, windows of `settings.window_s`.
 pub fn measure(traj: &Trajectory, settings: &LoopSettings) -> Result<StrategyMetrics, String> {
     let t = &traj.t;
+    let t0 = t.first().copied().unwrap_or(0.0);
     let y = column(traj, names::CAMERA[0])?;
     let z = column(traj, names::CAMERA[1])?;
     let pan = column(traj, names::LOS[0])?;
@@ -226,26 +230,14 @@ pub fn measure(traj: &Trajectory, settings: &LoopSettings) -> Result<StrategyMet
         stroke[axis] = peak(&column(traj, names::STROKE[axis])?);
         force[axis] = peak(&column(traj, names::DAMPER_FORCE[axis])?);
     }
-    let t_end = t.last().copied().unwrap_or(0.0);
-    let mut windows = Vec::new();
-    let mut from = t.first().copied().unwrap_or(0.0);
-    while from < t_end - 1e-9 {
-        let to = (from + settings.window_s).min(t_end);
-        let tw = span(t, t, from, to);
-        windows.push(
-            std_about_trend(tw, span(t, &y, from, to))
-                .hypot(std_about_trend(tw, span(t, &z, from, to))),
-        );
-        from = to;
-    }
     Ok(StrategyMetrics {
         camera_y: AxisMetrics::of(t, &y),
         camera_z: AxisMetrics::of(t, &z),
         los: LosMetrics::of(&pan, &tilt, settings.dt_out_s, &settings.camera),
         stroke_peak_m: stroke,
         damper_force_peak_n: force,
-        window_criterion_m: windows,
-        criterion_m: std_about_trend(t, &y).hypot(std_about_trend(t, &z)),
+        window_criterion_m: window_jitter(t, &y, &z, t0, settings.window_s),
+        criterion_m: steady_jitter(t, &y, &z, STEADY_FROM),
     })
 }
 
@@ -356,7 +348,7 @@ pub fn passive(
 }
 
 /// The best passive damper for the scenario: the candidates, then golden-section search
-/// on `ln C` around the best, by the whole run's criterion.
+/// on `ln C` around the best, by the study's criterion (the steady jitter).
 pub fn best_passive(plant: &dyn Plant, settings: &LoopSettings) -> Result<StrategyRun, String> {
     let mut runs = Vec::new();
     for &c in &settings.c_candidates {

@@ -71,6 +71,41 @@ pub const FIRST_SECOND: (f64, f64) = (0.0, 1.0);
 /// Start of the steady span (s).
 pub const STEADY_FROM: f64 = 1.0;
 
+/// The one criterion of the study: the table's cells, the ANFIS target and the ranking of
+/// the strategies all use it, as stated in [`JITTER_DEFINITION`].
+pub const JITTER_DEFINITION: &str = "camera jitter in steady state: the RMS over the 0.5 s \
+    windows from 1 s on (a steady periodic response: over its windows from 0) of \
+    sqrt(std(y_cam)^2 + std(z_cam)^2), each window's displacement about its own \
+    least-squares line (m)";
+
+/// The criterion's window (s): the loop's scheduling window, so that a window of the table's
+/// steady response and a window of a closed-loop run are measured alike.
+pub const JITTER_WINDOW_S: f64 = 0.5;
+
+/// `sqrt(std(y)² + std(z)²)` of each `window`-second span of `t` from `from` on, each
+/// about its own least-squares line (the last span may be shorter). Rocking slower than a
+/// window is mostly taken out with each window's line; vibration is not.
+pub fn window_jitter(t: &[f64], y: &[f64], z: &[f64], from: f64, window: f64) -> Vec<f64> {
+    let t_end = t.last().copied().unwrap_or(0.0);
+    let mut windows = Vec::new();
+    let mut a = from;
+    while a < t_end - 1e-9 {
+        let b = (a + window).min(t_end);
+        let tw = span(t, t, a, b);
+        windows.push(
+            std_about_trend(tw, span(t, y, a, b)).hypot(std_about_trend(tw, span(t, z, a, b))),
+        );
+        a = b;
+    }
+    windows
+}
+
+/// The criterion ([`JITTER_DEFINITION`]) of a run: the RMS of its [`window_jitter`] from
+/// `from` on (m); 0 for a run shorter than `from`.
+pub fn steady_jitter(t: &[f64], y: &[f64], z: &[f64], from: f64) -> f64 {
+    rms(&window_jitter(t, y, z, from, JITTER_WINDOW_S))
+}
+
 /// Camera displacement figures on one axis: the displacement about the run's
 /// least-squares line (the platform starts in its static equilibrium; the line takes out
 /// the drift of a free vehicle, and is nearly zero for a mount that does not drift).

@@ -17,6 +17,7 @@ pub(crate) mod plots;
 mod report;
 pub mod scenarios;
 pub mod search;
+pub mod steady;
 mod summary;
 pub mod table;
 

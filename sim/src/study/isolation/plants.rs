@@ -6,7 +6,7 @@ use crate::model::{EngineChoice, Model, load_source};
 use crate::simulate::SimOptions;
 
 use super::closed_loop::Plant;
-use super::platform::{self, PlatformSource, SineMotion, names};
+use super::platform::{self, PlatformSource, SineMotion};
 
 /// The platform, its mount moving sinusoidally from `t = 0` under a payload at rest.
 #[derive(Clone, Debug)]
@@ -50,7 +50,7 @@ pub fn coupled_text() -> Result<String, String> {
 
 /// The platform riding on the free helicopter (`models/calibre3_camera.mdl`, always the
 /// compiled-in text), started from rest with the rotor at speed, the vehicle's drift
-/// removed as in the vibration study, and the payload at rest in space.
+/// removed as in the vibration study, and the payload moving with its mount.
 #[derive(Clone, Debug)]
 pub struct CoupledPlant {
     /// Parameter overrides (SI), e.g. the imbalance or a rotor speed change.
@@ -77,25 +77,7 @@ impl CoupledPlant {
             &mut x0,
             2.0 * std::f64::consts::PI / omega,
         )?;
-        // The payload at rest in space, as in the one-way runs: the isolator's relative
-        // speeds start at minus the mount's velocity (the fuselage's, its rates being 0).
-        let state: Vec<String> = model
-            .coordinate_names()
-            .into_iter()
-            .chain(model.speed_names())
-            .collect();
-        let at = |name: &str| {
-            state
-                .iter()
-                .position(|c| c == name)
-                .ok_or_else(|| format!("the coupled model has no state `{name}`"))
-        };
-        for (stroke, fuselage) in names::STROKE_RATE
-            .iter()
-            .zip(["fuselage_vy", "fuselage_vz"])
-        {
-            x0[at(stroke)?] = -x0[at(fuselage)?];
-        }
+        // The payload moving with its mount: the isolator's relative speeds stay 0.
         plant.initial = x0;
         Ok(plant)
     }

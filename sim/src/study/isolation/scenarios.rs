@@ -11,8 +11,8 @@
 //! - `speed_step`: coupled, the main rotor's speed changing from 150 to 178 rad/s.
 //!
 //! A one-way motion is sampled at 1 kHz and bound to the platform model's signals
-//! `y_rec`, `z_rec` (cubic spline); the platform starts at rest in space (its isolator's
-//! relative speeds at minus the mount's initial rates), as in the table.
+//! `y_rec`, `z_rec` (cubic spline); the payload starts moving with its mount (the
+//! isolator's relative speeds 0), as it does on a vehicle that was already vibrating.
 
 use std::f64::consts::PI;
 use std::path::Path;
@@ -213,8 +213,6 @@ pub struct RecordedPlant {
     pub source: PlatformSource,
     /// The motion bound to the signals `y_rec` and `z_rec`.
     pub bindings: Vec<SignalBinding>,
-    /// The isolator's relative speeds at `t = 0`: minus the mount's rates (m/s).
-    pub initial_rates: [f64; 2],
     /// Scenario length (s): the record's.
     pub t_end: f64,
 }
@@ -224,11 +222,9 @@ impl RecordedPlant {
     pub fn new(source: PlatformSource, mount: &MountRecord) -> Result<Self, String> {
         let model = source.open()?;
         let mut bindings = Vec::new();
-        let mut initial_rates = [0.0; 2];
         for (axis, v) in [&mount.y, &mount.z].into_iter().enumerate() {
             let series = Series::new(mount.t.clone(), v.clone(), Interp::Cubic)
                 .map_err(|e| format!("the mount record: {e}"))?;
-            initial_rates[axis] = -series.eval(0.0).map_err(|e| e.to_string())?[1];
             let name = names::RECORDED[axis];
             let signal = model
                 .ir()
@@ -244,7 +240,6 @@ impl RecordedPlant {
         Ok(RecordedPlant {
             source,
             bindings,
-            initial_rates,
             t_end: mount.duration(),
         })
     }
@@ -255,11 +250,7 @@ impl Plant for RecordedPlant {
         let mut model = self.source.open()?;
         for axis in 0..2 {
             platform::set(model.as_mut(), names::AMPLITUDE[axis], 0.0)?;
-            platform::set(
-                model.as_mut(),
-                names::STROKE_RATE[axis],
-                self.initial_rates[axis],
-            )?;
+            platform::set(model.as_mut(), names::STROKE_RATE[axis], 0.0)?;
         }
         Ok(model)
     }

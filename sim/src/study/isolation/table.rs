@@ -18,9 +18,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::model::Model;
 
-use super::metrics::{LosMetrics, rms, std_about_trend};
+use super::metrics::{JITTER_DEFINITION, JITTER_WINDOW_S, LosMetrics, rms, steady_jitter};
 use super::platform::{self, Damping, PlatformSource, SineMotion, names};
 use super::search::refine_log;
+use super::steady;
 
 /// What a table is computed from.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -31,7 +32,11 @@ pub struct TableSettings {
     pub f_max_hz: f64,
     /// Grid step (Hz).
     pub f_step_hz: f64,
-    /// Simulated time per candidate, from rest (s).
+    /// What each candidate's run is: the steady periodic response (the default) or a run
+    /// from rest. Tables written before the choice existed were from rest.
+    #[serde(default = "CellRun::from_rest")]
+    pub response: CellRun,
+    /// Simulated time per candidate of a run from rest (s).
     pub duration_s: f64,
     /// Sample interval (s).
     pub dt_out_s: f64,
@@ -46,13 +51,14 @@ pub struct TableSettings {
 }
 
 impl Default for TableSettings {
-    /// 2-60 Hz in 2 Hz steps, 2 s from rest, 1 kHz samples, 1 mm on both axes, 13
+    /// 2-60 Hz in 2 Hz steps, the steady response (2 s for runs from rest), 1 kHz samples, 1 mm on both axes, 13
     /// candidates over 0.5-32 N s/m, 6 golden-section steps.
     fn default() -> Self {
         TableSettings {
             f_min_hz: 2.0,
             f_max_hz: 60.0,
             f_step_hz: 2.0,
+            response: CellRun::Steady,
             duration_s: 2.0,
             dt_out_s: 1e-3,
             amplitude_m: [1e-3, 1e-3],
@@ -132,7 +138,41 @@ impl TableSettings {
         if self.duration_s / self.dt_out_s > 1e7 {
             return Err("--duration / --dt-out gives more than 1e7 samples per run".into());
         }
+        if self.response == CellRun::Steady {
+            let period = steady::common_period(&self.frequencies())?;
+            steady::measured_span(period, JITTER_WINDOW_S)?;
+        }
         Ok(())
+    }
+}
+
+/// What a table cell's run is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CellRun {
+    /// The steady periodic response ([`steady`]): what the loop meets, since its isolator
+    /// never restarts from rest.
+    Steady,
+    /// A run of `duration_s` from rest, the payload still in space when the mount starts:
+    /// dominated by the start-up transient.
+    FromRest,
+}
+
+impl CellRun {
+    fn from_rest() -> Self {
+        CellRun::FromRest
+    }
+}
+
+impl std::str::FromStr for CellRun {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "steady" => Ok(CellRun::Steady),
+            "from-rest" => Ok(CellRun::FromRest),
+            _ => Err(format!("--response expects steady or from-rest, got `{s}`")),
+        }
     }
 }
 
@@ -176,7 +216,7 @@ impl Shard {
 /// The platform's response to one cell's excitation at one damping.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Response {
-    /// The criterion: `sqrt(std(y_cam)² + std(z_cam)²)` about the run's trend (m).
+    /// The criterion ([`JITTER_DEFINITION`]) over the run (m).
     pub criterion: f64,
     /// RMS camera acceleration, both axes together (m/s²).
     pub rms_acceleration: f64,
@@ -184,17 +224,29 @@ pub struct Response {
     pub los_jitter_rad: f64,
 }
 
-/// Simulates the platform under `motion` with damping `c` (both axes) over the table's
-/// duration from rest and measures the camera.
+/// The platform's response to `motion` with damping `c` (both axes), as the settings'
+/// [`CellRun`] says, and the camera's figures over it.
 pub fn respond(
     model: &mut dyn Model,
     settings: &TableSettings,
     motion: &SineMotion,
     c: f64,
 ) -> Result<Response, String> {
-    motion.apply(model)?;
-    let opts = platform::sim_options(0.0, settings.duration_s, settings.dt_out_s);
-    let traj = platform::run_scheduled(model, &opts, Damping::both(c), &[], |_, _| None)?;
+    let (traj, from) = match settings.response {
+        CellRun::Steady => {
+            let period = steady::common_period(&settings.frequencies())?;
+            let span = steady::measured_span(period, JITTER_WINDOW_S)?;
+            // The span is a whole number of periods and of samples: shoot over it.
+            let run = steady::steady_run(model, motion, c, span, span, settings.dt_out_s)?;
+            (run.trajectory, 0.0)
+        }
+        CellRun::FromRest => {
+            motion.apply(model)?;
+            let opts = platform::sim_options(0.0, settings.duration_s, settings.dt_out_s);
+            let traj = platform::run_scheduled(model, &opts, Damping::both(c), &[], |_, _| None)?;
+            (traj, 0.0)
+        }
+    };
     let col = |name: &str| {
         traj.series(name)
             .ok_or_else(|| format!("the platform model has no output `{name}`"))
@@ -204,7 +256,7 @@ pub fn respond(
     let (pan, tilt) = (col(names::LOS[0])?, col(names::LOS[1])?);
     let los = LosMetrics::of(&pan, &tilt, settings.dt_out_s, &Default::default());
     Ok(Response {
-        criterion: std_about_trend(&traj.t, &y).hypot(std_about_trend(&traj.t, &z)),
+        criterion: steady_jitter(&traj.t, &y, &z, from),
         rms_acceleration: rms(&ay).hypot(rms(&az)),
         los_jitter_rad: los.jitter_rad,
     })
@@ -290,9 +342,19 @@ pub struct Table {
     pub shard: Option<Shard>,
 }
 
-/// The text of [`Table::criterion_definition`].
-pub const CRITERION: &str = "sqrt(std(y_cam)^2 + std(z_cam)^2) of the camera displacement about \
-                             its least-squares line over the run from rest (m)";
+/// The text of [`Table::criterion_definition`] for tables computed as `settings` say.
+pub fn criterion_text(settings: &TableSettings) -> String {
+    match settings.response {
+        CellRun::Steady => format!(
+            "{JITTER_DEFINITION}; each cell on the platform's steady periodic response to the \
+             mount's sinusoids"
+        ),
+        CellRun::FromRest => format!(
+            "{JITTER_DEFINITION}; each cell on a run of {} s from rest, its windows from 0",
+            settings.duration_s
+        ),
+    }
+}
 
 impl Table {
     /// An empty table for `provenance` (every cell `null`).
@@ -307,7 +369,7 @@ impl Table {
             criterion: grid.clone(),
             rms_acceleration: grid.clone(),
             los_jitter_rad: grid,
-            criterion_definition: CRITERION.into(),
+            criterion_definition: criterion_text(&provenance.settings),
             provenance,
             shard,
         }

@@ -371,7 +371,7 @@ fn synthetic_table(f: impl Fn(f64, f64) -> f64) -> table::Table {
         criterion: grid(&|_, _| 1e-3),
         rms_acceleration: grid(&|_, _| 1.0),
         los_jitter_rad: grid(&|_, _| 1e-4),
-        criterion_definition: table::CRITERION.into(),
+        criterion_definition: table::criterion_text(&settings),
         provenance: table::Provenance {
             model: "synthetic".into(),
             model_hash: "0".into(),
