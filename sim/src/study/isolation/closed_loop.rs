@@ -45,6 +45,14 @@ pub enum Strategy {
     Anfis,
     /// Bilinear lookup in the reference table, fed the same way.
     Table,
+    /// The same loop with the 3 × 3 system that learned `ln C` (a variant, not the paper's).
+    AnfisLogC,
+    /// The same loop with a 5 × 5 system learning C (a variant, not the paper's).
+    Anfis5x5,
+    /// The paper's ANFIS loop, but its first window's damping chosen from the FFT of the
+    /// recorded drive's own first window: a look-ahead no real loop has, run only to show
+    /// what the paper's first-half-second advantage would need (one-way drives only).
+    AnfisLookAhead,
     /// Clipped (on-off) skyhook, per axis, at the fast controller rate.
     Skyhook,
     /// The best damping per window, searched from the state the oracle is in.
@@ -53,12 +61,15 @@ pub enum Strategy {
 
 impl Strategy {
     /// Every strategy, in report order.
-    pub const ALL: [Strategy; 7] = [
+    pub const ALL: [Strategy; 10] = [
         Strategy::Rigid,
         Strategy::PassiveNominal,
         Strategy::PassiveBest,
         Strategy::Anfis,
         Strategy::Table,
+        Strategy::AnfisLogC,
+        Strategy::Anfis5x5,
+        Strategy::AnfisLookAhead,
         Strategy::Skyhook,
         Strategy::Oracle,
     ];
@@ -71,6 +82,9 @@ impl Strategy {
             Strategy::PassiveBest => "passive_best",
             Strategy::Anfis => "anfis",
             Strategy::Table => "table",
+            Strategy::AnfisLogC => "anfis_log_c",
+            Strategy::Anfis5x5 => "anfis_5x5",
+            Strategy::AnfisLookAhead => "anfis_look_ahead",
             Strategy::Skyhook => "skyhook",
             Strategy::Oracle => "oracle",
         }
@@ -244,34 +258,73 @@ pub fn measure(traj: &Trajectory, settings: &LoopSettings) -> Result<StrategyMet
 /// A damping law from the dominant frequencies `(f_y, f_z)` (Hz) to C (N s/m).
 pub type Controller<'a> = &'a (dyn Fn(f64, f64) -> f64 + Sync);
 
-/// Runs the windowed loop with `controller`.
+/// Runs the windowed loop with `controller`, the nominal damping in the first window.
 pub fn scheduled(
     plant: &dyn Plant,
     settings: &LoopSettings,
     strategy: Strategy,
     controller: Controller<'_>,
 ) -> Result<StrategyRun, String> {
-    let mut model = plant.open()?;
-    let t_end = plant.t_end();
-    let opts = plant.options(0.0, t_end, settings.dt_out_s);
-    let switches = settings.switch_times(t_end);
-    let mut schedule = vec![Decision {
+    let first = Decision {
         t_s: 0.0,
         f_y_hz: None,
         f_z_hz: None,
         c: settings.c_nominal,
-    }];
+    };
+    scheduled_from(plant, settings, strategy, controller, first)
+}
+
+/// The loop with its first window's damping chosen by `controller` from the dominant
+/// frequencies of `mount`'s own first window ([`Strategy::AnfisLookAhead`]).
+pub fn look_ahead(
+    plant: &dyn Plant,
+    settings: &LoopSettings,
+    controller: Controller<'_>,
+    mount: &super::scenarios::MountRecord,
+) -> Result<StrategyRun, String> {
+    let window = |x: &[f64]| {
+        let w = span(&mount.t, x, 0.0, settings.window_s);
+        dominant_frequency(
+            w,
+            settings.dt_out_s,
+            settings.fft_pad,
+            settings.min_frequency_hz,
+        )
+    };
+    let (fy, fz) = (window(&mount.y), window(&mount.z));
+    let c = match (fy, fz) {
+        (Some(a), Some(b)) => controller(a, b).clamp(settings.c_range[0], settings.c_range[1]),
+        _ => settings.c_nominal,
+    };
+    let first = Decision {
+        t_s: 0.0,
+        f_y_hz: fy,
+        f_z_hz: fz,
+        c: if c.is_finite() { c } else { settings.c_nominal },
+    };
+    scheduled_from(plant, settings, Strategy::AnfisLookAhead, controller, first)
+}
+
+fn scheduled_from(
+    plant: &dyn Plant,
+    settings: &LoopSettings,
+    strategy: Strategy,
+    controller: Controller<'_>,
+    first: Decision,
+) -> Result<StrategyRun, String> {
+    let mut model = plant.open()?;
+    let t_end = plant.t_end();
+    let opts = plant.options(0.0, t_end, settings.dt_out_s);
+    let switches = settings.switch_times(t_end);
+    let initial = Damping::both(first.c);
+    let mut schedule = vec![first];
     let mount = [
         index_of(model.as_ref(), names::MOUNT[0])?,
         index_of(model.as_ref(), names::MOUNT[1])?,
     ];
     let [lo, hi] = settings.c_range;
-    let trajectory = platform::run_scheduled(
-        model.as_mut(),
-        &opts,
-        Damping::both(settings.c_nominal),
-        &switches,
-        |t, traj| {
+    let trajectory =
+        platform::run_scheduled(model.as_mut(), &opts, initial, &switches, |t, traj| {
             let from = t - settings.window_s;
             let recent = |k: usize| -> Vec<f64> {
                 let all: Vec<f64> = traj.rows.iter().map(|r| r[k]).collect();
@@ -303,8 +356,7 @@ pub fn scheduled(
                 c,
             });
             Some(Damping::both(c))
-        },
-    )?;
+        })?;
     let metrics = measure(&trajectory, settings)?;
     Ok(StrategyRun {
         strategy,
@@ -347,9 +399,24 @@ pub fn passive(
     })
 }
 
+/// One constant damping tried for a scenario.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PassivePoint {
+    /// The damping (N s/m).
+    pub c: f64,
+    /// The study's criterion (m).
+    pub criterion_m: f64,
+    /// Camera z standard deviation from 1 s on (m).
+    pub z_std_steady_m: f64,
+}
+
 /// The best passive damper for the scenario: the candidates, then golden-section search
-/// on `ln C` around the best, by the study's criterion (the steady jitter).
-pub fn best_passive(plant: &dyn Plant, settings: &LoopSettings) -> Result<StrategyRun, String> {
+/// on `ln C` around the best, by the study's criterion (the steady jitter); with every
+/// damping tried, in increasing C.
+pub fn best_passive(
+    plant: &dyn Plant,
+    settings: &LoopSettings,
+) -> Result<(StrategyRun, Vec<PassivePoint>), String> {
     let mut runs = Vec::new();
     for &c in &settings.c_candidates {
         runs.push(passive(plant, settings, Strategy::PassiveBest, c)?);
@@ -371,8 +438,17 @@ pub fn best_passive(plant: &dyn Plant, settings: &LoopSettings) -> Result<Strate
         runs.push(run);
         Ok(f)
     })?;
+    let mut sweep: Vec<PassivePoint> = runs
+        .iter()
+        .map(|r| PassivePoint {
+            c: r.fixed_c.unwrap_or(f64::NAN),
+            criterion_m: r.metrics.criterion_m,
+            z_std_steady_m: r.metrics.camera_z.std_steady_m,
+        })
+        .collect();
+    sweep.sort_by(|a, b| a.c.total_cmp(&b.c));
     let k = best(&runs);
-    Ok(runs.swap_remove(k))
+    Ok((runs.swap_remove(k), sweep))
 }
 
 /// The rigid mount: the isolator springs replaced by `rigid_stiffness` with damping

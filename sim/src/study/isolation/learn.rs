@@ -65,11 +65,37 @@ pub struct FitReport {
     pub n_check: usize,
 }
 
+/// A fitted system and what it learned, so that it can run in the loop.
+#[derive(Clone, Debug)]
+pub struct Variant {
+    /// Identifier, as in [`FitReport::name`].
+    pub name: String,
+    /// The system.
+    pub fis: Anfis,
+    /// What it learned: its predictions are C, or `ln C` to be exponentiated.
+    pub target: Target,
+}
+
+impl Variant {
+    /// The damping (N s/m) the system gives for the frequencies `(f_y, f_z)` (Hz);
+    /// NaN when it cannot evaluate them.
+    pub fn damping(&self, f_y: f64, f_z: f64) -> f64 {
+        let v = self.fis.predict(&[f_y, f_z]).unwrap_or(f64::NAN);
+        match self.target {
+            Target::Damping => v,
+            Target::LogDamping => v.exp(),
+        }
+    }
+}
+
 /// The controller the closed loop uses and the comparison of predictors.
 #[derive(Clone, Debug)]
 pub struct Learned {
     /// The paper's system: 3 MFs per input, 9 rules, first order, learning C.
     pub anfis: Anfis,
+    /// Every fitted system, the paper's first (`anfis_3x3`, `anfis_3x3_log_c`,
+    /// `anfis_5x5`).
+    pub variants: Vec<Variant>,
     /// Every predictor's figures, the paper's first.
     pub reports: Vec<FitReport>,
 }
@@ -98,21 +124,24 @@ pub fn fit(table: &Table, settings: &FitSettings) -> Result<Learned, String> {
         .split_indices(settings.train_fraction, settings.seed)
         .map_err(|e| e.message())?;
     let mut reports = Vec::new();
-    let mut paper = None;
+    let mut variants = Vec::new();
     for (name, mfs, target) in [
         ("anfis_3x3", 3, Target::Damping),
         ("anfis_3x3_log_c", 3, Target::LogDamping),
         ("anfis_5x5", 5, Target::Damping),
     ] {
         let (fis, report) = fit_anfis(table, name, mfs, target, &train_idx, &check_idx, settings)?;
-        if paper.is_none() {
-            paper = Some(fis);
-        }
+        variants.push(Variant {
+            name: name.into(),
+            fis,
+            target,
+        });
         reports.push(report);
     }
     reports.push(neighbour_lookup(table, &data, &train_idx, &check_idx)?);
     Ok(Learned {
-        anfis: paper.expect("the paper's system is fitted first"),
+        anfis: variants[0].fis.clone(),
+        variants,
         reports,
     })
 }

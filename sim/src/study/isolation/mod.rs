@@ -8,12 +8,15 @@
 //! `report.md`, `summary.json`, `table.json`, CSV series and SVG plots.
 
 pub mod closed_loop;
+pub mod decay;
 pub mod learn;
 pub mod metrics;
 pub mod oracle;
+mod paper_figures;
 pub mod plants;
 pub mod platform;
 pub(crate) mod plots;
+pub mod ranking;
 mod report;
 pub mod scenarios;
 pub mod search;
@@ -99,10 +102,22 @@ pub struct ScenarioResult {
     /// The mount's motion about its drift line, from 0 at `t = 0` (for a coupled scenario:
     /// under the nominal passive damper).
     pub mount: MountRecord,
-    /// One run per strategy, in [`Strategy::ALL`] order.
+    /// One run per strategy, in [`Strategy::ALL`] order (no look-ahead on a coupled drive).
     pub runs: Vec<StrategyRun>,
     /// The oracle's per-window searches.
     pub oracle_searches: Vec<WindowSearch>,
+    /// Every constant damping the best-passive search tried, in increasing C.
+    pub passive_sweep: Vec<closed_loop::PassivePoint>,
+}
+
+/// What a strategy's run brings besides the run itself.
+enum Extra {
+    /// Nothing.
+    None,
+    /// The oracle's per-window searches.
+    Oracle(Vec<WindowSearch>),
+    /// The best-passive search's points.
+    Sweep(Vec<closed_loop::PassivePoint>),
 }
 
 impl ScenarioResult {
@@ -125,6 +140,8 @@ pub struct PlatformFigures {
     pub servo_hz: f64,
     /// Camera mass centre ahead of the tilt axis (m).
     pub x_cam_m: f64,
+    /// The platform's modes at the nominal damping, slowest decay first.
+    pub modes_nominal: Vec<decay::ModeDecay>,
 }
 
 impl PlatformFigures {
@@ -150,6 +167,62 @@ pub struct IsolationStudy {
     pub scenarios: Vec<ScenarioResult>,
     /// The platform's figures the report quotes.
     pub platform: PlatformFigures,
+    /// The table's cell at 28 and 56 Hz computed from rest as well, when the grid has it.
+    pub from_rest_cell: Option<RestComparison>,
+}
+
+/// One table cell, steady against from rest: what the start-up transient does to the
+/// best damping.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RestComparison {
+    /// Lateral frequency (Hz).
+    pub f_y_hz: f64,
+    /// Vertical frequency (Hz).
+    pub f_z_hz: f64,
+    /// The table's (steady) best damping (N s/m).
+    pub steady_best_c: f64,
+    /// The best damping of a run of the table's `duration_s` from rest (N s/m).
+    pub rest_best_c: f64,
+    /// The steady criterion at the from-rest damping over the steady best (both steady).
+    pub steady_ratio_at_rest_c: f64,
+}
+
+/// The cell `(f_y, f_z)` of `table` from rest, with the steady criterion at the from-rest
+/// damping; `None` when the grid lacks the cell or the table is itself from rest.
+fn compare_from_rest(
+    source: &PlatformSource,
+    table: &Table,
+    (f_y, f_z): (f64, f64),
+) -> Result<Option<RestComparison>, String> {
+    let settings = &table.provenance.settings;
+    let at = |f: &[f64], v: f64| f.iter().position(|g| (g - v).abs() < 1e-9);
+    let (Some(i), Some(j)) = (at(&table.f_y_hz, f_y), at(&table.f_z_hz, f_z)) else {
+        return Ok(None);
+    };
+    if settings.response != table::CellRun::Steady {
+        return Ok(None);
+    }
+    let (Some(steady_c), Some(steady_f)) = (table.best_c[i][j], table.criterion[i][j]) else {
+        return Ok(None);
+    };
+    let motion = platform::SineMotion {
+        y: (settings.amplitude_m[0], f_y),
+        z: (settings.amplitude_m[1], f_z),
+    };
+    let mut model = source.open()?;
+    let rest = table::TableSettings {
+        response: table::CellRun::FromRest,
+        ..settings.clone()
+    };
+    let cell = table::best_damping(model.as_mut(), &rest, &motion)?;
+    let at_rest_c = table::respond(model.as_mut(), settings, &motion, cell.best_c)?;
+    Ok(Some(RestComparison {
+        f_y_hz: f_y,
+        f_z_hz: f_z,
+        steady_best_c: steady_c,
+        rest_best_c: cell.best_c,
+        steady_ratio_at_rest_c: at_rest_c.criterion / steady_f,
+    }))
 }
 
 impl IsolationStudy {
@@ -204,7 +277,12 @@ pub fn run_study(config: &IsolationConfig) -> Result<IsolationStudy, String> {
         ],
         servo_hz: p("f_servo")? / (2.0 * std::f64::consts::PI),
         x_cam_m: p("x_cam")?,
+        modes_nominal: decay::platform_modes(
+            config.platform.open()?.as_mut(),
+            loop_settings.c_nominal,
+        )?,
     };
+    let from_rest_cell = compare_from_rest(&config.platform, &table, (28.0, 56.0))?;
     let scenario_list = build_scenarios(config)?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(config.threads.max(1))
@@ -218,6 +296,17 @@ pub fn run_study(config: &IsolationConfig) -> Result<IsolationStudy, String> {
             .unwrap_or(f64::NAN)
     };
     let lookup = |fy: f64, fz: f64| learn::table_lookup(&table, &best_c, fy, fz);
+    let variant = |name: &str| {
+        learned
+            .variants
+            .iter()
+            .find(|v| v.name == name)
+            .cloned()
+            .ok_or_else(|| format!("no fitted system `{name}`"))
+    };
+    let (log_c, grid_5x5) = (variant("anfis_3x3_log_c")?, variant("anfis_5x5")?);
+    let log_c = |fy: f64, fz: f64| log_c.damping(fy.clamp(f_lo, f_hi), fz.clamp(f_lo, f_hi));
+    let grid_5x5 = |fy: f64, fz: f64| grid_5x5.damping(fy.clamp(f_lo, f_hi), fz.clamp(f_lo, f_hi));
     let mut scenarios = Vec::new();
     for scenario in scenario_list {
         let plant: Box<dyn Plant> = match &scenario.drive {
@@ -225,35 +314,55 @@ pub fn run_study(config: &IsolationConfig) -> Result<IsolationStudy, String> {
             Drive::Coupled(p) => Box::new(p.clone()),
         };
         let plant = plant.as_ref();
-        let results: Vec<Result<(StrategyRun, Vec<WindowSearch>), String>> = pool.install(|| {
-            Strategy::ALL
+        let strategies: Vec<Strategy> = Strategy::ALL
+            .into_iter()
+            .filter(|&s| {
+                s != Strategy::AnfisLookAhead || matches!(scenario.drive, Drive::Recorded(_))
+            })
+            .collect();
+        let results: Vec<Result<(StrategyRun, Extra), String>> = pool.install(|| {
+            strategies
                 .par_iter()
-                .map(|&s| -> Result<(StrategyRun, Vec<WindowSearch>), String> {
+                .map(|&s| -> Result<(StrategyRun, Extra), String> {
                     let ls = &loop_settings;
                     let run = match s {
                         Strategy::Rigid => closed_loop::rigid(plant, ls)?,
                         Strategy::PassiveNominal => {
                             closed_loop::passive(plant, ls, s, ls.c_nominal)?
                         }
-                        Strategy::PassiveBest => closed_loop::best_passive(plant, ls)?,
+                        Strategy::PassiveBest => {
+                            let (run, sweep) = closed_loop::best_passive(plant, ls)?;
+                            return Ok((run, Extra::Sweep(sweep)));
+                        }
                         Strategy::Anfis => closed_loop::scheduled(plant, ls, s, &anfis)?,
                         Strategy::Table => closed_loop::scheduled(plant, ls, s, &lookup)?,
+                        Strategy::AnfisLogC => closed_loop::scheduled(plant, ls, s, &log_c)?,
+                        Strategy::Anfis5x5 => closed_loop::scheduled(plant, ls, s, &grid_5x5)?,
+                        Strategy::AnfisLookAhead => match &scenario.drive {
+                            Drive::Recorded(m) => closed_loop::look_ahead(plant, ls, &anfis, m)?,
+                            Drive::Coupled(_) => {
+                                return Err("no look-ahead on a coupled drive".into());
+                            }
+                        },
                         Strategy::Skyhook => closed_loop::skyhook(plant, ls)?,
                         Strategy::Oracle => {
                             let o = oracle::oracle(plant, ls)?;
-                            return Ok((o.run, o.searches));
+                            return Ok((o.run, Extra::Oracle(o.searches)));
                         }
                     };
-                    Ok((run, Vec::new()))
+                    Ok((run, Extra::None))
                 })
                 .collect()
         });
         let mut runs = Vec::new();
         let mut oracle_searches = Vec::new();
+        let mut passive_sweep = Vec::new();
         for r in results {
-            let (run, searches) = r.map_err(|e| format!("scenario {}: {e}", scenario.name))?;
-            if run.strategy == Strategy::Oracle {
-                oracle_searches = searches;
+            let (run, extra) = r.map_err(|e| format!("scenario {}: {e}", scenario.name))?;
+            match extra {
+                Extra::None => {}
+                Extra::Oracle(searches) => oracle_searches = searches,
+                Extra::Sweep(sweep) => passive_sweep = sweep,
             }
             runs.push(run);
         }
@@ -266,6 +375,7 @@ pub fn run_study(config: &IsolationConfig) -> Result<IsolationStudy, String> {
             mount,
             runs,
             oracle_searches,
+            passive_sweep,
         });
     }
     Ok(IsolationStudy {
@@ -275,6 +385,7 @@ pub fn run_study(config: &IsolationConfig) -> Result<IsolationStudy, String> {
         learned,
         scenarios,
         platform: platform_figures,
+        from_rest_cell,
     })
 }
 
@@ -301,7 +412,6 @@ fn mount_of(runs: &[StrategyRun], strategy: Strategy) -> Result<MountRecord, Str
     })
 }
 
-/// The scenarios' mount motions (the helicopter runs in parallel).
 /// An imbalance in grams, to 0.1 g.
 fn format_g(kg: f64) -> String {
     format!("{:.1}", kg * 1e3)
@@ -357,8 +467,8 @@ pub(crate) fn build_scenarios(config: &IsolationConfig) -> Result<Vec<Scenario>,
         },
         Scenario {
             name: "two_tone".into(),
-            title: "synthetic mount motion, 1 mm per axis: lateral 6 -> 24 Hz, vertical 24 -> 8 Hz at 2.5 s".into(),
-            drive: Drive::Recorded(scenarios::two_tone(1e-3, (6.0, 24.0), (24.0, 8.0), 2.5, config.t_end, dt)),
+            title: "synthetic mount motion, 1 mm per axis: lateral 3 -> 24 Hz, vertical 4 -> 20 Hz at 2.5 s (both axes below their isolator corners, then both above)".into(),
+            drive: Drive::Recorded(scenarios::two_tone(1e-3, (3.0, 24.0), (4.0, 20.0), 2.5, config.t_end, dt)),
         },
         Scenario {
             name: "paper_coupled".into(),

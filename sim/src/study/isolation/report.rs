@@ -7,12 +7,6 @@ use super::metrics::AxisMetrics;
 use super::plots::Figure;
 use super::{IsolationStudy, ScenarioResult};
 
-/// The paper's Fig. 9 figures: the camera without isolation reaches 5 mm in the first
-/// half second, then keeps a residual vibration of about 0.5 mm.
-const PAPER_RIGID_FIRST_HALF_MM: f64 = 5.0;
-/// See [`PAPER_RIGID_FIRST_HALF_MM`].
-const PAPER_RIGID_RESIDUAL_MM: f64 = 0.5;
-
 /// The report text.
 pub fn report(study: &IsolationStudy, figures: &[Figure]) -> String {
     let mut s = String::new();
@@ -30,7 +24,7 @@ pub fn report(study: &IsolationStudy, figures: &[Figure]) -> String {
         scenario_section(&mut s, study, sc);
     }
     coupling_section(&mut s, study);
-    paper_section(&mut s, study);
+    super::paper_figures::paper_section(&mut s, study);
     let _ = writeln!(s, "## Figures\n");
     for f in figures {
         let _ = writeln!(s, "- [{}]({}): {}", f.file, f.file, f.caption);
@@ -66,17 +60,27 @@ fn table_section(s: &mut String, study: &IsolationStudy) {
     let t = &study.table;
     let st = &t.provenance.settings;
     let _ = writeln!(s, "## The reference table (§6)\n");
+    let run = match st.response {
+        super::table::CellRun::Steady => format!(
+            "computes the platform's steady periodic response (shooting on the period map, \
+             checked to repeat within {} of each state's range)",
+            super::steady::REPEAT_TOLERANCE
+        ),
+        super::table::CellRun::FromRest => format!(
+            "simulates the platform from rest (the payload still in space when the mount starts \
+             moving) for {} s",
+            st.duration_s
+        ),
+    };
     let _ = writeln!(
         s,
-        "{} cells: f_y and f_z from {} to {} Hz in {} Hz steps. Each cell simulates the platform \
-         from rest (the payload still in space when the mount starts moving) for {} s under mount \
-         motion of {} mm per axis, for {} log-spaced C from {} to {} N s/m, then refines the best \
-         by {} golden-section evaluations on ln C. Criterion: {}.\n",
+        "{} cells: f_y and f_z from {} to {} Hz in {} Hz steps. Each cell {run} under mount motion \
+         of {} mm per axis, for {} log-spaced C from {} to {} N s/m, then refines the best by {} \
+         golden-section evaluations on ln C. Criterion: {}.\n",
         t.n_cells(),
         st.f_min_hz,
         st.f_max_hz,
         st.f_step_hz,
-        st.duration_s,
         st.amplitude_m[0] * 1e3,
         st.n_candidates,
         st.c_range[0],
@@ -110,13 +114,51 @@ fn table_section(s: &mut String, study: &IsolationStudy) {
         }
         let _ = writeln!(s);
     }
-    let _ = writeln!(
-        s,
-        "\nWhen either axis is excited near or below its isolator frequency the best damping is \
-         high (the resonance must be damped); when both are well above, it settles at a moderate \
-         value that trades the decay of the start-up transient against the transmissibility \
-         (which grows with C above resonance).\n"
-    );
+    high_frequency_cells(s, study, &best);
+    if let Some(r) = &study.from_rest_cell {
+        let _ = writeln!(
+            s,
+            "From rest instead ({} s runs, the start-up transient of the isolator's own modes \
+             included), the cell ({}, {}) Hz would take C = {:.2} N s/m against the steady {:.2}; \
+             in steady state that damping gives {:.2}× the steady best criterion. In the loop the \
+             isolator never restarts from rest, so the table is the steady one.\n",
+            study.table.provenance.settings.duration_s,
+            r.f_y_hz,
+            r.f_z_hz,
+            r.rest_best_c,
+            r.steady_best_c,
+            r.steady_ratio_at_rest_c
+        );
+    }
+}
+
+/// What the table says of the cells well above both isolator frequencies (three times
+/// the higher): how many take the smallest damping, and the largest best C among them.
+fn high_frequency_cells(s: &mut String, study: &IsolationStudy, best: &[Vec<f64>]) {
+    let t = &study.table;
+    let above = 3.0 * study.platform.isolator_hz().into_iter().fold(0.0, f64::max);
+    let c_min = t.c_candidates.first().copied().unwrap_or(f64::NAN);
+    let mut n = 0;
+    let mut at_min = 0;
+    let mut largest = f64::NEG_INFINITY;
+    for (i, fy) in t.f_y_hz.iter().enumerate() {
+        for (j, fz) in t.f_z_hz.iter().enumerate() {
+            if *fy >= above && *fz >= above {
+                n += 1;
+                at_min += usize::from(best[i][j] <= c_min * 1.01);
+                largest = largest.max(best[i][j]);
+            }
+        }
+    }
+    if n > 0 {
+        let _ = writeln!(
+            s,
+            "\nOf the {n} cells with both frequencies at least {above:.1} Hz (three times the \
+             higher isolator frequency), {at_min} take the smallest damping, {c_min} N s/m; the \
+             largest best C among them is {largest:.3} N s/m. Above resonance the \
+             transmissibility grows with C, and in steady state there is no transient to damp.\n"
+        );
+    }
 }
 
 fn anfis_section(s: &mut String, study: &IsolationStudy) {
@@ -226,6 +268,12 @@ fn scenario_section(s: &mut String, study: &IsolationStudy, sc: &ScenarioResult)
         let _ = writeln!(s, "{}.", parts.join("; "));
     }
     oracle_comparison(s, sc);
+    if let Some(r) = super::ranking::rank(
+        sc,
+        2.0 * study.platform.isolator_hz().into_iter().fold(0.0, f64::max),
+    ) {
+        let _ = writeln!(s, "\n{}", super::ranking::describe(&r));
+    }
     let _ = writeln!(s);
 }
 
@@ -306,76 +354,6 @@ fn coupling_section(s: &mut String, study: &IsolationStudy) {
         }
     }
     let _ = writeln!(s);
-}
-
-fn paper_section(s: &mut String, study: &IsolationStudy) {
-    let _ = writeln!(s, "## Against the paper's Figs 9–11\n");
-    let Some(sc) = study.scenario("paper_free") else {
-        return;
-    };
-    let (Some(rigid), Some(anfis), Some(nominal), Some(best)) = (
-        sc.run(Strategy::Rigid),
-        sc.run(Strategy::Anfis),
-        sc.run(Strategy::PassiveNominal),
-        sc.run(Strategy::PassiveBest),
-    ) else {
-        return;
-    };
-    let rz = &rigid.metrics.camera_z;
-    let _ = writeln!(
-        s,
-        "- **Fig. 9 (no isolation).** Paper: the camera's z reaches {PAPER_RIGID_FIRST_HALF_MM} mm in \
-         the first 0.5 s, then ~{PAPER_RIGID_RESIDUAL_MM} mm. Here (rigid mount, paper_free scenario): \
-         peak {:.3} mm in 0–0.5 s, peak {:.3} mm from 1 s on. {}",
-        rz.peak_0_0p5_m * 1e3,
-        rz.peak_steady_m * 1e3,
-        verdict_fig9(rz)
-    );
-    let tz: Vec<String> = anfis
-        .schedule
-        .iter()
-        .filter_map(|d| d.f_z_hz.map(|f| format!("{f:.2}")))
-        .collect();
-    let _ = writeln!(
-        s,
-        "- **Fig. 10 (dominant frequencies in z).** The FFT of each 0.5 s window gives f_z = {} Hz.",
-        tz.join(", ")
-    );
-    let (a, n, b) = (
-        &anfis.metrics.camera_z,
-        &nominal.metrics.camera_z,
-        &best.metrics.camera_z,
-    );
-    let better_first = a.std_0_0p5_m < n.std_0_0p5_m;
-    let _ = writeln!(
-        s,
-        "- **Fig. 11 (ANFIS against passive).** Paper: the passive damper is worse in the first \
-         0.5 s; after 1 s both keep the camera near zero. Here, camera z std in 0–0.5 s: ANFIS \
-         {:.3} mm, passive nominal {:.3} mm, best passive {:.3} mm; from 1 s on: {:.3}, {:.3}, \
-         {:.3} mm. {}",
-        a.std_0_0p5_m * 1e3,
-        n.std_0_0p5_m * 1e3,
-        b.std_0_0p5_m * 1e3,
-        a.std_steady_m * 1e3,
-        n.std_steady_m * 1e3,
-        b.std_steady_m * 1e3,
-        if better_first {
-            "The ANFIS schedule is better than the nominal passive damper in the first half second, as the paper says."
-        } else {
-            "In the first half second both use the same damping (the schedule's first window is the nominal C, since no FFT is available before 0.5 s), so the paper's first-half-second advantage is not reproduced by construction of the loop."
-        }
-    );
-    let _ = writeln!(s);
-}
-
-fn verdict_fig9(rz: &AxisMetrics) -> &'static str {
-    let first = rz.peak_0_0p5_m * 1e3;
-    let residual = rz.peak_steady_m * 1e3;
-    if first > residual * 2.0 {
-        "A start-up transient larger than the residual vibration, as in the paper."
-    } else {
-        "No start-up transient larger than the residual vibration: the paper's Fig. 9 shape is not reproduced."
-    }
 }
 
 fn limits_section(s: &mut String) {

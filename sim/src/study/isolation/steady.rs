@@ -98,6 +98,20 @@ pub fn steady_run(
     span: f64,
     dt: f64,
 ) -> Result<SteadyRun, String> {
+    let saved = model.values().initial.clone();
+    let result = shoot(model, motion, c, period, span, dt);
+    model.values_mut().initial = saved;
+    result
+}
+
+fn shoot(
+    model: &mut dyn Model,
+    motion: &SineMotion,
+    c: f64,
+    period: f64,
+    span: f64,
+    dt: f64,
+) -> Result<SteadyRun, String> {
     let x_e = equilibrium(model);
     let n = x_e.len();
     let phi = period_matrix(model, c, period)?;
@@ -146,9 +160,10 @@ pub fn steady_run(
     ))
 }
 
-/// The static equilibrium: the model's initial coordinates, every speed 0.
+/// The static equilibrium: the model file's initial coordinates (not the state a previous
+/// run left in `values().initial`), every speed 0.
 fn equilibrium(model: &dyn Model) -> Vec<f64> {
-    let mut x = model.values().initial.clone();
+    let mut x = crate::model::Values::defaults(model.ir()).initial;
     let n = model.n_speeds();
     x[n..].iter_mut().for_each(|v| *v = 0.0);
     x

@@ -10,8 +10,9 @@ use super::{IsolationStudy, ScenarioResult};
 pub fn summary(study: &IsolationStudy) -> Value {
     let paper = &study.learned.reports[0];
     let mut scenarios = Map::new();
+    let ringing_hz = 2.0 * study.platform.isolator_hz().into_iter().fold(0.0, f64::max);
     for s in &study.scenarios {
-        scenarios.insert(s.scenario.name.clone(), scenario(s));
+        scenarios.insert(s.scenario.name.clone(), scenario(s, ringing_hz));
     }
     let best = study.table.complete_best_c().unwrap_or_default();
     let all: Vec<f64> = best.iter().flatten().copied().collect();
@@ -73,7 +74,7 @@ fn distinct(values: &[f64], rel: f64) -> usize {
     n
 }
 
-fn scenario(s: &ScenarioResult) -> Value {
+fn scenario(s: &ScenarioResult, ringing_hz: f64) -> Value {
     let mut strategies = Map::new();
     for run in &s.runs {
         strategies.insert(run.strategy.name().into(), strategy(run));
@@ -105,6 +106,8 @@ fn scenario(s: &ScenarioResult) -> Value {
         "table_schedule": table_schedule,
         "oracle_windows": oracle,
         "strategies": strategies,
+        "passive_sweep": s.passive_sweep,
+        "ranking": super::ranking::rank(s, ringing_hz),
     })
 }
 

@@ -505,7 +505,24 @@ fn a_short_study_writes_every_promised_figure() {
             assert!((0.5..=32.0).contains(&c) && d["t_s"].is_number());
         }
         assert!(schedule[1]["f_y_hz"].is_number() && schedule[1]["f_z_hz"].is_number());
+        let coupled = name == "paper_coupled" || name == "speed_step";
+        let places = sc["ranking"]["places"].as_array().unwrap();
+        let expected = Strategy::ALL.len() - usize::from(coupled);
+        assert_eq!(places.len(), expected, "{name}: every strategy ranked");
+        assert!(!sc["passive_sweep"].as_array().unwrap().is_empty());
         for strategy in Strategy::ALL {
+            if coupled && strategy == Strategy::AnfisLookAhead {
+                assert!(
+                    sc["strategies"][strategy.name()].is_null(),
+                    "{name}: no look-ahead"
+                );
+                continue;
+            }
+            let criterion = sc["strategies"][strategy.name()]["criterion_m"].as_f64();
+            assert!(
+                criterion.is_some_and(|c| c.is_finite() && c >= 0.0),
+                "{name}"
+            );
             for axis in ["camera_y", "camera_z"] {
                 let m = &sc["strategies"][strategy.name()][axis];
                 for key in [
