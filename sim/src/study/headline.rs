@@ -221,8 +221,9 @@ fn stability(s: &mut String, st: &Value) {
     s.push('\n');
 }
 
-/// The isolation study's table: per scenario, the camera's vertical motion under each
-/// strategy (one column each, in the summary's order), as its summary states it.
+/// The isolation study's table: per scenario, the study's criterion (the camera's steady
+/// jitter) under each strategy (one column each, in the summary's order), and where the
+/// ANFIS stands against the best passive damper, as its summary states them.
 fn isolation(s: &mut String, iso: &Value) {
     let Some(scenarios) = iso["scenarios"].as_object() else {
         let _ = writeln!(s, "(no isolation summary)\n");
@@ -235,25 +236,37 @@ fn isolation(s: &mut String, iso: &Value) {
         .unwrap_or_default();
     let _ = writeln!(
         s,
-        "Camera z standard deviation (mm) in the first 0.5 s / after 1 s:\n"
+        "Camera jitter in steady state (mm: the RMS over the 0.5 s windows from 1 s on of the \
+         camera's displacement about each window's line, both axes; the study's one criterion):\n"
     );
     let _ = writeln!(s, "| scenario | {} |", strategies.join(" | "));
     let _ = writeln!(s, "|---|{}", "---|".repeat(strategies.len()));
     for (name, sc) in scenarios {
         let cells: Vec<String> = strategies
             .iter()
-            .map(|st| {
-                let z = &sc["strategies"][st]["camera_z"];
-                format!(
-                    "{} / {}",
-                    scaled(&z["std_0_0p5_m"], 1e3),
-                    scaled(&z["std_steady_m"], 1e3)
-                )
+            .map(|st| match &sc["strategies"][st]["criterion_m"] {
+                Value::Null => "—".to_string(),
+                v => scaled(v, 1e3),
             })
             .collect();
         let _ = writeln!(s, "| `{name}` | {} |", cells.join(" | "));
     }
     s.push('\n');
+    for (name, sc) in scenarios {
+        let r = &sc["ranking"];
+        let _ = writeln!(
+            s,
+            "- `{name}`: ANFIS at {}× the best passive damper (C = {} N s/m){}; best: `{}`.",
+            num(&r["anfis_ratio"]),
+            num(&r["diagnosis"]["passive_best_c"]),
+            if r["anfis_within_tolerance"].as_bool() == Some(true) {
+                ", within 5 %"
+            } else {
+                ", not within 5 %"
+            },
+            r["places"][0]["strategy"].as_str().unwrap_or("?")
+        );
+    }
     if let Some(sc) = scenarios.get("paper_free") {
         let _ = writeln!(
             s,

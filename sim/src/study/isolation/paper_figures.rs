@@ -114,6 +114,9 @@ fn isolation_statement(s: &mut String, study: &IsolationStudy, sc: &super::Scena
             )
         })
         .collect();
+    let nominal_low = sc.run(Strategy::PassiveNominal).map_or(f64::NAN, |run| {
+        super::ranking::low_share_of(run, cut, &[super::platform::names::CAMERA[1]])
+    });
     let worst = sc
         .passive_sweep
         .iter()
@@ -126,7 +129,8 @@ fn isolation_statement(s: &mut String, study: &IsolationStudy, sc: &super::Scena
          band around the paper's ~{PAPER_RIGID_RESIDUAL_MM} mm; the imbalance is capped by the \
          {}° attitude limit); {:.0} % of the rigid camera's power from 1 s on lies below {cut:.1} \
          Hz. Isolated, constant C from 1 to 4 N s/m: {}; at most {:.2}× the rigid figure ({} the \
-         0.3× asked).",
+         0.3× asked). Under the nominal damper {:.0} % of the camera's z power from 1 s on lies \
+         below {cut:.1} Hz, where the isolator reduces motion little or amplifies it.",
         r * 1e3,
         if (0.3e-3..=1e-3).contains(&r) {
             "inside"
@@ -137,7 +141,8 @@ fn isolation_statement(s: &mut String, study: &IsolationStudy, sc: &super::Scena
         super::ranking::low_share(rigid, cut) * 100.0,
         points.join(", "),
         worst,
-        if worst <= 0.3 { "within" } else { "not within" }
+        if worst <= 0.3 { "within" } else { "not within" },
+        nominal_low * 100.0
     );
 }
 
@@ -176,7 +181,7 @@ fn decay_statement(s: &mut String, study: &IsolationStudy) {
         "- **What a tenfold fall in 0.5 s needs.** A decay rate of at least ln 10 / 0.5 s = \
          {need:.2} 1/s. With a rigid mount the camera follows the mount, so only the source can \
          supply it: the helicopter drive's own motion falls from its first window to its second \
-         at an apparent rate of {} (a negative rate: it grows). The platform's modes at the \
+         at an apparent rate of {} (a negative rate would mean it grows). The platform's modes at the \
          nominal C = {} N s/m: {}; those fast enough: {}. They can shorten the isolated \
          camera's own transient, not the drive's.",
         if sources.is_empty() {

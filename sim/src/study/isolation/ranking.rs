@@ -117,6 +117,11 @@ pub fn rank(sc: &ScenarioResult, ringing_below_hz: f64) -> Option<Ranking> {
 /// The share of a run's camera power from 1 s on (Hann window, each axis detrended) below
 /// `cut_hz`, both axes together; NaN when the run is too short.
 pub fn low_share(run: &StrategyRun, cut_hz: f64) -> f64 {
+    low_share_of(run, cut_hz, &names::CAMERA)
+}
+
+/// [`low_share`] over the camera columns `axes` only.
+pub fn low_share_of(run: &StrategyRun, cut_hz: f64, axes: &[&str]) -> f64 {
     let opts = SpectrumOptions {
         window: Window::Hann,
         pad_factor: 1,
@@ -124,7 +129,7 @@ pub fn low_share(run: &StrategyRun, cut_hz: f64) -> f64 {
         detrend: true,
     };
     let (mut low, mut all) = (0.0, 0.0);
-    for name in names::CAMERA {
+    for name in axes {
         let Some(x) = run.trajectory.series(name) else {
             return f64::NAN;
         };

@@ -72,7 +72,9 @@ pub fn measured_span(period: f64, window: f64) -> Result<f64, String> {
     }
     Err(format!(
         "no span of at most {MAX_PERIOD_S} s is a whole number of the period {period} s and of \
-         the {window} s window"
+         the {window} s window: choose --f-min and --f-step as multiples of {} Hz (or \
+         --response from-rest)",
+        1.0 / MAX_PERIOD_S
     ))
 }
 
