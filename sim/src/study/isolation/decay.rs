@@ -114,6 +114,7 @@ mod tests {
             y,
             t,
             max_attitude_rad: None,
+            attitude: None,
         };
         let r = apparent_rate(&mount);
         assert!((r / sigma - 1.0).abs() < 0.02, "{r}");

@@ -409,6 +409,7 @@ fn mount_of(runs: &[StrategyRun], strategy: Strategy) -> Result<MountRecord, Str
         y: axis(platform::names::MOUNT[0])?,
         z: axis(platform::names::MOUNT[1])?,
         max_attitude_rad: None,
+        attitude: None,
     })
 }
 

@@ -27,6 +27,10 @@ pub mod names {
     pub const ANGULAR_FREQUENCY: [&str; 2] = ["w_y", "w_z"];
     /// The recorded mount motion, lateral and vertical (signals).
     pub const RECORDED: [&str; 2] = ["y_rec", "z_rec"];
+    /// The recorded mount attitude: yaw, pitch, roll (signals, rad).
+    pub const RECORDED_ATTITUDE: [&str; 3] = ["psi_rec", "theta_rec", "phi_rec"];
+    /// The gravitational acceleration (m/s²).
+    pub const GRAVITY: &str = "g";
     /// Total payload mass (kg), a derived parameter.
     pub const PAYLOAD_MASS: &str = "m_tot";
     /// Camera position (m, inertial).

@@ -360,9 +360,10 @@ fn limits_section(s: &mut String) {
     let _ = writeln!(s, "## What this model leaves out\n");
     let _ = writeln!(
         s,
-        "- One-way scenarios: the recorded fuselage motion drives the platform, which does not \
-         act back on the helicopter, and the mount's rotations are not applied (translations \
-         only); the coupled scenarios have both, with gravity off as in the helicopter runs.\n\
+        "- One-way scenarios: the recorded fuselage motion (the camera point's translation and \
+         the fuselage's attitude) drives the platform, which does not act back on the \
+         helicopter; the coupled scenarios have the reaction too. Both have gravity off, as in \
+         the hovering helicopter runs; the synthetic drive keeps it.\n\
          - The servos are linear position loops (spring-damper at the loop bandwidth), no \
          saturation or backlash; the damper is ideal (its C changes instantly and is exact).\n\
          - The paper gives no platform masses, isolator stiffness or damping range: the values \

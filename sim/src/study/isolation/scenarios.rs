@@ -40,6 +40,9 @@ pub struct MountRecord {
     /// The helicopter's largest pitch or roll over the record (rad); `None` for a
     /// synthetic motion.
     pub max_attitude_rad: Option<f64>,
+    /// The mount's attitude (rad): yaw, pitch and roll (the fuselage's 3-2-1 angles) about
+    /// their least-squares lines, from 0 at `t = 0`; `None` for a motion without one.
+    pub attitude: Option<[Vec<f64>; 3]>,
 }
 
 impl MountRecord {
@@ -96,20 +99,35 @@ pub fn calibre3_mount(
             quantity: Quantity::Position,
             axis,
         });
-        let d = detrend(&r.t, s);
-        let d0 = d.first().copied().unwrap_or(0.0);
-        d.iter().map(|v| v - d0).collect::<Vec<f64>>()
+        from_zero(&detrend(&r.t, s))
     };
     let max_abs = |name: &str| {
         r.angle(name)
             .map_or(0.0, |v| v.iter().fold(0.0f64, |m, a| m.max(a.abs())))
+    };
+    let angle = |name: &str| -> Result<Vec<f64>, String> {
+        let v = r
+            .angle(name)
+            .ok_or_else(|| format!("the helicopter run has no angle `{name}`"))?;
+        Ok(from_zero(&detrend(&r.t, v)))
     };
     Ok(MountRecord {
         t: r.t.clone(),
         y: axis(Axis::Y),
         z: axis(Axis::Z),
         max_attitude_rad: Some(max_abs("fuselage_pitch").max(max_abs("fuselage_roll"))),
+        attitude: Some([
+            angle("fuselage_yaw")?,
+            angle("fuselage_pitch")?,
+            angle("fuselage_roll")?,
+        ]),
     })
+}
+
+/// `x` shifted to start at 0.
+fn from_zero(x: &[f64]) -> Vec<f64> {
+    let x0 = x.first().copied().unwrap_or(0.0);
+    x.iter().map(|v| v - x0).collect()
 }
 
 /// The largest pitch or roll the paper-like drive may reach (degrees): beyond a few
@@ -203,16 +221,23 @@ pub fn two_tone(
         z: tone(f_z, f_z2),
         t,
         max_attitude_rad: None,
+        attitude: None,
     }
 }
 
-/// The platform driven by a recorded mount motion through its signals.
+/// The platform driven by a recorded mount motion through its signals. A record with an
+/// attitude turns the mount too, and the platform's gravity is off: in the hovering
+/// helicopter, gravity balanced by the thrust, the payload feels no weight that turns with
+/// the fuselage's attitude (the helicopter runs and the coupled model have it off too).
 #[derive(Clone, Debug)]
 pub struct RecordedPlant {
     /// The platform model.
     pub source: PlatformSource,
-    /// The motion bound to the signals `y_rec` and `z_rec`.
+    /// The motion bound to the signals `y_rec`, `z_rec` and, with an attitude, `psi_rec`,
+    /// `theta_rec`, `phi_rec`.
     pub bindings: Vec<SignalBinding>,
+    /// Whether the record turns the mount (and the platform's gravity is off).
+    pub turns: bool,
     /// Scenario length (s): the record's.
     pub t_end: f64,
 }
@@ -222,10 +247,21 @@ impl RecordedPlant {
     pub fn new(source: PlatformSource, mount: &MountRecord) -> Result<Self, String> {
         let model = source.open()?;
         let mut bindings = Vec::new();
-        for (axis, v) in [&mount.y, &mount.z].into_iter().enumerate() {
+        let mut records: Vec<(&str, &Vec<f64>)> = vec![
+            (names::RECORDED[0], &mount.y),
+            (names::RECORDED[1], &mount.z),
+        ];
+        if let Some(attitude) = &mount.attitude {
+            records.extend(
+                names::RECORDED_ATTITUDE
+                    .iter()
+                    .copied()
+                    .zip(attitude.iter()),
+            );
+        }
+        for (name, v) in records {
             let series = Series::new(mount.t.clone(), v.clone(), Interp::Cubic)
                 .map_err(|e| format!("the mount record: {e}"))?;
-            let name = names::RECORDED[axis];
             let signal = model
                 .ir()
                 .signals
@@ -240,6 +276,7 @@ impl RecordedPlant {
         Ok(RecordedPlant {
             source,
             bindings,
+            turns: mount.attitude.is_some(),
             t_end: mount.duration(),
         })
     }
@@ -251,6 +288,9 @@ impl Plant for RecordedPlant {
         for axis in 0..2 {
             platform::set(model.as_mut(), names::AMPLITUDE[axis], 0.0)?;
             platform::set(model.as_mut(), names::STROKE_RATE[axis], 0.0)?;
+        }
+        if self.turns {
+            platform::set(model.as_mut(), names::GRAVITY, 0.0)?;
         }
         Ok(model)
     }
@@ -265,3 +305,7 @@ impl Plant for RecordedPlant {
         self.t_end
     }
 }
+
+#[cfg(test)]
+#[path = "scenario_tests.rs"]
+mod tests;
