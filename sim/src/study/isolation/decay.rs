@@ -9,7 +9,6 @@ use serde::Serialize;
 use crate::model::Model;
 
 use super::metrics::{JITTER_WINDOW_S, span, std_about_trend};
-use super::platform::names;
 use super::scenarios::MountRecord;
 
 /// The drop the paper's figures show within the first half second.
@@ -32,18 +31,8 @@ pub struct ModeDecay {
 /// The platform's modes at damping `c` on both axes, linearised about its static
 /// equilibrium with the mount at rest: one per complex pair or real eigenvalue, slowest
 /// decay first.
-pub fn platform_modes(model: &mut dyn Model, c: f64) -> Result<Vec<ModeDecay>, String> {
-    let lin = crate::linear::linearizer_for(model.ir())?;
-    let ir = model.ir().clone();
-    let mut values = model.values().clone();
-    for axis in 0..2 {
-        values.set(&ir, names::AMPLITUDE[axis], 0.0)?;
-        values.set(&ir, names::DAMPING[axis], c)?;
-    }
-    let mut x = values.initial.clone();
-    let n = model.n_speeds();
-    x[n..].iter_mut().for_each(|v| *v = 0.0);
-    let a = lin.a_matrix(0.0, &x, &values.params, &values.inputs)?;
+pub fn platform_modes(model: &dyn Model, c: f64) -> Result<Vec<ModeDecay>, String> {
+    let a = super::steady::state_matrix(model, c)?;
     let mut modes: Vec<ModeDecay> = a
         .complex_eigenvalues()
         .iter()
@@ -73,7 +62,7 @@ pub fn apparent_rate(mount: &MountRecord) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::study::isolation::platform::PlatformSource;
+    use crate::study::isolation::platform::{PlatformSource, names};
 
     #[test]
     fn the_isolator_modes_decay_at_c_over_twice_the_mass() {
@@ -86,7 +75,7 @@ mod tests {
         let m =
             crate::study::isolation::platform::param(model.as_ref(), names::PAYLOAD_MASS).unwrap();
         for c in [1.0, 4.0] {
-            let modes = platform_modes(model.as_mut(), c).unwrap();
+            let modes = platform_modes(model.as_ref(), c).unwrap();
             let expected = c / (2.0 * m);
             let near = modes
                 .iter()

@@ -55,6 +55,10 @@ pub struct Diagnosis {
     /// Windows from 1 s on in which the ANFIS's camera jitter is below the best passive's,
     /// and how many windows there are.
     pub anfis_better_windows: [usize; 2],
+    /// The ANFIS run's window jitter from 1 s on (m).
+    pub anfis_windows_m: Vec<f64>,
+    /// The best passive damper's (m).
+    pub passive_best_windows_m: Vec<f64>,
 }
 
 /// A scenario's ranking.
@@ -104,6 +108,8 @@ pub fn rank(sc: &ScenarioResult, ringing_below_hz: f64) -> Option<Ranking> {
         anfis_ringing_share: low_share(anfis, ringing_below_hz),
         passive_best_ringing_share: low_share(best, ringing_below_hz),
         anfis_better_windows: better_windows(anfis, best),
+        anfis_windows_m: steady_windows(anfis),
+        passive_best_windows_m: steady_windows(best),
     };
     let anfis_ratio = ratio(anfis);
     Some(Ranking {
@@ -151,6 +157,17 @@ pub fn low_share_of(run: &StrategyRun, cut_hz: f64, axes: &[&str]) -> f64 {
     low / all
 }
 
+/// A run's window jitter from 1 s on (m).
+fn steady_windows(run: &StrategyRun) -> Vec<f64> {
+    let first = (STEADY_FROM / JITTER_WINDOW_S).round() as usize;
+    run.metrics
+        .window_criterion_m
+        .iter()
+        .skip(first)
+        .copied()
+        .collect()
+}
+
 /// The windows from 1 s on in which `a`'s window jitter is below `b`'s, and their number.
 fn better_windows(a: &StrategyRun, b: &StrategyRun) -> [usize; 2] {
     let first = (STEADY_FROM / JITTER_WINDOW_S).round() as usize;
@@ -188,6 +205,30 @@ fn interpolate(sweep: &[PassivePoint], c: f64) -> Option<f64> {
     Some(a.criterion_m + s * (b.criterion_m - a.criterion_m))
 }
 
+/// The ringing share and the window-by-window comparison of the ANFIS with the best
+/// passive damper, as a sentence.
+fn windows_and_ringing(d: &Diagnosis) -> String {
+    let mm = |v: &[f64]| -> String {
+        v.iter()
+            .map(|x| format!("{:.3}", x * 1e3))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    format!(
+        "Below {:.1} Hz (twice the higher isolator frequency: the isolator's own ringing) lies \
+         {:.0} % of the ANFIS camera's power from 1 s on, against {:.0} % under the best passive \
+         damper; the ANFIS is the better of the two in {} of the {} steady windows (mm: ANFIS \
+         {}; best passive {}). ",
+        d.ringing_below_hz,
+        d.anfis_ringing_share * 100.0,
+        d.passive_best_ringing_share * 100.0,
+        d.anfis_better_windows[0],
+        d.anfis_better_windows[1],
+        mm(&d.anfis_windows_m),
+        mm(&d.passive_best_windows_m)
+    )
+}
+
 /// The report's paragraph on a ranking.
 pub fn describe(r: &Ranking) -> String {
     let list: Vec<String> = r
@@ -209,10 +250,14 @@ pub fn describe(r: &Ranking) -> String {
     );
     if r.anfis_within_tolerance {
         s += &format!(
-            "The ANFIS is within {:.0} % of the best passive damper ({:.3}×).\n",
+            "The ANFIS is within {:.0} % of the best passive damper ({:.3}×).",
             (ANFIS_TOLERANCE - 1.0) * 100.0,
             r.anfis_ratio
         );
+        if r.anfis_ratio >= 1.0 {
+            s += &format!(" It does not beat it. {}", windows_and_ringing(d));
+        }
+        s.push('\n');
         return s;
     }
     let opt = |v: Option<f64>| v.map_or("n/a".to_string(), |x| format!("{x:.3}×"));
@@ -231,16 +276,7 @@ pub fn describe(r: &Ranking) -> String {
         opt(d.log_c_ratio),
         opt(d.grid_5x5_ratio)
     );
-    s += &format!(
-        "Below {:.1} Hz (twice the higher isolator frequency: the isolator's own ringing) lies \
-         {:.0} % of the ANFIS camera's power from 1 s on, against {:.0} % under the best passive \
-         damper; the ANFIS is the better of the two in {} of the {} steady windows. ",
-        d.ringing_below_hz,
-        d.anfis_ringing_share * 100.0,
-        d.passive_best_ringing_share * 100.0,
-        d.anfis_better_windows[0],
-        d.anfis_better_windows[1]
-    );
+    s += &windows_and_ringing(d);
     let fixes = |v: Option<f64>| v.is_some_and(|x| x <= ANFIS_TOLERANCE);
     s += &if fixes(d.table_ratio) {
         format!(

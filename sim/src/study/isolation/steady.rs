@@ -90,18 +90,28 @@ pub struct SteadyRun {
     pub steps: usize,
 }
 
+/// The time grid of a steady run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Grid {
+    /// The orbit's period (s): the span shot over.
+    pub period: f64,
+    /// The span run on the orbit and measured (s), a whole number of periods.
+    pub span: f64,
+    /// Sample interval (s), a whole fraction of the period.
+    pub dt: f64,
+}
+
 /// The steady response of the platform `model` to `motion` at damping `c` (both axes):
-/// the orbit of period `period`, run over `span` seconds sampled every `dt`.
+/// the orbit of `grid.period`, run over `grid.span` sampled every `grid.dt`. The model's
+/// initial state is left as it was.
 pub fn steady_run(
     model: &mut dyn Model,
     motion: &SineMotion,
     c: f64,
-    period: f64,
-    span: f64,
-    dt: f64,
+    grid: Grid,
 ) -> Result<SteadyRun, String> {
     let saved = model.values().initial.clone();
-    let result = shoot(model, motion, c, period, span, dt);
+    let result = shoot(model, motion, c, grid);
     model.values_mut().initial = saved;
     result
 }
@@ -110,9 +120,7 @@ fn shoot(
     model: &mut dyn Model,
     motion: &SineMotion,
     c: f64,
-    period: f64,
-    span: f64,
-    dt: f64,
+    Grid { period, span, dt }: Grid,
 ) -> Result<SteadyRun, String> {
     let x_e = equilibrium(model);
     let n = x_e.len();
@@ -171,8 +179,15 @@ fn equilibrium(model: &dyn Model) -> Vec<f64> {
     x
 }
 
-/// `exp(A T)` with `A` the exact Jacobian at the equilibrium, the mount at rest.
-fn period_matrix(model: &mut dyn Model, c: f64, period: f64) -> Result<DMatrix<f64>, String> {
+/// `exp(A T)` with `A` the platform's [`state_matrix`].
+fn period_matrix(model: &dyn Model, c: f64, period: f64) -> Result<DMatrix<f64>, String> {
+    Ok((state_matrix(model, c)? * period).exp())
+}
+
+/// The exact Jacobian `A` of the platform's state equations at its static equilibrium,
+/// the mount at rest (sinusoid amplitudes 0, recorded signals unbound) and damping `c` on
+/// both axes.
+pub fn state_matrix(model: &dyn Model, c: f64) -> Result<DMatrix<f64>, String> {
     let lin = crate::linear::linearizer_for(model.ir())?;
     let ir = model.ir().clone();
     let mut values = model.values().clone();
@@ -180,8 +195,7 @@ fn period_matrix(model: &mut dyn Model, c: f64, period: f64) -> Result<DMatrix<f
         values.set(&ir, names::AMPLITUDE[axis], 0.0)?;
         values.set(&ir, names::DAMPING[axis], c)?;
     }
-    let a = lin.a_matrix(0.0, &equilibrium(model), &values.params, &values.inputs)?;
-    Ok((a * period).exp())
+    lin.a_matrix(0.0, &equilibrium(model), &values.params, &values.inputs)
 }
 
 /// Runs the platform from `x0` over `[0, t_end]` at constant damping.

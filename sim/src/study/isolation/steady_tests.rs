@@ -26,7 +26,12 @@ fn cell(f_y: f64, f_z: f64) -> SineMotion {
 
 fn steady_criterion(motion: &SineMotion, c: f64) -> (f64, SteadyRun) {
     let mut model = PlatformSource::Builtin.open().unwrap();
-    let run = steady_run(model.as_mut(), motion, c, 0.5, 0.5, 1e-3).unwrap();
+    let grid = Grid {
+        period: 0.5,
+        span: 0.5,
+        dt: 1e-3,
+    };
+    let run = steady_run(model.as_mut(), motion, c, grid).unwrap();
     let y = run.trajectory.series(names::CAMERA[0]).unwrap();
     let z = run.trajectory.series(names::CAMERA[1]).unwrap();
     (steady_jitter(&run.trajectory.t, &y, &z, 0.0), run)

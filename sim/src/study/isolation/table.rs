@@ -237,7 +237,12 @@ pub fn respond(
             let period = steady::common_period(&settings.frequencies())?;
             let span = steady::measured_span(period, JITTER_WINDOW_S)?;
             // The span is a whole number of periods and of samples: shoot over it.
-            let run = steady::steady_run(model, motion, c, span, span, settings.dt_out_s)?;
+            let grid = steady::Grid {
+                period: span,
+                span,
+                dt: settings.dt_out_s,
+            };
+            let run = steady::steady_run(model, motion, c, grid)?;
             (run.trajectory, 0.0)
         }
         CellRun::FromRest => {
