@@ -44,7 +44,7 @@ pub struct Diagnosis {
     pub log_c_ratio: Option<f64>,
     /// See [`Diagnosis::table_ratio`].
     pub grid_5x5_ratio: Option<f64>,
-    /// The frequency below which camera motion counts as the isolator's own ringing
+    /// The frequency below which camera motion is at the isolator's resonance or slower
     /// (twice the higher isolator frequency, Hz).
     pub ringing_below_hz: f64,
     /// The share of the ANFIS run's camera power (both axes, from 1 s on) below
@@ -74,8 +74,8 @@ pub struct Ranking {
     pub diagnosis: Diagnosis,
 }
 
-/// The ranking of `sc`, camera motion below `ringing_below_hz` counted as the isolator's
-/// ringing; `None` when it lacks the passive-best or ANFIS run.
+/// The ranking of `sc`, camera motion below `ringing_below_hz` counted as at the
+/// isolator's resonance or slower; `None` when it lacks the passive-best or ANFIS run.
 pub fn rank(sc: &ScenarioResult, ringing_below_hz: f64) -> Option<Ranking> {
     let best = sc.run(Strategy::PassiveBest)?;
     let anfis = sc.run(Strategy::Anfis)?;
@@ -215,7 +215,8 @@ fn windows_and_ringing(d: &Diagnosis) -> String {
             .join(", ")
     };
     format!(
-        "Below {:.1} Hz (twice the higher isolator frequency: the isolator's own ringing) lies \
+        "Below {:.1} Hz (twice the higher isolator frequency: its resonance and anything \
+         slower) lies \
          {:.0} % of the ANFIS camera's power from 1 s on, against {:.0} % under the best passive \
          damper; the ANFIS is the better of the two in {} of the {} steady windows (mm: ANFIS \
          {}; best passive {}). ",
