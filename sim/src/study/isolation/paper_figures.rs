@@ -117,6 +117,15 @@ fn isolation_statement(s: &mut String, study: &IsolationStudy, sc: &super::Scena
     let nominal_low = sc.run(Strategy::PassiveNominal).map_or(f64::NAN, |run| {
         super::ranking::low_share_of(run, cut, &[super::platform::names::CAMERA[1]])
     });
+    let z_only = [super::platform::names::CAMERA[1]];
+    let rigid_low = super::ranking::low_share_of(rigid, cut, &z_only);
+    let above = |std: f64, low: f64| std * (1.0 - low).max(0.0).sqrt();
+    let (rigid_above, nominal_above) = (
+        above(r, rigid_low),
+        sc.run(Strategy::PassiveNominal).map_or(f64::NAN, |run| {
+            above(run.metrics.camera_z.std_steady_m, nominal_low)
+        }),
+    );
     let worst = sc
         .passive_sweep
         .iter()
@@ -130,7 +139,10 @@ fn isolation_statement(s: &mut String, study: &IsolationStudy, sc: &super::Scena
          {}° attitude limit); {:.0} % of the rigid camera's power from 1 s on lies below {cut:.1} \
          Hz. Isolated, constant C from 1 to 4 N s/m: {}; at most {:.2}× the rigid figure ({} the \
          0.3× asked). Under the nominal damper {:.0} % of the camera's z power from 1 s on lies \
-         below {cut:.1} Hz, where the isolator reduces motion little or amplifies it.",
+         below {cut:.1} Hz, where the isolator reduces motion little or amplifies it (rigid: \
+         {:.0} %). Above {cut:.1} Hz alone (the z std scaled by the spectral share above), the \
+         camera's z std from 1 s on is {:.4} mm rigid and {:.4} mm under the nominal damper \
+         ({:.3}×).",
         r * 1e3,
         if (0.3e-3..=1e-3).contains(&r) {
             "inside"
@@ -142,7 +154,11 @@ fn isolation_statement(s: &mut String, study: &IsolationStudy, sc: &super::Scena
         points.join(", "),
         worst,
         if worst <= 0.3 { "within" } else { "not within" },
-        nominal_low * 100.0
+        nominal_low * 100.0,
+        rigid_low * 100.0,
+        rigid_above * 1e3,
+        nominal_above * 1e3,
+        nominal_above / rigid_above
     );
 }
 
