@@ -46,12 +46,12 @@ pub struct Diagnosis {
     pub grid_5x5_ratio: Option<f64>,
     /// The frequency below which camera motion is at the isolator's resonance or slower
     /// (twice the higher isolator frequency, Hz).
-    pub ringing_below_hz: f64,
+    pub low_below_hz: f64,
     /// The share of the ANFIS run's camera power (both axes, from 1 s on) below
-    /// `ringing_below_hz`.
-    pub anfis_ringing_share: f64,
+    /// `low_below_hz`.
+    pub anfis_low_share: f64,
     /// The same for the best passive damper.
-    pub passive_best_ringing_share: f64,
+    pub passive_best_low_share: f64,
     /// Windows from 1 s on in which the ANFIS's camera jitter is below the best passive's,
     /// and how many windows there are.
     pub anfis_better_windows: [usize; 2],
@@ -74,9 +74,9 @@ pub struct Ranking {
     pub diagnosis: Diagnosis,
 }
 
-/// The ranking of `sc`, camera motion below `ringing_below_hz` counted as at the
+/// The ranking of `sc`, camera motion below `low_below_hz` counted as at the
 /// isolator's resonance or slower; `None` when it lacks the passive-best or ANFIS run.
-pub fn rank(sc: &ScenarioResult, ringing_below_hz: f64) -> Option<Ranking> {
+pub fn rank(sc: &ScenarioResult, low_below_hz: f64) -> Option<Ranking> {
     let best = sc.run(Strategy::PassiveBest)?;
     let anfis = sc.run(Strategy::Anfis)?;
     let reference = best.metrics.criterion_m;
@@ -104,9 +104,9 @@ pub fn rank(sc: &ScenarioResult, ringing_below_hz: f64) -> Option<Ranking> {
         table_ratio: ratio_of(Strategy::Table),
         log_c_ratio: ratio_of(Strategy::AnfisLogC),
         grid_5x5_ratio: ratio_of(Strategy::Anfis5x5),
-        ringing_below_hz,
-        anfis_ringing_share: low_share(anfis, ringing_below_hz),
-        passive_best_ringing_share: low_share(best, ringing_below_hz),
+        low_below_hz,
+        anfis_low_share: low_share(anfis, low_below_hz),
+        passive_best_low_share: low_share(best, low_below_hz),
         anfis_better_windows: better_windows(anfis, best),
         anfis_windows_m: steady_windows(anfis),
         passive_best_windows_m: steady_windows(best),
@@ -170,16 +170,9 @@ fn steady_windows(run: &StrategyRun) -> Vec<f64> {
 
 /// The windows from 1 s on in which `a`'s window jitter is below `b`'s, and their number.
 fn better_windows(a: &StrategyRun, b: &StrategyRun) -> [usize; 2] {
-    let first = (STEADY_FROM / JITTER_WINDOW_S).round() as usize;
-    let pairs: Vec<(f64, f64)> = a
-        .metrics
-        .window_criterion_m
-        .iter()
-        .zip(&b.metrics.window_criterion_m)
-        .skip(first)
-        .map(|(x, y)| (*x, *y))
-        .collect();
-    [pairs.iter().filter(|(x, y)| x < y).count(), pairs.len()]
+    let (a, b) = (steady_windows(a), steady_windows(b));
+    let n = a.len().min(b.len());
+    [a.iter().zip(&b).filter(|(x, y)| x < y).count(), n]
 }
 
 /// The time-weighted mean damping of `schedule` over `[STEADY_FROM, t_end]`.
@@ -205,9 +198,9 @@ fn interpolate(sweep: &[PassivePoint], c: f64) -> Option<f64> {
     Some(a.criterion_m + s * (b.criterion_m - a.criterion_m))
 }
 
-/// The ringing share and the window-by-window comparison of the ANFIS with the best
+/// The low-frequency share and the window-by-window comparison of the ANFIS with the best
 /// passive damper, as a sentence.
-fn windows_and_ringing(d: &Diagnosis) -> String {
+fn windows_and_low_share(d: &Diagnosis) -> String {
     let mm = |v: &[f64]| -> String {
         v.iter()
             .map(|x| format!("{:.3}", x * 1e3))
@@ -220,9 +213,9 @@ fn windows_and_ringing(d: &Diagnosis) -> String {
          {:.0} % of the ANFIS camera's power from 1 s on, against {:.0} % under the best passive \
          damper; the ANFIS is the better of the two in {} of the {} steady windows (mm: ANFIS \
          {}; best passive {}). ",
-        d.ringing_below_hz,
-        d.anfis_ringing_share * 100.0,
-        d.passive_best_ringing_share * 100.0,
+        d.low_below_hz,
+        d.anfis_low_share * 100.0,
+        d.passive_best_low_share * 100.0,
         d.anfis_better_windows[0],
         d.anfis_better_windows[1],
         mm(&d.anfis_windows_m),
@@ -256,7 +249,7 @@ pub fn describe(r: &Ranking) -> String {
             r.anfis_ratio
         );
         if r.anfis_ratio >= 1.0 {
-            s += &format!(" It does not beat it. {}", windows_and_ringing(d));
+            s += &format!(" It does not beat it. {}", windows_and_low_share(d));
         }
         s.push('\n');
         return s;
@@ -277,7 +270,7 @@ pub fn describe(r: &Ranking) -> String {
         opt(d.log_c_ratio),
         opt(d.grid_5x5_ratio)
     );
-    s += &windows_and_ringing(d);
+    s += &windows_and_low_share(d);
     let fixes = |v: Option<f64>| v.is_some_and(|x| x <= ANFIS_TOLERANCE);
     s += &if fixes(d.table_ratio) {
         format!(

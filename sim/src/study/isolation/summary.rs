@@ -10,9 +10,9 @@ use super::{IsolationStudy, ScenarioResult};
 pub fn summary(study: &IsolationStudy) -> Value {
     let paper = &study.learned.reports[0];
     let mut scenarios = Map::new();
-    let ringing_hz = 2.0 * study.platform.isolator_hz().into_iter().fold(0.0, f64::max);
+    let low_below_hz = 2.0 * study.platform.isolator_hz().into_iter().fold(0.0, f64::max);
     for s in &study.scenarios {
-        scenarios.insert(s.scenario.name.clone(), scenario(s, ringing_hz));
+        scenarios.insert(s.scenario.name.clone(), scenario(s, low_below_hz));
     }
     let best = study.table.complete_best_c().unwrap_or_default();
     let all: Vec<f64> = best.iter().flatten().copied().collect();
@@ -74,7 +74,7 @@ fn distinct(values: &[f64], rel: f64) -> usize {
     n
 }
 
-fn scenario(s: &ScenarioResult, ringing_hz: f64) -> Value {
+fn scenario(s: &ScenarioResult, low_below_hz: f64) -> Value {
     let mut strategies = Map::new();
     for run in &s.runs {
         strategies.insert(run.strategy.name().into(), strategy(run));
@@ -107,7 +107,7 @@ fn scenario(s: &ScenarioResult, ringing_hz: f64) -> Value {
         "oracle_windows": oracle,
         "strategies": strategies,
         "passive_sweep": s.passive_sweep,
-        "ranking": super::ranking::rank(s, ringing_hz),
+        "ranking": super::ranking::rank(s, low_below_hz),
     })
 }
 

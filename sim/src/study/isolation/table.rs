@@ -139,10 +139,22 @@ impl TableSettings {
             return Err("--duration / --dt-out gives more than 1e7 samples per run".into());
         }
         if self.response == CellRun::Steady {
-            let period = steady::common_period(&self.frequencies())?;
-            steady::measured_span(period, JITTER_WINDOW_S)?;
+            self.steady_grid()?;
         }
         Ok(())
+    }
+
+    /// The time grid of a steady cell: shot over the shortest span that is a whole number
+    /// of the grid's common period and of the criterion's window (so a whole number of
+    /// samples too), and measured over it.
+    pub fn steady_grid(&self) -> Result<steady::Grid, String> {
+        let period = steady::common_period(&self.frequencies())?;
+        let span = steady::measured_span(period, JITTER_WINDOW_S)?;
+        Ok(steady::Grid {
+            period: span,
+            span,
+            dt: self.dt_out_s,
+        })
     }
 }
 
@@ -232,24 +244,14 @@ pub fn respond(
     motion: &SineMotion,
     c: f64,
 ) -> Result<Response, String> {
-    let (traj, from) = match settings.response {
+    let traj = match settings.response {
         CellRun::Steady => {
-            let period = steady::common_period(&settings.frequencies())?;
-            let span = steady::measured_span(period, JITTER_WINDOW_S)?;
-            // The span is a whole number of periods and of samples: shoot over it.
-            let grid = steady::Grid {
-                period: span,
-                span,
-                dt: settings.dt_out_s,
-            };
-            let run = steady::steady_run(model, motion, c, grid)?;
-            (run.trajectory, 0.0)
+            steady::steady_run(model, motion, c, settings.steady_grid()?)?.trajectory
         }
         CellRun::FromRest => {
             motion.apply(model)?;
             let opts = platform::sim_options(0.0, settings.duration_s, settings.dt_out_s);
-            let traj = platform::run_scheduled(model, &opts, Damping::both(c), &[], |_, _| None)?;
-            (traj, 0.0)
+            platform::run_scheduled(model, &opts, Damping::both(c), &[], |_, _| None)?
         }
     };
     let col = |name: &str| {
@@ -261,7 +263,7 @@ pub fn respond(
     let (pan, tilt) = (col(names::LOS[0])?, col(names::LOS[1])?);
     let los = LosMetrics::of(&pan, &tilt, settings.dt_out_s, &Default::default());
     Ok(Response {
-        criterion: steady_jitter(&traj.t, &y, &z, from),
+        criterion: steady_jitter(&traj.t, &y, &z, 0.0),
         rms_acceleration: rms(&ay).hypot(rms(&az)),
         los_jitter_rad: los.jitter_rad,
     })
