@@ -126,7 +126,10 @@ impl Diagnostics {
     /// Renders every diagnostic like rustc: `error: ...`, ` --> file:line:col`, the source
     /// line with a caret, and `= help: ...`. ANSI colour when `color` is true.
     pub fn render(&self, color: bool) -> String {
-        let file = SimpleFile::new(self.file_name.as_str(), self.source.as_str());
+        // Neither the file's name nor its text may reach the terminal with characters
+        // that move the cursor, recolour it or hide text.
+        let (name, source) = (shown_text(&self.file_name), shown_source(&self.source));
+        let file = SimpleFile::new(name.as_str(), &*source);
         // ASCII borders, as rustc draws them: ` --> file:line:col`, `|`, `^`, `= help:`.
         let config = term::Config {
             chars: term::Chars::ascii(),
@@ -153,14 +156,17 @@ impl Diagnostics {
             let (l, c) = line_col(&self.source, d.span.start);
             out.push_str(&format!(
                 "error: {}\n --> {}:{}:{}\n",
-                d.message, self.file_name, l, c
+                shown_text(&d.message),
+                name,
+                l,
+                c
             ));
         }
         if self.diags.len() > MAX_SHOWN {
             out.push_str(&format!(
                 "error: and {} more problems in {} (the first {MAX_SHOWN} are shown)\n",
                 self.diags.len() - MAX_SHOWN,
-                self.file_name
+                name
             ));
         }
         out
@@ -184,10 +190,11 @@ impl Diagnostics {
         let (l, c) = line_col(&self.source, d.span.start);
         let mut text = format!(
             "error: {}\n --> {}:{l}:{c}\n  = note: line {l} is {chars} characters long; not shown\n",
-            d.message, self.file_name
+            shown_text(&d.message),
+            shown_text(&self.file_name)
         );
         if let Some(h) = &d.help {
-            text.push_str(&format!("  = help: {h}\n"));
+            text.push_str(&format!("  = help: {}\n", shown_text(h)));
         }
         Some(text)
     }
@@ -214,16 +221,56 @@ fn clamp(span: Span, len: usize) -> std::ops::Range<usize> {
     s..e
 }
 
+/// A file name or message as diagnostics print it: every [hazardous](crate::is_hazardous)
+/// character (a line break, an escape) written as `\u{XXXX}`.
+pub(crate) fn shown_text(name: &str) -> String {
+    let mut out = String::with_capacity(name.len());
+    for c in name.chars() {
+        if crate::is_hazardous(c) || c == '\t' {
+            out.push_str(&format!("\\u{{{:04X}}}", c as u32));
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
+/// The model text as diagnostics print its lines: each [hazardous](crate::is_hazardous)
+/// character but the line breaks (LF, and CR before LF) replaced by a visible one of the
+/// same length in bytes (`?`, `¿` or `�`), so that every span and column still points
+/// where it did.
+fn shown_source(source: &str) -> std::borrow::Cow<'_, str> {
+    let mut chars = source.chars().peekable();
+    if !source.chars().any(|c| crate::is_hazardous(c) && c != '\n') {
+        return std::borrow::Cow::Borrowed(source);
+    }
+    let mut out = String::with_capacity(source.len());
+    while let Some(c) = chars.next() {
+        let line_break = c == '\n' || (c == '\r' && chars.peek() == Some(&'\n'));
+        if !crate::is_hazardous(c) || line_break {
+            out.push(c);
+            continue;
+        }
+        out.push(match c.len_utf8() {
+            1 => '?',
+            2 => '¿',
+            _ => '\u{FFFD}',
+        });
+    }
+    std::borrow::Cow::Owned(out)
+}
+
 fn to_codespan(d: &Diagnostic, len: usize) -> cs::Diagnostic<()> {
-    let mut labels = vec![cs::Label::primary((), clamp(d.span, len)).with_message(&d.label)];
+    let mut labels =
+        vec![cs::Label::primary((), clamp(d.span, len)).with_message(shown_text(&d.label))];
     for (s, l) in &d.secondary {
-        labels.push(cs::Label::secondary((), clamp(*s, len)).with_message(l));
+        labels.push(cs::Label::secondary((), clamp(*s, len)).with_message(shown_text(l)));
     }
     let mut diag = cs::Diagnostic::error()
-        .with_message(&d.message)
+        .with_message(shown_text(&d.message))
         .with_labels(labels);
     if let Some(h) = &d.help {
-        diag = diag.with_notes(vec![format!("help: {h}")]);
+        diag = diag.with_notes(vec![format!("help: {}", shown_text(h))]);
     }
     diag
 }

@@ -5,6 +5,46 @@
 
 use crate::diag::{Diagnostic, Span};
 
+/// True for a character text in a model may not hold (and that every document kanesim
+/// writes shows as an escape): a control character other than tab (line breaks among
+/// them), a Unicode line or paragraph separator, a text-direction mark or override (which
+/// can make text read differently from what it is), a byte-order mark, or one of the two
+/// non-characters XML forbids.
+pub fn is_hazardous(c: char) -> bool {
+    (c.is_control() && c != '\t')
+        || matches!(
+            c,
+            '\u{2028}'
+                | '\u{2029}'
+                | '\u{200E}'
+                | '\u{200F}'
+                | '\u{061C}'
+                | '\u{202A}'..='\u{202E}'
+                | '\u{2066}'..='\u{2069}'
+                | '\u{FEFF}'
+                | '\u{FFFE}'
+                | '\u{FFFF}'
+        )
+}
+
+/// A diagnostic for each [hazardous](is_hazardous) character of the string between byte
+/// offsets `from` and `to` of `src`.
+fn hidden_characters(src: &str, from: usize, to: usize, errs: &mut Vec<Diagnostic>) {
+    for (k, c) in src[from..to].char_indices() {
+        if is_hazardous(c) {
+            let at = from + k;
+            errs.push(
+                Diagnostic::new(
+                    format!("a string may not hold the character U+{:04X}", c as u32),
+                    Span::new(at, at + c.len_utf8()),
+                )
+                .label("a control, line-separator or text-direction character")
+                .help("remove it; write the text on one line with visible characters"),
+            );
+        }
+    }
+}
+
 /// What a token is.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Tok {
@@ -165,6 +205,7 @@ pub fn lex(src: &str) -> (Vec<Token>, Vec<Diagnostic>) {
                 while i < bytes.len() && bytes[i] != b'"' && bytes[i] != b'\n' {
                     i += 1;
                 }
+                hidden_characters(src, start + 1, i, &mut errs);
                 if i < bytes.len() && bytes[i] == b'"' {
                     toks.push(Token {
                         tok: Tok::Str(src[start + 1..i].to_string()),

@@ -25,6 +25,7 @@ pub mod units;
 pub use diag::{Diagnostic, Diagnostics, Span};
 pub use eval::eval as eval_expr;
 pub use ir::*;
+pub use lexer::is_hazardous;
 pub use summary::{expr_to_string, summary};
 
 /// Parses, checks and lowers the text of one model. `file_name` is used in diagnostics.

@@ -13,6 +13,7 @@ use std::fmt::Write;
 use modeldsl::{CoordKind, Joint, Model};
 
 use super::Intermediates;
+use super::escape::{markdown_cell, markdown_code, markdown_text};
 use super::expr::latex;
 use super::names::{tex_name, tex_sym};
 use crate::kane::Equations;
@@ -62,11 +63,12 @@ impl Doc<'_> {
         let m = &self.eq.model;
         let _ = writeln!(self.out, "# Equations of motion: `{}`\n", m.name);
         if let Some(title) = m.title.as_deref().filter(|t| !t.is_empty()) {
-            let _ = writeln!(self.out, "{title}\n");
+            let _ = writeln!(self.out, "{}\n", markdown_text(title));
         }
+        let source_file = markdown_code(source_file);
         let _ = writeln!(
             self.out,
-            "Derived by kanesim with Kane's method from `{source_file}`. Every quantity is in SI \
+            "Derived by kanesim with Kane's method from {source_file}. Every quantity is in SI \
              units. The equations of motion are $\\dot q = W(q)\\,u$ (the kinematical equations) and \
              $M(q, t)\\,\\dot u = f(q, u, t)$; row and column $r$ of $M$ and entry $r$ of $f$ belong \
              to speed $r$ of the table below. The symbols $z_{{k}}$ are intermediate variables, \
@@ -249,16 +251,16 @@ The right-hand side changes branch only where one of \
         for p in &self.eq.model.params {
             let given = match (&p.expr, &p.unit) {
                 (Some(_), _) => "derived".to_string(),
-                (None, Some(u)) => u.clone(),
+                (None, Some(u)) => markdown_cell(u),
                 (None, None) => String::new(),
             };
-            let doc = p.doc.as_deref().unwrap_or("");
+            let doc = markdown_cell(p.doc.as_deref().unwrap_or(""));
             let _ = writeln!(s, "| `{}` | {} | {given} | {doc} |", p.name, p.value);
         }
         if !self.eq.model.inputs.is_empty() {
             s.push_str("\n## Inputs\n\n| name | default (SI) | description |\n|---|---|---|\n");
             for p in &self.eq.model.inputs {
-                let doc = p.doc.as_deref().unwrap_or("");
+                let doc = markdown_cell(p.doc.as_deref().unwrap_or(""));
                 let _ = writeln!(s, "| `{}` | {} | {doc} |", p.name, p.value);
             }
         }

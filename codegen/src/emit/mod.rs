@@ -2,12 +2,15 @@
 //! equations document, the registry; symbolic Jacobians → the linear model's M-file and
 //! Markdown document.
 //!
+//! - [`escape`]: how outside text (paths, titles, descriptions) is written into each
+//!   artefact;
 //! - [`expr`]: expression printers (text, LaTeX, Rust tokens) over one printing engine;
 //! - [`names`]: the one naming module — every model symbol's Rust, LaTeX and MATLAB name;
 //! - [`rust`], [`markdown`], [`registry`]: the documents of a model;
 //! - [`fmu`]: the FMU back end (`modelDescription.xml` and the FMU's cargo project);
 //! - [`linear_model`]: the documents of its linear model.
 
+pub mod escape;
 pub mod expr;
 pub mod fmu;
 pub mod intermediates;

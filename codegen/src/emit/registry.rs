@@ -40,7 +40,10 @@ pub fn emit_registry(entries: &[RegistryEntry]) -> Result<String, String> {
             &e.model_name,
             e.hash,
         );
-        let doc = format!("The model `{name}`, generated from `{file}`.");
+        let doc = format!(
+            "The model `{name}`, generated from `{}`.",
+            crate::emit::escape::rust_comment(file)
+        );
         mods.push(quote! {
             #[doc = #doc]
             #[allow(non_snake_case, non_upper_case_globals, unused_variables, clippy::all, clippy::pedantic, missing_docs)]

@@ -231,17 +231,5 @@ fn model_structure(x: &mut String, vars: &[Variable]) {
 
 /// `text` escaped for an XML attribute.
 fn esc(text: &str) -> String {
-    let mut s = String::with_capacity(text.len());
-    for c in text.chars() {
-        match c {
-            '&' => s.push_str("&amp;"),
-            '<' => s.push_str("&lt;"),
-            '>' => s.push_str("&gt;"),
-            '"' => s.push_str("&quot;"),
-            '\'' => s.push_str("&apos;"),
-            '\n' => s.push_str("&#10;"),
-            c => s.push(c),
-        }
-    }
-    s
+    crate::emit::escape::xml_attribute(text)
 }

@@ -8,11 +8,12 @@ use std::fmt::Write;
 use modeldsl::{Expr, Func};
 
 use super::FmuStarts;
+use crate::emit::escape::{rust_comment, toml_string};
 
 /// `Cargo.toml`: a `cdylib` named `identifier`, depending on `kanesim-fmi` at `runtime`
 /// only, in its own workspace (so it never joins one it is written inside of).
 pub fn cargo_toml(identifier: &str, runtime: &std::path::Path) -> String {
-    let runtime = runtime.display().to_string().replace('\\', "/");
+    let runtime = toml_string(&runtime.display().to_string().replace('\\', "/"));
     format!(
         r#"# The FMU of model `{identifier}`, written by `kanesim fmu`.
 [package]
@@ -84,7 +85,7 @@ pub fn lib_rs(model: &modeldsl::Model, starts: &FmuStarts, guid: &str) -> Result
                 p.name
             )
         })?;
-        let _ = writeln!(s, "    // {}", p.name);
+        let _ = writeln!(s, "    // {}", rust_comment(&p.name));
         let _ = writeln!(s, "    p[{i}] = {};", rust_expr(expr)?);
     }
     s.push_str("}\n\n");

@@ -79,12 +79,14 @@ fn block(out: &mut String, pool: &Pool, sym: &str, rows: &[Vec<Id>], name: &dyn 
 
 /// The title, the sizes and names of the state, inputs and outputs, and the method.
 fn header(out: &mut String, jac: &Jacobians, source_file: &str) {
+    use crate::emit::escape::markdown_code;
     let m = &jac.model;
     let n = jac.n_speeds();
     let _ = writeln!(out, "# Linear model: `{}`\n", m.name);
     let _ = writeln!(
         out,
-        "Derived symbolically by kanesim from `{source_file}`. SI units throughout.\n"
+        "Derived symbolically by kanesim from {}. SI units throughout.\n",
+        markdown_code(source_file)
     );
     let tex_list = |v: Vec<String>| {
         v.iter()

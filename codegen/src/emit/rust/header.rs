@@ -7,6 +7,7 @@ use proc_macro2::{Literal, TokenStream};
 use quote::quote;
 
 use super::{Module, index, lit};
+use crate::emit::escape::rust_comment;
 
 /// How a value's unit is described: the model file's unit if it is already SI, else that
 /// the value has been converted.
@@ -19,10 +20,13 @@ fn unit_note(unit: Option<&str>) -> Option<String> {
 }
 
 /// One doc line for a parameter or input: ``- `name` (unit): description.``
+/// The unit and the description are the model file's text, written as one comment line.
 fn doc_line(name: &str, note: Option<String>, doc: Option<&str>) -> String {
-    let note = note.map(|n| format!(" ({n})")).unwrap_or_default();
+    let note = note
+        .map(|n| format!(" ({})", rust_comment(&n)))
+        .unwrap_or_default();
     match doc {
-        Some(d) if !d.is_empty() => format!(" - `{name}`{note}: {d}."),
+        Some(d) if !d.is_empty() => format!(" - `{name}`{note}: {}.", rust_comment(d)),
         _ => format!(" - `{name}`{note}."),
     }
 }
