@@ -2,7 +2,8 @@
 # One benchmark run for BENCHMARKS.md: the machine, the load, the commit, then the five
 # criterion benches (derivation, right-hand side, calibre3 simulation, solve, ANFIS), the
 # peers in the same run (sympy KanesMethod; PyDy's generated C core against kanesim's
-# generated code from one C driver, and PyDy's right-hand side as a user calls it;
+# generated code from one C driver, and PyDy's right-hand side as a user calls it, also
+# against kanesim's from Python, bench/python_rhs.py;
 # anfis-toolbox on Jang's Example 4), kanesim's CSE'd equations counted with sympy's
 # count_ops, and the Markdown tables of the medians of THIS run (tables.md, peers.md).
 #
@@ -59,6 +60,14 @@ OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 nice -n "$nice_level" "$here/.venv/bin/
     "$here/peers/anfis_peer.py" "${ANFIS_REPEATS:-3}" | tee "$out/anfis_peer.json"
 load "before pydy"
 NICE="$nice_level" "$here/peers/c_core.sh" "$out" 3 8
+load "before python"
+# kanesim from Python (bench/python_rhs.py): Model.rhs and rhs_batch against PyDy's rhs, and
+# calibre3's simulation against the command line's; the module goes into bench/.venv.
+cargo build --release -p kanesim
+CARGO_TARGET_DIR="$root/target/python" "$here/.venv/bin/python" -m pip install --quiet \
+    --disable-pip-version-check "$root/sim/python"
+nice -n "$nice_level" "$here/.venv/bin/python" "$here/python_rhs.py" \
+    "${CARGO_TARGET_DIR:-$root/target}/release/kanesim" | tee "$out/python.json"
 load "before sympy"
 # shellcheck disable=SC2086
 nice -n "$nice_level" "$here/run_sympy.sh" ${SYMPY_NS:-1 2 4 8 16 32} 2>"$out/sympy_notes.txt" | tee "$out/sympy.jsonl"
