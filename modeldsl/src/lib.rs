@@ -58,6 +58,7 @@ pub fn compile_with_params(
             .into_iter()
             .filter(|d| !bad_lines.contains(&diag::line_col(source, d.span.start).0)),
     );
+    errs.extend(too_many_bodies(&file));
     // Semantic errors are only meaningful on a file that parsed; still, report them
     // when parsing succeeded so that one run lists every problem.
     if errs.is_empty() {
@@ -70,10 +71,65 @@ pub fn compile_with_params(
     Err(Diagnostics::new(file_name, source, errs))
 }
 
+/// The most bodies a model may have. Kane's method on a chain of n bodies builds
+/// expressions that grow as n³ (a chain of 100 bodies took 2.2 GB and a minute to derive
+/// on a loaded 2-core machine), so a model beyond this is refused at its first body past
+/// the limit rather than left to exhaust the machine.
+pub const MAX_BODIES: usize = 100;
+
+/// A diagnostic at the first body past [`MAX_BODIES`], if any.
+fn too_many_bodies(file: &ast::File) -> Option<Diagnostic> {
+    let body = file
+        .stmts
+        .iter()
+        .filter_map(|s| match s {
+            ast::Stmt::Body(b) => Some(b),
+            _ => None,
+        })
+        .nth(MAX_BODIES)?;
+    Some(
+        Diagnostic::new(
+            format!("more than {MAX_BODIES} bodies"),
+            body.name.span,
+        )
+        .label("this body is one too many")
+        .help("the derivation grows as the cube of a chain's length; split the model or lump bodies together"),
+    )
+}
+
+/// The largest model file read (16 MiB; the largest model in `models/` is some tens of
+/// kilobytes): a device or an endless pipe given as a model is refused there.
+pub const MAX_MODEL_BYTES: u64 = 16 << 20;
+
+/// Reads a model file's text, at most [`MAX_MODEL_BYTES`] (a regular file larger than
+/// that is refused before it is read). The error says what went wrong, without the path.
+pub fn read_model_text(path: &std::path::Path) -> std::io::Result<String> {
+    use std::io::Read;
+    let file = std::fs::File::open(path)?;
+    let too_large = || {
+        std::io::Error::new(
+            std::io::ErrorKind::FileTooLarge,
+            format!(
+                "larger than the {} MiB a model file may be",
+                MAX_MODEL_BYTES >> 20
+            ),
+        )
+    };
+    if file.metadata()?.len() > MAX_MODEL_BYTES {
+        return Err(too_large());
+    }
+    let mut text = String::new();
+    file.take(MAX_MODEL_BYTES + 1).read_to_string(&mut text)?;
+    if text.len() as u64 > MAX_MODEL_BYTES {
+        return Err(too_large());
+    }
+    Ok(text)
+}
+
 /// Reads and compiles a model file. A file that cannot be read is a diagnostic too.
 pub fn load(path: &std::path::Path) -> Result<ir::Model, Diagnostics> {
     let name = path.display().to_string();
-    match std::fs::read_to_string(path) {
+    match read_model_text(path) {
         Ok(src) => compile(&src, &name),
         Err(e) => Err(Diagnostics::new(
             &name,

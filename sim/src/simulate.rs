@@ -212,9 +212,9 @@ impl<W: std::io::Write> SampleSink for CsvSamples<W> {
         use std::fmt::Write as _;
         self.line.clear();
         // Writing into a String cannot fail.
-        let _ = write!(self.line, "{t}");
+        let _ = write!(self.line, "{}", crate::io::Shortest(t));
         for v in row {
-            let _ = write!(self.line, ",{v}");
+            let _ = write!(self.line, ",{}", crate::io::Shortest(*v));
         }
         self.line.push('\n');
         match self.out.write_all(self.line.as_bytes()) {

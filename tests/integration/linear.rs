@@ -54,20 +54,20 @@ fn jacobian_matches_the_interpreted_engine() {
     }
 }
 
-#[test]
-fn matlab_file_reproduces_the_json_numbers_in_octave() {
-    let octave = std::process::Command::new("octave-cli")
-        .arg("--version")
-        .output();
-    if octave.is_err() {
-        // `.ci/run` installs Octave, so in CI a missing octave-cli is a failure, not a skip.
-        assert!(
-            std::env::var("CI").as_deref() != Ok("true"),
-            "octave-cli not found but CI=true: .ci/run must install Debian's octave"
-        );
-        eprintln!("octave-cli not installed: M-file check not run (see docs/LINEAR.md)");
-        return;
+/// Fails the test, saying why, when octave-cli is missing: the test is ignored when the
+/// build script found none (outside CI), so this fails only under CI or when Octave went
+/// missing since the build.
+fn require_octave() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    if let Some(why) = kanesim_test_tools::missing(kanesim_test_tools::Tool::Octave, &root) {
+        panic!("the M-file test cannot run: {why}");
     }
+}
+
+#[test]
+#[cfg_attr(kanesim_missing_octave, ignore = "needs octave-cli (Debian's octave)")]
+fn matlab_file_reproduces_the_json_numbers_in_octave() {
+    require_octave();
     let dir = tempfile::tempdir().unwrap();
     for name in ["pendulum_cart", "rotor_flap"] {
         let mut m = open(name, EngineChoice::Auto);
@@ -113,5 +113,55 @@ fn matlab_file_reproduces_the_json_numbers_in_octave() {
                 "{name}: octave {g} vs kanesim {w}"
             );
         }
+    }
+}
+
+#[test]
+#[cfg_attr(kanesim_missing_octave, ignore = "needs octave-cli (Debian's octave)")]
+fn text_in_the_model_or_its_path_runs_nothing_in_octave() {
+    require_octave();
+    let dir = tempfile::tempdir().unwrap();
+    // Line breaks of every kind, then a statement that would leave a mark if it ran.
+    let payload = |tag: &str| {
+        let mark = format!("fclose(fopen('{tag}', 'w'));");
+        format!("x\n{mark}\r{mark}\r\n{mark}\u{2028}{mark}\n%{{\n{mark}\n%}}\n")
+    };
+    let mut ir = modeldsl::load(&model_path("pendulum_cart")).unwrap();
+    for p in &mut ir.params {
+        p.doc = Some(payload("from_description"));
+    }
+    let eq = codegen::derive(&ir).unwrap();
+    let jac = codegen::jacobian::jacobians(&eq).unwrap();
+    let params: Vec<f64> = ir.params.iter().map(|p| p.value).collect();
+    let inputs: Vec<f64> = ir.inputs.iter().map(|i| i.value).collect();
+    let state = vec![0.0; 2 * ir.speeds.len()];
+    let defaults = codegen::emit::Defaults {
+        params: &params,
+        inputs: &inputs,
+        state: &state,
+        time: 0.0,
+    };
+    let src = codegen::emit::emit_matlab(&jac, &defaults, &payload("from_path")).unwrap();
+    std::fs::write(dir.path().join("pendulum_cart_linear.m"), src).unwrap();
+    let out = std::process::Command::new("octave-cli")
+        .args([
+            "--no-gui",
+            "-q",
+            "--eval",
+            "[A, B, C, D] = pendulum_cart_linear(); printf('%d\\n', numel(A));",
+        ])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    let n = 2 * ir.speeds.len();
+    assert_eq!(
+        text.trim(),
+        (n * n).to_string(),
+        "{text}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for mark in ["from_description", "from_path"] {
+        assert!(!dir.path().join(mark).exists(), "{mark} ran in Octave");
     }
 }

@@ -30,8 +30,46 @@ pub fn speed_dot_name(speed: &str) -> String {
 
 // ---- Rust ----
 
-/// Names the generated function bodies use for themselves.
-const RESERVED: &[&str] = &["t", "x", "p", "inputs", "dx", "udot"];
+/// The items of a generated module (constants, functions, the `Terms` struct). A local
+/// of the same name would shadow a function the body calls, or — for a constant — be
+/// read as a pattern matching that constant, which does not compile.
+pub const MODULE_ITEMS: &[&str] = &[
+    "NAME",
+    "SOURCE_FILE",
+    "SOURCE_HASH",
+    "N_SPEEDS",
+    "N_STATES",
+    "N_PARAMS",
+    "N_INPUTS",
+    "N_OUTPUTS",
+    "N_COORDS",
+    "N_SWITCHES",
+    "COORDINATES",
+    "SPEEDS",
+    "PARAMS",
+    "INPUTS",
+    "OUTPUTS",
+    "PARAM_DEFAULTS",
+    "INPUT_DEFAULTS",
+    "INITIAL_STATE",
+    "Terms",
+    "terms",
+    "outputs",
+    "switches",
+    "sign",
+    "solve",
+    "rhs",
+    "rhs_dyn",
+    "terms_dyn",
+    "outputs_dyn",
+    "switches_dyn",
+];
+
+/// Names the generated function bodies use for themselves (arguments and locals), and
+/// the prelude's enum variants, which a `let` cannot bind.
+const RESERVED: &[&str] = &[
+    "t", "x", "p", "inputs", "dx", "udot", "qdot", "mass", "Some", "None", "Ok", "Err",
+];
 
 /// Allocates unique, valid Rust identifiers for model names.
 #[derive(Debug, Default)]
@@ -74,6 +112,7 @@ impl Names {
         }
         let mut s = name.to_string();
         while RESERVED.contains(&s.as_str())
+            || MODULE_ITEMS.contains(&s.as_str())
             || is_intermediate(&s)
             || s == "_"
             || self.taken.contains(&s)

@@ -128,11 +128,31 @@ fn with_speed_dots(p: &mut Pool, rem: V3, partials: &Partials, ns: usize) -> V3 
     out
 }
 
+/// The most expression nodes a derivation may build (some 4 GB of memory with the
+/// pool's indexes). It is checked after each stage (kinematics, generalized inertia
+/// forces, active forces, simplification), so a model whose expressions explode stops
+/// with an error instead of exhausting the machine.
+pub const MAX_NODES: usize = 40_000_000;
+
+/// An error when `p` has grown past [`MAX_NODES`] by the end of `stage`.
+fn within_budget(p: &Pool, stage: &str) -> Result<(), DeriveError> {
+    if p.len() <= MAX_NODES {
+        return Ok(());
+    }
+    Err(DeriveError(format!(
+        "the derivation built {} expression nodes by the end of {stage}, more than the \
+         {MAX_NODES} a model may take; simplify the model (fewer bodies in a chain, fewer \
+         speeds)",
+        p.len()
+    )))
+}
+
 /// Derives the equations of motion of `model` with Kane's method.
 pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
     let mut p = Pool::new();
     let rates = Rates::build(&mut p, model).map_err(DeriveError)?;
     let kin = Kinematics::build(&mut p, model, &rates).map_err(DeriveError)?;
+    within_budget(&p, "the kinematics")?;
     let n = model.speeds.len();
     // Gravity in N: symbolic when the model writes it with parameters (so `--set g=…` acts).
     let gravity = match &model.gravity_expr {
@@ -144,7 +164,9 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
     let mut m_terms: Vec<Vec<Vec<Id>>> = vec![vec![Vec::new(); n]; n];
     let mut f_terms: Vec<Vec<Id>> = vec![Vec::new(); n];
     inertia::inertia_forces(&mut p, model, &kin, &gravity, &mut m_terms, &mut f_terms);
+    within_budget(&p, "the generalized inertia forces")?;
     forces::active_forces(&mut p, model, &rates, &kin, &mut f_terms);
+    within_budget(&p, "the generalized active forces")?;
 
     let zero = p.zero();
     let mut mass = vec![vec![zero; n]; n];
@@ -158,6 +180,7 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
     // Like terms across bodies and forces cancel where a product of sums is multiplied out.
     upper.extend(summed);
     let cancelled = p.cancel(&upper);
+    within_budget(&p, "the simplification")?;
     let (upper, forcing) = cancelled.split_at(positions.len());
     for (&(r, s), &e) in positions.iter().zip(upper) {
         mass[r][s] = e;

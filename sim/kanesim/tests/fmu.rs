@@ -6,8 +6,8 @@
 //!
 //! The client is `tests/fmu/fmpy_client.py`, run by the Python of `KANESIM_FMPY_PYTHON`
 //! (`.ci/run` makes a venv with FMPy and exports it) or else of `target/fmpy-venv`. Under
-//! `CI=true` a missing FMPy fails the tests; elsewhere they say loudly that they are
-//! skipped. Each FMU is built once per run, the builds sharing one cargo target folder.
+//! `CI=true` a missing FMPy fails the tests; elsewhere they are ignored (the build script
+//! probes for FMPy, see `kanesim-test-tools`). Each FMU is built once per run, the builds sharing one cargo target folder.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -38,26 +38,14 @@ fn text(bytes: &[u8]) -> String {
     String::from_utf8_lossy(bytes).into_owned()
 }
 
-/// The Python with FMPy, or `None` (a skip, said on stderr) outside CI.
-fn python() -> Option<PathBuf> {
-    let ci = std::env::var("CI").is_ok_and(|v| v == "true");
-    let candidate = std::env::var_os("KANESIM_FMPY_PYTHON")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| workspace().join("target/fmpy-venv/bin/python"));
-    let works = Command::new(&candidate)
-        .args(["-c", "import fmpy"])
-        .output()
-        .is_ok_and(|o| o.status.success());
-    if works {
-        return Some(candidate);
+/// The Python with FMPy. A test that calls this is ignored when the build script found
+/// no FMPy (outside CI); if FMPy went missing since, the test fails saying so.
+fn python() -> PathBuf {
+    let root = workspace();
+    if let Some(why) = kanesim_test_tools::missing(kanesim_test_tools::Tool::Fmpy, &root) {
+        panic!("the FMU tests cannot run: {why}");
     }
-    let why = format!(
-        "no Python with FMPy at {} (set KANESIM_FMPY_PYTHON or run .ci/run)",
-        candidate.display()
-    );
-    assert!(!ci, "CI=true but the FMU tests cannot run: {why}");
-    eprintln!("\n*** FMU test SKIPPED: {why} ***\n");
-    None
+    kanesim_test_tools::fmpy_python(&root)
 }
 
 static BUILT: Mutex<Option<HashMap<String, PathBuf>>> = Mutex::new(None);
@@ -187,8 +175,12 @@ fn assert_matches(what: &str, fmu: &Table, reference: &Table) {
 }
 
 #[test]
+#[cfg_attr(
+    kanesim_missing_fmpy,
+    ignore = "needs FMPy (set KANESIM_FMPY_PYTHON or run .ci/run)"
+)]
 fn fmpy_finds_no_problem_in_the_fmus() {
-    let Some(py) = python() else { return };
+    let py = python();
     for stem in ["pendulum", "calibre3", "pendulum_cart"] {
         let path = fmu(stem);
         let o = Command::new(&py)
@@ -207,8 +199,12 @@ fn fmpy_finds_no_problem_in_the_fmus() {
 }
 
 #[test]
+#[cfg_attr(
+    kanesim_missing_fmpy,
+    ignore = "needs FMPy (set KANESIM_FMPY_PYTHON or run .ci/run)"
+)]
 fn fmpy_reads_the_units_of_the_states_and_their_derivatives() {
-    let Some(py) = python() else { return };
+    let py = python();
     let expected: [(&str, &[(&str, &str)]); 3] = [
         (
             "pendulum",
@@ -312,8 +308,12 @@ fn the_fmu_ships_the_rust_its_binary_was_compiled_from() {
 }
 
 #[test]
+#[cfg_attr(
+    kanesim_missing_fmpy,
+    ignore = "needs FMPy (set KANESIM_FMPY_PYTHON or run .ci/run)"
+)]
 fn the_pendulum_in_fmpy_matches_kanesim_simulate() {
-    let Some(py) = python() else { return };
+    let py = python();
     let path = fmu("pendulum");
     let model = "models/pendulum.mdl";
     let plain = reference(model, &[]);
@@ -331,8 +331,12 @@ fn the_pendulum_in_fmpy_matches_kanesim_simulate() {
 }
 
 #[test]
+#[cfg_attr(
+    kanesim_missing_fmpy,
+    ignore = "needs FMPy (set KANESIM_FMPY_PYTHON or run .ci/run)"
+)]
 fn calibre3_in_fmpy_matches_kanesim_simulate() {
-    let Some(py) = python() else { return };
+    let py = python();
     let path = fmu("calibre3");
     let model = "models/calibre3.mdl";
     let plain = reference(model, &[]);
@@ -371,8 +375,12 @@ fn linear(samples: &[(f64, f64)], t: f64) -> f64 {
 }
 
 #[test]
+#[cfg_attr(
+    kanesim_missing_fmpy,
+    ignore = "needs FMPy (set KANESIM_FMPY_PYTHON or run .ci/run)"
+)]
 fn an_input_driven_through_fmi_matches_simulate_with_the_same_series() {
-    let Some(py) = python() else { return };
+    let py = python();
     let path = fmu("pendulum_cart");
     let model = "models/pendulum_cart.mdl";
     // FMPy 0.3.32 writes an input series into an FMU only at communication points (its

@@ -4,7 +4,8 @@
 //! shard turning into a non-zero exit that shows that shard's log.
 //!
 //! Needs root and Debian's `slurm-wlm` (`.ci/run` installs it). Under `CI=true` a missing
-//! `sbatch`/`slurmctld` fails the test; elsewhere the test says loudly that it is skipped.
+//! `sbatch`/`slurmctld` fails the test; elsewhere it is ignored (the build script probes
+//! for Slurm, see `kanesim-test-tools`).
 //!
 //! The plumbing is checked first with a fake kanesim written by the test (`table` writes
 //! `{"shard": "K/N"}`, `merge` concatenates the parts, a shard can be told to fail); then
@@ -72,12 +73,6 @@ fn search_path() -> String {
         }
     }
     path
-}
-
-fn on_path(tool: &str) -> bool {
-    search_path()
-        .split(':')
-        .any(|dir| !dir.is_empty() && Path::new(dir).join(tool).is_file())
 }
 
 /// A command for one of the scripts, with this test's cluster as the only Slurm it sees.
@@ -218,34 +213,23 @@ fn isolation_table(
     done
 }
 
-fn slurm_usable() -> bool {
-    let ci = std::env::var("CI").is_ok_and(|v| v == "true");
-    let missing: Vec<_> = ["sbatch", "slurmctld", "slurmd", "munged"]
-        .into_iter()
-        .filter(|t| !on_path(t))
-        .collect();
-    let root = Command::new("id")
-        .arg("-u")
-        .output()
-        .is_ok_and(|o| String::from_utf8_lossy(&o.stdout).trim() == "0");
-    let why = match (missing.is_empty(), root) {
-        (true, true) => return true,
-        (false, _) => format!(
-            "{} not installed (apt-get install slurm-wlm)",
-            missing.join(", ")
-        ),
-        (true, false) => "not root (the local cluster runs slurmd and munged as root)".into(),
-    };
-    assert!(!ci, "CI=true but the Slurm test cannot run: {why}");
-    eprintln!("\n*** slurm test SKIPPED: {why} ***\n");
-    false
+/// Fails the test, saying why, when the cluster cannot run here. The test is ignored
+/// when the build script found no Slurm (outside CI), so this fails only under CI or when
+/// Slurm went missing since the build.
+fn require_slurm() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
+    if let Some(why) = kanesim_test_tools::missing(kanesim_test_tools::Tool::Slurm, &root) {
+        panic!("the Slurm test cannot run: {why}");
+    }
 }
 
 #[test]
+#[cfg_attr(
+    kanesim_missing_slurm,
+    ignore = "needs a local Slurm cluster: root and Debian's slurm-wlm"
+)]
 fn isolation_table_runs_as_job_array_then_merge_on_local_cluster() {
-    if !slurm_usable() {
-        return;
-    }
+    require_slurm();
     let cluster = Cluster::start();
 
     // Every shard succeeds: N parts, merged in shard order; the extra argument arrives

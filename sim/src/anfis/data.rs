@@ -9,25 +9,34 @@ use rand_chacha::ChaCha8Rng;
 
 use super::error::{AnfisError, Result};
 
-/// A numeric table read from CSV: column names from the header row, then the rows.
+/// A numeric table read from CSV: column names from the header row, then the rows,
+/// stored row after row in one array.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Table {
     /// Column names, in file order.
     pub columns: Vec<String>,
-    /// The rows; every row has one value per column.
-    pub rows: Vec<Vec<f64>>,
+    values: Vec<f64>,
 }
 
 impl From<crate::io::CsvTable> for Table {
     fn from(t: crate::io::CsvTable) -> Table {
-        Table {
-            columns: t.header,
-            rows: t.rows,
-        }
+        let (columns, values) = t.into_parts();
+        Table { columns, values }
     }
 }
 
 impl Table {
+    /// The rows, in order; every row has one value per column.
+    pub fn rows(&self) -> impl ExactSizeIterator<Item = &[f64]> + '_ {
+        self.values.chunks_exact(self.columns.len().max(1))
+    }
+
+    /// Row `k` (0-based).
+    pub fn row(&self, k: usize) -> &[f64] {
+        let w = self.columns.len();
+        &self.values[k * w..(k + 1) * w]
+    }
+
     /// Reads a CSV file with the crate's one reader ([`crate::io::read_csv`]: a header
     /// row, then at least one row of finite numbers).
     pub fn read_csv(path: &Path) -> Result<Table> {
@@ -56,8 +65,7 @@ impl Table {
             .map(|n| self.column(n))
             .collect::<Result<Vec<_>>>()?;
         Ok(self
-            .rows
-            .iter()
+            .rows()
             .flat_map(|r| idx.iter().map(move |&i| r[i]))
             .collect())
     }
@@ -88,7 +96,7 @@ impl Table {
             )));
         }
         let x = self.select(&names)?;
-        let y = self.rows.iter().map(|r| r[out]).collect();
+        let y = self.rows().map(|r| r[out]).collect();
         let samples = Samples::new(names.len(), x, y)?;
         Ok((names, samples))
     }
@@ -207,7 +215,10 @@ mod tests {
     fn reads_header_and_rows() {
         let t = parse("fy, fz ,\"C\"\n1,2,3\n\n4.5,-6e-1,7\n").unwrap();
         assert_eq!(t.columns, vec!["fy", "fz", "C"]);
-        assert_eq!(t.rows, vec![vec![1.0, 2.0, 3.0], vec![4.5, -0.6, 7.0]]);
+        assert_eq!(
+            t.rows().collect::<Vec<_>>(),
+            vec![&[1.0, 2.0, 3.0], &[4.5, -0.6, 7.0]]
+        );
         let (names, s) = t.samples(None, "C").unwrap();
         assert_eq!(names, vec!["fy", "fz"]);
         assert_eq!(s.x, vec![1.0, 2.0, 4.5, -0.6]);

@@ -271,16 +271,28 @@ impl Anfis {
         })
     }
 
-    /// Reads a system from the JSON file `path`.
+    /// Reads a system from the JSON file `path` (at most [`MAX_FIS_BYTES`]).
     pub fn load(path: &Path) -> Result<Anfis> {
-        let text = std::fs::read_to_string(path).map_err(|source| AnfisError::Io {
-            path: path.to_path_buf(),
-            source,
+        use crate::io::bounded::{BoundedReadError, read_within};
+        let text = read_within(path, MAX_FIS_BYTES).map_err(|e| match e {
+            BoundedReadError::Io(source) => AnfisError::Io {
+                path: path.to_path_buf(),
+                source,
+            },
+            BoundedReadError::TooLarge { limit } => AnfisError::Model(format!(
+                "{}: larger than the {} MiB a system file may be",
+                path.display(),
+                limit >> 20
+            )),
         })?;
         Anfis::from_json(&text)
             .map_err(|e| AnfisError::Model(format!("{}: {}", path.display(), e.message())))
     }
 }
+
+/// The largest system file read (16 MiB; a system of 10,000 rules, the most training
+/// makes, is a few megabytes).
+pub const MAX_FIS_BYTES: u64 = 16 << 20;
 
 /// Coefficients per rule for `order` with `n` inputs.
 fn consequent_width(order: Order, n: usize) -> usize {

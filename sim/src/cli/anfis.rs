@@ -225,7 +225,7 @@ fn train_inner(args: &TrainArgs, out: &Output) -> Result<serde_json::Value, Anfi
             MethodArg::Backprop => Method::Backprop,
         },
     };
-    eprintln!(
+    crate::note!(
         "anfis: {} training and {} checking samples, inputs {}, {} rules, {} parameters",
         train_set.len(),
         check_set.as_ref().map_or(0, Samples::len),
@@ -239,18 +239,18 @@ fn train_inner(args: &TrainArgs, out: &Output) -> Result<serde_json::Value, Anfi
         &train_set,
         check_set.as_ref(),
         &opts,
-        |r: &EpochRecord| eprintln!("{}", progress_line(r, total)),
+        |r: &EpochRecord| crate::note!("{}", progress_line(r, total)),
     )?;
     match report.stop {
-        StopReason::GoalReached => eprintln!("anfis: training error goal {} reached", args.goal),
-        StopReason::ZeroGradient => eprintln!("anfis: the gradient vanished; stopped"),
+        StopReason::GoalReached => crate::note!("anfis: training error goal {} reached", args.goal),
+        StopReason::ZeroGradient => crate::note!("anfis: the gradient vanished; stopped"),
         StopReason::EpochLimit => {}
     }
     let mut text = model.to_json()?;
     text.push('\n');
     out.write_all(text.as_bytes())
         .map_err(|e| AnfisError::Model(e.trim_start_matches("error: ").to_string()))?;
-    eprintln!(
+    crate::note!(
         "anfis: kept the system of epoch {}; written to {}",
         report.best_epoch,
         args.out.display()
@@ -306,36 +306,57 @@ fn eval_inner(args: &EvalArgs) -> Result<String, AnfisError> {
     let truth = table.column(&model.output).ok();
     if let Some(col) = truth {
         let sse: f64 = table
-            .rows
-            .iter()
+            .rows()
             .zip(&pred)
             .map(|(row, p)| (row[col] - p).powi(2))
             .sum();
-        eprintln!(
+        crate::note!(
             "anfis: RMSE against column '{}': {:.6e}",
             model.output,
             (sse / pred.len().max(1) as f64).sqrt()
         );
     }
     // The data's own output column (when it has one) keeps its name; the prediction is
-    // `<output>_pred`, so that the two cannot be taken for each other.
-    let mut header = names.clone();
+    // `<output>_pred` (with a number after it if the data has a column of that name), so
+    // that the two cannot be taken for each other. Written by the CSV writer, so that
+    // kanesim reads the file back: names quoted where they must be, numbers that read
+    // back to the same bits.
+    let mut header: Vec<String> = names.clone();
     if truth.is_some() {
         header.push(model.output.clone());
     }
-    header.push(format!("{}_pred", model.output));
-    let mut csv = header.join(",");
-    csv.push('\n');
-    for ((k, row), p) in x.chunks(names.len()).enumerate().zip(&pred) {
-        for v in row {
-            csv.push_str(&format!("{v},"));
-        }
-        if let Some(col) = truth {
-            csv.push_str(&format!("{},", table.rows[k][col]));
-        }
-        csv.push_str(&format!("{p}\n"));
+    if let Some(dup) = header
+        .iter()
+        .enumerate()
+        .find(|(i, h)| header[..*i].contains(h))
+    {
+        return Err(AnfisError::Data(format!(
+            "{}: the system names the column `{}` twice",
+            args.fis.display(),
+            dup.1
+        )));
     }
-    Ok(csv)
+    let mut pred_name = format!("{}_pred", model.output);
+    let mut k = 2;
+    while header.contains(&pred_name) {
+        pred_name = format!("{}_pred{k}", model.output);
+        k += 1;
+    }
+    header.push(pred_name);
+    let fields: Vec<&str> = header.iter().map(String::as_str).collect();
+    let write_err = |e: std::io::Error| AnfisError::Data(format!("writing the CSV: {e}"));
+    let mut w = crate::io::CsvWriter::new(Vec::new(), &fields).map_err(write_err)?;
+    let mut line = Vec::with_capacity(header.len());
+    for ((k, row), p) in x.chunks(names.len()).enumerate().zip(&pred) {
+        line.clear();
+        line.extend_from_slice(row);
+        if let Some(col) = truth {
+            line.push(table.row(k)[col]);
+        }
+        line.push(*p);
+        w.write_row(&line).map_err(write_err)?;
+    }
+    String::from_utf8(w.into_inner()).map_err(|e| AnfisError::Data(e.to_string()))
 }
 
 #[cfg(test)]
@@ -402,8 +423,8 @@ mod tests {
         run_eval(&e.args).unwrap();
         let out = Table::read_csv(&pred).unwrap();
         assert_eq!(out.columns, vec!["fy", "fz", "C", "C_pred"]);
-        assert_eq!(out.rows.len(), 120);
-        let row = &out.rows[17];
+        assert_eq!(out.rows().len(), 120);
+        let row = out.row(17);
         assert_eq!(model.predict(&row[..2]), Some(row[3]));
         // user errors come back as messages, not panics
         let mut bad = t.args.clone();

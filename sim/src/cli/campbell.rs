@@ -41,7 +41,8 @@ pub struct CampbellArgs {
     /// The plot: SVG or PNG by the extension (`.svg`, `.png`).
     #[arg(long, default_value = "campbell.svg")]
     pub out: PathBuf,
-    /// Per-revolution lines 1P ... NP drawn (the parameter read as rad/s); 0 for none.
+    /// Per-revolution lines 1P ... NP drawn (the parameter read as rad/s); 0 for none, at
+    /// most 100.
     #[arg(long, default_value_t = 4)]
     pub per_rev: usize,
     /// Upper end of the frequency axis (Hz); default: the data's.
@@ -90,6 +91,9 @@ fn plot(args: &CampbellArgs, c: &CampbellResult, title: &str, unit: &str) -> Res
 /// The largest `--steps` (values of the swept parameter).
 pub const MAX_STEPS: u64 = 10_000;
 
+/// The most per-revolution lines `--per-rev` draws (each is a line and a legend entry).
+pub const MAX_PER_REV: u64 = 100;
+
 /// Runs `kanesim campbell`.
 pub fn run(args: &CampbellArgs) -> Result<(), String> {
     ImageFormat::of_path(&args.out).map_err(|e| format!("error: --out {e}"))?;
@@ -99,6 +103,22 @@ pub fn run(args: &CampbellArgs) -> Result<(), String> {
     super::finite("--from", args.from)?;
     super::finite("--to", args.to)?;
     super::finite("--time", args.time)?;
+    if !(args.to - args.from).is_finite() {
+        return Err(format!(
+            "error: --from {:e} --to {:e}: the range is too wide to step through (its width \
+             overflows)",
+            args.from, args.to
+        ));
+    }
+    if let Some(hz) = args.max_hz {
+        super::positive("--max-hz", hz)?;
+    }
+    super::within_cap(
+        "--per-rev",
+        args.per_rev as f64,
+        MAX_PER_REV,
+        "draw at most that many per-revolution lines",
+    )?;
     super::within_cap(
         "--steps",
         args.steps as f64,
@@ -132,7 +152,7 @@ pub fn run(args: &CampbellArgs) -> Result<(), String> {
         .max_by(|a, b| a.1.value.total_cmp(&b.1.value))
         && worst.value > crate::linear::EQUILIBRIUM_TOL
     {
-        eprintln!("kanesim: at {} = {}:", args.param, c.values[k]);
+        crate::note!("kanesim: at {} = {}:", args.param, c.values[k]);
         warn_if_not_equilibrium(worst, &args.at.at);
     }
     let title = format!("Campbell diagram: {}", model.ir().name);
@@ -142,7 +162,7 @@ pub fn run(args: &CampbellArgs) -> Result<(), String> {
         .and_then(|k| ir.params[k].unit.clone())
         .unwrap_or_else(|| "SI".into());
     plot(args, &c, &title, &unit)?;
-    eprintln!("kanesim: wrote {}", args.out.display());
+    crate::note!("kanesim: wrote {}", args.out.display());
     let text = if args.json {
         let doc = json!({
             "param": c.param,

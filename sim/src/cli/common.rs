@@ -28,7 +28,7 @@ pub fn open_model(args: &ModelArgs) -> Result<Box<dyn Model>, String> {
         model.values_mut().set_str(&ir, s).map_err(user_error)?;
     }
     check_overrides(args, &ir)?;
-    eprintln!(
+    crate::note!(
         "kanesim: {} engine for {}",
         model.engine(),
         args.model.display()
@@ -50,7 +50,7 @@ pub(super) fn check_overrides(args: &ModelArgs, ir: &modeldsl::Model) -> Result<
     if overrides.is_empty() {
         return Ok(());
     }
-    let source = std::fs::read_to_string(&args.model)
+    let source = modeldsl::read_model_text(&args.model)
         .map_err(|e| format!("error: cannot read {}: {e}", args.model.display()))?;
     let shown = args.model.display().to_string();
     let sets: Vec<String> = overrides
@@ -86,7 +86,8 @@ pub fn positive(option: &str, value: f64) -> Result<f64, String> {
         Ok(value)
     } else {
         Err(format!(
-            "error: {option} must be a finite number > 0, got {value}"
+            "error: {option} must be a finite number > 0, got {}",
+            crate::io::Shortest(value)
         ))
     }
 }
@@ -97,7 +98,8 @@ pub fn finite(option: &str, value: f64) -> Result<f64, String> {
         Ok(value)
     } else {
         Err(format!(
-            "error: {option} must be a finite number, got {value}"
+            "error: {option} must be a finite number, got {}",
+            crate::io::Shortest(value)
         ))
     }
 }
@@ -153,7 +155,7 @@ pub fn user_error(e: impl std::fmt::Display) -> String {
 /// A value the model cannot have is refused with the line it breaks.
 pub fn model_with_sets(path: &Path, sets: &[String]) -> Result<(String, modeldsl::Model), String> {
     let mut ir = modeldsl::load(path).map_err(|d| d.render(false))?;
-    let source = std::fs::read_to_string(path)
+    let source = modeldsl::read_model_text(path)
         .map_err(|e| format!("error: cannot read {}: {e}", path.display()))?;
     if sets.is_empty() {
         return Ok((source, ir));

@@ -4,6 +4,7 @@ use clap::Args;
 use serde_json::{Map, Value, json};
 
 use super::{ModelArgs, open_model};
+use crate::io::Shortest;
 
 /// Arguments of `kanesim eval`.
 #[derive(Debug, Args)]
@@ -25,16 +26,32 @@ pub fn run(args: &EvalArgs) -> Result<(), String> {
     let (mut qdot, mut mass, mut forcing) = (vec![0.0; n], vec![0.0; n * n], vec![0.0; n]);
     model
         .terms(t, &x, &mut qdot, &mut mass, &mut forcing)
-        .map_err(|e| format!("error: at t = {t}: {e}"))?;
+        .map_err(|e| format!("error: at t = {}: {e}", Shortest(t)))?;
     let mut dx = vec![0.0; 2 * n];
     model
         .rhs(t, &x, &mut dx)
-        .map_err(|e| format!("error: at t = {t}: {e}"))?;
+        .map_err(|e| format!("error: at t = {}: {e}", Shortest(t)))?;
     let names = model.output_names();
     let mut out = vec![0.0; names.len()];
     model
         .outputs(t, &x, &dx[n..], &mut out)
-        .map_err(|e| format!("error: at t = {t}: {e}"))?;
+        .map_err(|e| format!("error: at t = {}: {e}", Shortest(t)))?;
+    let values = [
+        ("qdot", &qdot[..]),
+        ("mass_matrix", &mass[..]),
+        ("forcing", &forcing[..]),
+        ("udot", &dx[n..]),
+        ("outputs", &out[..]),
+    ];
+    for (what, v) in values {
+        if let Some((k, bad)) = v.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(format!(
+                "error: at t = {}: {what}[{k}] is {bad}, not a finite number: the equations \
+                 overflow at this state with these parameter values",
+                Shortest(t)
+            ));
+        }
+    }
     let mut outputs = Map::new();
     for (k, v) in names.iter().zip(&out) {
         outputs.insert(k.clone(), json!(v));

@@ -71,9 +71,10 @@ pub fn run(args: &FloquetArgs) -> Result<(), String> {
     if args.shoot {
         let (orbit, sets) = crate::study::vibration::steady::shoot(&mut *model, period)
             .map_err(|e| format!("error: --shoot: {e}"))?;
-        eprintln!(
+        crate::note!(
             "kanesim: periodic orbit found by shooting in {} Newton steps (mismatch {:.3e})",
-            orbit.iterations, orbit.residual
+            orbit.iterations,
+            orbit.residual
         );
         model.values_mut().initial = orbit.x0;
         repeat = sets.repeat;
@@ -82,7 +83,7 @@ pub fn run(args: &FloquetArgs) -> Result<(), String> {
     let f = floquet(&mut *model, period)?;
     let gap = not_closed(&x0, &f.end_state, &repeat, &f.states);
     if let Some((g, state)) = &gap {
-        eprintln!(
+        crate::note!(
             "warning: the orbit integrated from the initial state is not periodic: after one \
              period {state} is off by {g:.6e}; the multipliers describe that transient, not a \
              periodic orbit{}",

@@ -37,7 +37,7 @@ pub fn run(args: &FmuArgs) -> Result<(), String> {
     let out = check_out(Some(&args.out), &[&args.model])?;
     let platform = Platform::host()?;
     let runtime = Runtime::of_source_tree()?;
-    let text = std::fs::read_to_string(&args.model)
+    let text = modeldsl::read_model_text(&args.model)
         .map_err(|e| format!("error: cannot read {}: {e}", args.model.display()))?;
     let shown = args.model.display().to_string();
     let generated = codegen::generate(&text, &shown).map_err(|e| e.to_string())?;
@@ -45,7 +45,7 @@ pub fn run(args: &FmuArgs) -> Result<(), String> {
     let tool = format!("kanesim {}", env!("CARGO_PKG_VERSION"));
     let files = codegen::emit::emit_fmu(&generated, &starts, &runtime.crate_dir, &tool)
         .map_err(user_error)?;
-    eprintln!(
+    crate::note!(
         "kanesim: compiling the FMU of `{}` (cargo build --release)",
         files.identifier
     );
@@ -59,7 +59,7 @@ pub fn run(args: &FmuArgs) -> Result<(), String> {
         &files.archive_sources(),
     )?;
     out.write_all(&bytes)?;
-    eprintln!(
+    crate::note!(
         "kanesim: wrote {} (FMI 2.0 Model Exchange and Co-Simulation, {}, GUID {}) in {:.1} s",
         out.shown().display(),
         platform.folder,

@@ -5,6 +5,7 @@ use std::path::PathBuf;
 
 use clap::{Args, Subcommand};
 
+use crate::io::bounded::{MAX_JSON_BYTES, read_text_within};
 use crate::study::isolation::platform::PlatformSource;
 use crate::study::isolation::table::{self, Shard, Table, TableJob, TableSettings};
 
@@ -60,7 +61,8 @@ pub struct TableArgs {
 /// Arguments of `kanesim isolation merge`.
 #[derive(Debug, Args)]
 pub struct MergeArgs {
-    /// The shares (JSON files written by `isolation table --shard`).
+    /// The shares (JSON files written by `isolation table --shard`): every share of one
+    /// count exactly once, from the same model and settings, each complete.
     #[arg(required = true)]
     pub parts: Vec<PathBuf>,
     /// Output file (JSON).
@@ -111,8 +113,7 @@ fn run_merge(a: &MergeArgs) -> Result<(), String> {
     let mut parts = Vec::new();
     for p in &a.parts {
         let name = p.display().to_string();
-        let text =
-            std::fs::read_to_string(p).map_err(|e| format!("error: cannot read {name}: {e}"))?;
+        let text = read_text_within(p, MAX_JSON_BYTES).map_err(super::user_error)?;
         parts.push((
             name.clone(),
             Table::from_json(&text, &name).map_err(super::user_error)?,

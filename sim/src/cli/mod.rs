@@ -121,12 +121,19 @@ fn negative_values(command: clap::Command) -> clap::Command {
 /// Runs the command line with `compiled` as the models compiled into the program (the
 /// `generated` crate's registry); the `kanesim` binary's `main` calls this.
 pub fn main(compiled: &'static [model_registry::CompiledModel]) -> ExitCode {
+    crate::io::stdio::guard();
+    crate::io::output::install_cleanup_handler();
     crate::model::install_compiled(compiled);
     let cli = match parse_args(std::env::args_os()) {
         Ok(c) => c,
         Err(e) => {
             let code = if e.use_stderr() { 1 } else { 0 };
-            let _ = e.print();
+            // `--help` and `--version` are the output: a closed or failing stdout is an
+            // error then; a usage error goes to stderr, where a failure is ignored.
+            let printed = e.print();
+            if code == 0 && (printed.is_err() || crate::io::stdio::stdout_closed()) {
+                return ExitCode::from(1);
+            }
             return ExitCode::from(code);
         }
     };
@@ -146,10 +153,12 @@ pub fn main(compiled: &'static [model_registry::CompiledModel]) -> ExitCode {
         Command::Stability { command } => stability::run(command),
         Command::Anfis { command } => anfis::run(command),
     };
+    // An interrupt being handled decides the status (130), not what it made fail.
+    crate::io::cleanup::wait_if_interrupted();
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(message) => {
-            eprintln!("{}", message.trim_end());
+            crate::note!("{}", message.trim_end());
             ExitCode::from(1)
         }
     }

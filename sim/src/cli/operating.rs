@@ -70,9 +70,10 @@ pub fn apply_at(model: &mut dyn Model, at: &At, t: f64) -> Result<Residual, Stri
                 ..EquilibriumOptions::default()
             };
             let e = equilibrium(model, &opts)?;
-            eprintln!(
+            crate::note!(
                 "kanesim: equilibrium found in {} Newton steps (largest |x'| = {:.3e})",
-                e.iterations, e.residual
+                e.iterations,
+                e.residual
             );
             model.values_mut().initial = e.state;
         }
@@ -94,10 +95,11 @@ pub fn warn_if_not_equilibrium(r: &Residual, at: &At) {
         } else {
             ""
         };
-        eprintln!(
+        crate::note!(
             "warning: the state linearised about is not an equilibrium: the largest |x'| is \
              {:.6e} ({}'){hint}",
-            r.value, r.state
+            r.value,
+            r.state
         );
     }
 }
@@ -137,8 +139,8 @@ pub fn point_json(model: &dyn Model, e: &Equilibrium, opts: &EquilibriumOptions)
 /// speed by name, the model's name matching.
 pub fn read_point(model: &dyn Model, path: &Path) -> Result<Vec<f64>, String> {
     let shown = path.display();
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("error: --at {shown}: cannot read it: {e}"))?;
+    let text = crate::io::bounded::read_text_within(path, crate::io::bounded::MAX_JSON_BYTES)
+        .map_err(|e| format!("error: --at {shown}: {e}"))?;
     let doc: Value = serde_json::from_str(&text).map_err(|e| {
         format!(
             "error: --at {shown}:{}:{}: not JSON: {e}",

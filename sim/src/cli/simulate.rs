@@ -82,7 +82,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
     let sink = csv.finish().map_err(|e| out.write_error(&e))?;
     match result {
         Ok(stats) => {
-            eprintln!(
+            crate::note!(
                 "kanesim: {rows} samples, {stats} in {:.3} s",
                 started.elapsed().as_secs_f64()
             );
@@ -173,6 +173,17 @@ fn bind_inputs(
             ));
         }
         seen.push(name);
+        let set_too = args
+            .model
+            .set
+            .iter()
+            .find(|s| s.split_once('=').is_some_and(|(n, _)| n.trim() == name));
+        if let Some(set) = set_too {
+            return Err(format!(
+                "error: `--set {set}` has no effect: `--input {spec}` binds `{name}` to a series; \
+                 give one or the other"
+            ));
+        }
         match binding {
             Binding::Signal(b) => opts.signals.push(b),
             Binding::Input(b) => opts.input_series.push(b),

@@ -6,6 +6,7 @@ use std::path::PathBuf;
 use clap::{Args, Subcommand};
 
 use super::study::{study_sets, threads_of};
+use crate::io::bounded::{MAX_JSON_BYTES, read_text_within};
 use crate::study::isolation::table::Shard;
 use crate::study::stability::{self, map};
 
@@ -49,7 +50,8 @@ pub struct MapArgs {
 /// Arguments of `kanesim stability merge`.
 #[derive(Debug, Args)]
 pub struct MergeArgs {
-    /// The shares (JSON files written by `stability map --shard`).
+    /// The shares (JSON files written by `stability map --shard`): every share of one
+    /// count exactly once, of the same map and model, each complete.
     #[arg(required = true)]
     pub parts: Vec<PathBuf>,
     /// Output file (JSON).
@@ -82,8 +84,7 @@ pub fn run(cmd: &StabilityCommand) -> Result<(), String> {
             let mut parts = Vec::new();
             for p in &a.parts {
                 let name = p.display().to_string();
-                let text = std::fs::read_to_string(p)
-                    .map_err(|e| format!("error: cannot read {name}: {e}"))?;
+                let text = read_text_within(p, MAX_JSON_BYTES).map_err(super::user_error)?;
                 let part = map::StabilityMap::from_json(&text, &name).map_err(super::user_error)?;
                 parts.push((name, part));
             }

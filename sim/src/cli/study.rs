@@ -11,7 +11,7 @@ use crate::study::isolation::platform::PlatformSource;
 use crate::study::isolation::{self, IsolationConfig, TableSource};
 use crate::study::stability;
 use crate::study::vibration::cases::Start;
-use crate::study::vibration::{VibrationConfig, run_study, write_outputs};
+use crate::study::vibration::{self, VibrationConfig, run_study, write_outputs};
 
 /// The `kanesim study` subcommands.
 #[derive(Debug, Subcommand)]
@@ -162,9 +162,9 @@ pub struct VibrationArgs {
 /// Runs a `kanesim study` subcommand.
 pub fn run(cmd: &StudyCommand) -> Result<(), String> {
     match cmd {
-        StudyCommand::Vibration(a) => vibration(a),
-        StudyCommand::Isolation(a) => isolation(a),
-        StudyCommand::Stability(a) => stability(a),
+        StudyCommand::Vibration(a) => run_vibration(&prepare_vibration(a)?),
+        StudyCommand::Isolation(a) => run_isolation(&prepare_isolation(a)?),
+        StudyCommand::Stability(a) => run_stability(&prepare_stability(a)?),
         StudyCommand::All(a) => {
             let threads: Vec<String> = a
                 .threads
@@ -185,11 +185,19 @@ pub fn run(cmd: &StudyCommand) -> Result<(), String> {
                 .chain(a.set.iter().flat_map(|v| ["--set".to_string(), v.clone()]))
                 .collect::<Vec<String>>()
             };
-            vibration(&VibrationArgs::parse_from(args("vibration")))?;
-            stability(&StabilityArgs::parse_from(args("stability")))?;
-            isolation(&IsolationArgs::parse_from(args("isolation")))?;
+            // Every study's options and every file of every folder are checked before
+            // the first study starts.
+            super::common::check_out_dir(&a.out)?;
+            let vibration = prepare_vibration(&VibrationArgs::parse_from(args("vibration")))?;
+            let stability = prepare_stability(&StabilityArgs::parse_from(args("stability")))?;
+            let isolation = prepare_isolation(&IsolationArgs::parse_from(args("isolation")))?;
+            let headline = a.out.join(crate::study::headline::HEADLINE_FILE);
+            super::check_out(Some(&headline), &isolation.inputs())?;
+            run_vibration(&vibration)?;
+            run_stability(&stability)?;
+            run_isolation(&isolation)?;
             let path = crate::study::headline::write_headline(&a.out)?;
-            eprintln!("kanesim: headline: {}", path.display());
+            crate::note!("kanesim: headline: {}", path.display());
             Ok(())
         }
     }
@@ -199,7 +207,18 @@ pub fn run(cmd: &StudyCommand) -> Result<(), String> {
 /// 320,000 points.
 const MAX_PAD: usize = 64;
 
-fn vibration(a: &VibrationArgs) -> Result<(), String> {
+/// A study whose options are checked and whose output files are checked, ready to run.
+struct Prepared<C> {
+    /// The study's configuration.
+    config: C,
+    /// Its output folder.
+    out: PathBuf,
+    /// The format of its pictures.
+    plots: ImageFormat,
+}
+
+/// Checks the vibration study's options and every file it writes.
+fn prepare_vibration(a: &VibrationArgs) -> Result<Prepared<VibrationConfig>, String> {
     for (name, v) in [
         ("--t-end", a.t_end),
         ("--sweep-t-end", a.sweep_t_end),
@@ -239,19 +258,29 @@ fn vibration(a: &VibrationArgs) -> Result<(), String> {
     config.analysis.spectrum.skip = a.skip;
     config.analysis.spectrum.window = a.window;
     config.analysis.spectrum.pad_factor = a.pad;
-    if let Some(t) = a.threads {
-        config.threads = t.max(1);
+    if a.threads.is_some() {
+        config.threads = threads_of(a.threads)?;
     }
     if a.no_sweeps {
         config.imbalance_masses.clear();
         config.omegas.clear();
         config.lag_springs.clear();
     }
+    vibration::output_files(&config, &a.out, a.plots).check(&[a.model.as_path()])?;
+    Ok(Prepared {
+        config,
+        out: a.out.clone(),
+        plots: a.plots,
+    })
+}
+
+/// Runs a prepared vibration study and writes its files.
+fn run_vibration(p: &Prepared<VibrationConfig>) -> Result<(), String> {
     let started = std::time::Instant::now();
-    let study = run_study(&config).map_err(super::user_error)?;
-    let report = write_outputs(&study, &a.out, a.plots).map_err(super::user_error)?;
+    let study = run_study(&p.config).map_err(super::user_error)?;
+    let report = write_outputs(&study, &p.out, p.plots).map_err(super::user_error)?;
     let checks = crate::study::vibration::checks_line(&study);
-    eprintln!(
+    crate::note!(
         "kanesim: vibration study done in {:.1} s",
         started.elapsed().as_secs_f64()
     );
@@ -285,16 +314,26 @@ pub(crate) fn study_sets(
     Ok(out)
 }
 
-/// The worker threads of `--threads` (default: the available cores).
+/// The most worker threads `--threads` takes: each is an operating-system thread with its
+/// own stack, and more threads than cores only add the cost of starting them.
+pub const MAX_THREADS: usize = 256;
+
+/// The worker threads of `--threads` (default: the available cores), from 1 to
+/// [`MAX_THREADS`].
 pub(crate) fn threads_of(option: Option<usize>) -> Result<usize, String> {
     match option {
         Some(0) => Err("error: --threads must be at least 1, got 0".into()),
+        Some(n) if n > MAX_THREADS => Err(format!(
+            "error: --threads must be at most {MAX_THREADS} (more threads than cores add \
+             only the cost of starting them), got {n}"
+        )),
         Some(n) => Ok(n),
         None => Ok(std::thread::available_parallelism().map_or(1, |n| n.get())),
     }
 }
 
-fn stability(a: &StabilityArgs) -> Result<(), String> {
+/// Checks the stability study's options and every file it writes.
+fn prepare_stability(a: &StabilityArgs) -> Result<Prepared<stability::StabilityConfig>, String> {
     if !(2..=60).contains(&a.points) {
         return Err(format!(
             "error: --points must be from 2 to 60 per axis, got {}",
@@ -309,19 +348,33 @@ fn stability(a: &StabilityArgs) -> Result<(), String> {
         threads: threads_of(a.threads)?,
         progress: true,
     };
+    stability::output_files(&config, &a.out, a.plots)
+        .map_err(super::user_error)?
+        .check(&[a.model.as_path()])?;
+    Ok(Prepared {
+        config,
+        out: a.out.clone(),
+        plots: a.plots,
+    })
+}
+
+/// Runs a prepared stability study and writes its files.
+fn run_stability(p: &Prepared<stability::StabilityConfig>) -> Result<(), String> {
     let started = std::time::Instant::now();
-    let maps = stability::run_study(&config).map_err(|e| format!("error: {e}"))?;
+    let maps = stability::run_study(&p.config).map_err(|e| format!("error: {e}"))?;
     let report =
-        stability::write_outputs(&maps, &a.out, a.plots).map_err(|e| format!("error: {e}"))?;
-    eprintln!(
+        stability::write_outputs(&maps, &p.out, p.plots).map_err(|e| format!("error: {e}"))?;
+    crate::note!(
         "kanesim: stability study done in {:.1} s",
         started.elapsed().as_secs_f64()
     );
-    println!("report: {}", report.display());
+    // The report is written; a closed or full stdout loses only this line.
+    let _ = super::print_stdout(&format!("report: {}\n", report.display()));
     Ok(())
 }
 
-fn isolation(a: &IsolationArgs) -> Result<(), String> {
+/// Checks the isolation study's options and every file it writes.
+fn prepare_isolation(a: &IsolationArgs) -> Result<Prepared<IsolationConfig>, String> {
     if !(a.t_end.is_finite() && (1.0..=60.0).contains(&a.t_end)) {
         return Err(format!(
             "error: --t-end must be from 1 s (two scheduling windows) to 60 s, got {}",
@@ -338,15 +391,39 @@ fn isolation(a: &IsolationArgs) -> Result<(), String> {
     if let Some(t) = &a.table {
         config.table = TableSource::File(t.clone());
     }
-    match a.threads {
-        Some(0) => return Err("error: --threads must be at least 1, got 0".into()),
-        Some(t) => config.threads = t,
-        None => {}
+    if a.threads.is_some() {
+        config.threads = threads_of(a.threads)?;
     }
+    let prepared = Prepared {
+        config,
+        out: a.out.clone(),
+        plots: a.plots,
+    };
+    isolation::output_files(&a.out, a.plots).check(&prepared.inputs())?;
+    Ok(prepared)
+}
+
+impl Prepared<IsolationConfig> {
+    /// The files the isolation study reads: the helicopter model, the platform model and
+    /// the table given.
+    fn inputs(&self) -> Vec<&std::path::Path> {
+        let mut inputs = vec![self.config.helicopter.as_path()];
+        if let PlatformSource::File(p) = &self.config.platform {
+            inputs.push(p);
+        }
+        if let TableSource::File(t) = &self.config.table {
+            inputs.push(t);
+        }
+        inputs
+    }
+}
+
+/// Runs a prepared isolation study and writes its files.
+fn run_isolation(p: &Prepared<IsolationConfig>) -> Result<(), String> {
     let started = std::time::Instant::now();
-    let study = isolation::run_study(&config).map_err(super::user_error)?;
-    let report = isolation::write_outputs(&study, &a.out, a.plots).map_err(super::user_error)?;
-    eprintln!(
+    let study = isolation::run_study(&p.config).map_err(super::user_error)?;
+    let report = isolation::write_outputs(&study, &p.out, p.plots).map_err(super::user_error)?;
+    crate::note!(
         "kanesim: isolation study done in {:.1} s",
         started.elapsed().as_secs_f64()
     );

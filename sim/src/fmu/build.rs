@@ -72,25 +72,42 @@ impl Runtime {
     }
 }
 
-/// A folder removed when dropped.
+/// The FMU's cargo project folder: created fresh under the temporary folder (`TMPDIR`,
+/// which must exist: it is never created), removed when dropped and, through
+/// [`crate::io::cleanup`], when the process is interrupted.
 struct TempDir(PathBuf);
 
 impl TempDir {
     fn new(stem: &str) -> Result<TempDir, String> {
-        let nanos = std::time::SystemTime::now()
-            .duration_since(std::time::UNIX_EPOCH)
-            .map_or(0, |d| d.subsec_nanos());
-        let dir =
-            std::env::temp_dir().join(format!("kanesim-fmu-{stem}-{}-{nanos}", std::process::id()));
-        std::fs::create_dir_all(dir.join("src"))
-            .map_err(|e| format!("error: cannot create {}: {e}", dir.display()))?;
-        Ok(TempDir(dir))
+        let base = std::env::temp_dir();
+        let dir = tempfile::Builder::new()
+            .prefix(&format!("kanesim-fmu-{stem}-"))
+            .tempdir_in(&base)
+            .map_err(|e| {
+                format!(
+                    "error: cannot create the FMU's build folder in {} (the temporary folder, \
+                     TMPDIR): {e}",
+                    base.display()
+                )
+            })?
+            // Removed by `Drop` below, under the interrupt handler's lock.
+            .keep();
+        crate::io::cleanup::register_folder(&dir);
+        let made = TempDir(dir);
+        std::fs::create_dir(made.path().join("src"))
+            .map_err(|e| format!("error: cannot create {}: {e}", made.path().display()))?;
+        Ok(made)
+    }
+
+    fn path(&self) -> &Path {
+        &self.0
     }
 }
 
 impl Drop for TempDir {
     fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
+        // Best effort: a folder that cannot be removed is left in the temporary folder.
+        let _ = crate::io::cleanup::remove_folder(&self.0);
     }
 }
 
@@ -101,7 +118,7 @@ impl Drop for TempDir {
 pub fn build_library(files: &FmuFiles, platform: Platform) -> Result<Vec<u8>, String> {
     let dir = TempDir::new(&files.identifier)?;
     let write = |rel: &str, text: &str| {
-        let path = dir.0.join(rel);
+        let path = dir.path().join(rel);
         std::fs::write(&path, text)
             .map_err(|e| format!("error: cannot write {}: {e}", path.display()))
     };
@@ -110,21 +127,31 @@ pub fn build_library(files: &FmuFiles, platform: Platform) -> Result<Vec<u8>, St
     }
     let target = std::env::var_os("CARGO_TARGET_DIR")
         .map(PathBuf::from)
-        .unwrap_or_else(|| dir.0.join("target"));
+        .unwrap_or_else(|| dir.path().join("target"));
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-    let output = Command::new(&cargo)
+    let cannot_run = |e: std::io::Error| {
+        format!(
+            "error: cannot run `{} build` (kanesim fmu compiles the FMU with cargo): {e}",
+            Path::new(&cargo).display()
+        )
+    };
+    // In a process group of its own, so that an interrupt stops cargo and the compilers
+    // it started together (`crate::io::cleanup`).
+    let child = std::os::unix::process::CommandExt::process_group(&mut Command::new(&cargo), 0)
         .args(["build", "--release", "--quiet", "--manifest-path"])
-        .arg(dir.0.join("Cargo.toml"))
+        .arg(dir.path().join("Cargo.toml"))
         .arg("--target-dir")
         .arg(&target)
         .stdin(Stdio::null())
-        .output()
-        .map_err(|e| {
-            format!(
-                "error: cannot run `{} build` (kanesim fmu compiles the FMU with cargo): {e}",
-                Path::new(&cargo).display()
-            )
-        })?;
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .map_err(cannot_run)?;
+    // Stopped before its folder is removed if kanesim is interrupted.
+    crate::io::cleanup::register_child(child.id());
+    let output = child.wait_with_output();
+    crate::io::cleanup::unregister_child();
+    let output = output.map_err(cannot_run)?;
     if !output.status.success() {
         let log = String::from_utf8_lossy(&output.stderr);
         return Err(format!(

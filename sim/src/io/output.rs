@@ -20,44 +20,19 @@ use std::io::{self, BufWriter, Write};
 use std::os::unix::fs::{FileTypeExt, MetadataExt};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
-use std::sync::{Mutex, Once};
 
-/// The temporary files being written now, removed by the signal handler.
-static LIVE_TEMPS: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
-
-/// Exit status after SIGINT/SIGTERM/SIGHUP (128 + SIGINT, as shells report an interrupt).
-const INTERRUPTED: i32 = 130;
-
-/// Installs (once per process) the handler that removes live temporary files on
-/// SIGINT/SIGTERM/SIGHUP and exits.
-fn install_cleanup_handler() {
-    static ONCE: Once = Once::new();
-    ONCE.call_once(|| {
-        // Another handler installed first (a host program's) keeps its own behaviour.
-        let _ = ctrlc::set_handler(|| {
-            let live = LIVE_TEMPS.lock().unwrap_or_else(|e| e.into_inner());
-            for temp in live.iter() {
-                // Exiting anyway: a file that cannot be removed is left for the next run.
-                let _ = fs::remove_file(temp);
-            }
-            eprintln!("kanesim: interrupted; temporary files removed");
-            std::process::exit(INTERRUPTED);
-        });
-    });
+/// Installs the handler that removes temporary files on SIGINT/SIGTERM/SIGHUP (see
+/// [`super::cleanup`]); the command line calls it before any work.
+pub fn install_cleanup_handler() {
+    super::cleanup::install_handler();
 }
 
 fn register(temp: &Path) {
-    LIVE_TEMPS
-        .lock()
-        .unwrap_or_else(|e| e.into_inner())
-        .push(temp.to_path_buf());
+    super::cleanup::register_file(temp);
 }
 
 fn unregister(temp: &Path) {
-    LIVE_TEMPS
-        .lock()
-        .unwrap_or_else(|e| e.into_inner())
-        .retain(|p| p != temp);
+    super::cleanup::unregister_file(temp);
 }
 
 /// The prefix of the temporary files for target file name `name`: `.NAME.kanesim-`.
@@ -267,6 +242,12 @@ impl Output {
     /// component that is not a directory. The error names the option and the path.
     pub fn check(option: &str, path: Option<&Path>, inputs: &[&Path]) -> Result<Self, String> {
         let Some(path) = path.filter(|p| p.as_os_str() != "-") else {
+            if super::stdio::stdout_closed() {
+                return Err(format!(
+                    "error: {option} -: standard output is closed (the command was started \
+                     with `>&-`); give {option} FILE or open stdout"
+                ));
+            }
             return Ok(Output {
                 option: option.into(),
                 ..Output::stdout()
@@ -324,6 +305,12 @@ impl Output {
     /// Opens the destination for writing.
     pub fn open(&self) -> Result<Sink, String> {
         let inner = match &self.kind {
+            Kind::Stdout if super::stdio::stdout_closed() => {
+                return Err(self.write_error(&io::Error::new(
+                    io::ErrorKind::BrokenPipe,
+                    "standard output is closed (the command was started with `>&-`)",
+                )));
+            }
             Kind::Stdout => SinkKind::Stdout(BufWriter::new(io::stdout())),
             Kind::Direct(p) => SinkKind::Direct(BufWriter::new(
                 OpenOptions::new()

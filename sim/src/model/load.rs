@@ -39,9 +39,13 @@ impl std::fmt::Display for LoadError {
 
 impl std::error::Error for LoadError {}
 
+/// From this many bodies on, deriving a model's equations at run time is announced on
+/// stderr with its duration (a chain of 20 bodies takes about a second).
+pub const LONG_DERIVATION_BODIES: usize = 20;
+
 /// Loads the model file at `path` with the chosen engine.
 pub fn load(path: &Path, choice: EngineChoice) -> Result<Box<dyn Model>, LoadError> {
-    let text = std::fs::read_to_string(path)
+    let text = modeldsl::read_model_text(path)
         .map_err(|e| LoadError::Io(format!("cannot read {}: {e}", path.display())))?;
     load_source(&text, &path.display().to_string(), choice)
 }
@@ -64,8 +68,25 @@ pub fn load_source(
              add it to models/ and rebuild, or use --engine interpreted"
         ))),
         _ => {
+            // A large model takes seconds to derive: say so, and how long it took.
+            let long = ir.bodies.len() >= LONG_DERIVATION_BODIES;
+            if long {
+                crate::note!(
+                    "kanesim: deriving the equations of {} bodies and {} speeds (Kane's method)…",
+                    ir.bodies.len(),
+                    ir.speeds.len()
+                );
+            }
+            let started = std::time::Instant::now();
             let eq =
                 codegen::derive(&ir).map_err(|e| LoadError::Other(format!("{file_name}: {e}")))?;
+            if long {
+                crate::note!(
+                    "kanesim: derived in {:.1} s ({} expression nodes)",
+                    started.elapsed().as_secs_f64(),
+                    eq.pool.len()
+                );
+            }
             Ok(Box::new(
                 InterpretedModel::new(eq).map_err(LoadError::Other)?,
             ))

@@ -171,8 +171,12 @@ impl Series {
             path: path.to_path_buf(),
             message,
         };
-        let text = std::fs::read_to_string(path).map_err(|e| fail(format!("cannot read: {e}")))?;
-        let table = crate::io::parse_csv(&text).map_err(|e| fail(e.to_string()))?;
+        // The one bounded, streaming reader: a device or an endless pipe is refused at
+        // the size limit, not read until memory runs out.
+        let table = crate::io::read_csv(path).map_err(|e| match e {
+            crate::io::CsvError::Io { source, .. } => fail(format!("cannot read: {source}")),
+            other => fail(other.to_string()),
+        })?;
         let col = |name: &str| {
             table.column(name).ok_or_else(|| {
                 fail(format!(
@@ -189,12 +193,12 @@ impl Series {
                 }
                 SeriesError::NotFinite { index, what, value } => format!(
                     "line {}, column `{}`: {value} is not finite",
-                    table.lines[index],
+                    table.line(index),
                     if what == "time" { "t" } else { column }
                 ),
                 SeriesError::NotIncreasing { index, prev, t } => format!(
                     "line {}, column `t`: time {t} s does not come after {prev} s on the line before (times must increase strictly)",
-                    table.lines[index]
+                    table.line(index)
                 ),
                 other => other.to_string(),
             })

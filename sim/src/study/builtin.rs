@@ -35,7 +35,7 @@ fn builtin(path: &Path) -> Option<String> {
 pub fn model_text(path: &Path) -> Result<String, String> {
     match builtin(path) {
         Some(text) => Ok(text),
-        None => std::fs::read_to_string(path)
+        None => modeldsl::read_model_text(path)
             .map_err(|e| format!("cannot read {}: {e}", path.display())),
     }
 }

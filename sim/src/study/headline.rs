@@ -300,6 +300,9 @@ pub fn headline(
     s
 }
 
+/// The file [`write_headline`] writes into the parent folder of the studies.
+pub const HEADLINE_FILE: &str = "headline.md";
+
 /// Reads the three studies' `summary.json` under `out` and writes `out/headline.md`;
 /// returns its path.
 pub fn write_headline(out: &Path) -> Result<std::path::PathBuf, String> {
@@ -314,8 +317,7 @@ pub fn write_headline(out: &Path) -> Result<std::path::PathBuf, String> {
                 path.display()
             ));
         }
-        let text = std::fs::read_to_string(&path)
-            .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+        let text = crate::io::bounded::read_text_within(&path, crate::io::bounded::MAX_JSON_BYTES)?;
         serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))
     };
     let text = headline(
@@ -323,7 +325,7 @@ pub fn write_headline(out: &Path) -> Result<std::path::PathBuf, String> {
         &read("stability")?,
         &read("isolation")?,
     );
-    let path = out.join("headline.md");
+    let path = out.join(HEADLINE_FILE);
     crate::io::write_atomic(&path, text.as_bytes())
         .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     Ok(path)

@@ -5,5 +5,7 @@ pub mod builtin;
 pub mod configuration;
 pub mod headline;
 pub mod isolation;
+pub mod outputs;
+pub mod shares;
 pub mod stability;
 pub mod vibration;

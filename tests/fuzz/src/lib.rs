@@ -42,9 +42,12 @@ pub fn csv_text(data: &[u8]) {
     let text = String::from_utf8_lossy(data);
     match sim::io::parse_csv(&text) {
         Ok(table) => {
-            assert!(!table.rows.is_empty(), "a table without rows");
-            assert_eq!(table.rows.len(), table.lines.len());
-            for row in &table.rows {
+            assert!(table.n_rows() > 0, "a table without rows");
+            assert_eq!(table.rows().len(), table.n_rows());
+            let mut previous_line = 1;
+            for (k, row) in table.rows().enumerate() {
+                assert!(table.line(k) > previous_line, "line numbers increase");
+                previous_line = table.line(k);
                 assert_eq!(row.len(), table.header.len());
                 assert!(row.iter().all(|v| v.is_finite()), "{row:?}");
             }

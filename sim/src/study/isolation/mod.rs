@@ -31,6 +31,7 @@ use std::path::{Path, PathBuf};
 
 use crate::plot::{ImageFormat, PictureDir};
 use crate::study::configuration::Configuration;
+use crate::study::outputs::StudyFiles;
 use rayon::prelude::*;
 
 use closed_loop::{LoopSettings, Plant, Strategy, StrategyRun};
@@ -243,8 +244,8 @@ pub fn run_study(config: &IsolationConfig) -> Result<IsolationStudy, String> {
             progress: config.progress,
         })?,
         TableSource::File(path) => {
-            let text = std::fs::read_to_string(path)
-                .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+            let text =
+                crate::io::bounded::read_text_within(path, crate::io::bounded::MAX_JSON_BYTES)?;
             let table = Table::from_json(&text, &path.display().to_string())?;
             let hash = format!(
                 "{:016x}",
@@ -450,7 +451,7 @@ pub(crate) fn build_scenarios(config: &IsolationConfig) -> Result<Vec<Scenario>,
     let found = free.tries.last().map_or(f64::NAN, |t| t.1);
     Ok(vec![
         Scenario {
-            name: "paper_free".into(),
+            name: SCENARIOS[0].into(),
             title: format!(
                 "Calibre 3 hovering from rest at Mb2 = Mb + {} g, the largest imbalance that keeps pitch and roll below {} degrees (reached: {found:.2}), one-way",
                 format_g(free.imbalance_kg),
@@ -459,7 +460,7 @@ pub(crate) fn build_scenarios(config: &IsolationConfig) -> Result<Vec<Scenario>,
             drive: Drive::Recorded(free.mount),
         },
         Scenario {
-            name: "realistic".into(),
+            name: SCENARIOS[1].into(),
             title: format!(
                 "Calibre 3 fuselage from rest, a realistic imbalance (Mb2 = Mb + {} g), one-way",
                 config.realistic_imbalance_kg * 1e3
@@ -467,19 +468,19 @@ pub(crate) fn build_scenarios(config: &IsolationConfig) -> Result<Vec<Scenario>,
             drive: Drive::Recorded(real),
         },
         Scenario {
-            name: "two_tone".into(),
+            name: SCENARIOS[2].into(),
             title: "synthetic mount motion, 1 mm per axis: lateral 3 -> 24 Hz, vertical 4 -> 20 Hz at 2.5 s (both axes below their isolator corners, then both above)".into(),
             drive: Drive::Recorded(scenarios::two_tone(1e-3, (3.0, 24.0), (4.0, 20.0), 2.5, config.t_end, dt)),
         },
         Scenario {
-            name: "paper_coupled".into(),
+            name: SCENARIOS[3].into(),
             title: format!(
                 "the paper_free scenario with the platform riding on the helicopter (coupled, Mb2 = {mb2:.4} kg)"
             ),
             drive: Drive::Coupled(coupled(vec![("Mb2".into(), mb2), no_tail.clone()])?),
         },
         Scenario {
-            name: "speed_step".into(),
+            name: SCENARIOS[4].into(),
             title: "coupled, the paper_free imbalance, main rotor speed 150 -> 178 rad/s around 2.5 s".into(),
             drive: Drive::Coupled(coupled(vec![
                 ("Mb2".into(), mb2),
@@ -491,19 +492,36 @@ pub(crate) fn build_scenarios(config: &IsolationConfig) -> Result<Vec<Scenario>,
     ])
 }
 
+/// The scenarios, in the study's order (their CSV series are `NAME.csv`).
+pub const SCENARIOS: [&str; 5] = [
+    "paper_free",
+    "realistic",
+    "two_tone",
+    "paper_coupled",
+    "speed_step",
+];
+
+/// Every file the study writes into `out` with pictures of format `plots`: `table.json`,
+/// the plots, one CSV per scenario, `summary.json` and `report.md`. The command line checks
+/// them before the work; [`write_outputs`] writes no other.
+pub fn output_files(out: &Path, plots: ImageFormat) -> StudyFiles {
+    let mut names = vec!["table.json".to_string()];
+    names.extend(plots::STEMS.iter().map(|stem| plots.file_name(stem)));
+    names.extend(SCENARIOS.iter().map(|s| format!("{s}.csv")));
+    names.extend(["summary.json".to_string(), "report.md".to_string()]);
+    StudyFiles::new(out, names)
+}
+
 /// Writes `report.md`, `summary.json`, `table.json`, the CSV series and the plots into
-/// `out` (created if needed); returns the report's path.
+/// `out` (created if needed), the files of [`output_files`]; returns the report's path.
 pub fn write_outputs(
     study: &IsolationStudy,
     out: &Path,
     plots: ImageFormat,
 ) -> Result<PathBuf, String> {
-    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
-    let write = |name: &str, text: &str| {
-        crate::io::write_atomic(out.join(name), text.as_bytes())
-            .map_err(|e| format!("cannot write {}: {e}", out.join(name).display()))
-    };
-    write("table.json", &study.table.to_json())?;
+    let files = output_files(out, plots);
+    files.create_dir()?;
+    files.write("table.json", study.table.to_json().as_bytes())?;
     let figures = plots::write_all(
         study,
         &PictureDir {
@@ -511,14 +529,17 @@ pub fn write_outputs(
             format: plots,
         },
     )?;
+    for f in &figures {
+        files.path(&f.file)?;
+    }
     for s in &study.scenarios {
-        write_series(s, &out.join(format!("{}.csv", s.scenario.name)))?;
+        write_series(s, &files.path(&format!("{}.csv", s.scenario.name))?)?;
     }
     let json = summary::summary(study);
     let text = serde_json::to_string_pretty(&json).map_err(|e| e.to_string())?;
-    write("summary.json", &format!("{text}\n"))?;
-    write("report.md", &report::report(study, &figures))?;
-    Ok(out.join("report.md"))
+    files.write("summary.json", format!("{text}\n").as_bytes())?;
+    files.write("report.md", report::report(study, &figures).as_bytes())?;
+    files.path("report.md")
 }
 
 /// The time series of a scenario: time, the mount, and each strategy's camera.

@@ -74,9 +74,8 @@ impl PlatformSource {
     pub fn text(&self) -> Result<String, String> {
         match self {
             PlatformSource::Builtin => model_text(),
-            PlatformSource::File(p) => {
-                std::fs::read_to_string(p).map_err(|e| format!("cannot read {}: {e}", p.display()))
-            }
+            PlatformSource::File(p) => modeldsl::read_model_text(p)
+                .map_err(|e| format!("cannot read {}: {e}", p.display())),
         }
     }
 }

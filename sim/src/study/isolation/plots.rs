@@ -22,24 +22,32 @@ pub struct Figure {
     pub caption: String,
 }
 
+/// Fig. 9's picture (a file stem: `.svg` or `.png` is added).
+const FIG9: &str = "fig9_camera_z_rigid";
+/// Fig. 10's picture.
+const FIG10: &str = "fig10_dominant_frequency";
+/// Fig. 11's picture.
+const FIG11: &str = "fig11_anfis_vs_passive";
+/// The two-tone scenario's ANFIS against passive.
+const TWO_TONE: &str = "two_tone_anfis_vs_passive";
+/// The reference table's heat map.
+const TABLE_BEST_C: &str = "table_best_c";
+/// The transmissibility curves.
+const TRANSMISSIBILITY: &str = "transmissibility";
+
+/// Every picture [`write_all`] can write (file stems).
+pub const STEMS: [&str; 6] = [FIG9, FIG10, FIG11, TWO_TONE, TABLE_BEST_C, TRANSMISSIBILITY];
+
 /// Writes every picture; returns their names and captions.
 pub fn write_all(study: &IsolationStudy, out: &PictureDir) -> Result<Vec<Figure>, String> {
     let mut figures = Vec::new();
     if let Some(paper) = study.scenario("paper_free") {
         figures.push(camera_without_isolation(paper, out)?);
         figures.push(dominant_frequencies(paper, out)?);
-        figures.push(anfis_against_passive(
-            paper,
-            out,
-            &out.file("fig11_anfis_vs_passive"),
-        )?);
+        figures.push(anfis_against_passive(paper, out, &out.file(FIG11))?);
     }
     if let Some(tt) = study.scenario("two_tone") {
-        figures.push(anfis_against_passive(
-            tt,
-            out,
-            &out.file("two_tone_anfis_vs_passive"),
-        )?);
+        figures.push(anfis_against_passive(tt, out, &out.file(TWO_TONE))?);
     }
     figures.push(heat_map(study, out)?);
     figures.push(transmissibility(study, out)?);
@@ -61,7 +69,7 @@ fn camera_z(s: &ScenarioResult, strategy: Strategy) -> Option<(Vec<f64>, Vec<f64
 /// Fig. 9: the camera's vertical displacement with the isolator replaced by a rigid mount,
 /// with the mount's own motion.
 fn camera_without_isolation(s: &ScenarioResult, out: &PictureDir) -> Result<Figure, String> {
-    let file = &out.file("fig9_camera_z_rigid");
+    let file = &out.file(FIG9);
     let (t, z) = camera_z(s, Strategy::Rigid).ok_or("no rigid-mount run")?;
     let series = vec![
         Series::line("mount z", s.mount.t.clone(), mm(&s.mount.t, &s.mount.z)),
@@ -84,7 +92,7 @@ fn camera_without_isolation(s: &ScenarioResult, out: &PictureDir) -> Result<Figu
 
 /// Fig. 10: the dominant frequencies the FFT found per window.
 fn dominant_frequencies(s: &ScenarioResult, out: &PictureDir) -> Result<Figure, String> {
-    let file = &out.file("fig10_dominant_frequency");
+    let file = &out.file(FIG10);
     let run = s.run(Strategy::Anfis).ok_or("no ANFIS run")?;
     let pick = |f: fn(&super::closed_loop::Decision) -> Option<f64>| {
         let (mut ts, mut fs) = (Vec::new(), Vec::new());
@@ -168,7 +176,7 @@ fn anfis_against_passive(
 /// form; the test `the_isolator_alone_has_the_closed_form_transmissibility` checks the
 /// simulated platform against it).
 fn transmissibility(study: &IsolationStudy, out: &PictureDir) -> Result<Figure, String> {
-    let file = &out.file("transmissibility");
+    let file = &out.file(TRANSMISSIBILITY);
     let (m, k) = (study.platform.payload_kg, study.platform.stiffness[1]);
     let freqs: Vec<f64> = (0..=600).map(|i| 0.5 + i as f64 * 0.1).collect();
     let series: Vec<Series> = [0.5, 2.0, 4.0, 8.0, 16.0, 32.0]
@@ -205,7 +213,7 @@ fn transmissibility(study: &IsolationStudy, out: &PictureDir) -> Result<Figure, 
 
 /// The reference table: best damping per cell, colour on a log scale over the range.
 fn heat_map(study: &IsolationStudy, out: &PictureDir) -> Result<Figure, String> {
-    let file = &out.file("table_best_c");
+    let file = &out.file(TABLE_BEST_C);
     let t = &study.table;
     let drawing = TableHeatMap {
         table: t,

@@ -400,11 +400,6 @@ impl Table {
         self.los_jitter_rad[i][j] = Some(cell.best.los_jitter_rad);
     }
 
-    fn is_filled(&self, c: usize) -> bool {
-        let (i, j) = self.indices(c);
-        self.best_c[i][j].is_some()
-    }
-
     /// The best damping of every cell, or an error naming the first missing one.
     pub fn complete_best_c(&self) -> Result<Vec<Vec<f64>>, String> {
         self.best_c
@@ -567,40 +562,6 @@ fn progress_bar(show: bool, n: usize) -> Option<indicatif::ProgressBar> {
     })
 }
 
-/// Puts shares back together: every part must come from the same model and settings,
-/// and every cell must be in exactly one part. The result is the whole table, byte for
-/// byte what an unsharded run writes.
-pub fn merge(parts: &[(String, Table)]) -> Result<Table, String> {
-    let (first_name, first) = parts
-        .first()
-        .ok_or_else(|| "merge needs at least one part".to_string())?;
-    let mut whole = Table::empty(first.provenance.clone(), None);
-    for (name, part) in parts {
-        if part.provenance != first.provenance {
-            return Err(format!(
-                "{name} was computed with other settings or another model than {first_name}"
-            ));
-        }
-        if part.f_y_hz != whole.f_y_hz || part.f_z_hz != whole.f_z_hz {
-            return Err(format!("{name}: its grid does not match its settings"));
-        }
-        for c in 0..whole.n_cells() {
-            if !part.is_filled(c) {
-                continue;
-            }
-            let (i, j) = whole.indices(c);
-            if whole.is_filled(c) {
-                return Err(format!(
-                    "{name}: the cell f_y = {} Hz, f_z = {} Hz is also in an earlier part",
-                    whole.f_y_hz[i], whole.f_z_hz[j]
-                ));
-            }
-            whole.best_c[i][j] = part.best_c[i][j];
-            whole.criterion[i][j] = part.criterion[i][j];
-            whole.rms_acceleration[i][j] = part.rms_acceleration[i][j];
-            whole.los_jitter_rad[i][j] = part.los_jitter_rad[i][j];
-        }
-    }
-    whole.complete_best_c().map_err(|e| format!("merge: {e}"))?;
-    Ok(whole)
-}
+#[path = "table_merge.rs"]
+mod merge;
+pub use merge::merge;

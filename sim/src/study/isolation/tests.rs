@@ -448,6 +448,17 @@ fn a_short_study_writes_every_promised_figure() {
     let study = run_study(&config).unwrap();
     let dir = tempfile::tempdir().unwrap();
     write_outputs(&study, dir.path(), ImageFormat::Svg).unwrap();
+    // What was written is what the command line checks before the work.
+    let mut written: Vec<String> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    written.sort();
+    let mut listed = super::output_files(dir.path(), ImageFormat::Svg)
+        .names()
+        .to_vec();
+    listed.sort();
+    assert_eq!(written, listed);
     for f in [
         "report.md",
         "summary.json",

@@ -9,9 +9,14 @@ use std::path::{Path, PathBuf};
 use serde_json::{Value, json};
 
 use crate::study::isolation::table::Shard;
+use crate::study::shares::{DeclaredShare, check_shares};
 use crate::study::vibration::analysis::AnalysisOptions;
 use crate::study::vibration::cases::{self, Axis, RunSpec, SignalId, Start};
 use crate::study::vibration::names;
+
+/// The most values an axis of a map read back may have (`--points` is at most 60), so
+/// that a part cannot make a merge allocate a grid of any size.
+pub const MAX_AXIS_POINTS: usize = 60;
 
 /// One axis of a map: a parameter and its values.
 #[derive(Clone, Debug, PartialEq)]
@@ -255,25 +260,47 @@ pub fn compute(
     })
 }
 
-/// Merges shares of one map into the whole map: same map, grid and model; every point
-/// exactly once.
+/// Merges shares of one map into the whole map. Every part must declare its share (every
+/// share of one count exactly once), be a share of the same map (name, fixed values, axes,
+/// measure) of the same model text, and hold every point its share owns exactly once and
+/// complete (a finite value with its frequency, or the error saying why there is none),
+/// and no other point. Errors name the part (`part b.json declares share 2/2 but a.json
+/// declares 1/3`).
 pub fn merge(parts: &[(String, StabilityMap)]) -> Result<StabilityMap, String> {
-    let (first_name, first) = parts.first().ok_or("no shares to merge")?;
+    let declared: Vec<DeclaredShare<'_>> = parts
+        .iter()
+        .map(|(name, m)| DeclaredShare {
+            part: name,
+            shard: m.shard,
+        })
+        .collect();
+    check_shares(&declared)?;
+    let (first_name, first) = &parts[0];
     let mut slots: Vec<Option<PointResult>> = vec![None; first.spec.len()];
     for (name, part) in parts {
-        if part.spec != first.spec || part.model_hash != first.model_hash {
-            return Err(format!(
-                "{name} is a share of another map or model than {first_name}"
-            ));
-        }
+        same_map(name, part, first_name, first)?;
+        let shard = part
+            .shard
+            .ok_or_else(|| format!("part {name} declares no share"))?;
+        let share = format!("its share {}/{}", shard.index, shard.count);
+        let owned = shard.cells(slots.len());
         for p in &part.points {
-            let slot = slots
-                .get_mut(p.index)
-                .ok_or_else(|| format!("{name}: point {} is outside the grid", p.index))?;
-            if slot.is_some() {
-                return Err(format!("{name}: point {} is in two shares", p.index));
+            let at = point_name(&first.spec, p.index);
+            if !owned.contains(&p.index) {
+                return Err(format!("part {name} has {at}, which {share} does not own"));
             }
-            *slot = Some(p.clone());
+            if slots[p.index].is_some() {
+                return Err(format!("part {name} has {at} twice"));
+            }
+            complete_point(p)
+                .map_err(|what| format!("part {name}: {at} {what}; the part is incomplete"))?;
+            slots[p.index] = Some(p.clone());
+        }
+        if let Some(k) = owned.clone().find(|&k| slots[k].is_none()) {
+            return Err(format!(
+                "part {name}: {} of {share} is missing; the part is incomplete",
+                point_name(&first.spec, k)
+            ));
         }
     }
     let points = slots
@@ -288,6 +315,74 @@ pub fn merge(parts: &[(String, StabilityMap)]) -> Result<StabilityMap, String> {
         shard: None,
         points,
     })
+}
+
+/// `point K (x = …, y = …)` of `spec`'s grid.
+fn point_name(spec: &MapSpec, k: usize) -> String {
+    let nx = spec.x.values.len().max(1);
+    match (spec.x.values.get(k % nx), spec.y.values.get(k / nx)) {
+        (Some(x), Some(y)) => format!(
+            "point {k} ({} = {x}, {} = {y})",
+            spec.x.parameter, spec.y.parameter
+        ),
+        _ => format!("point {k}"),
+    }
+}
+
+/// The part is a share of the same map of the same model as the first; the error names
+/// what differs.
+fn same_map(
+    name: &str,
+    part: &StabilityMap,
+    first_name: &str,
+    first: &StabilityMap,
+) -> Result<(), String> {
+    let (p, f) = (&part.spec, &first.spec);
+    let differs = if p.name != f.name {
+        format!("is a share of map `{}`, not `{}`", p.name, f.name)
+    } else if part.model_hash != first.model_hash {
+        format!(
+            "was computed from another model text (hash {}, not {})",
+            part.model_hash, first.model_hash
+        )
+    } else if p.fixed != f.fixed {
+        "has other `fixed` values (the parameter values set at every point: `--set`?)".into()
+    } else if p.x != f.x || p.y != f.y {
+        "has another grid (`x` or `y`: other parameters, values or --points)".into()
+    } else if p.measure != f.measure {
+        "has another `measure`".into()
+    } else if p.title != f.title {
+        "has another `title`".into()
+    } else {
+        return Ok(());
+    };
+    Err(format!(
+        "part {name} {differs} than {first_name}: the parts of a map must be computed with the same settings"
+    ))
+}
+
+/// A complete point: a finite value (at least zero) with a finite frequency and no error,
+/// or no value and no frequency with the error saying why; otherwise what is wrong.
+fn complete_point(p: &PointResult) -> Result<(), String> {
+    match (p.value, &p.error) {
+        (Some(_), Some(_)) => Err("has both a value and an error".into()),
+        (None, None) => Err("has neither a value nor an error".into()),
+        (None, Some(e)) if e.trim().is_empty() => Err("has no value and an empty error".into()),
+        (None, Some(_)) => match p.frequency_hz {
+            Some(f) => Err(format!("has no value but a frequency ({f} Hz)")),
+            None => Ok(()),
+        },
+        (Some(v), None) if !(v.is_finite() && v >= 0.0) => {
+            Err(format!("has `value` = {v}, not a finite number >= 0"))
+        }
+        (Some(_), None) => match p.frequency_hz {
+            Some(f) if f.is_finite() && f >= 0.0 => Ok(()),
+            Some(f) => Err(format!(
+                "has `frequency_hz` = {f}, not a finite number >= 0"
+            )),
+            None => Err("has a value but no `frequency_hz`".into()),
+        },
+    }
 }
 
 #[cfg(test)]
@@ -340,11 +435,16 @@ impl StabilityMap {
         let str_of = |key: &str| v[key].as_str().map(str::to_string).ok_or_else(|| bad(key));
         let axis = |key: &str| -> Result<GridAxis, String> {
             let a = &v[key];
+            let values = a["values"].as_array().ok_or_else(|| bad(key))?;
+            if values.is_empty() || values.len() > MAX_AXIS_POINTS {
+                return Err(format!(
+                    "{origin}: `{key}` has {} values; a map has 1 to {MAX_AXIS_POINTS} per axis",
+                    values.len()
+                ));
+            }
             Ok(GridAxis {
                 parameter: a["parameter"].as_str().ok_or_else(|| bad(key))?.to_string(),
-                values: a["values"]
-                    .as_array()
-                    .ok_or_else(|| bad(key))?
+                values: values
                     .iter()
                     .map(|x| x.as_f64().ok_or_else(|| bad(key)))
                     .collect::<Result<_, _>>()?,
@@ -390,11 +490,24 @@ impl StabilityMap {
                 if index >= spec.len() {
                     return Err(format!("{origin}: point {index} is outside the grid"));
                 }
+                let number = |key: &str| match p.get(key) {
+                    Some(Value::Null) => Ok(None),
+                    Some(x) => x
+                        .as_f64()
+                        .map(Some)
+                        .ok_or_else(|| bad(&format!("points.{key}"))),
+                    None => Err(bad(&format!("points.{key}"))),
+                };
+                let error = match p.get("error") {
+                    Some(Value::Null) => None,
+                    Some(Value::String(e)) => Some(e.clone()),
+                    _ => return Err(bad("points.error")),
+                };
                 Ok(PointResult {
                     index,
-                    value: p["value"].as_f64(),
-                    frequency_hz: p["frequency_hz"].as_f64(),
-                    error: p["error"].as_str().map(str::to_string),
+                    value: number("value")?,
+                    frequency_hz: number("frequency_hz")?,
+                    error,
                 })
             })
             .collect::<Result<_, _>>()?;

@@ -51,17 +51,99 @@ fn shares_merge_into_the_whole_map_byte_for_byte() {
     let merged = merge(&shares).unwrap();
     assert_eq!(merged.to_json(), whole.to_json());
     // A missing share, a repeated share, a foreign model are refused.
-    assert!(merge(&shares[..3]).unwrap_err().contains("in no share"));
+    let err = merge(&shares[..3]).unwrap_err();
+    assert!(err.contains("no part declares share 4/4"), "{err}");
     let mut twice = shares.clone();
     twice.push(shares[0].clone());
-    assert!(merge(&twice).unwrap_err().contains("in two shares"));
+    let err = merge(&twice).unwrap_err();
+    assert!(
+        err.contains("part p1 declares share 1/4, as p1 does"),
+        "{err}"
+    );
     let mut foreign = shares.clone();
     foreign[1].1.model_hash = "ffffffffffffffff".into();
+    let err = merge(&foreign).unwrap_err();
     assert!(
-        merge(&foreign)
-            .unwrap_err()
-            .contains("another map or model")
+        err.contains("part p2 was computed from another model text"),
+        "{err}"
     );
+}
+
+#[test]
+fn a_merge_refuses_incomplete_foreign_or_misdeclared_points_by_part() {
+    let shares = |count: usize| -> Vec<(String, StabilityMap)> {
+        (1..=count)
+            .map(|k| (format!("p{k}"), part(Some(Shard { index: k, count }))))
+            .collect()
+    };
+    let refused = |parts: &[(String, StabilityMap)], needle: &str| {
+        let err = merge(parts).unwrap_err();
+        assert!(err.contains(needle), "`{needle}` not in: {err}");
+    };
+    let mut p = shares(2);
+    p[0].1.points[1].value = None;
+    refused(
+        &p,
+        "part p1: point 1 (Ixx_f = 0.03, Mb2 = 0.121) has neither a value nor an error",
+    );
+    let mut p = shares(2);
+    p[1].1.points[0].frequency_hz = None;
+    refused(
+        &p,
+        "part p2: point 3 (Ixx_f = 0.02, Mb2 = 0.131) has a value but no `frequency_hz`",
+    );
+    let mut p = shares(2);
+    p[1].1.points[0].value = Some(f64::NAN);
+    refused(&p, "not a finite number");
+    let mut p = shares(2);
+    p[0].1.points[0].error = Some("no orbit".into());
+    refused(&p, "has both a value and an error");
+    let mut p = shares(2);
+    p[0].1.points.pop();
+    refused(
+        &p,
+        "part p1: point 2 (Ixx_f = 0.04, Mb2 = 0.121) of its share 1/2 is missing",
+    );
+    let mut p = shares(2);
+    let extra = p[1].1.points[0].clone();
+    p[0].1.points.push(extra);
+    refused(
+        &p,
+        "part p1 has point 3 (Ixx_f = 0.02, Mb2 = 0.131), which its share 1/2 does not own",
+    );
+    let mut p = shares(2);
+    let again = p[0].1.points[0].clone();
+    p[0].1.points.push(again);
+    refused(&p, "part p1 has point 0 (Ixx_f = 0.02, Mb2 = 0.121) twice");
+    let mut p = shares(2);
+    p[1].1.spec.fixed.push(("k_gz".into(), 3000.0));
+    refused(&p, "part p2 has other `fixed` values");
+    let mut p = shares(2);
+    p[1].1.shard = Some(Shard { index: 2, count: 3 });
+    refused(&p, "part p2 declares share 2/3 but p1 declares 1/2");
+    // A failed point (its error, no value) is complete.
+    let mut p = shares(2);
+    p[0].1.points[0] = PointResult {
+        index: 0,
+        value: None,
+        frequency_hz: None,
+        error: Some("no periodic orbit".into()),
+    };
+    assert!(merge(&p).is_ok());
+}
+
+#[test]
+fn a_point_field_of_the_wrong_type_is_malformed_not_missing() {
+    let text = part(None)
+        .to_json()
+        .replacen("\"error\": null", "\"error\": 3", 1);
+    let err = StabilityMap::from_json(&text, "m.json").unwrap_err();
+    assert!(err.contains("m.json: `points.error`"), "{err}");
+    let text = part(None)
+        .to_json()
+        .replacen("\"frequency_hz\": 1.5", "\"frequency_hz\": \"x\"", 1);
+    let err = StabilityMap::from_json(&text, "m.json").unwrap_err();
+    assert!(err.contains("m.json: `points.frequency_hz`"), "{err}");
 }
 
 #[test]
@@ -107,4 +189,13 @@ fn a_map_point_agrees_with_a_floquet_run_of_its_parameters() {
         "map {from_map}, floquet {top}"
     );
     assert!(from_map < 1.0, "{from_map}");
+}
+
+#[test]
+fn an_axis_longer_than_a_map_can_have_is_refused_when_read() {
+    let mut m = part(None);
+    m.spec.x = GridAxis::linear("Ixx_f", 0.02, 0.04, MAX_AXIS_POINTS + 1);
+    m.points.clear();
+    let err = StabilityMap::from_json(&m.to_json(), "m.json").unwrap_err();
+    assert!(err.contains("m.json: `x` has 61 values"), "{err}");
 }

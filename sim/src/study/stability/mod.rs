@@ -16,6 +16,7 @@ use serde_json::json;
 
 use crate::plot::{ImageFormat, PictureDir};
 use crate::study::configuration::Configuration;
+use crate::study::outputs::StudyFiles;
 use crate::study::vibration::cases;
 use crate::study::vibration::names;
 use map::{GridAxis, MapSpec, Measure, StabilityMap};
@@ -253,35 +254,59 @@ pub fn run_study(config: &StabilityConfig) -> Result<Vec<MapResult>, String> {
     Ok(out)
 }
 
-/// Writes each map's JSON and heat map, `summary.json` and `report.md` into `out`;
-/// returns the report's path.
+/// Every file a study of `config` writes into `out` with pictures of format `plots`: per
+/// default map its JSON and its heat map, then `summary.json` and `report.md`. The command
+/// line checks them before the work.
+pub fn output_files(
+    config: &StabilityConfig,
+    out: &Path,
+    plots: ImageFormat,
+) -> Result<StudyFiles, String> {
+    let maps = default_maps(&config.model, config.points, &config.sets)?;
+    let names: Vec<&str> = maps.iter().map(|m| m.name.as_str()).collect();
+    Ok(files_of(&names, out, plots))
+}
+
+/// The files of a study of the maps `names`: what [`output_files`] lists and
+/// [`write_outputs`] writes.
+fn files_of(names: &[&str], out: &Path, plots: ImageFormat) -> StudyFiles {
+    let mut files = Vec::new();
+    for name in names {
+        files.push(format!("{name}.json"));
+        files.push(plots.file_name(name));
+    }
+    files.extend(["summary.json".to_string(), "report.md".to_string()]);
+    StudyFiles::new(out, files)
+}
+
+/// Writes each map's JSON and heat map, `summary.json` and `report.md` into `out` (the
+/// files of [`output_files`]); returns the report's path.
 pub fn write_outputs(
     maps: &[MapResult],
     out: &Path,
     plots: ImageFormat,
 ) -> Result<PathBuf, String> {
+    let names: Vec<&str> = maps.iter().map(|m| m.map.spec.name.as_str()).collect();
+    let files = files_of(&names, out, plots);
     let pictures = PictureDir {
         dir: out,
         format: plots,
     };
-    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    files.create_dir()?;
     let mut figures = Vec::new();
     for m in maps {
         let name = &m.map.spec.name;
-        crate::io::write_atomic(out.join(format!("{name}.json")), m.map.to_json().as_bytes())
-            .map_err(|e| format!("cannot write {name}.json: {e}"))?;
+        files.write(&format!("{name}.json"), m.map.to_json().as_bytes())?;
+        files.path(&plots.file_name(name))?;
         figures.push(plots::heat_map(&m.map, &pictures)?);
     }
     let summary = json!({
         "maps": maps.iter().map(report::summary).collect::<Vec<_>>(),
     });
     let text = serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?;
-    crate::io::write_atomic(out.join("summary.json"), format!("{text}\n").as_bytes())
-        .map_err(|e| format!("cannot write summary.json: {e}"))?;
-    let path = out.join("report.md");
-    crate::io::write_atomic(&path, report::report(maps, &figures).as_bytes())
-        .map_err(|e| format!("cannot write report.md: {e}"))?;
-    Ok(path)
+    files.write("summary.json", format!("{text}\n").as_bytes())?;
+    files.write("report.md", report::report(maps, &figures).as_bytes())?;
+    files.path("report.md")
 }
 
 #[cfg(test)]

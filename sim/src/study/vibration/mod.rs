@@ -30,6 +30,7 @@ use std::path::{Path, PathBuf};
 
 use crate::plot::{ImageFormat, PictureDir};
 use crate::study::configuration::Configuration;
+use crate::study::outputs::StudyFiles;
 use analysis::{AnalysisOptions, SignalSpectrum, analyse};
 use cases::{Run, RunSpec, Start};
 use evidence_runs::{EvidenceRun, attach_evidence, enlargements};
@@ -474,14 +475,28 @@ pub(crate) fn rotor_lines(config: &VibrationConfig, run: &Run) -> Result<Vec<rot
     Ok(rotor::frequencies(model.as_ref())?.lines())
 }
 
-/// Writes the report, the summary, the CSV series and the plots into `out`; returns the
-/// report's path.
+/// Every file a study of `config` writes into `out` with pictures of format `plots`: the
+/// plots, one CSV per case, `summary.json` and `report.md`. The command line checks them
+/// before the work; [`write_outputs`] writes no other.
+pub fn output_files(config: &VibrationConfig, out: &Path, plots: ImageFormat) -> StudyFiles {
+    let mut names: Vec<String> = plots::stems(config)
+        .iter()
+        .map(|stem| plots.file_name(stem))
+        .collect();
+    names.extend(specs::case_names(config).iter().map(|c| format!("{c}.csv")));
+    names.extend(["summary.json".to_string(), "report.md".to_string()]);
+    StudyFiles::new(out, names)
+}
+
+/// Writes the report, the summary, the CSV series and the plots into `out`, the files of
+/// [`output_files`]; returns the report's path.
 pub fn write_outputs(
     study: &VibrationStudy,
     out: &Path,
     plots: ImageFormat,
 ) -> Result<PathBuf, String> {
-    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let files = output_files(&study.config, out, plots);
+    files.create_dir()?;
     let figures = plots::write_all(
         study,
         &PictureDir {
@@ -489,18 +504,17 @@ pub fn write_outputs(
             format: plots,
         },
     )?;
+    for (file, _) in &figures {
+        files.path(file)?;
+    }
     for case in &study.cases {
-        write_series(case, &out.join(format!("{}.csv", case.name)))?;
+        write_series(case, &files.path(&format!("{}.csv", case.name))?)?;
     }
     let json = summary::summary(study);
     let text = serde_json::to_string_pretty(&json).map_err(|e| e.to_string())?;
-    crate::io::write_atomic(out.join("summary.json"), format!("{text}\n").as_bytes())
-        .map_err(|e| format!("cannot write summary.json: {e}"))?;
-    let report_path = out.join("report.md");
-    let md = report::report(study, &figures);
-    crate::io::write_atomic(&report_path, md.as_bytes())
-        .map_err(|e| format!("cannot write {}: {e}", report_path.display()))?;
-    Ok(report_path)
+    files.write("summary.json", format!("{text}\n").as_bytes())?;
+    files.write("report.md", report::report(study, &figures).as_bytes())?;
+    files.path("report.md")
 }
 
 /// The time series of a case: time, every fuselage signal, the angles.

@@ -12,6 +12,38 @@ pub type Figure = (String, String);
 /// The cases drawn, in drawing order.
 const DRAWN: [&str; 3] = ["main_rotor_only", "paper_start", "balanced"];
 
+/// The imbalance sweep's picture (a file stem: `.svg` or `.png` is added).
+const SWEEP_IMBALANCE: &str = "sweep_imbalance";
+/// The rotor speed sweep's picture.
+const SWEEP_ROTOR_SPEED: &str = "sweep_rotor_speed";
+
+/// The time history's picture along `axis`.
+fn time_stem(axis: Axis) -> String {
+    format!("time_{}", SignalId::cm_position(axis).axis_name())
+}
+
+/// The spectrum's picture along `axis`.
+fn spectrum_stem(axis: Axis) -> String {
+    format!("spectrum_{}", SignalId::cm_position(axis).axis_name())
+}
+
+/// Every picture [`write_all`] writes for a study of `config` (file stems): the time
+/// histories and spectra, and the pictures of the sweeps it runs.
+pub fn stems(config: &super::VibrationConfig) -> Vec<String> {
+    let mut stems = Vec::new();
+    for axis in [Axis::X, Axis::Z] {
+        stems.push(time_stem(axis));
+        stems.push(spectrum_stem(axis));
+    }
+    if !config.imbalance_masses.is_empty() {
+        stems.push(SWEEP_IMBALANCE.to_string());
+    }
+    if !config.omegas.is_empty() {
+        stems.push(SWEEP_ROTOR_SPEED.to_string());
+    }
+    stems
+}
+
 /// Writes every picture; returns their names and captions.
 pub fn write_all(study: &VibrationStudy, out: &PictureDir) -> Result<Vec<Figure>, String> {
     let mut figures = Vec::new();
@@ -45,7 +77,7 @@ fn time_history(study: &VibrationStudy, out: &PictureDir, axis: Axis) -> Result<
         }
     }
     let a = id.axis_name();
-    let file = out.file(&format!("time_{a}"));
+    let file = out.file(&time_stem(axis));
     let title = format!(
         "Fuselage vibration along {} (mass centre)",
         a.to_uppercase()
@@ -83,7 +115,7 @@ fn spectrum(study: &VibrationStudy, out: &PictureDir, axis: Axis) -> Result<Figu
         }
     }
     let a = id.axis_name();
-    let file = out.file(&format!("spectrum_{a}"));
+    let file = out.file(&spectrum_stem(axis));
     let opts = PlotOptions {
         log_y: true,
         x_range: Some((0.0, study.config.analysis.plot_max_hz)),
@@ -137,7 +169,7 @@ fn imbalance(study: &VibrationStudy, out: &PictureDir) -> Result<Figure, String>
                 .collect(),
         ));
     }
-    let file = out.file("sweep_imbalance");
+    let file = out.file(SWEEP_IMBALANCE);
     out.line_plot(
         &file,
         "1P amplitude against the imbalance",
@@ -172,7 +204,7 @@ fn rotor_speed(study: &VibrationStudy, out: &PictureDir) -> Result<Figure, Strin
         },
         Series::line("1P = Omega / 2 pi", xs.clone(), xs.clone()),
     ];
-    let file = out.file("sweep_rotor_speed");
+    let file = out.file(SWEEP_ROTOR_SPEED);
     out.line_plot(
         &file,
         "Dominant line against the rotor speed",

@@ -85,6 +85,22 @@ impl Defaults {
     }
 }
 
+/// The names of the cases of a study of `config`, in order (their CSV series are
+/// `NAME.csv`): the names [`case_specs`] gives, which do not depend on the model's values.
+pub(super) fn case_names(config: &VibrationConfig) -> Vec<String> {
+    let any = Defaults {
+        mb: 0.0,
+        mb2: 0.0,
+        omega_t: 0.0,
+        w_ctrl: 0.0,
+        switches: Vec::new(),
+    };
+    case_specs(config, &any)
+        .into_iter()
+        .map(|c| c.name)
+        .collect()
+}
+
 /// What one case varies: its name, title, configuration, own parameter values and start.
 struct CaseDef {
     name: &'static str,
