@@ -5,25 +5,12 @@
 //! overwritten) the files byte-identical afterwards. Memory-bound cases run under
 //! `ulimit -v 4000000`, as a user on a small machine would.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output, Stdio};
 
-fn workspace() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+mod support;
 
-fn model(name: &str) -> String {
-    workspace().join("models").join(name).display().to_string()
-}
-
-fn kanesim_in(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_kanesim"))
-        .args(args)
-        .current_dir(dir)
-        .stdin(Stdio::null())
-        .output()
-        .expect("kanesim runs")
-}
+use support::{assert_refused, kanesim_in, model, stderr, workspace};
 
 /// Runs `script` in bash with `$K` the binary and `$M` the models folder, under a 4 GB
 /// address-space limit.
@@ -35,20 +22,6 @@ fn bash_limited(dir: &Path, script: &str) -> Output {
         .current_dir(dir)
         .output()
         .expect("bash runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-/// A user error (status 1) whose message holds every one of `needles`, and no panic.
-fn assert_refused(o: &Output, needles: &[&str]) {
-    let e = stderr(o);
-    assert_eq!(o.status.code(), Some(1), "{e}");
-    for n in needles {
-        assert!(e.contains(n), "`{n}` not in:\n{e}");
-    }
-    assert!(!e.contains("panicked"), "{e}");
 }
 
 #[test]

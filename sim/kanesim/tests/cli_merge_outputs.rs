@@ -6,37 +6,13 @@
 use std::fs;
 use std::os::unix::fs::PermissionsExt;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
 use std::time::Instant;
 
 use serde_json::{Value, json};
 
-fn kanesim_in(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_kanesim"))
-        .args(args)
-        .current_dir(dir)
-        .stdin(Stdio::null())
-        .output()
-        .expect("kanesim runs")
-}
+mod support;
 
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-/// Asserts a user error (status 1) whose message contains every one of `needles`, no
-/// panic, and no doubled `error: error:`.
-fn assert_refused(o: &Output, needles: &[&str]) {
-    let e = stderr(o);
-    assert_eq!(o.status.code(), Some(1), "{e}");
-    for n in needles {
-        assert!(e.contains(n), "`{n}` not in:\n{e}");
-    }
-    assert!(
-        e.starts_with("error: ") && !e.contains("panicked") && !e.contains("error: error:"),
-        "{e}"
-    );
-}
+use support::{assert_refused_at_once as assert_refused, kanesim_in, stderr};
 
 /// Every file and folder under `dir` (links not followed), with a file's bytes.
 fn tree(dir: &Path) -> Vec<(PathBuf, Option<Vec<u8>>)> {

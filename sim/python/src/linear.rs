@@ -38,22 +38,7 @@ fn numeric(message: String) -> PyErr {
 
 /// The state indices of the coordinates named in `free`.
 fn moving(model: &dyn Model, free: &[String]) -> PyResult<Vec<usize>> {
-    let coords = model.coordinate_names();
-    let mut idx = Vec::new();
-    for c in free {
-        let i = coords.iter().position(|n| n == c).ok_or_else(|| {
-            bad_arg(format!(
-                "free: {c:?} is not a free coordinate of model `{}` (its free coordinates: {})",
-                model.ir().name,
-                coords.join(", ")
-            ))
-        })?;
-        if !idx.contains(&i) {
-            idx.push(i);
-        }
-    }
-    idx.sort_unstable();
-    Ok(idx)
+    sim::linear::moving_coordinates(model, free).map_err(|e| bad_arg(format!("free: {e}")))
 }
 
 /// Runs `Model.equilibrium`.
@@ -210,19 +195,7 @@ pub fn modes(
 pub fn equations(m: &mut PyModel, py: Python<'_>, rust: bool) -> PyResult<String> {
     let model = m.model();
     let mut ir = model.ir().clone();
-    let v = model.values();
-    for (p, value) in ir.params.iter_mut().zip(&v.params) {
-        p.value = *value;
-    }
-    for (i, value) in ir.inputs.iter_mut().zip(&v.inputs) {
-        i.value = *value;
-    }
-    let n = ir.speeds.len();
-    for k in 0..n {
-        let c = ir.speeds[k].coord;
-        ir.coords[c].init = v.initial[k];
-        ir.speeds[k].init = v.initial[n + k];
-    }
+    model.values().write_into(&mut ir);
     let hash = codegen::emit::source_hash(&m.source);
     let file = m.file.clone();
     let g = py

@@ -170,17 +170,6 @@ pub fn model_with_sets(path: &Path, sets: &[String]) -> Result<(String, modeldsl
         engine: EngineChoice::Auto,
     };
     check_overrides(&args, &ir)?;
-    for (p, v) in ir.params.iter_mut().zip(&values.params) {
-        p.value = *v;
-    }
-    for (i, v) in ir.inputs.iter_mut().zip(&values.inputs) {
-        i.value = *v;
-    }
-    let n = ir.speeds.len();
-    for k in 0..n {
-        let c = ir.speeds[k].coord;
-        ir.coords[c].init = values.initial[k];
-        ir.speeds[k].init = values.initial[n + k];
-    }
+    values.write_into(&mut ir);
     Ok((source, ir))
 }

@@ -44,24 +44,11 @@ pub fn run(args: &EquilibriumArgs) -> Result<(), String> {
     super::finite("--time", args.time)?;
     super::positive("--tol", args.tol)?;
     let mut model = open_model(&args.model)?;
-    let coords = model.coordinate_names();
     let moving = if args.free.is_empty() {
         None
     } else {
-        let mut idx = Vec::new();
-        for c in &args.free {
-            let i = coords.iter().position(|n| n == c).ok_or_else(|| {
-                format!(
-                    "error: --free {c}: not a free coordinate of model `{}` (its free coordinates: {})",
-                    model.ir().name,
-                    coords.join(", ")
-                )
-            })?;
-            if !idx.contains(&i) {
-                idx.push(i);
-            }
-        }
-        idx.sort_unstable();
+        let idx = crate::linear::moving_coordinates(&*model, &args.free)
+            .map_err(|e| format!("error: --free {e}"))?;
         Some(idx)
     };
     let opts = EquilibriumOptions {

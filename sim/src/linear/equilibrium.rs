@@ -33,6 +33,28 @@ pub struct EquilibriumOptions {
     pub max_iter: usize,
 }
 
+/// The state indices of the free coordinates named in `names` (each once, in state
+/// order), for [`EquilibriumOptions::moving`]. The error names the first unknown name and
+/// the model's free coordinates.
+pub fn moving_coordinates(model: &dyn Model, names: &[String]) -> Result<Vec<usize>, String> {
+    let coords = model.coordinate_names();
+    let mut idx = Vec::new();
+    for c in names {
+        let i = coords.iter().position(|n| n == c).ok_or_else(|| {
+            format!(
+                "{c}: not a free coordinate of model `{}` (its free coordinates: {})",
+                model.ir().name,
+                coords.join(", ")
+            )
+        })?;
+        if !idx.contains(&i) {
+            idx.push(i);
+        }
+    }
+    idx.sort_unstable();
+    Ok(idx)
+}
+
 impl Default for EquilibriumOptions {
     fn default() -> Self {
         EquilibriumOptions {

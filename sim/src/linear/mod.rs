@@ -25,8 +25,8 @@ use crate::model::Model;
 pub use campbell::{CampbellPoint, CampbellResult, CampbellTrack, MAC_MIN, SweepPoint, campbell};
 pub use eigen::{Eigen, eigen};
 pub use equilibrium::{
-    EQUILIBRIUM_TOL, Equilibrium, EquilibriumOptions, Residual, equilibrium, residual_at,
-    state_names,
+    EQUILIBRIUM_TOL, Equilibrium, EquilibriumOptions, Residual, equilibrium, moving_coordinates,
+    residual_at, state_names,
 };
 pub use floquet::{FloquetExponent, FloquetResult, UNSTABLE_MARGIN, floquet, period_of};
 pub use modes::{DOMINANT_MIN, Mode, mac, modes};

@@ -29,6 +29,24 @@ impl Values {
         }
     }
 
+    /// Writes these values into the checked model `m` (parameters, inputs, the initial
+    /// values of free coordinates and speeds), so that a document printed from `m` shows
+    /// the values the model runs with (`equations --set …`).
+    pub fn write_into(&self, m: &mut Model) {
+        for (p, v) in m.params.iter_mut().zip(&self.params) {
+            p.value = *v;
+        }
+        for (i, v) in m.inputs.iter_mut().zip(&self.inputs) {
+            i.value = *v;
+        }
+        let n = m.speeds.len();
+        for k in 0..n {
+            let c = m.speeds[k].coord;
+            m.coords[c].init = self.initial[k];
+            m.speeds[k].init = self.initial[n + k];
+        }
+    }
+
     /// Sets a parameter, input, or the initial value of a free coordinate or speed by
     /// name (SI units). Derived parameters that depend on a changed one are recomputed
     /// unless they were set themselves.
