@@ -79,6 +79,7 @@ pub struct Diagnostics {
     file_name: String,
     source: String,
     diags: Vec<Diagnostic>,
+    lines: LineIndex,
 }
 
 impl Diagnostics {
@@ -88,6 +89,7 @@ impl Diagnostics {
             file_name: file_name.to_string(),
             source: source.to_string(),
             diags,
+            lines: LineIndex::new(source),
         }
     }
 
@@ -120,7 +122,7 @@ impl Diagnostics {
     pub fn line_col(&self, i: usize) -> Option<(usize, usize)> {
         self.diags
             .get(i)
-            .map(|d| line_col(&self.source, d.span.start))
+            .map(|d| self.lines.line_col(&self.source, d.span.start))
     }
 
     /// Renders every diagnostic like rustc: `error: ...`, ` --> file:line:col`, the source
@@ -153,7 +155,7 @@ impl Diagnostics {
                 continue;
             }
             // Rendering only fails on spans outside the text; fall back to a plain line.
-            let (l, c) = line_col(&self.source, d.span.start);
+            let (l, c) = self.lines.line_col(&self.source, d.span.start);
             out.push_str(&format!(
                 "error: {}\n --> {}:{}:{}\n",
                 shown_text(&d.message),
@@ -187,7 +189,7 @@ impl Diagnostics {
         if chars <= MAX_LINE {
             return None;
         }
-        let (l, c) = line_col(&self.source, d.span.start);
+        let (l, c) = self.lines.line_col(&self.source, d.span.start);
         let mut text = format!(
             "error: {}\n --> {}:{l}:{c}\n  = note: line {l} is {chars} characters long; not shown\n",
             shown_text(&d.message),
@@ -275,21 +277,82 @@ fn to_codespan(d: &Diagnostic, len: usize) -> cs::Diagnostic<()> {
     diag
 }
 
-/// The 1-based line and column (counted in characters) of byte offset `pos`.
-pub fn line_col(src: &str, pos: usize) -> (usize, usize) {
-    let pos = pos.min(src.len());
-    let mut line = 1;
-    let mut col = 1;
-    for (i, ch) in src.char_indices() {
-        if i >= pos {
-            break;
+/// The byte offsets where the lines of a text start, for finding the line and column of
+/// many offsets in one text without reading it from the start each time.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct LineIndex {
+    starts: Vec<usize>,
+}
+
+impl LineIndex {
+    /// The index of `src`'s lines.
+    pub fn new(src: &str) -> LineIndex {
+        let mut starts = vec![0];
+        starts.extend(
+            src.bytes()
+                .enumerate()
+                .filter(|(_, b)| *b == b'\n')
+                .map(|(i, _)| i + 1),
+        );
+        LineIndex { starts }
+    }
+
+    /// The 1-based line and column (counted in characters) of byte offset `pos` in `src`,
+    /// the text the index was made of: the line by binary search, the column by counting
+    /// the characters of that line before `pos`.
+    pub fn line_col(&self, src: &str, pos: usize) -> (usize, usize) {
+        let pos = pos.min(src.len());
+        let line = self.starts.partition_point(|&s| s <= pos);
+        let start = self.starts[line - 1];
+        let col = src[start..]
+            .char_indices()
+            .take_while(|(i, _)| start + i < pos)
+            .count();
+        (line, col + 1)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::LineIndex;
+
+    /// The reference: a scan from the start of the text.
+    fn line_col(src: &str, pos: usize) -> (usize, usize) {
+        let pos = pos.min(src.len());
+        let mut line = 1;
+        let mut col = 1;
+        for (i, ch) in src.char_indices() {
+            if i >= pos {
+                break;
+            }
+            if ch == '\n' {
+                line += 1;
+                col = 1;
+            } else {
+                col += 1;
+            }
         }
-        if ch == '\n' {
-            line += 1;
-            col = 1;
-        } else {
-            col += 1;
+        (line, col)
+    }
+
+    #[test]
+    fn the_line_index_finds_every_offset_as_a_scan_from_the_start_does() {
+        let texts = [
+            "",
+            "\n",
+            "model m\n\nparam k = 1 \"é à\"\r\nbody b {\n}\n",
+            "no newline at the end µ",
+            "\n\n\nα\nβγ\n",
+        ];
+        for src in texts {
+            let index = LineIndex::new(src);
+            for pos in 0..=src.len() + 2 {
+                assert_eq!(
+                    index.line_col(src, pos),
+                    line_col(src, pos),
+                    "{src:?} at {pos}"
+                );
+            }
         }
     }
-    (line, col)
 }

@@ -49,14 +49,15 @@ pub fn compile_with_params(
     let (file, parse_errs) = parser::parse(&tokens);
     // A syntax error on a line that already has a lexical error is most likely its echo
     // (the bad character or literal was dropped): keep only the lexical one.
-    let bad_lines: Vec<usize> = errs
+    let lines = diag::LineIndex::new(source);
+    let bad_lines: std::collections::HashSet<usize> = errs
         .iter()
-        .map(|d| diag::line_col(source, d.span.start).0)
+        .map(|d| lines.line_col(source, d.span.start).0)
         .collect();
     errs.extend(
         parse_errs
             .into_iter()
-            .filter(|d| !bad_lines.contains(&diag::line_col(source, d.span.start).0)),
+            .filter(|d| !bad_lines.contains(&lines.line_col(source, d.span.start).0)),
     );
     errs.extend(too_many_bodies(&file));
     // Semantic errors are only meaningful on a file that parsed; still, report them

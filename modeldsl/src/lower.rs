@@ -46,6 +46,8 @@ pub struct Lowerer {
     pub bodies: HashMap<String, usize>,
     /// Named points per IR body.
     pub points: Vec<Vec<String>>,
+    /// The index of each named point in [`Lowerer::points`], per IR body.
+    pub point_index: Vec<HashMap<String, usize>>,
     /// Parameter values (IR order), for evaluating at default parameters.
     pub values: Vec<f64>,
     /// Set when parameters form a cycle (their values are then meaningless).
@@ -110,6 +112,7 @@ impl Lowerer {
             syms: &self.syms,
             bodies: &self.bodies,
             points: &self.points,
+            point_index: &self.point_index,
         }
     }
 

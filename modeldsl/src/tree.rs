@@ -170,6 +170,17 @@ pub fn tree<'a>(lw: &mut Lowerer, asts: &[&'a BodyAst]) -> Tree<'a> {
         .iter()
         .map(|b| b.points.iter().map(|p| p.0.name.clone()).collect())
         .collect();
+    lw.point_index = lw
+        .points
+        .iter()
+        .map(|names| {
+            names
+                .iter()
+                .enumerate()
+                .map(|(i, n)| (n.clone(), i))
+                .collect()
+        })
+        .collect();
     for (k, b) in bodies.iter().enumerate() {
         if by_name
             .get(b.ast.name.name.as_str())
@@ -205,6 +216,8 @@ fn gather<'a>(lw: &mut Lowerer, b: &'a BodyAst) -> BodyInfo<'a> {
         inits: Vec::new(),
     };
     let mut seen: HashMap<&str, Span> = HashMap::new();
+    // The points kept so far, by name (a body may have many).
+    let mut point_names: HashMap<&str, &Ident> = HashMap::new();
     for p in &b.props {
         let key = prop_name(&p.prop);
         if SINGLE.contains(&key) {
@@ -244,7 +257,7 @@ fn gather<'a>(lw: &mut Lowerer, b: &'a BodyAst) -> BodyInfo<'a> {
                             "set the mass centre with `cm (x, y, z)`, or pick another point name",
                         ),
                     );
-                } else if let Some((first, _)) = info.points.iter().find(|q| q.0.name == n.name) {
+                } else if let Some(first) = point_names.get(n.name.as_str()) {
                     lw.errs.push(
                         Diagnostic::new(
                             format!(
@@ -258,6 +271,7 @@ fn gather<'a>(lw: &mut Lowerer, b: &'a BodyAst) -> BodyInfo<'a> {
                         .help("points of one body need distinct names"),
                     );
                 } else {
+                    point_names.insert(&n.name, n);
                     info.points.push((n, v));
                 }
             }
