@@ -64,7 +64,8 @@ fn a_model_using_the_generated_codes_own_names_compiles() {
     // The module as the registry includes it, with a check of its numbers.
     let n = names.len();
     let source = format!(
-        "#[allow(non_snake_case, non_upper_case_globals, unused_variables, clippy::all, dead_code)]\n\
+        "#![deny(unused_variables)]\n\
+         #[allow(non_snake_case, dead_code)]\n\
          mod model {{\n{}\n}}\n\
          fn main() {{\n\
              let p = model::PARAM_DEFAULTS;\n\

@@ -6,10 +6,11 @@
 //! inputs and outputs with their defaults. [`REGISTRY`] lists them, with their source
 //! hashes, as [`CompiledModel`]s (the type lives in the `model-registry` crate, which is all
 //! the simulator depends on); the `kanesim` binary hands it to the simulator at start-up.
-//! The model modules depend on nothing but `core`.
+//! The model modules depend on nothing but the standard library's `f64` methods; the
+//! registry adds to each its slice interface (`model_registry::slice_interface!`).
 #![warn(missing_docs)]
 
-pub use model_registry::{CompiledModel, OutputsFn, RhsFn, SwitchesFn, TermsFn};
+pub use model_registry::{CompiledModel, EvalError, OutputsFn, RhsFn, SwitchesFn, TermsFn};
 
 include!(concat!(env!("OUT_DIR"), "/registry.rs"));
 

@@ -19,7 +19,7 @@ use std::collections::HashMap;
 
 use crate::kane::Equations;
 use crate::sym::walk::postorder;
-use crate::sym::{Cse, Id, Pool, Sym, cse};
+use crate::sym::{Cse, Id, Node, Pool, Sym, cse};
 
 /// The intermediate variables of one model's equations and the equations rewritten in
 /// terms of them; every expression lives in [`Intermediates::pool`].
@@ -36,6 +36,63 @@ pub struct Intermediates {
     n: usize,
     /// Each named node of the dynamics → its `Var` symbol.
     names: HashMap<Id, Id>,
+    /// The dynamics' pool `Var` numbers → what they are shown as.
+    dynamics_shown: Shown,
+    /// The outputs' pool `Var` numbers → what they are shown as.
+    outputs_shown: Shown,
+}
+
+/// One shown intermediate: `z_k := expr` with `k` its shown number; print `expr` with the
+/// namer of its part ([`Intermediates::dynamics_namer`] or [`Intermediates::output_namer`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Definition {
+    /// The shown number `k` of `z_k`.
+    pub shown: u32,
+    /// The definition's expression, in the pool's numbering.
+    pub expr: Id,
+}
+
+/// How one CSE pass's `Var` symbols are shown: each is either a shown intermediate (with
+/// its consecutive number) or an alias of another symbol.
+#[derive(Clone, Debug, Default)]
+struct Shown {
+    /// Pool `Var` number → the symbol printed for it.
+    symbol: HashMap<u32, Sym>,
+    /// The shown definitions, in dependency order.
+    defs: Vec<Definition>,
+}
+
+impl Shown {
+    /// Numbers the definitions of `cse` from `first`, skipping aliases (a definition whose
+    /// expression is a bare symbol prints as that symbol, itself resolved).
+    fn of(pool: &Pool, cse: &Cse, first: u32) -> Shown {
+        let mut shown = Shown::default();
+        let mut next = first;
+        for &(k, e) in &cse.defs {
+            let sym = match pool.node(e) {
+                Node::Sym(s) => shown.name(*s),
+                _ => {
+                    shown.defs.push(Definition {
+                        shown: next,
+                        expr: e,
+                    });
+                    next += 1;
+                    Sym::Var(next - 1)
+                }
+            };
+            shown.symbol.insert(k, sym);
+        }
+        shown
+    }
+
+    /// The symbol printed for `s`: a `Var` of this pass by its shown number or what it
+    /// aliases, any other symbol itself.
+    fn name(&self, s: Sym) -> Sym {
+        match s {
+            Sym::Var(k) => self.symbol.get(&k).copied().unwrap_or(s),
+            s => s,
+        }
+    }
 }
 
 /// The index of mass-matrix entry `(r, s)`, `r ≤ s`, among the upper triangle's entries
@@ -63,39 +120,42 @@ impl Intermediates {
             .zip(&dynamics.defs)
             .map(|(&node, &(v, _))| (node, pool.sym(Sym::Var(v))))
             .collect();
+        let dynamics_shown = Shown::of(&pool, &dynamics, 1);
+        let outputs_shown = Shown::of(&pool, &outputs, dynamics_shown.defs.len() as u32 + 1);
         Intermediates {
             pool,
             dynamics,
             outputs,
             n,
             names,
+            dynamics_shown,
+            outputs_shown,
         }
     }
 
-    /// The dynamics' definitions `(k, expr)`: `z_k := expr`, in dependency order.
-    pub fn dynamics_defs(&self) -> &[(u32, Id)] {
-        &self.dynamics.defs
+    /// The dynamics' shown definitions, in dependency order (print them with
+    /// [`Intermediates::dynamics_namer`]).
+    pub fn dynamics_defs(&self) -> &[Definition] {
+        &self.dynamics_shown.defs
     }
 
-    /// The outputs' definitions `(k, expr)` in the pool's numbering (from 1; shown as
-    /// `z_{K+k}`, see [`Intermediates::output_number`]); print them, and the outputs, with
-    /// [`Intermediates::output_namer`].
-    pub fn output_defs(&self) -> &[(u32, Id)] {
-        &self.outputs.defs
+    /// The outputs' shown definitions, numbered after the dynamics', in dependency order
+    /// (print them, and the outputs, with [`Intermediates::output_namer`]).
+    pub fn output_defs(&self) -> &[Definition] {
+        &self.outputs_shown.defs
     }
 
-    /// The number an output intermediate `Var(k)` is shown with: after the dynamics'.
-    pub fn output_number(&self, k: u32) -> u32 {
-        k + self.dynamics.defs.len() as u32
+    /// The symbol to print for `s` in a dynamics expression: an intermediate by its shown
+    /// number (an alias by what it stands for), every other symbol itself.
+    pub fn dynamics_namer(&self) -> impl Fn(Sym) -> Sym + '_ {
+        move |s| self.dynamics_shown.name(s)
     }
 
-    /// The symbol to print for `s` in an output expression: `Var(k)` becomes the
-    /// `Var` of its shown number, every other symbol is itself.
+    /// The symbol to print for `s` in an output expression: an output intermediate by its
+    /// shown number, after the dynamics' (an alias by what it stands for), every other
+    /// symbol itself.
     pub fn output_namer(&self) -> impl Fn(Sym) -> Sym + '_ {
-        move |s| match s {
-            Sym::Var(k) => Sym::Var(self.output_number(k)),
-            s => s,
-        }
+        move |s| self.outputs_shown.name(s)
     }
 
     /// The kinematical equations: the rate of the free coordinate of each speed.
@@ -145,7 +205,6 @@ impl Intermediates {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sym::Node;
 
     fn equations(src: &str) -> Equations {
         let model = modeldsl::compile(src, "test.mdl").unwrap();
@@ -166,48 +225,71 @@ mod tests {
             Sym::Param(i) => 1.0 + f64::from(i),
             _ => 0.0,
         };
-        let eval = |e: Id, vals: &HashMap<u32, f64>| {
-            z.pool.eval(e, &|s| match s {
-                Sym::Var(k) => vals[&k],
-                s => env(s),
-            })
+        // Evaluates the shown definitions in order, each with its part's namer.
+        let run = |defs: &[Definition], namer: &dyn Fn(Sym) -> Sym| {
+            let mut vals: HashMap<u32, f64> = HashMap::new();
+            for d in defs {
+                let v = eval_shown(&z.pool, d.expr, namer, &vals, &env);
+                vals.insert(d.shown, v);
+            }
+            vals
         };
-        let mut vals: HashMap<u32, f64> = HashMap::new();
-        for &(k, e) in z.dynamics_defs() {
-            let v = eval(e, &vals);
-            vals.insert(k, v);
-        }
-        let mut output_vals: HashMap<u32, f64> = HashMap::new();
-        for &(k, e) in z.output_defs() {
-            let v = eval(e, &output_vals);
-            output_vals.insert(k, v);
-        }
+        let (dyn_namer, out_namer) = (z.dynamics_namer(), z.output_namer());
+        let vals = run(z.dynamics_defs(), &dyn_namer);
+        let output_vals = run(z.output_defs(), &out_namer);
+        let eval = |e: Id| eval_shown(&z.pool, e, &dyn_namer, &vals, &env);
         // Named shared sub-products re-associate products: equal to rounding.
         let same = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs().max(1.0);
         for r in 0..n {
             for s in 0..n {
                 let want = eq.pool.eval(eq.mass[r][s], &env);
-                let got = eval(z.mass(r, s), &vals);
+                let got = eval(z.mass(r, s));
                 assert!(same(got, want), "M[{r}][{s}]: {got} vs {want}");
             }
-            let (got, want) = (
-                eval(z.forcing()[r], &vals),
-                eq.pool.eval(eq.forcing[r], &env),
-            );
+            let (got, want) = (eval(z.forcing()[r]), eq.pool.eval(eq.forcing[r], &env));
             assert!(same(got, want), "f[{r}]: {got} vs {want}");
-            assert_eq!(eval(z.qdot()[r], &vals), eq.pool.eval(eq.qdot[r], &env));
+            assert_eq!(eval(z.qdot()[r]), eq.pool.eval(eq.qdot[r], &env));
         }
-        let (got, want) = (
-            eval(z.outputs()[0], &output_vals),
-            eq.pool.eval(eq.outputs[0], &env),
-        );
+        let got = eval_shown(&z.pool, z.outputs()[0], &out_namer, &output_vals, &env);
+        let want = eq.pool.eval(eq.outputs[0], &env);
         assert!(same(got, want), "output 0: {got} vs {want}");
-        // The outputs' names are shown after the dynamics'.
-        let last = z.dynamics_defs().last().map_or(0, |d| d.0);
-        assert!(z.output_defs().iter().all(|d| z.output_number(d.0) > last));
-        let namer = z.output_namer();
-        assert_eq!(namer(Sym::Var(1)), Sym::Var(last + 1));
-        assert_eq!(namer(Sym::Param(0)), Sym::Param(0));
+        // The shown names are consecutive, the outputs' after the dynamics'.
+        let shown: Vec<u32> = z
+            .dynamics_defs()
+            .iter()
+            .chain(z.output_defs())
+            .map(|d| d.shown)
+            .collect();
+        assert_eq!(shown, (1..=shown.len() as u32).collect::<Vec<_>>());
+        assert_eq!(out_namer(Sym::Param(0)), Sym::Param(0));
+    }
+
+    /// `e` evaluated with its `Var`s printed by `namer` and read from `vals`.
+    fn eval_shown(
+        pool: &Pool,
+        e: Id,
+        namer: &dyn Fn(Sym) -> Sym,
+        vals: &HashMap<u32, f64>,
+        env: &dyn Fn(Sym) -> f64,
+    ) -> f64 {
+        pool.eval(e, &|s| match namer(s) {
+            Sym::Var(k) => vals[&k],
+            s => env(s),
+        })
+    }
+
+    #[test]
+    fn no_shown_definition_is_a_bare_symbol() {
+        let eq = equations(include_str!("../../../models/calibre3.mdl"));
+        let z = Intermediates::of(&eq);
+        let aliases = z.dynamics.defs.len() + z.outputs.defs.len()
+            - z.dynamics_defs().len()
+            - z.output_defs().len();
+        // The CSE passes leave some (calibre3: dozens); none is shown.
+        assert!(aliases > 0, "calibre3's CSE leaves aliases to drop");
+        for d in z.dynamics_defs().iter().chain(z.output_defs()) {
+            assert!(!matches!(z.pool.node(d.expr), Node::Sym(_)));
+        }
     }
 
     #[test]
@@ -217,7 +299,8 @@ mod tests {
         // A name of a whole node, here a sine or cosine (a named pair of factors or terms
         // is found only as that pair).
         let Some((&(k, _), &node)) = z
-            .dynamics_defs()
+            .dynamics
+            .defs
             .iter()
             .zip(&z.dynamics.named)
             .find(|&(_, &node)| matches!(z.pool.node(node), Node::Call(..)))

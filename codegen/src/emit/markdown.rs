@@ -49,7 +49,8 @@ impl Doc<'_> {
     /// LaTeX of an expression of the intermediates' pool.
     fn tex(&self, e: Id) -> String {
         let m = &self.eq.model;
-        latex(&self.z.pool, e, &|s: Sym| tex_sym(m, s))
+        let namer = self.z.dynamics_namer();
+        latex(&self.z.pool, e, &|s: Sym| tex_sym(m, namer(s)))
     }
 
     /// LaTeX of an output expression (its intermediates shown after the dynamics').
@@ -211,13 +212,13 @@ The right-hand side changes branch only where one of \
                 )
             }
         );
-        for &(k, e) in dynamics {
-            let rhs = self.tex(e);
-            math(&mut self.out, &format!("z_{{{k}}}"), &rhs);
+        for d in dynamics {
+            let rhs = self.tex(d.expr);
+            math(&mut self.out, &format!("z_{{{}}}", d.shown), &rhs);
         }
-        for &(k, e) in outputs {
-            let (k, rhs) = (self.z.output_number(k), self.output_tex(e));
-            math(&mut self.out, &format!("z_{{{k}}}"), &rhs);
+        for d in outputs {
+            let rhs = self.output_tex(d.expr);
+            math(&mut self.out, &format!("z_{{{}}}", d.shown), &rhs);
         }
     }
 

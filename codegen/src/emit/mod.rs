@@ -22,7 +22,7 @@ pub mod rust;
 
 pub use expr::{latex, rust_tokens, text};
 pub use fmu::{FmuFiles, FmuStarts, emit_fmu};
-pub use intermediates::Intermediates;
+pub use intermediates::{Definition, Intermediates};
 pub use linear_model::{Defaults, emit_linear_markdown, emit_matlab};
 pub use markdown::emit_markdown;
 pub use names::{Names, intermediate, tex_name, tex_sym};

@@ -59,6 +59,7 @@ pub const MODULE_ITEMS: &[&str] = &[
     "sign",
     "solve",
     "rhs",
+    "SingularMass",
     "rhs_dyn",
     "terms_dyn",
     "outputs_dyn",

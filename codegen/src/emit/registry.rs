@@ -46,9 +46,10 @@ pub fn emit_registry(entries: &[RegistryEntry]) -> Result<String, String> {
         );
         mods.push(quote! {
             #[doc = #doc]
-            #[allow(non_snake_case, non_upper_case_globals, unused_variables, clippy::all, clippy::pedantic, missing_docs)]
+            #[allow(non_snake_case, clippy::approx_constant)]
             pub mod #m {
                 include!(concat!(env!("OUT_DIR"), "/", #rs));
+                model_registry::slice_interface!();
             }
         });
         rows.push(quote! {

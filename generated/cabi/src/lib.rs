@@ -64,7 +64,7 @@ macro_rules! entry_points {
             };
             match $m::rhs(0.0, x, p, inputs, dx) {
                 Ok(()) => 0,
-                Err(k) => i32::try_from(k).map_or(i32::MAX, |k| k.saturating_add(1)),
+                Err(e) => i32::try_from(e.speed).map_or(i32::MAX, |k| k.saturating_add(1)),
             }
         }
     };

@@ -5,19 +5,24 @@
 //! `generated`, and is handed that slice by the `kanesim` binary at start-up. Editing a
 //! model therefore rebuilds the generated code and the thin binary, never the simulator.
 
+mod slices;
+
+pub use slices::{EvalError, fixed, fixed_mut};
+
 /// State derivative over slices: `(t, x, params, inputs, dx)`.
-pub type RhsFn = fn(f64, &[f64], &[f64], &[f64], &mut [f64]) -> Result<(), usize>;
+pub type RhsFn = fn(f64, &[f64], &[f64], &[f64], &mut [f64]) -> Result<(), EvalError>;
 
 /// Kinematical equations, mass matrix (row-major) and forcing over slices:
 /// `(t, x, params, inputs, qdot, mass, forcing)`.
 pub type TermsFn =
-    fn(f64, &[f64], &[f64], &[f64], &mut [f64], &mut [f64], &mut [f64]) -> Result<(), usize>;
+    fn(f64, &[f64], &[f64], &[f64], &mut [f64], &mut [f64], &mut [f64]) -> Result<(), EvalError>;
 
 /// Outputs over slices: `(t, x, udot, params, inputs, out)`.
-pub type OutputsFn = fn(f64, &[f64], &[f64], &[f64], &[f64], &mut [f64]) -> Result<(), usize>;
+pub type OutputsFn =
+    fn(f64, &[f64], &[f64], &[f64], &[f64], &mut [f64]) -> Result<(), EvalError>;
 
 /// Switching functions over slices: `(t, x, params, inputs, g)`.
-pub type SwitchesFn = fn(f64, &[f64], &[f64], &[f64], &mut [f64]) -> Result<(), usize>;
+pub type SwitchesFn = fn(f64, &[f64], &[f64], &[f64], &mut [f64]) -> Result<(), EvalError>;
 
 /// A model compiled into this crate, described for the simulator.
 #[derive(Debug)]
@@ -54,8 +59,8 @@ pub struct CompiledModel {
     pub input_defaults: &'static [f64],
     /// Initial state from the model file.
     pub initial_state: &'static [f64],
-    /// State derivative: `(t, x, params, inputs, dx)`; `Err(k)` on a singular mass matrix
-    /// (pivot `k`) or `Err(usize::MAX)` on a size mismatch.
+    /// State derivative: `(t, x, params, inputs, dx)`; an error on a singular mass matrix
+    /// or a slice of the wrong length.
     pub rhs: RhsFn,
     /// Kinematical equations, mass matrix (row-major) and forcing:
     /// `(t, x, params, inputs, qdot, mass, forcing)`.
@@ -63,8 +68,8 @@ pub struct CompiledModel {
     /// Outputs: `(t, x, udot, params, inputs, out)`.
     pub outputs_fn: OutputsFn,
     /// Switching functions: `(t, x, params, inputs, g)`, `g` of length `n_switches`; the
-    /// right-hand side changes branch only where one changes sign. `Err(usize::MAX)` on
-    /// a size mismatch.
+    /// right-hand side changes branch only where one changes sign. An error on a slice of
+    /// the wrong length.
     pub switches: SwitchesFn,
     /// The Markdown equations document.
     pub markdown: &'static str,

@@ -4,7 +4,7 @@
 
 use kanesim_integrate::{Method, OdeSystem, Options, RhsError, integrate};
 
-use crate::instance::{FmiError, FmuKind, Instance, Phase, singular};
+use crate::instance::{FmiError, FmuKind, Instance, Phase, eval_failed};
 use crate::model::Model;
 
 /// The absolute tolerance of a step: this fraction of the relative tolerance (kanesim
@@ -37,7 +37,7 @@ impl OdeSystem for StepSystem<'_> {
             *u = u0 + rate * dt;
         }
         (self.model.rhs)(t, x, self.params, &self.inputs, dxdt)
-            .map_err(|k| RhsError::new(singular(t, k).message))
+            .map_err(|e| RhsError::new(eval_failed(t, e).message))
     }
 }
 

@@ -1,6 +1,8 @@
 //! One FMU instance in safe Rust: its phase in the FMI 2.0 state machine, its parameters,
 //! inputs and states, and the evaluation of derivatives and outputs.
 
+use model_registry::EvalError;
+
 use crate::model::{Layout, Model, VarRef};
 
 /// Which interface the importer instantiated.
@@ -264,7 +266,7 @@ impl Instance {
             &self.inputs,
             &mut self.derivatives,
         )
-        .map_err(|k| singular(self.time, k))?;
+        .map_err(|e| eval_failed(self.time, e))?;
         let udot = &self.derivatives[m.n_speeds..];
         (m.outputs)(
             self.time,
@@ -274,19 +276,13 @@ impl Instance {
             &self.inputs,
             &mut self.outputs,
         )
-        .map_err(|k| singular(self.time, k))?;
+        .map_err(|e| eval_failed(self.time, e))?;
         self.fresh = true;
         Ok(())
     }
 }
 
-/// The error of a failed evaluation of the generated code.
-pub fn singular(t: f64, pivot: usize) -> FmiError {
-    if pivot == usize::MAX {
-        FmiError::new("the generated code was called with arrays of the wrong size")
-    } else {
-        FmiError::new(format!(
-            "at t = {t}: the mass matrix is not positive definite (pivot of speed {pivot})"
-        ))
-    }
+/// The error of a failed evaluation of the generated code at time `t`.
+pub fn eval_failed(t: f64, e: EvalError) -> FmiError {
+    FmiError::new(format!("at t = {t}: {e}"))
 }

@@ -25,6 +25,9 @@ pub mod model;
 
 pub use instance::{FmuKind, Instance, Phase};
 pub use model::{Layout, Model, VarRef};
+/// The generated module's slice interface and its error, as the simulator's registry has
+/// them: an FMU's crate adds the interface to its module with `slice_interface!`.
+pub use model_registry::{EvalError, slice_interface};
 
 #[cfg(test)]
 mod tests;

@@ -1,13 +1,16 @@
 //! The table an FMU's crate fills in for its model, and the layout of the FMI value
 //! references over it.
 
-/// State derivative over slices: `(t, x, params, inputs, dx)`; `Err(k)` when the mass
-/// matrix is singular (pivot `k`) — the generated module's `rhs_dyn`.
-pub type RhsFn = fn(f64, &[f64], &[f64], &[f64], &mut [f64]) -> Result<(), usize>;
+use model_registry::EvalError;
 
-/// Outputs over slices: `(t, x, udot, params, inputs, out)` — the generated module's
-/// `outputs_dyn`.
-pub type OutputsFn = fn(f64, &[f64], &[f64], &[f64], &[f64], &mut [f64]) -> Result<(), usize>;
+/// State derivative over slices: `(t, x, params, inputs, dx)` — `rhs_dyn` of the
+/// generated module's slice interface.
+pub type RhsFn = fn(f64, &[f64], &[f64], &[f64], &mut [f64]) -> Result<(), EvalError>;
+
+/// Outputs over slices: `(t, x, udot, params, inputs, out)` — `outputs_dyn` of the
+/// generated module's slice interface.
+pub type OutputsFn =
+    fn(f64, &[f64], &[f64], &[f64], &[f64], &mut [f64]) -> Result<(), EvalError>;
 
 /// Recomputes the calculated (derived) parameters from the others, in place.
 pub type DerivedFn = fn(&mut [f64]);

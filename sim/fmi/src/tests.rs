@@ -2,13 +2,15 @@
 //! oscillator `q'' = -k q + F` (states q, u; parameter k and the calculated k2 = 2 k;
 //! input F; output the energy), whose solution is known in closed form.
 
+use model_registry::EvalError;
+
 use crate::cosim::do_step;
 use crate::instance::{FmuKind, Instance, Phase};
 use crate::model::{Layout, Model, VarRef};
 
-fn rhs(_t: f64, x: &[f64], p: &[f64], u: &[f64], dx: &mut [f64]) -> Result<(), usize> {
+fn rhs(_t: f64, x: &[f64], p: &[f64], u: &[f64], dx: &mut [f64]) -> Result<(), EvalError> {
     if p[0] <= 0.0 {
-        return Err(0);
+        return Err(EvalError::SingularMass { speed: 0 });
     }
     dx[0] = x[1];
     dx[1] = -p[0] * x[0] + u[0];
@@ -22,7 +24,7 @@ fn outputs(
     p: &[f64],
     _u: &[f64],
     y: &mut [f64],
-) -> Result<(), usize> {
+) -> Result<(), EvalError> {
     y[0] = 0.5 * x[1] * x[1] + 0.5 * p[0] * x[0] * x[0];
     Ok(())
 }

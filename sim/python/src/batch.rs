@@ -72,13 +72,9 @@ impl Batch {
     }
 }
 
-/// The generated code's error index as the engine's error (as `GeneratedModel` maps it).
-fn generated_error(k: usize) -> EvalError {
-    if k == usize::MAX {
-        EvalError::Size
-    } else {
-        EvalError::SingularMass(k)
-    }
+/// The generated code's error as the engine's error (as `GeneratedModel` maps it).
+fn generated_error(e: generated::EvalError) -> EvalError {
+    EvalError::from(e)
 }
 
 /// Every column's derivative, in parts (one per thread).

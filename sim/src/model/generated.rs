@@ -12,11 +12,17 @@ pub struct GeneratedModel {
     code: &'static CompiledModel,
 }
 
-fn err(k: usize) -> EvalError {
-    if k == usize::MAX {
-        EvalError::Size
-    } else {
-        EvalError::SingularMass(k)
+/// The compiled code's error as the engines' error.
+fn err(e: model_registry::EvalError) -> EvalError {
+    EvalError::from(e)
+}
+
+impl From<model_registry::EvalError> for EvalError {
+    fn from(e: model_registry::EvalError) -> Self {
+        match e {
+            model_registry::EvalError::SingularMass { speed } => EvalError::SingularMass(speed),
+            model_registry::EvalError::WrongLength { .. } => EvalError::Size,
+        }
     }
 }
 

@@ -67,11 +67,14 @@ pub fn lib_rs(model: &modeldsl::Model, starts: &FmuStarts, guid: &str) -> Result
         s,
         "//! The FMU of model `{}`, written by `kanesim fmu`: the generated module, the\n\
          //! calculated parameters, and the table the `kanesim-fmi` run-time exports.\n\
-         #![allow(clippy::all, unused_parens)]\n",
+         #![allow(unused_parens)]\n",
         model.name
     );
     s.push_str(
-        "#[allow(non_snake_case, non_upper_case_globals, unused_variables, clippy::all, missing_docs)]\nmod model;\n\n",
+        "// The model's names (parameters like `Mf`) and numbers (`3.1416`) as written.\n\
+         #[allow(non_snake_case, clippy::approx_constant)]\nmod model;\n\n\
+         /// The generated module's slice interface (`rhs_dyn`, `outputs_dyn`, …).\n\
+         pub mod slices {\n    use super::model::*;\n    kanesim_fmi::slice_interface!();\n}\n\n",
     );
     s.push_str("/// Recomputes the calculated parameters from the others, in model order.\n");
     s.push_str("#[allow(unused_variables)]\nfn derived(p: &mut [f64]) {\n");
@@ -103,7 +106,7 @@ pub fn lib_rs(model: &modeldsl::Model, starts: &FmuStarts, guid: &str) -> Result
     let _ = writeln!(s, "    param_calculated: &[{}],", flags.join(", "));
     let _ = writeln!(s, "    input_starts: &[{}],", floats(&starts.inputs));
     let _ = writeln!(s, "    state_starts: &[{}],", floats(&starts.states));
-    s.push_str("    derived,\n    rhs: model::rhs_dyn,\n    outputs: model::outputs_dyn,\n};\n");
+    s.push_str("    derived,\n    rhs: slices::rhs_dyn,\n    outputs: slices::outputs_dyn,\n};\n");
     Ok(s)
 }
 

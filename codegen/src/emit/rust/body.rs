@@ -1,18 +1,22 @@
 //! The generated module's two evaluation functions: `terms` (the kinematical equations,
 //! the mass matrix and the forcing) and `outputs`, with the `Terms` struct.
 
-use proc_macro2::TokenStream;
+use std::collections::HashSet;
+
+use proc_macro2::{Ident, Span, TokenStream};
 use quote::quote;
 
 use super::super::expr::{SIGN_FN, rust_tokens, text, uses_sign};
 use super::super::names::intermediate;
 use super::{Module, index};
-use crate::sym::Id;
+use crate::sym::walk::postorder;
+use crate::sym::{Id, Node, Pool, Sym};
 
 impl Module<'_> {
-    /// Rust tokens for an expression of the intermediates' pool.
+    /// Rust tokens for a dynamics expression of the intermediates' pool.
     fn expr(&self, e: Id) -> TokenStream {
-        rust_tokens(&self.z.pool, e, &|s| self.names.sym(s))
+        let namer = self.z.dynamics_namer();
+        rust_tokens(&self.z.pool, e, &|s| self.names.sym(namer(s)))
     }
 
     /// Rust tokens for an output expression (its intermediates shown after the
@@ -27,8 +31,8 @@ impl Module<'_> {
         self.z
             .dynamics_defs()
             .iter()
-            .map(|&(k, e)| {
-                let (z, rhs) = (intermediate(k), self.expr(e));
+            .map(|d| {
+                let (z, rhs) = (intermediate(d.shown), self.expr(d.expr));
                 quote!(let #z = #rhs;)
             })
             .collect()
@@ -39,47 +43,130 @@ impl Module<'_> {
         self.z
             .output_defs()
             .iter()
-            .map(|&(k, e)| {
-                let z = intermediate(self.z.output_number(k));
-                let rhs = self.output_expr(e);
+            .map(|d| {
+                let (z, rhs) = (intermediate(d.shown), self.output_expr(d.expr));
                 quote!(let #z = #rhs;)
             })
             .collect()
     }
 }
 
-/// The arguments unpacked into named locals: parameters, inputs, the state (free
-/// coordinates, speeds) and, if `udot`, the speed derivatives; then the values of the
-/// driven and dependent coordinates.
-fn unpack(module: &Module, udot: bool) -> TokenStream {
+/// The symbols one generated function uses: what it unpacks from its arguments, and which
+/// arguments it reads at all (an unread one is named `_t`, `_p`, …).
+struct Used {
+    syms: HashSet<Sym>,
+}
+
+impl Used {
+    /// The symbols of `roots` (expressions of `pool`) as printed by `namer`, with those of
+    /// the driven and dependent coordinates' values they need, transitively.
+    fn of(module: &Module, pool: &Pool, roots: &[Id], namer: &dyn Fn(Sym) -> Sym) -> Used {
+        let mut syms: HashSet<Sym> = HashSet::new();
+        for n in postorder(pool, roots) {
+            if let Node::Sym(s) = pool.node(n) {
+                syms.insert(namer(*s));
+            }
+        }
+        let eq = module.eq;
+        // A value may use coordinates whose values come earlier: later first, repeated
+        // until nothing is added.
+        loop {
+            let before = syms.len();
+            for &(j, e) in eq.coord_values.iter().rev() {
+                if syms.contains(&Sym::Coord(j as u32)) {
+                    syms.extend(eq.pool.free_syms(e));
+                }
+            }
+            if syms.len() == before {
+                break;
+            }
+        }
+        Used { syms }
+    }
+
+    fn has(&self, s: Sym) -> bool {
+        self.syms.contains(&s)
+    }
+
+    fn any(&self, f: impl Fn(&Sym) -> bool) -> bool {
+        self.syms.iter().any(f)
+    }
+
+    /// The argument's name: `name`, or `_name` when the function does not read it.
+    fn arg(&self, name: &str, read: bool) -> Ident {
+        let shown = if read {
+            name.to_string()
+        } else {
+            format!("_{name}")
+        };
+        Ident::new(&shown, Span::call_site())
+    }
+
+    /// The names of the arguments `t`, `x`, `p` and `inputs`.
+    fn args(&self) -> [Ident; 4] {
+        let x = self.any(|s| matches!(s, Sym::Coord(_) | Sym::Speed(_)));
+        [
+            self.arg("t", self.has(Sym::Time)),
+            self.arg("x", x),
+            self.arg("p", self.any(|s| matches!(s, Sym::Param(_)))),
+            self.arg("inputs", self.any(|s| matches!(s, Sym::Input(_)))),
+        ]
+    }
+
+    /// The name of the argument `udot`.
+    fn udot_arg(&self) -> Ident {
+        self.arg("udot", self.any(|s| matches!(s, Sym::SpeedDot(_))))
+    }
+}
+
+/// The arguments a function reads unpacked into named locals: parameters, inputs, the
+/// state (free coordinates, speeds) and speed derivatives; then the values of the driven
+/// and dependent coordinates. Only what `used` names is bound.
+fn unpack(module: &Module, used: &Used) -> TokenStream {
     let m = &module.eq.model;
     let names = &module.names;
     let n = m.speeds.len();
-    let params = (0..m.params.len()).map(|i| {
-        let (f, k) = (names.param(i), index(i));
-        quote!(let #f = p[#k];)
-    });
-    let inputs = (0..m.inputs.len()).map(|i| {
-        let (f, k) = (names.input(i), index(i));
-        quote!(let #f = inputs[#k];)
-    });
-    let coords = m.speeds.iter().enumerate().map(|(i, s)| {
-        let (q, k) = (names.coord(s.coord), index(i));
-        quote!(let #q = x[#k];)
-    });
-    let speeds = (0..n).map(|i| {
+    let params = (0..m.params.len())
+        .filter(|&i| used.has(Sym::Param(i as u32)))
+        .map(|i| {
+            let (f, k) = (names.param(i), index(i));
+            quote!(let #f = p[#k];)
+        });
+    let inputs = (0..m.inputs.len())
+        .filter(|&i| used.has(Sym::Input(i as u32)))
+        .map(|i| {
+            let (f, k) = (names.input(i), index(i));
+            quote!(let #f = inputs[#k];)
+        });
+    let coords = m
+        .speeds
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| used.has(Sym::Coord(s.coord as u32)))
+        .map(|(i, s)| {
+            let (q, k) = (names.coord(s.coord), index(i));
+            quote!(let #q = x[#k];)
+        });
+    let speeds = (0..n).filter(|&i| used.has(Sym::Speed(i as u32))).map(|i| {
         let (u, k) = (names.speed(i), index(n + i));
         quote!(let #u = x[#k];)
     });
-    let speed_dots = (0..n).filter(|_| udot).map(|i| {
-        let (u, k) = (names.speed_dot(i), index(i));
-        quote!(let #u = udot[#k];)
-    });
-    let values = module.eq.coord_values.iter().map(|&(j, e)| {
-        let q = names.coord(j);
-        let rhs = rust_tokens(&module.eq.pool, e, &|s| names.sym(s));
-        quote!(let #q = #rhs;)
-    });
+    let speed_dots = (0..n)
+        .filter(|&i| used.has(Sym::SpeedDot(i as u32)))
+        .map(|i| {
+            let (u, k) = (names.speed_dot(i), index(i));
+            quote!(let #u = udot[#k];)
+        });
+    let values = module
+        .eq
+        .coord_values
+        .iter()
+        .filter(|&&(j, _)| used.has(Sym::Coord(j as u32)))
+        .map(|&(j, e)| {
+            let q = names.coord(j);
+            let rhs = rust_tokens(&module.eq.pool, e, &|s| names.sym(s));
+            quote!(let #q = #rhs;)
+        });
     quote! {
         #(#params)*
         #(#inputs)*
@@ -90,40 +177,33 @@ fn unpack(module: &Module, udot: bool) -> TokenStream {
     }
 }
 
-/// The mass matrix: its nonzero entries on and above the diagonal, row by row, and the
-/// mirror of the upper triangle; structural zeros stay `0.0`.
+/// The mass matrix: its nonzero entries on and above the diagonal, row by row, then each
+/// nonzero entry above the diagonal copied below it; structural zeros stay `0.0`.
 fn mass_matrix(module: &Module) -> TokenStream {
     let n = module.eq.model.speeds.len();
     let z = module.z;
     let mut entries = Vec::new();
-    let mut off_diagonal = false;
+    let mut mirrors = Vec::new();
     for r in 0..n {
         for s in r..n {
             let e = z.mass(r, s);
             if z.pool.is_zero(e) {
                 continue;
             }
-            off_diagonal |= s > r;
             let (ri, si, rhs) = (index(r), index(s), module.expr(e));
             entries.push(quote!(mass[#ri][#si] = #rhs;));
+            if s > r {
+                mirrors.push(quote!(mass[#si][#ri] = mass[#ri][#si];));
+            }
         }
     }
     if entries.is_empty() {
         return quote!(let mass = [[0.0; N_SPEEDS]; N_SPEEDS];);
     }
-    let mirror = off_diagonal.then(|| {
-        quote! {
-            for r in 1..N_SPEEDS {
-                for s in 0..r {
-                    mass[r][s] = mass[s][r];
-                }
-            }
-        }
-    });
     quote! {
         let mut mass = [[0.0; N_SPEEDS]; N_SPEEDS];
         #(#entries)*
-        #mirror
+        #(#mirrors)*
     }
 }
 
@@ -142,7 +222,15 @@ fn forcing(module: &mut Module) -> Result<(Vec<TokenStream>, Vec<TokenStream>), 
 
 /// The `Terms` struct and the `terms` function.
 pub(super) fn terms(module: &mut Module) -> Result<TokenStream, String> {
-    let unpack = unpack(module, false);
+    let z = module.z;
+    let mut roots: Vec<Id> = z.dynamics_defs().iter().map(|d| d.expr).collect();
+    roots.extend(z.qdot());
+    let n = module.eq.model.speeds.len();
+    roots.extend((0..n).flat_map(|r| (r..n).map(move |s| z.mass(r, s))));
+    roots.extend(z.forcing());
+    let used = Used::of(module, &z.pool, &roots, &z.dynamics_namer());
+    let [t, x, p, inputs] = used.args();
+    let unpack = unpack(module, &used);
     let lets = module.dynamics_lets();
     let qdot: Vec<TokenStream> = module.z.qdot().iter().map(|&e| module.expr(e)).collect();
     let mass = mass_matrix(module);
@@ -161,7 +249,7 @@ pub(super) fn terms(module: &mut Module) -> Result<TokenStream, String> {
 
         /// Evaluates the kinematical equations, the mass matrix (row and column `i` belong
         /// to speed `SPEEDS[i]`) and the forcing (`f_<speed>`, the entry of each speed).
-        pub fn terms(t: f64, x: &[f64; N_STATES], p: &[f64; N_PARAMS], inputs: &[f64; N_INPUTS]) -> Terms {
+        pub fn terms(#t: f64, #x: &[f64; N_STATES], #p: &[f64; N_PARAMS], #inputs: &[f64; N_INPUTS]) -> Terms {
             #unpack
             #(#lets)*
             let qdot = [#(#qdot),*];
@@ -178,7 +266,13 @@ pub(super) fn terms(module: &mut Module) -> Result<TokenStream, String> {
 
 /// The `outputs` function, each output a named local.
 pub(super) fn outputs(module: &mut Module) -> Result<TokenStream, String> {
-    let unpack = unpack(module, true);
+    let z = module.z;
+    let mut roots: Vec<Id> = z.output_defs().iter().map(|d| d.expr).collect();
+    roots.extend(z.outputs());
+    let used = Used::of(module, &z.pool, &roots, &z.output_namer());
+    let [t, x, p, inputs] = used.args();
+    let udot = used.udot_arg();
+    let unpack = unpack(module, &used);
     let lets = module.output_lets();
     let mut values = Vec::new();
     let mut names = Vec::new();
@@ -191,7 +285,7 @@ pub(super) fn outputs(module: &mut Module) -> Result<TokenStream, String> {
     Ok(quote! {
         /// The outputs at one state, given the speed derivatives `udot` (`y_<output>`, in
         /// `OUTPUTS` order).
-        pub fn outputs(t: f64, x: &[f64; N_STATES], udot: &[f64; N_SPEEDS], p: &[f64; N_PARAMS], inputs: &[f64; N_INPUTS]) -> [f64; N_OUTPUTS] {
+        pub fn outputs(#t: f64, #x: &[f64; N_STATES], #udot: &[f64; N_SPEEDS], #p: &[f64; N_PARAMS], #inputs: &[f64; N_INPUTS]) -> [f64; N_OUTPUTS] {
             #unpack
             #(#lets)*
             #(#values)*
@@ -208,12 +302,14 @@ pub(super) fn switches(module: &Module) -> TokenStream {
         return quote! {
             /// The switching functions at one state: none, the right-hand side is smooth
             /// (`N_SWITCHES` is 0).
-            pub fn switches(t: f64, x: &[f64; N_STATES], p: &[f64; N_PARAMS], inputs: &[f64; N_INPUTS]) -> [f64; N_SWITCHES] {
+            pub fn switches(_t: f64, _x: &[f64; N_STATES], _p: &[f64; N_PARAMS], _inputs: &[f64; N_INPUTS]) -> [f64; N_SWITCHES] {
                 []
             }
         };
     }
-    let unpack = unpack(module, false);
+    let used = Used::of(module, &eq.pool, &eq.switches, &|s| s);
+    let [t, x, p, inputs] = used.args();
+    let unpack = unpack(module, &used);
     let name = |s| module.names.sym(s);
     let values: Vec<TokenStream> = eq
         .switches
@@ -232,7 +328,7 @@ pub(super) fn switches(module: &Module) -> TokenStream {
     }
     quote! {
         #(#[doc = #doc])*
-        pub fn switches(t: f64, x: &[f64; N_STATES], p: &[f64; N_PARAMS], inputs: &[f64; N_INPUTS]) -> [f64; N_SWITCHES] {
+        pub fn switches(#t: f64, #x: &[f64; N_STATES], #p: &[f64; N_PARAMS], #inputs: &[f64; N_INPUTS]) -> [f64; N_SWITCHES] {
             #unpack
             [#(#values),*]
         }

@@ -1,14 +1,16 @@
 //! The Rust emitter: derived equations → a stand-alone, formatted Rust module.
 //!
-//! The module depends on nothing but `core`. Its items, each emitted by one function:
+//! The module depends on nothing but the standard library's `f64` methods. Its items,
+//! each emitted by one function:
 //! constants naming the state, parameters, inputs and outputs, with their defaults
 //! ([`header`]); `terms` (kinematical equations, the mass matrix row by row with its
 //! structural zeros left implicit, the forcing entry of each speed, with the model's
 //! [`Intermediates`] as `let` bindings), `outputs` and `switches` (the switching
 //! functions, with the module's `sign` where it is used) ([`body`]); `solve` (`M u' = f` by
 //! an LDLᵀ factorisation unrolled for the model's mass-matrix pattern, see
-//! [`crate::tape::SolvePlan`]); `rhs` (the state derivative) and the slice adapters for
-//! the registry ([`adapters`]).
+//! [`crate::tape::SolvePlan`]); `rhs` (the state derivative) and its error,
+//! `SingularMass` ([`adapters`]). The slice interface (`rhs_dyn`, …) is added by whoever
+//! includes the module (`model_registry::slice_interface!`).
 
 use proc_macro2::{Literal, TokenStream};
 use quote::quote;
@@ -83,16 +85,18 @@ pub fn emit_rust(eq: &Equations, z: &Intermediates, opts: &RustOptions) -> Resul
     let outputs = body::outputs(&mut module)?;
     let switches = body::switches(&module);
     let sign = body::sign_fn(&module);
+    let singular_mass = adapters::singular_mass();
     let solve = solve::emit_solve(&SolvePlan::of(eq), &speed_names);
-    let adapters = adapters::adapters();
+    let rhs = adapters::rhs();
     let tokens = quote! {
         #header
         #terms
         #outputs
         #switches
         #sign
+        #singular_mass
         #solve
-        #adapters
+        #rhs
     };
     let file_ast: syn::File =
         syn::parse2(tokens).map_err(|e| format!("emitted code does not parse: {e}"))?;

@@ -47,7 +47,7 @@ fn wrap(text: &str) -> Vec<String> {
     lines
 }
 
-/// The public function `solve(m, b) -> Result<[f64; N_SPEEDS], usize>` of a generated
+/// The public function `solve(m, b) -> Result<[f64; N_SPEEDS], SingularMass>` of a generated
 /// module, for the plan of its mass matrix; `speeds` names the speeds for its doc comment.
 pub(super) fn emit_solve(plan: &SolvePlan, speeds: &[&str]) -> TokenStream {
     let mut body = factorisation(plan);
@@ -82,10 +82,10 @@ pub(super) fn emit_solve(plan: &SolvePlan, speeds: &[&str]) -> TokenStream {
         /// `b` (earlier), `u_a_b = l_a_b · d_b`; `w`, `y`, `x` solve `L w = b`, `D y = w`,
         /// `Lᵀ x = y`, and `x` is `u'`.
         ///
-        /// `Err(k)` if the pivot of speed `k` is not positive (zero, negative or NaN): the
-        /// principal submatrix of `m` on speed `k` and the speeds eliminated before it is
-        /// not positive definite, so neither is `m`.
-        pub fn solve(m: &[[f64; N_SPEEDS]; N_SPEEDS], b: &[f64; N_SPEEDS]) -> Result<[f64; N_SPEEDS], usize> {
+        /// `Err(SingularMass { speed: k })` if the pivot of speed `k` is not positive (zero,
+        /// negative or NaN): the principal submatrix of `m` on speed `k` and the speeds
+        /// eliminated before it is not positive definite, so neither is `m`.
+        pub fn solve(m: &[[f64; N_SPEEDS]; N_SPEEDS], b: &[f64; N_SPEEDS]) -> Result<[f64; N_SPEEDS], SingularMass> {
             #(#body)*
             Ok([#(#xs),*])
         }
@@ -134,8 +134,8 @@ fn factorisation(plan: &SolvePlan) -> Vec<TokenStream> {
                 let value = difference(mass_entry(*from_mass, *row, *row), products);
                 body.push(quote! {
                     let #d = #value;
-                    if !(#d > 0.0) {
-                        return Err(#k);
+                    if #d <= 0.0 || #d.is_nan() {
+                        return Err(SingularMass { speed: #k });
                     }
                     let #inv = 1.0 / #d;
                 });
