@@ -27,4 +27,6 @@ pub use linear_model::{Defaults, emit_linear_markdown, emit_matlab};
 pub use markdown::emit_markdown;
 pub use names::{Names, intermediate, tex_name, tex_sym};
 pub use registry::{RegistryEntry, emit_registry};
-pub use rust::{RustOptions, emit_rust, source_hash};
+pub use rust::{RustOptions, emit_rust};
+/// The hash that selects a model's compiled code (defined beside the registry it keys).
+pub use model_registry::source_hash;

@@ -9,6 +9,19 @@ mod slices;
 
 pub use slices::{EvalError, fixed, fixed_mut};
 
+/// FNV-1a 64-bit hash of a model file's text (stable across platforms and releases): the
+/// key by which the simulator finds a model's compiled code ([`CompiledModel::source_hash`],
+/// written by the build from the same function). A model file whose hash no compiled
+/// model has runs on the interpreter.
+pub fn source_hash(text: &str) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in text.as_bytes() {
+        h ^= u64::from(*b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
+}
+
 /// State derivative over slices: `(t, x, params, inputs, dx)`.
 pub type RhsFn = fn(f64, &[f64], &[f64], &[f64], &mut [f64]) -> Result<(), EvalError>;
 
@@ -76,4 +89,17 @@ pub struct CompiledModel {
     /// The model file's text as compiled (its FNV-1a hash is `source_hash`): what a study
     /// runs when its default model file is not where it is looked for.
     pub source: &'static str,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::source_hash;
+
+    /// The published FNV-1a 64 test values.
+    #[test]
+    fn the_hash_is_fnv1a_64() {
+        assert_eq!(source_hash(""), 0xcbf2_9ce4_8422_2325);
+        assert_eq!(source_hash("a"), 0xaf63_dc4c_8601_ec8c);
+        assert_eq!(source_hash("foobar"), 0x8594_4171_f739_67e8);
+    }
 }

@@ -35,7 +35,7 @@ pub fn run(args: &EquationsArgs) -> Result<(), String> {
     let out = super::check_out(args.out.as_deref(), &[&args.model])?;
     let (text, model) = super::common::model_with_sets(&args.model, &args.set)?;
     let shown = args.model.display().to_string();
-    let hash = codegen::emit::source_hash(&text);
+    let hash = model_registry::source_hash(&text);
     let g = codegen::generate_model(&model, hash, &shown).map_err(|e| e.to_string())?;
     let body = match args.format {
         Format::Markdown => g.markdown,

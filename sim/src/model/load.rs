@@ -57,7 +57,7 @@ pub fn load_source(
     choice: EngineChoice,
 ) -> Result<Box<dyn Model>, LoadError> {
     let ir = modeldsl::compile(text, file_name).map_err(LoadError::Model)?;
-    let hash = codegen::emit::source_hash(text);
+    let hash = model_registry::source_hash(text);
     let compiled = find_compiled(hash);
     match (choice, compiled) {
         (EngineChoice::Generated | EngineChoice::Auto, Some(code)) => {

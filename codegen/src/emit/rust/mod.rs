@@ -34,16 +34,6 @@ pub struct RustOptions {
     pub source_hash: u64,
 }
 
-/// FNV-1a 64-bit hash of a model's source text (stable across platforms and releases).
-pub fn source_hash(text: &str) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in text.as_bytes() {
-        h ^= u64::from(*b);
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    h
-}
-
 /// An f64 literal (or the constant naming a non-finite value).
 fn lit(x: f64) -> TokenStream {
     if x.is_finite() {

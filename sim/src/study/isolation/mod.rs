@@ -249,7 +249,7 @@ pub fn run_study(config: &IsolationConfig) -> Result<IsolationStudy, String> {
             let table = Table::from_json(&text, &path.display().to_string())?;
             let hash = format!(
                 "{:016x}",
-                codegen::emit::source_hash(&config.platform.text()?)
+                model_registry::source_hash(&config.platform.text()?)
             );
             if table.provenance.model_hash != hash {
                 return Err(format!(

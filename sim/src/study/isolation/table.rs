@@ -501,7 +501,7 @@ pub fn compute(job: &TableJob) -> Result<Table, String> {
     let probe = job.source.open()?;
     let provenance = Provenance {
         model: probe.ir().name.clone(),
-        model_hash: format!("{:016x}", codegen::emit::source_hash(&text)),
+        model_hash: format!("{:016x}", model_registry::source_hash(&text)),
         settings: job.settings.clone(),
     };
     drop(probe);

@@ -254,7 +254,7 @@ pub fn compute(
     Ok(StabilityMap {
         spec: spec.clone(),
         model: model_path.to_path_buf(),
-        model_hash: format!("{:016x}", codegen::emit::source_hash(&text)),
+        model_hash: format!("{:016x}", model_registry::source_hash(&text)),
         shard,
         points,
     })
