@@ -1,5 +1,6 @@
 //! kanesim workspace integration tests: one binary, one module per subject.
 
+mod bicycle_benchmark;
 mod branches;
 mod build;
 mod dynamics;
