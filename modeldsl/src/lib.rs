@@ -6,20 +6,14 @@
 #![warn(missing_docs)]
 
 mod ast;
-mod bodies;
-mod coords;
 mod diag;
 mod eval;
-mod forces;
 mod func;
 pub mod ir;
 mod lexer;
 mod lower;
 mod parser;
-mod resolve;
-mod signals;
 mod summary;
-mod tree;
 pub mod units;
 
 pub use diag::{Diagnostic, Diagnostics, Span};

@@ -1,12 +1,12 @@
 //! Joint coordinates: their names and speeds, `driven` joints, and explicit constraints
 //! (which make coordinates dependent and fix which coordinates get speeds).
 
+use super::resolve::{Ctx, Sym};
+use super::tree::Tree;
+use super::{Lowerer, names_in};
 use crate::ast::{self, Ident, JointKindAst};
 use crate::diag::{Diagnostic, Span};
 use crate::ir::{self, Expr};
-use crate::lower::{Lowerer, names_in};
-use crate::resolve::{Ctx, Sym};
-use crate::tree::Tree;
 
 /// Whether a coordinate is a degree of freedom.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -6,10 +6,10 @@
 //! [`SignalSlot`]. Expressions use them as inputs, so a signal may appear wherever an
 //! input may.
 
+use super::Lowerer;
+use super::resolve::Sym;
 use crate::ast::{File, Ident, Stmt};
 use crate::ir::{self, SignalSlot, signal_slot_names};
-use crate::lower::Lowerer;
-use crate::resolve::Sym;
 
 /// What each slot is, for the "defined twice" label.
 const SLOT_WHAT: [&str; 3] = [

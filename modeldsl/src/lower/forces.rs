@@ -1,11 +1,11 @@
 //! Force elements: line spring-dampers, point forces and moments.
 
+use super::Lowerer;
+use super::bodies::vec3;
+use super::resolve::Ctx;
 use crate::ast::{ForceAstKind, Ident};
-use crate::bodies::vec3;
 use crate::diag::Diagnostic;
 use crate::ir::{Expr, ForceKind, Frame};
-use crate::lower::Lowerer;
-use crate::resolve::Ctx;
 
 /// Lowers one force statement; `None` after reporting a problem with its points or frames.
 pub fn lower_force(lw: &mut Lowerer, kind: &ForceAstKind) -> Option<ForceKind> {

@@ -4,16 +4,22 @@
 //! dependency order, the body tree, the coordinates and constraints (which fixes the
 //! speeds), and then every expression is resolved in its context.
 
+mod bodies;
+mod coords;
+mod forces;
+mod resolve;
+mod signals;
+mod tree;
+
 use crate::ast::{self, File, Ident, Stmt};
-use crate::bodies;
-use crate::coords::{self, CoordInfo, CoordState};
 use crate::diag::{Diagnostic, Span};
 use crate::eval::{eval, is_constant, scale};
 use crate::ir::{self, Expr, Model};
-use crate::resolve::{Ctx, RESERVED, Scope, Sym};
-use crate::tree::{self, Tree};
 use crate::units;
+use coords::{CoordInfo, CoordState};
+use resolve::{Ctx, RESERVED, Scope, Sym};
 use std::collections::HashMap;
+use tree::Tree;
 
 /// Lowers a parsed file to the model IR, or returns every problem found.
 ///
@@ -210,7 +216,7 @@ impl Lowerer {
         for (n, _, _) in &inputs {
             self.declare(n, "an input");
         }
-        let signals = crate::signals::declare(self, file, inputs.len());
+        let signals = signals::declare(self, file, inputs.len());
         let order = self.param_order(&params);
         for (ir_i, &file_i) in order.iter().enumerate() {
             self.syms
@@ -284,7 +290,7 @@ impl Lowerer {
                 signal: None,
             });
         }
-        let ir_signals = crate::signals::lower(&signals, &mut ir_inputs);
+        let ir_signals = signals::lower(&signals, &mut ir_inputs);
         let (gravity, gravity_expr) = self.gravity(file);
         let ir_bodies = bodies::lower_bodies(self, &tree, &coords);
         let ir_coords = coords::lower_coords(self, &mut coords, &constraints);
@@ -510,7 +516,7 @@ impl Lowerer {
                 _ => self.errs.push(
                     Diagnostic::new(format!("`init` of `{}`, which is not a coordinate or speed", n.name), n.span)
                         .label("not a coordinate or speed")
-                        .help(crate::resolve::suggest_or(
+                        .help(resolve::suggest_or(
                             &n.name,
                             coords.iter().map(|c| c.name.as_str()),
                             "`init` sets the initial value of a joint coordinate or generalized speed; parameters are set with `param`",
@@ -538,7 +544,7 @@ impl Lowerer {
                 );
             }
             seen.insert(f.name.name.clone(), f.name.span);
-            if let Some(kind) = crate::forces::lower_force(self, &f.kind) {
+            if let Some(kind) = forces::lower_force(self, &f.kind) {
                 out.push(ir::Force {
                     name: f.name.name.clone(),
                     kind,

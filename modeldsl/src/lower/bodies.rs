@@ -1,14 +1,14 @@
 //! Each body's IR: geometry, orientation, joint, mass properties (with the inertia
 //! checks), joint springs and dampers, and named points.
 
+use super::Lowerer;
+use super::coords::{CoordInfo, CoordState};
+use super::resolve::Ctx;
+use super::tree::Tree;
 use crate::ast::{Axis, InertiaAst, JointKindAst, VecAst};
-use crate::coords::{CoordInfo, CoordState};
 use crate::diag::{Diagnostic, Span};
 use crate::eval::{InertiaProblem, check_inertia, eval};
 use crate::ir::{self, Expr, Vec3};
-use crate::lower::Lowerer;
-use crate::resolve::Ctx;
-use crate::tree::Tree;
 
 /// A unit axis from `x`, `-y`, ... or a vector (evaluated at the default parameters).
 pub fn axis(lw: &mut Lowerer, a: &Axis) -> Option<[f64; 3]> {

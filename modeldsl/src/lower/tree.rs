@@ -1,10 +1,10 @@
 //! The body tree: each block's properties gathered, parents resolved, cycles rejected, and
 //! the bodies ordered parents first.
 
+use super::Lowerer;
 use crate::ast::{self, Axis, BodyAst, BodyProp, Ident, InertiaAst, VecAst};
 use crate::diag::{Diagnostic, Span};
 use crate::ir::Frame;
-use crate::lower::Lowerer;
 use std::collections::HashMap;
 
 /// One body's properties, gathered from its block.
@@ -99,7 +99,7 @@ pub fn tree<'a>(lw: &mut Lowerer, asts: &[&'a BodyAst]) -> Tree<'a> {
             None => lw.errs.push(
                 Diagnostic::new(format!("unknown parent body `{}`", p.name), p.span)
                     .label("no body has this name")
-                    .help(crate::resolve::suggest_or(
+                    .help(super::resolve::suggest_or(
                         &p.name,
                         by_name.keys().copied().chain(["N"]),
                         "the parent is `N` or the name of another body",
