@@ -3,10 +3,21 @@
 //! Order of work: declarations (names, duplicates, reserved words), the parameter
 //! dependency order, the body tree, the coordinates and constraints (which fixes the
 //! speeds), and then every expression is resolved in its context.
+//!
+//! This module holds the shared state of a run ([`Lowerer`]) and drives the passes, one
+//! per file: [`header`] (the `model` line and gravity), [`params`] (parameters and
+//! inputs), [`signals`], [`tree`] (the body tree), [`coords`] (joint coordinates and
+//! speeds), [`constraints`], [`bodies`], [`inits`], [`forces`] and [`outputs`];
+//! [`resolve`] resolves the names of an expression in its context.
 
 mod bodies;
+mod constraints;
 mod coords;
 mod forces;
+mod header;
+mod inits;
+mod outputs;
+mod params;
 mod resolve;
 mod signals;
 mod tree;
@@ -14,12 +25,10 @@ mod tree;
 use crate::ast::{self, File, Ident, Stmt};
 use crate::diag::{Diagnostic, Span};
 use crate::eval::{eval, is_constant, scale};
-use crate::ir::{self, Expr, Model};
+use crate::ir::{Expr, Model};
 use crate::units;
-use coords::{CoordInfo, CoordState};
 use resolve::{Ctx, RESERVED, Scope, Sym};
 use std::collections::HashMap;
-use tree::Tree;
 
 /// Lowers a parsed file to the model IR, or returns every problem found.
 ///
@@ -191,391 +200,55 @@ impl Lowerer {
         Some(scale(e, f))
     }
 
+    /// Runs the passes in order and assembles the model. The order is that of the
+    /// diagnostics among themselves (they are sorted by position afterwards, stably).
     fn run(&mut self, file: &File) -> Option<Model> {
-        let (name, title) = self.header(file);
-        // Declarations in the shared namespace, in file order by kind.
-        let params: Vec<(&Ident, &ast::Quantity, &Option<String>)> = file
-            .stmts
-            .iter()
-            .filter_map(|s| match s {
-                Stmt::Param(n, q, d) => Some((n, q, d)),
-                _ => None,
-            })
-            .collect();
-        let inputs: Vec<(&Ident, &ast::Quantity, &Option<String>)> = file
-            .stmts
-            .iter()
-            .filter_map(|s| match s {
-                Stmt::Input(n, q, d) => Some((n, q, d)),
-                _ => None,
-            })
-            .collect();
-        for (n, _, _) in &params {
-            self.declare(n, "a parameter");
-        }
-        for (n, _, _) in &inputs {
-            self.declare(n, "an input");
-        }
-        let signals = signals::declare(self, file, inputs.len());
-        let order = self.param_order(&params);
-        for (ir_i, &file_i) in order.iter().enumerate() {
-            self.syms
-                .insert(params[file_i].0.name.clone(), Sym::Param(ir_i));
-        }
-        for (i, (n, _, _)) in inputs.iter().enumerate() {
-            self.syms.insert(n.name.clone(), Sym::Input(i));
-        }
-        // Bodies, coordinates and constraints.
-        let body_asts: Vec<&ast::BodyAst> = file
-            .stmts
-            .iter()
-            .filter_map(|s| match s {
-                Stmt::Body(b) => Some(b),
-                _ => None,
-            })
-            .collect();
-        let tree = tree::tree(self, &body_asts);
+        let header = header::model_line(self, file);
+        let decls = params::Declarations::of(file);
+        let declared = params::declare(self, file, &decls);
+        let tree = tree::tree(self, &statements(file, body_stmt));
         let mut coords = coords::coordinates(self, &tree);
-        let constraints: Vec<(&Ident, &ast::Expr)> = file
-            .stmts
-            .iter()
-            .filter_map(|s| match s {
-                Stmt::Constraint(n, e) => Some((n, e)),
-                _ => None,
-            })
-            .collect();
-        coords::mark_constraints(self, &mut coords, &constraints);
-        let speeds = coords::assign_speeds(self, &mut coords);
-
-        // Parameter values and expressions, in dependency order.
-        let mut ir_params = Vec::new();
-        for &fi in &order {
-            let (n, q, doc) = params[fi];
-            let e = self.quantity(q, Ctx::params("a parameter"));
-            let (value, expr) = match e {
-                Some(e) if self.param_cycle => (eval(&e, &self.values).unwrap_or(0.0), None),
-                Some(e) => {
-                    let v = self.finite(eval(&e, &self.values), q.expr.span, "this parameter");
-                    (
-                        v.unwrap_or(0.0),
-                        if is_constant(&e) { None } else { Some(e) },
-                    )
-                }
-                None => (0.0, None),
-            };
-            let file_value = match (&expr, self.overrides.is_empty()) {
-                (Some(e), false) => eval(e, &self.file_values).unwrap_or(value),
-                _ => value,
-            };
-            self.file_values.push(file_value);
-            let value = self.overrides.get(&n.name).copied().unwrap_or(value);
-            self.values.push(value);
-            ir_params.push(ir::Param {
-                name: n.name.clone(),
-                value,
-                expr,
-                unit: q.unit.as_ref().map(|u| u.0.clone()),
-                doc: doc.clone(),
-            });
+        let constraints = constraints::of(file);
+        constraints::mark_constraints(self, &mut coords, &constraints);
+        let mut speeds = coords::assign_speeds(self, &mut coords);
+        let params = params::lower_params(self, &decls.params, &declared.order);
+        let mut inputs = params::lower_inputs(self, &decls.inputs);
+        let signals = signals::lower(&declared.signals, &mut inputs);
+        let gravity = header::gravity(self, file);
+        let bodies = bodies::lower_bodies(self, &tree, &coords);
+        let mut ir_coords = coords::lower_coords(self, &mut coords, &constraints);
+        for init in inits::inits(self, file, &tree, &coords, &mut speeds) {
+            ir_coords[init.coord].init = init.value;
         }
-        let mut ir_inputs = Vec::new();
-        for (n, q, doc) in &inputs {
-            let f = self.unit(&q.unit).unwrap_or(1.0);
-            let v = self.number(&q.expr, "an input value").unwrap_or(0.0);
-            ir_inputs.push(ir::Input {
-                name: n.name.clone(),
-                value: v * f,
-                unit: q.unit.as_ref().map(|u| u.0.clone()),
-                doc: (*doc).clone(),
-                signal: None,
-            });
-        }
-        let ir_signals = signals::lower(&signals, &mut ir_inputs);
-        let (gravity, gravity_expr) = self.gravity(file);
-        let ir_bodies = bodies::lower_bodies(self, &tree, &coords);
-        let ir_coords = coords::lower_coords(self, &mut coords, &constraints);
-        let mut ir_speeds = speeds;
-        let mut ir_coords = ir_coords;
-        for (i, v) in self.inits(file, &tree, &coords, &mut ir_speeds) {
-            ir_coords[i].init = v;
-        }
-        let forces = self.forces(file);
-        let outputs = self.outputs(file);
+        let forces = forces::lower_forces(self, file);
+        let outputs = outputs::lower_outputs(self, file);
         Some(Model {
-            name,
-            title,
-            gravity,
-            gravity_expr,
-            params: ir_params,
-            inputs: ir_inputs,
-            signals: ir_signals,
-            bodies: ir_bodies,
+            name: header.name,
+            title: header.title,
+            gravity: gravity.value,
+            gravity_expr: gravity.expr,
+            params,
+            inputs,
+            signals,
+            bodies,
             coords: ir_coords,
-            speeds: ir_speeds,
+            speeds,
             forces,
             outputs,
         })
     }
+}
 
-    fn header(&mut self, file: &File) -> (String, Option<String>) {
-        let mut found: Option<(&Ident, &Option<String>)> = None;
-        for s in &file.stmts {
-            if let Stmt::Model(n, t) = s {
-                if let Some((first, _)) = found {
-                    self.errs.push(
-                        Diagnostic::new("a second `model` line", n.span)
-                            .label("the model is already named")
-                            .secondary(first.span, "first named here")
-                            .help("a file holds one model: remove one `model` line"),
-                    );
-                } else {
-                    found = Some((n, t));
-                }
-            }
-        }
-        match found {
-            Some((n, t)) => (n.name.clone(), t.clone()),
-            None => {
-                self.errs.push(
-                    Diagnostic::new("the file has no `model NAME` line", Span::new(0, 0))
-                        .label("expected `model NAME \"title\"` at the top")
-                        .help("start the file with e.g. `model pendulum \"a simple pendulum\"`"),
-                );
-                (String::new(), None)
-            }
-        }
-    }
+/// The statements of `file` that `pick` selects, in file order.
+pub fn statements<'f, T>(file: &'f File, pick: impl Fn(&'f Stmt) -> Option<T>) -> Vec<T> {
+    file.stmts.iter().filter_map(pick).collect()
+}
 
-    /// Orders parameters so that each comes after those its expression uses; reports cycles.
-    fn param_order(&mut self, params: &[(&Ident, &ast::Quantity, &Option<String>)]) -> Vec<usize> {
-        let index: HashMap<&str, usize> = params
-            .iter()
-            .enumerate()
-            .map(|(i, p)| (p.0.name.as_str(), i))
-            .collect();
-        let deps: Vec<Vec<(usize, Span)>> = params
-            .iter()
-            .map(|p| {
-                let mut v = Vec::new();
-                names_in(&p.1.expr, &mut |n, s| {
-                    if let Some(&j) = index.get(n) {
-                        v.push((j, s));
-                    }
-                });
-                v
-            })
-            .collect();
-        // 0 = unvisited, 1 = on the stack, 2 = done.
-        let mut state = vec![0u8; params.len()];
-        let mut order = Vec::new();
-        for root in 0..params.len() {
-            if state[root] != 0 {
-                continue;
-            }
-            // Iterative depth-first search: (node, next dependency to look at).
-            let mut stack = vec![(root, 0usize)];
-            state[root] = 1;
-            while let Some(&mut (node, ref mut k)) = stack.last_mut() {
-                if let Some(&(dep, span)) = deps[node].get(*k) {
-                    *k += 1;
-                    match state[dep] {
-                        0 => {
-                            state[dep] = 1;
-                            stack.push((dep, 0));
-                        }
-                        1 => {
-                            self.param_cycle = true;
-                            let names: Vec<&str> = stack
-                                .iter()
-                                .skip_while(|(n, _)| *n != dep)
-                                .map(|(n, _)| params[*n].0.name.as_str())
-                                .collect();
-                            self.errs.push(
-                                Diagnostic::new(
-                                    format!("parameters depend on each other in a cycle: {} -> {}", names.join(" -> "), params[dep].0.name),
-                                    span,
-                                )
-                                .label(format!("`{}` is used here", params[dep].0.name))
-                                .secondary(params[dep].0.span, "defined here")
-                                .help("a derived parameter must be computable from parameters defined without it"),
-                            );
-                        }
-                        _ => {}
-                    }
-                } else {
-                    state[node] = 2;
-                    order.push(node);
-                    stack.pop();
-                }
-            }
-        }
-        order
-    }
-
-    /// The gravity vector at the default parameters, and as expressions when it uses
-    /// parameters.
-    fn gravity(&mut self, file: &File) -> ([f64; 3], Option<ir::Vec3>) {
-        let mut g = ([0.0, 0.0, -9.81], None);
-        let mut seen: Option<Span> = None;
-        for s in &file.stmts {
-            let span = match s {
-                Stmt::GravityOff(sp) => *sp,
-                Stmt::Gravity(_, _, sp) => *sp,
-                _ => continue,
-            };
-            if let Some(first) = seen {
-                self.errs.push(
-                    Diagnostic::new("gravity given twice", span)
-                        .label("second `gravity` line")
-                        .secondary(first, "first given here")
-                        .help("keep one `gravity` line"),
-                );
-                continue;
-            }
-            seen = Some(span);
-            match s {
-                Stmt::GravityOff(_) => g = ([0.0; 3], None),
-                Stmt::Gravity(q, axis, _) => {
-                    let e = self.quantity(q, Ctx::params("the gravity magnitude"));
-                    let a = bodies::axis(self, axis);
-                    let (Some(e), Some(a)) = (e, a) else { continue };
-                    let v = eval(&e, &self.values);
-                    let Some(m) = self.finite(v, q.expr.span, "the gravity magnitude") else {
-                        continue;
-                    };
-                    let value = [m * a[0], m * a[1], m * a[2]];
-                    let exprs = (!matches!(e, Expr::Num(_))).then(|| {
-                        a.map(|c| match c {
-                            0.0 => Expr::zero(),
-                            1.0 => e.clone(),
-                            -1.0 => Expr::Neg(Box::new(e.clone())),
-                            c => Expr::Mul(Box::new(e.clone()), Box::new(Expr::Num(c))),
-                        })
-                    });
-                    g = (value, exprs);
-                }
-                _ => {}
-            }
-        }
-        g
-    }
-
-    fn inits(
-        &mut self,
-        file: &File,
-        tree: &Tree,
-        coords: &[CoordInfo],
-        speeds: &mut [ir::Speed],
-    ) -> Vec<(usize, f64)> {
-        let mut all: Vec<&ast::InitAst> = file
-            .stmts
-            .iter()
-            .filter_map(|s| match s {
-                Stmt::Init(i) => Some(i),
-                _ => None,
-            })
-            .collect();
-        all.extend(tree.inits());
-        let mut seen: HashMap<String, Span> = HashMap::new();
-        let mut coord_inits: Vec<(usize, f64)> = Vec::new();
-        for init in all {
-            let n = &init.name;
-            if let Some(&first) = seen.get(&n.name) {
-                self.errs.push(
-                    Diagnostic::new(format!("`{}` has two initial values", n.name), n.span)
-                        .label("second `init`")
-                        .secondary(first, "first `init` here")
-                        .help("keep one `init` per coordinate or speed"),
-                );
-                continue;
-            }
-            seen.insert(n.name.clone(), n.span);
-            let target = self.syms.get(&n.name).copied();
-            let f = self.unit(&init.value.unit).unwrap_or(1.0);
-            let Some(v) = self.number(&init.value.expr, "an initial value") else {
-                continue;
-            };
-            match target {
-                Some(Sym::Coord(i)) => match coords[i].state {
-                    CoordState::Free => coord_inits.push((i, v * f)),
-                    _ => self.errs.push(
-                        Diagnostic::new(
-                            format!("`{}` is not a free coordinate and cannot take `init`", n.name),
-                            n.span,
-                        )
-                        .label("driven or constrained")
-                        .help("a driven or constrained coordinate follows from its expression; remove this `init`"),
-                    ),
-                },
-                Some(Sym::Speed(i)) => speeds[i].init = v * f,
-                Some(Sym::NoSpeed) => self.errs.push(
-                    Diagnostic::new(format!("`{}` is the speed of a coordinate that is not free", n.name), n.span)
-                        .label("this speed does not exist")
-                        .help("driven and constrained coordinates have no generalized speed"),
-                ),
-                _ => self.errs.push(
-                    Diagnostic::new(format!("`init` of `{}`, which is not a coordinate or speed", n.name), n.span)
-                        .label("not a coordinate or speed")
-                        .help(resolve::suggest_or(
-                            &n.name,
-                            coords.iter().map(|c| c.name.as_str()),
-                            "`init` sets the initial value of a joint coordinate or generalized speed; parameters are set with `param`",
-                        )),
-                ),
-            }
-        }
-        coord_inits
-    }
-
-    fn forces(&mut self, file: &File) -> Vec<ir::Force> {
-        let mut out = Vec::new();
-        let mut seen: HashMap<String, Span> = HashMap::new();
-        for s in &file.stmts {
-            let Stmt::Force(f) = s else { continue };
-            if let Some(&first) = seen.get(&f.name.name) {
-                self.errs.push(
-                    Diagnostic::new(
-                        format!("force `{}` is defined twice", f.name.name),
-                        f.name.span,
-                    )
-                    .label("second definition")
-                    .secondary(first, "first defined here")
-                    .help("forces and moments need distinct names"),
-                );
-            }
-            seen.insert(f.name.name.clone(), f.name.span);
-            if let Some(kind) = forces::lower_force(self, &f.kind) {
-                out.push(ir::Force {
-                    name: f.name.name.clone(),
-                    kind,
-                });
-            }
-        }
-        out
-    }
-
-    fn outputs(&mut self, file: &File) -> Vec<ir::Output> {
-        let mut out = Vec::new();
-        let mut seen: HashMap<String, Span> = HashMap::new();
-        for s in &file.stmts {
-            let Stmt::Output(n, e) = s else { continue };
-            if let Some(&first) = seen.get(&n.name) {
-                self.errs.push(
-                    Diagnostic::new(format!("output `{}` is defined twice", n.name), n.span)
-                        .label("second definition")
-                        .secondary(first, "first defined here")
-                        .help("outputs need distinct names"),
-                );
-            }
-            seen.insert(n.name.clone(), n.span);
-            if let Some(expr) = self.expr(e, Ctx::OUTPUT) {
-                out.push(ir::Output {
-                    name: n.name.clone(),
-                    expr,
-                });
-            }
-        }
-        out
+/// A `body` block, for [`statements`].
+fn body_stmt(s: &Stmt) -> Option<&ast::BodyAst> {
+    match s {
+        Stmt::Body(b) => Some(b),
+        _ => None,
     }
 }
 

@@ -13,17 +13,62 @@ pub struct BodyInfo<'a> {
     pub ast: &'a BodyAst,
     /// The resolved parent.
     pub parent: Frame,
+    /// `at (x, y, z)`: the joint's position in the parent.
     pub(crate) at: Option<&'a VecAst>,
-    pub(crate) orients: Vec<(&'a Axis, &'a ast::Quantity)>,
+    /// `orient AXIS ANGLE` lines, in order.
+    pub(crate) orients: Vec<Orient<'a>>,
+    /// The `joint` line.
     pub(crate) joint: Option<&'a ast::JointAst>,
+    /// `mass M`.
     pub(crate) mass: Option<&'a ast::Quantity>,
+    /// `cm (x, y, z)`.
     pub(crate) cm: Option<&'a VecAst>,
+    /// `inertia ...`.
     pub(crate) inertia: Option<&'a InertiaAst>,
-    pub(crate) spring: Option<(&'a ast::Quantity, Option<&'a ast::Quantity>, Span)>,
-    pub(crate) damper: Option<(&'a ast::Quantity, Span)>,
-    pub(crate) points: Vec<(&'a Ident, &'a VecAst)>,
+    /// `spring K [free ANGLE]`.
+    pub(crate) spring: Option<SpringProp<'a>>,
+    /// `damper C`.
+    pub(crate) damper: Option<DamperProp<'a>>,
+    /// `point NAME (x, y, z)` lines, the valid ones in order.
+    pub(crate) points: Vec<PointProp<'a>>,
+    /// `speed NAME`.
     pub(crate) speed: Option<&'a Ident>,
+    /// `init` lines inside the block.
     pub(crate) inits: Vec<&'a ast::InitAst>,
+}
+
+/// An `orient AXIS ANGLE` line.
+pub struct Orient<'a> {
+    /// The axis of the rotation.
+    pub axis: &'a Axis,
+    /// Its angle.
+    pub angle: &'a ast::Quantity,
+}
+
+/// A joint spring: `spring K [free ANGLE]`.
+pub struct SpringProp<'a> {
+    /// The stiffness.
+    pub k: &'a ast::Quantity,
+    /// The free (unstretched) position, zero when not given.
+    pub free: Option<&'a ast::Quantity>,
+    /// The `spring` keyword.
+    pub span: Span,
+}
+
+/// A joint damper: `damper C`.
+pub struct DamperProp<'a> {
+    /// The damping coefficient.
+    pub c: &'a ast::Quantity,
+    /// The `damper` keyword.
+    pub span: Span,
+}
+
+/// A named point: `point NAME (x, y, z)`.
+pub struct PointProp<'a> {
+    /// Its name.
+    pub name: &'a Ident,
+    /// Its position in the body.
+    pub pos: &'a VecAst,
 }
 
 /// The bodies in IR order (parents before children).
@@ -42,12 +87,40 @@ impl<'a> Tree<'a> {
     }
 }
 
+/// The properties a body may give once.
 const SINGLE: [&str; 9] = [
     "parent", "at", "joint", "mass", "cm", "inertia", "spring", "damper", "speed",
 ];
 
 /// Gathers each body's properties, resolves parents, rejects cycles, and orders the bodies.
 pub fn tree<'a>(lw: &mut Lowerer, asts: &[&'a BodyAst]) -> Tree<'a> {
+    let by_name = index_names(lw, asts);
+    let mut infos: Vec<BodyInfo<'a>> = asts.iter().map(|b| gather(lw, b)).collect();
+    let mut parent = resolve_parents(lw, asts, &by_name);
+    // Break cycles (already reported) so that ordering terminates.
+    let reported = report_cycles(lw, asts, &parent);
+    for i in 0..asts.len() {
+        if reported[i] {
+            parent[i] = None;
+        }
+    }
+    let order = parents_first(&parent);
+    for (i, info) in infos.iter_mut().enumerate() {
+        info.parent = parent[i].map_or(Frame::N, |p| Frame::Body(order.placed[p]));
+    }
+    let mut slots: Vec<Option<BodyInfo<'a>>> = infos.into_iter().map(Some).collect();
+    let bodies: Vec<BodyInfo<'a>> = order
+        .order
+        .iter()
+        .filter_map(|&i| slots[i].take())
+        .collect();
+    register(lw, &bodies, &by_name, &order.order);
+    Tree { bodies }
+}
+
+/// The file index of each body by name; `N` as a body name and a name used twice are
+/// reported (the first body of a name keeps it).
+fn index_names<'a>(lw: &mut Lowerer, asts: &[&'a BodyAst]) -> HashMap<&'a str, usize> {
     let mut by_name: HashMap<&str, usize> = HashMap::new();
     for (i, b) in asts.iter().enumerate() {
         if b.name.name == "N" {
@@ -73,14 +146,19 @@ pub fn tree<'a>(lw: &mut Lowerer, asts: &[&'a BodyAst]) -> Tree<'a> {
             by_name.insert(&b.name.name, i);
         }
     }
-    let mut infos: Vec<BodyInfo<'a>> = asts.iter().map(|b| gather(lw, b)).collect();
-    // Parents as file indices (None = N).
+    by_name
+}
+
+/// Each body's parent as a file index (`None` for `N`, and after reporting a missing or
+/// unknown parent).
+fn resolve_parents(
+    lw: &mut Lowerer,
+    asts: &[&BodyAst],
+    by_name: &HashMap<&str, usize>,
+) -> Vec<Option<usize>> {
     let mut parent: Vec<Option<usize>> = vec![None; asts.len()];
     for (i, b) in asts.iter().enumerate() {
-        let Some(p) = b.props.iter().find_map(|p| match &p.prop {
-            BodyProp::Parent(id) => Some(id),
-            _ => None,
-        }) else {
+        let Some(p) = parent_ident(b) else {
             lw.errs.push(
                 Diagnostic::new(
                     format!("body `{}` has no `parent`", b.name.name),
@@ -107,7 +185,12 @@ pub fn tree<'a>(lw: &mut Lowerer, asts: &[&'a BodyAst]) -> Tree<'a> {
             ),
         }
     }
-    // Cycles: walk up from each body; a body seen twice on one walk closes a cycle.
+    parent
+}
+
+/// Reports each cycle of parents once and returns which bodies are on a reported cycle.
+/// A walk up from each body that meets a body twice closes a cycle.
+fn report_cycles(lw: &mut Lowerer, asts: &[&BodyAst], parent: &[Option<usize>]) -> Vec<bool> {
     let mut reported = vec![false; asts.len()];
     for start in 0..asts.len() {
         let mut seen = vec![start];
@@ -137,16 +220,22 @@ pub fn tree<'a>(lw: &mut Lowerer, asts: &[&'a BodyAst]) -> Tree<'a> {
             cur = p;
         }
     }
-    // Break cycles (already reported) so that ordering terminates.
-    for i in 0..asts.len() {
-        if reported[i] {
-            parent[i] = None;
-        }
-    }
-    // Order: parents before children, otherwise file order.
-    let mut placed = vec![usize::MAX; asts.len()];
+    reported
+}
+
+/// The IR order of the bodies: parents before children, otherwise file order.
+struct Order {
+    /// The file index of each IR body.
+    order: Vec<usize>,
+    /// The IR index of each file body.
+    placed: Vec<usize>,
+}
+
+/// Orders the bodies parents first (the parents being acyclic).
+fn parents_first(parent: &[Option<usize>]) -> Order {
+    let mut placed = vec![usize::MAX; parent.len()];
     let mut order = Vec::new();
-    for i in 0..asts.len() {
+    for i in 0..parent.len() {
         let mut chain = vec![];
         let mut cur = Some(i);
         while let Some(c) = cur {
@@ -161,14 +250,20 @@ pub fn tree<'a>(lw: &mut Lowerer, asts: &[&'a BodyAst]) -> Tree<'a> {
             order.push(c);
         }
     }
-    for (i, info) in infos.iter_mut().enumerate() {
-        info.parent = parent[i].map_or(Frame::N, |p| Frame::Body(placed[p]));
-    }
-    let mut slots: Vec<Option<BodyInfo<'a>>> = infos.into_iter().map(Some).collect();
-    let bodies: Vec<BodyInfo<'a>> = order.iter().filter_map(|&i| slots[i].take()).collect();
+    Order { order, placed }
+}
+
+/// Enters the bodies (in IR order; `order` gives each one's file index) and their named
+/// points in the lowerer's tables. A body whose name an earlier body took is left out.
+fn register(
+    lw: &mut Lowerer,
+    bodies: &[BodyInfo],
+    by_name: &HashMap<&str, usize>,
+    order: &[usize],
+) {
     lw.points = bodies
         .iter()
-        .map(|b| b.points.iter().map(|p| p.0.name.clone()).collect())
+        .map(|b| b.points.iter().map(|p| p.name.name.clone()).collect())
         .collect();
     lw.point_index = lw
         .points
@@ -189,9 +284,9 @@ pub fn tree<'a>(lw: &mut Lowerer, asts: &[&'a BodyAst]) -> Tree<'a> {
             lw.bodies.insert(b.ast.name.name.clone(), k);
         }
     }
-    Tree { bodies }
 }
 
+/// The `parent` of a body block, if it has one.
 fn parent_ident(b: &BodyAst) -> Option<&Ident> {
     b.props.iter().find_map(|p| match &p.prop {
         BodyProp::Parent(id) => Some(id),
@@ -199,6 +294,8 @@ fn parent_ident(b: &BodyAst) -> Option<&Ident> {
     })
 }
 
+/// The properties of one body block; a property given twice and a bad point name are
+/// reported (the first is kept).
 fn gather<'a>(lw: &mut Lowerer, b: &'a BodyAst) -> BodyInfo<'a> {
     let mut info = BodyInfo {
         ast: b,
@@ -219,60 +316,30 @@ fn gather<'a>(lw: &mut Lowerer, b: &'a BodyAst) -> BodyInfo<'a> {
     // The points kept so far, by name (a body may have many).
     let mut point_names: HashMap<&str, &Ident> = HashMap::new();
     for p in &b.props {
-        let key = prop_name(&p.prop);
-        if SINGLE.contains(&key) {
-            if let Some(&first) = seen.get(key) {
-                lw.errs.push(
-                    Diagnostic::new(
-                        format!("`{key}` given twice for body `{}`", b.name.name),
-                        p.key_span,
-                    )
-                    .label("second time")
-                    .secondary(first, "first given here")
-                    .help(format!("a body has one `{key}`: remove one of the lines")),
-                );
-                continue;
-            }
-            seen.insert(key, p.key_span);
+        if given_twice(lw, b, p, &mut seen) {
+            continue;
         }
+        let span = p.key_span;
         match &p.prop {
             BodyProp::Parent(_) => {}
             BodyProp::At(v) => info.at = Some(v),
-            BodyProp::Orient(a, q) => info.orients.push((a, q)),
+            BodyProp::Orient(axis, angle) => info.orients.push(Orient { axis, angle }),
             BodyProp::Joint(j) => info.joint = Some(j),
             BodyProp::Mass(e) => info.mass = Some(e),
             BodyProp::Cm(v) => info.cm = Some(v),
             BodyProp::Inertia(i) => info.inertia = Some(i),
-            BodyProp::Spring(k, f) => info.spring = Some((k, f.as_ref(), p.key_span)),
-            BodyProp::Damper(c) => info.damper = Some((c, p.key_span)),
-            BodyProp::Point(n, v) => {
-                if n.name == "cm" {
-                    lw.errs.push(
-                        Diagnostic::new(
-                            "`cm` is the mass centre and cannot be a point name",
-                            n.span,
-                        )
-                        .label("reserved point name")
-                        .help(
-                            "set the mass centre with `cm (x, y, z)`, or pick another point name",
-                        ),
-                    );
-                } else if let Some(first) = point_names.get(n.name.as_str()) {
-                    lw.errs.push(
-                        Diagnostic::new(
-                            format!(
-                                "point `{}` is defined twice on body `{}`",
-                                n.name, b.name.name
-                            ),
-                            n.span,
-                        )
-                        .label("second definition")
-                        .secondary(first.span, "first defined here")
-                        .help("points of one body need distinct names"),
-                    );
-                } else {
-                    point_names.insert(&n.name, n);
-                    info.points.push((n, v));
+            BodyProp::Spring(k, f) => {
+                info.spring = Some(SpringProp {
+                    k,
+                    free: f.as_ref(),
+                    span,
+                })
+            }
+            BodyProp::Damper(c) => info.damper = Some(DamperProp { c, span }),
+            BodyProp::Point(name, pos) => {
+                if point_name_ok(lw, b, name, &point_names) {
+                    point_names.insert(&name.name, name);
+                    info.points.push(PointProp { name, pos });
                 }
             }
             BodyProp::Speed(s) => info.speed = Some(s),
@@ -282,6 +349,64 @@ fn gather<'a>(lw: &mut Lowerer, b: &'a BodyAst) -> BodyInfo<'a> {
     info
 }
 
+/// Whether `p` is a second line of a property a body has once (reported); records the
+/// first in `seen`.
+fn given_twice<'a>(
+    lw: &mut Lowerer,
+    b: &BodyAst,
+    p: &ast::BodyPropAt,
+    seen: &mut HashMap<&'a str, Span>,
+) -> bool {
+    let key = prop_name(&p.prop);
+    if !SINGLE.contains(&key) {
+        return false;
+    }
+    if let Some(&first) = seen.get(key) {
+        lw.errs.push(
+            Diagnostic::new(
+                format!("`{key}` given twice for body `{}`", b.name.name),
+                p.key_span,
+            )
+            .label("second time")
+            .secondary(first, "first given here")
+            .help(format!("a body has one `{key}`: remove one of the lines")),
+        );
+        return true;
+    }
+    seen.insert(key, p.key_span);
+    false
+}
+
+/// Whether `n` may name a new point of body `b` (not `cm`, not one of `kept`); reports
+/// why not.
+fn point_name_ok(lw: &mut Lowerer, b: &BodyAst, n: &Ident, kept: &HashMap<&str, &Ident>) -> bool {
+    if n.name == "cm" {
+        lw.errs.push(
+            Diagnostic::new("`cm` is the mass centre and cannot be a point name", n.span)
+                .label("reserved point name")
+                .help("set the mass centre with `cm (x, y, z)`, or pick another point name"),
+        );
+        false
+    } else if let Some(first) = kept.get(n.name.as_str()) {
+        lw.errs.push(
+            Diagnostic::new(
+                format!(
+                    "point `{}` is defined twice on body `{}`",
+                    n.name, b.name.name
+                ),
+                n.span,
+            )
+            .label("second definition")
+            .secondary(first.span, "first defined here")
+            .help("points of one body need distinct names"),
+        );
+        false
+    } else {
+        true
+    }
+}
+
+/// The keyword of a body property.
 fn prop_name(p: &BodyProp) -> &'static str {
     match p {
         BodyProp::Parent(_) => "parent",
