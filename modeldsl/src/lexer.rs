@@ -139,136 +139,177 @@ pub struct Token {
 /// Splits `src` into tokens. The last token is always [`Tok::Eof`]. Problems (a stray
 /// character, an unterminated string, a malformed number) are returned as diagnostics.
 pub fn lex(src: &str) -> (Vec<Token>, Vec<Diagnostic>) {
-    let bytes = src.as_bytes();
-    let mut toks = Vec::new();
-    let mut errs = Vec::new();
-    let mut i = 0;
-    while i < bytes.len() {
-        let c = bytes[i];
-        let start = i;
-        let single = |t: Tok| Token {
-            tok: t,
-            span: Span::new(start, start + 1),
-        };
-        match c {
-            b' ' | b'\t' | b'\r' => i += 1,
-            b'#' => {
-                while i < bytes.len() && bytes[i] != b'\n' {
-                    i += 1;
-                }
-            }
-            b'\n' | b';' => {
-                // Zero width, so that "found the end of the line" points at the line's end.
-                toks.push(Token {
-                    tok: Tok::Newline,
-                    span: Span::new(start, start),
-                });
-                i += 1;
-            }
-            b'(' | b')' | b'[' | b']' | b'{' | b'}' | b',' | b'.' | b'=' | b'+' | b'-' | b'*'
-            | b'/' | b'^' => {
-                let t = match c {
-                    b'(' => Tok::LParen,
-                    b')' => Tok::RParen,
-                    b'[' => Tok::LBracket,
-                    b']' => Tok::RBracket,
-                    b'{' => Tok::LBrace,
-                    b'}' => Tok::RBrace,
-                    b',' => Tok::Comma,
-                    b'.' => Tok::Dot,
-                    b'=' => Tok::Eq,
-                    b'+' => Tok::Plus,
-                    b'-' => Tok::Minus,
-                    b'*' => Tok::Star,
-                    b'/' => Tok::Slash,
-                    _ => Tok::Caret,
-                };
-                toks.push(single(t));
-                i += 1;
-            }
-            b'<' | b'>' => {
-                let or_equal = bytes.get(i + 1) == Some(&b'=');
-                let tok = match (c, or_equal) {
-                    (b'<', false) => Tok::Lt,
-                    (b'<', true) => Tok::Le,
-                    (_, false) => Tok::Gt,
-                    (_, true) => Tok::Ge,
-                };
-                i += if or_equal { 2 } else { 1 };
-                toks.push(Token {
-                    tok,
-                    span: Span::new(start, i),
-                });
-            }
-            b'"' => {
-                i += 1;
-                while i < bytes.len() && bytes[i] != b'"' && bytes[i] != b'\n' {
-                    i += 1;
-                }
-                hidden_characters(src, start + 1, i, &mut errs);
-                if i < bytes.len() && bytes[i] == b'"' {
-                    toks.push(Token {
-                        tok: Tok::Str(src[start + 1..i].to_string()),
-                        span: Span::new(start, i + 1),
-                    });
-                    i += 1;
-                } else {
-                    errs.push(
-                        Diagnostic::new("unterminated string", Span::new(start, start + 1))
-                            .label("this string is never closed")
-                            .help("close the string with `\"` on the same line"),
-                    );
-                    toks.push(Token {
-                        tok: Tok::Str(src[start + 1..i].to_string()),
-                        span: Span::new(start, i),
-                    });
-                }
-            }
-            b'0'..=b'9' => {
-                let (tok, end, err) = lex_number(src, start);
-                if let Some(e) = err {
-                    errs.push(e);
-                }
-                toks.push(Token {
-                    tok,
-                    span: Span::new(start, end),
-                });
-                i = end;
-            }
-            c if c.is_ascii_alphabetic() || c == b'_' => {
-                while i < bytes.len() && (bytes[i].is_ascii_alphanumeric() || bytes[i] == b'_') {
-                    i += 1;
-                }
-                toks.push(Token {
-                    tok: Tok::Ident(src[start..i].to_string()),
-                    span: Span::new(start, i),
-                });
-            }
-            _ => {
-                // Step over a whole UTF-8 character so spans stay on char boundaries.
-                let ch = src[start..].chars().next().unwrap_or('\u{fffd}');
-                i += ch.len_utf8().max(1);
-                errs.push(
-                    Diagnostic::new(
-                        format!("unexpected character `{}`", ch.escape_debug()),
-                        Span::new(start, i),
-                    )
-                    .label("not part of the language")
-                    .help("names are letters, digits and `_`; `#` starts a comment"),
-                );
-            }
-        }
+    let mut lx = Lexer {
+        src,
+        bytes: src.as_bytes(),
+        i: 0,
+        toks: Vec::new(),
+        errs: Vec::new(),
+    };
+    while lx.i < lx.bytes.len() {
+        lx.step();
     }
     let end = src.len();
-    toks.push(Token {
-        tok: Tok::Newline,
-        span: Span::new(end, end),
-    });
-    toks.push(Token {
-        tok: Tok::Eof,
-        span: Span::new(end, end),
-    });
-    (toks, errs)
+    lx.push(Tok::Newline, end, end);
+    lx.push(Tok::Eof, end, end);
+    (lx.toks, lx.errs)
+}
+
+/// The state of one run of [`lex`]: the text, the position, and what was found so far.
+struct Lexer<'s> {
+    /// The source text.
+    src: &'s str,
+    /// Its bytes.
+    bytes: &'s [u8],
+    /// The byte position of the next character.
+    i: usize,
+    /// The tokens so far.
+    toks: Vec<Token>,
+    /// The problems so far.
+    errs: Vec<Diagnostic>,
+}
+
+impl Lexer<'_> {
+    /// Adds a token spanning the bytes `start..end`.
+    fn push(&mut self, tok: Tok, start: usize, end: usize) {
+        self.toks.push(Token {
+            tok,
+            span: Span::new(start, end),
+        });
+    }
+
+    /// Reads what starts at the current position: blank, comment or one token (or a
+    /// character that is not part of the language).
+    fn step(&mut self) {
+        let c = self.bytes[self.i];
+        match c {
+            b' ' | b'\t' | b'\r' => self.i += 1,
+            b'#' => self.comment(),
+            b'\n' | b';' => {
+                // Zero width, so that "found the end of the line" points at the line's end.
+                self.push(Tok::Newline, self.i, self.i);
+                self.i += 1;
+            }
+            b'<' | b'>' => self.comparison(c),
+            b'"' => self.string(),
+            b'0'..=b'9' => self.number(),
+            c if c.is_ascii_alphabetic() || c == b'_' => self.ident(),
+            c => match punctuation(c) {
+                Some(t) => {
+                    self.push(t, self.i, self.i + 1);
+                    self.i += 1;
+                }
+                None => self.unexpected(),
+            },
+        }
+    }
+
+    /// Skips a `#` comment, up to the end of its line.
+    fn comment(&mut self) {
+        while self.i < self.bytes.len() && self.bytes[self.i] != b'\n' {
+            self.i += 1;
+        }
+    }
+
+    /// `<`, `<=`, `>` or `>=`; `c` is the first byte.
+    fn comparison(&mut self, c: u8) {
+        let start = self.i;
+        let or_equal = self.bytes.get(self.i + 1) == Some(&b'=');
+        let tok = match (c, or_equal) {
+            (b'<', false) => Tok::Lt,
+            (b'<', true) => Tok::Le,
+            (_, false) => Tok::Gt,
+            (_, true) => Tok::Ge,
+        };
+        self.i += if or_equal { 2 } else { 1 };
+        self.push(tok, start, self.i);
+    }
+
+    /// A string literal, which must close on its line and may not hold hazardous
+    /// characters; an unterminated one is reported and kept up to the end of the line.
+    fn string(&mut self) {
+        let (src, bytes, start) = (self.src, self.bytes, self.i);
+        self.i += 1;
+        while self.i < bytes.len() && bytes[self.i] != b'"' && bytes[self.i] != b'\n' {
+            self.i += 1;
+        }
+        let i = self.i;
+        hidden_characters(src, start + 1, i, &mut self.errs);
+        if i < bytes.len() && bytes[i] == b'"' {
+            self.push(Tok::Str(src[start + 1..i].to_string()), start, i + 1);
+            self.i += 1;
+        } else {
+            self.errs.push(
+                Diagnostic::new("unterminated string", Span::new(start, start + 1))
+                    .label("this string is never closed")
+                    .help("close the string with `\"` on the same line"),
+            );
+            self.push(Tok::Str(src[start + 1..i].to_string()), start, i);
+        }
+    }
+
+    /// A number literal (a malformed one is reported and read as 0).
+    fn number(&mut self) {
+        let start = self.i;
+        let (tok, end, err) = lex_number(self.src, start);
+        if let Some(e) = err {
+            self.errs.push(e);
+        }
+        self.push(tok, start, end);
+        self.i = end;
+    }
+
+    /// A name: letters, digits and `_`.
+    fn ident(&mut self) {
+        let (bytes, start) = (self.bytes, self.i);
+        while self.i < bytes.len()
+            && (bytes[self.i].is_ascii_alphanumeric() || bytes[self.i] == b'_')
+        {
+            self.i += 1;
+        }
+        self.push(
+            Tok::Ident(self.src[start..self.i].to_string()),
+            start,
+            self.i,
+        );
+    }
+
+    /// Reports the character at the current position and steps over it.
+    fn unexpected(&mut self) {
+        let start = self.i;
+        // Step over a whole UTF-8 character so spans stay on char boundaries.
+        let ch = self.src[start..].chars().next().unwrap_or('\u{fffd}');
+        self.i += ch.len_utf8().max(1);
+        self.errs.push(
+            Diagnostic::new(
+                format!("unexpected character `{}`", ch.escape_debug()),
+                Span::new(start, self.i),
+            )
+            .label("not part of the language")
+            .help("names are letters, digits and `_`; `#` starts a comment"),
+        );
+    }
+}
+
+/// The one-character token `c` is, if it is one.
+fn punctuation(c: u8) -> Option<Tok> {
+    Some(match c {
+        b'(' => Tok::LParen,
+        b')' => Tok::RParen,
+        b'[' => Tok::LBracket,
+        b']' => Tok::RBracket,
+        b'{' => Tok::LBrace,
+        b'}' => Tok::RBrace,
+        b',' => Tok::Comma,
+        b'.' => Tok::Dot,
+        b'=' => Tok::Eq,
+        b'+' => Tok::Plus,
+        b'-' => Tok::Minus,
+        b'*' => Tok::Star,
+        b'/' => Tok::Slash,
+        b'^' => Tok::Caret,
+        _ => return None,
+    })
 }
 
 /// Reads a number starting at `start`: digits, an optional fraction, an optional exponent.
