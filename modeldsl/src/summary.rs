@@ -24,6 +24,8 @@ fn prec(e: &Expr) -> u8 {
     }
 }
 
+/// Writes `e` to `out`, in parentheses when its top operator binds less tightly than
+/// `min`.
 fn write_expr(m: &Model, e: &Expr, min: u8, out: &mut String) {
     let p = prec(e);
     let paren = p < min;
@@ -120,6 +122,7 @@ pub fn point_name(m: &Model, p: &PointRef) -> String {
     }
 }
 
+/// An axis as `x`, `-y`, … when it is one of the coordinate axes, else as its components.
 fn axis_name(a: [f64; 3]) -> String {
     let names = ["x", "y", "z"];
     for (k, n) in names.iter().enumerate() {
@@ -158,6 +161,25 @@ fn speed_meaning(model: &Model, sp: &crate::ir::Speed) -> String {
 /// outputs, parameters.
 pub fn summary(model: &Model) -> String {
     let mut s = String::new();
+    write_header(model, &mut s);
+    write_bodies(model, &mut s);
+    write_speeds(model, &mut s);
+    write_prescribed(model, &mut s);
+    write_inputs(model, &mut s);
+    write_forces(model, &mut s);
+    write_outputs(model, &mut s);
+    let derived = model.params.iter().filter(|p| p.expr.is_some()).count();
+    let _ = writeln!(
+        s,
+        "parameters: {} ({} derived)",
+        model.params.len(),
+        derived
+    );
+    s
+}
+
+/// The model line (name and title) and gravity.
+fn write_header(model: &Model, s: &mut String) {
     let _ = write!(s, "model {}", model.name);
     if let Some(t) = &model.title {
         let _ = write!(s, " \"{t}\"");
@@ -169,40 +191,52 @@ pub fn summary(model: &Model) -> String {
     } else {
         let _ = writeln!(s, "gravity: ({}, {}, {}) m/s^2 in N", g[0], g[1], g[2]);
     }
+}
+
+/// Each body with its parent and joint.
+fn write_bodies(model: &Model, s: &mut String) {
     let _ = writeln!(s, "bodies ({}):", model.bodies.len());
     for b in &model.bodies {
-        let joint = match &b.joint {
-            Joint::Revolute { axis, coord } => {
-                format!(
-                    "revolute {} ({})",
-                    axis_name(*axis),
-                    model.coords[*coord].name
-                )
-            }
-            Joint::Prismatic { axis, coord } => {
-                format!(
-                    "prismatic {} ({})",
-                    axis_name(*axis),
-                    model.coords[*coord].name
-                )
-            }
-            Joint::Free { coords } => {
-                let n: Vec<&str> = coords
-                    .iter()
-                    .map(|&c| model.coords[c].name.as_str())
-                    .collect();
-                format!("free ({})", n.join(", "))
-            }
-            Joint::Fixed => "fixed".to_string(),
-        };
         let _ = writeln!(
             s,
             "  {:<12} parent {:<12} joint {}",
             b.name,
             model.frame_name(b.parent),
-            joint
+            joint_text(model, &b.joint)
         );
     }
+}
+
+/// A joint's kind, axis and coordinates.
+fn joint_text(model: &Model, joint: &Joint) -> String {
+    match joint {
+        Joint::Revolute { axis, coord } => {
+            format!(
+                "revolute {} ({})",
+                axis_name(*axis),
+                model.coords[*coord].name
+            )
+        }
+        Joint::Prismatic { axis, coord } => {
+            format!(
+                "prismatic {} ({})",
+                axis_name(*axis),
+                model.coords[*coord].name
+            )
+        }
+        Joint::Free { coords } => {
+            let n: Vec<&str> = coords
+                .iter()
+                .map(|&c| model.coords[c].name.as_str())
+                .collect();
+            format!("free ({})", n.join(", "))
+        }
+        Joint::Fixed => "fixed".to_string(),
+    }
+}
+
+/// The degrees of freedom (free coordinates) and what each speed is.
+fn write_speeds(model: &Model, s: &mut String) {
     let _ = writeln!(s, "degrees of freedom ({}):", model.speeds.len());
     for sp in &model.speeds {
         let c = &model.coords[sp.coord];
@@ -212,6 +246,10 @@ pub fn summary(model: &Model) -> String {
     for sp in &model.speeds {
         let _ = writeln!(s, "  {:<14} {}", sp.name, speed_meaning(model, sp));
     }
+}
+
+/// The driven coordinates and the constrained (dependent) ones, with their expressions.
+fn write_prescribed(model: &Model, s: &mut String) {
     let driven: Vec<_> = model
         .coords
         .iter()
@@ -236,6 +274,10 @@ pub fn summary(model: &Model) -> String {
     for (c, e) in deps {
         let _ = writeln!(s, "  {} = {}", c.name, expr_to_string(model, e));
     }
+}
+
+/// The inputs declared with `input`, and the signals (if any) with their inputs.
+fn write_inputs(model: &Model, s: &mut String) {
     let plain: Vec<_> = model.inputs.iter().filter(|i| i.signal.is_none()).collect();
     let _ = writeln!(s, "inputs ({}):", plain.len());
     for i in plain {
@@ -248,6 +290,10 @@ pub fn summary(model: &Model) -> String {
             let _ = writeln!(s, "  {} (inputs {v}, {d}, {dd})", sig.name);
         }
     }
+}
+
+/// Each force with what it acts on.
+fn write_forces(model: &Model, s: &mut String) {
     let _ = writeln!(s, "forces ({}):", model.forces.len());
     for f in &model.forces {
         let what = match &f.kind {
@@ -267,16 +313,12 @@ pub fn summary(model: &Model) -> String {
         };
         let _ = writeln!(s, "  {}: {what}", f.name);
     }
+}
+
+/// Each output with its expression.
+fn write_outputs(model: &Model, s: &mut String) {
     let _ = writeln!(s, "outputs ({}):", model.outputs.len());
     for o in &model.outputs {
         let _ = writeln!(s, "  {} = {}", o.name, expr_to_string(model, &o.expr));
     }
-    let derived = model.params.iter().filter(|p| p.expr.is_some()).count();
-    let _ = writeln!(
-        s,
-        "parameters: {} ({} derived)",
-        model.params.len(),
-        derived
-    );
-    s
 }
