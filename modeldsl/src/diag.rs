@@ -262,6 +262,7 @@ fn shown_source(source: &str) -> std::borrow::Cow<'_, str> {
     std::borrow::Cow::Owned(out)
 }
 
+/// The codespan-reporting form of a diagnostic, its spans clamped to a text of `len` bytes.
 fn to_codespan(d: &Diagnostic, len: usize) -> cs::Diagnostic<()> {
     let mut labels =
         vec![cs::Label::primary((), clamp(d.span, len)).with_message(shown_text(&d.label))];

@@ -51,7 +51,9 @@ pub struct CoordInfo<'a> {
     speed: Option<usize>,
 }
 
+/// The suffixes of a free joint's default coordinate names, `BODY_x` … `BODY_roll`.
 const FREE_SUFFIX: [&str; 6] = ["x", "y", "z", "yaw", "pitch", "roll"];
+/// The suffixes of a free joint's default speed names, `BODY_vx` … `BODY_wz`.
 const FREE_SPEEDS: [&str; 6] = ["vx", "vy", "vz", "wx", "wy", "wz"];
 
 /// Reports a clause (`coord`, `speeds`, `driven`, …) that the joint does not take.

@@ -2,7 +2,8 @@
 //! top level or inside a body block.
 
 use super::coords::{CoordInfo, CoordState};
-use super::resolve::{Sym, suggest_or};
+use super::resolve::Sym;
+use super::suggest::suggest_or;
 use super::tree::Tree;
 use super::{Lowerer, statements};
 use crate::ast::{File, Ident, InitAst, Stmt};

@@ -8,7 +8,8 @@
 //! per file: [`header`] (the `model` line and gravity), [`params`] (parameters and
 //! inputs), [`signals`], [`tree`] (the body tree), [`coords`] (joint coordinates and
 //! speeds), [`constraints`], [`bodies`], [`inits`], [`forces`] and [`outputs`];
-//! [`resolve`] resolves the names of an expression in its context.
+//! [`resolve`] resolves the names of an expression in its context, and [`suggest`] finds
+//! the "did you mean" of a misspelt name.
 
 mod bodies;
 mod constraints;
@@ -20,6 +21,7 @@ mod outputs;
 mod params;
 mod resolve;
 mod signals;
+mod suggest;
 mod tree;
 
 use crate::ast::{self, File, Ident, Stmt};

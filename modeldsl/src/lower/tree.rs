@@ -177,7 +177,7 @@ fn resolve_parents(
             None => lw.errs.push(
                 Diagnostic::new(format!("unknown parent body `{}`", p.name), p.span)
                     .label("no body has this name")
-                    .help(super::resolve::suggest_or(
+                    .help(super::suggest::suggest_or(
                         &p.name,
                         by_name.keys().copied().chain(["N"]),
                         "the parent is `N` or the name of another body",
