@@ -23,6 +23,7 @@ const MAX_TREE_DEPTH: usize = 1024;
 const KIN_FUNCS: [&str; 5] = ["pos", "vel", "acc", "angvel", "angacc"];
 
 impl Parser<'_> {
+    /// A point: `body`, `body.cm`, `body.NAME` or `N`.
     pub(super) fn point(&mut self) -> PResult<PointAst> {
         let body = self.ident().map_err(|_| {
             self.expected("a point")
@@ -40,6 +41,7 @@ impl Parser<'_> {
         Ok(PointAst { body, point, span })
     }
 
+    /// An axis: `x`, `-y`, … or a vector.
     pub(super) fn axis(&mut self) -> PResult<Axis> {
         let start = self.peek().span;
         let negative = matches!(self.peek().tok, Tok::Minus);
@@ -69,6 +71,7 @@ impl Parser<'_> {
             .help("an axis is `x`, `y`, `z`, `-x`, `-y`, `-z` or a vector `(a, b, c)`"))
     }
 
+    /// A vector `(x, y, z)` of three expressions.
     pub(super) fn vector(&mut self) -> PResult<VecAst> {
         let open = self.expect(Tok::LParen, "a vector `(x, y, z)`")?;
         let a = self.expr()?;
@@ -93,6 +96,7 @@ impl Parser<'_> {
         Ok(Quantity { expr, unit })
     }
 
+    /// A unit such as `N*m/rad` or `kg*m^2`, as its text and span.
     fn unit(&mut self) -> PResult<(String, Span)> {
         let first = self.ident()?;
         let mut text = first.name.clone();
@@ -134,12 +138,14 @@ impl Parser<'_> {
         self.sum(0).map(|(e, _)| e)
     }
 
+    /// The error for an expression nested more than `MAX_DEPTH` levels.
     fn too_deep(&self, span: Span) -> Diagnostic {
         Diagnostic::new("expression nested too deeply", span)
             .label(format!("more than {MAX_DEPTH} levels"))
             .help("split the expression into derived parameters")
     }
 
+    /// The error for a chain of operations deeper than `MAX_TREE_DEPTH`.
     fn too_long(&self, span: Span) -> Diagnostic {
         Diagnostic::new("expression too long", span)
             .label(format!(
@@ -148,6 +154,7 @@ impl Parser<'_> {
             .help("split the expression into derived parameters")
     }
 
+    /// `l op r`, with the depth of its tree (refused beyond `MAX_TREE_DEPTH`).
     fn bin(&self, op: BinOp, l: (Expr, usize), r: (Expr, usize)) -> PResult<(Expr, usize)> {
         let span = l.0.span.to(r.0.span);
         let d = l.1.max(r.1) + 1;
@@ -201,6 +208,7 @@ impl Parser<'_> {
         }
     }
 
+    /// Factors joined by `*` and `/`.
     fn product(&mut self, depth: usize) -> PResult<(Expr, usize)> {
         let mut lhs = self.unary(depth)?;
         loop {
@@ -215,6 +223,7 @@ impl Parser<'_> {
         }
     }
 
+    /// A signed factor: `-x`, `+x` (any number of signs), or a power.
     fn unary(&mut self, depth: usize) -> PResult<(Expr, usize)> {
         if depth > MAX_DEPTH {
             return Err(self.too_deep(self.peek().span));
@@ -240,6 +249,7 @@ impl Parser<'_> {
         }
     }
 
+    /// A primary raised to a power with `^` (right-associative).
     fn power(&mut self, depth: usize) -> PResult<(Expr, usize)> {
         let base = self.primary(depth)?;
         if matches!(self.peek().tok, Tok::Caret) {
@@ -250,6 +260,7 @@ impl Parser<'_> {
         Ok(base)
     }
 
+    /// A number, a name, a call, a kinematic term or a parenthesized expression.
     fn primary(&mut self, depth: usize) -> PResult<(Expr, usize)> {
         let t = self.peek();
         match &t.tok {

@@ -45,6 +45,7 @@ pub fn parse(tokens: &[Token]) -> (File, Vec<Diagnostic>) {
     (file, p.errs)
 }
 
+/// The state of one parse: the tokens, the position, the problems found so far.
 struct Parser<'a> {
     toks: &'a [Token],
     pos: usize,
@@ -52,14 +53,17 @@ struct Parser<'a> {
 }
 
 impl<'a> Parser<'a> {
+    /// The current token (the last, `Eof`, past the end).
     fn peek(&self) -> &'a Token {
         &self.toks[self.pos.min(self.toks.len() - 1)]
     }
 
+    /// The token `k` places after the current one.
     fn peek_at(&self, k: usize) -> &'a Token {
         &self.toks[(self.pos + k).min(self.toks.len() - 1)]
     }
 
+    /// Takes the current token (never moving past `Eof`).
     fn bump(&mut self) -> &'a Token {
         let t = self.peek();
         if !matches!(t.tok, Tok::Eof) {
@@ -68,10 +72,12 @@ impl<'a> Parser<'a> {
         t
     }
 
+    /// Whether the whole file has been read.
     fn at_eof(&self) -> bool {
         matches!(self.peek().tok, Tok::Eof)
     }
 
+    /// Skips blank lines.
     fn skip_newlines(&mut self) {
         while matches!(self.peek().tok, Tok::Newline) {
             self.bump();
@@ -104,6 +110,7 @@ impl<'a> Parser<'a> {
         }
     }
 
+    /// The error "expected `what`, found …" at the current token.
     fn expected(&self, what: &str) -> Diagnostic {
         let t = self.peek();
         Diagnostic::new(
@@ -114,6 +121,7 @@ impl<'a> Parser<'a> {
         .help(self.help_for(what))
     }
 
+    /// The help line of an "expected `what`" error.
     fn help_for(&self, what: &str) -> String {
         match what {
             "a vector `(x, y, z)`" => "write a vector as three comma-separated expressions in parentheses, e.g. `(0, 0, h)`".into(),
@@ -123,6 +131,7 @@ impl<'a> Parser<'a> {
         }
     }
 
+    /// Takes the current token if it is `tok`.
     fn eat(&mut self, tok: &Tok) -> bool {
         if &self.peek().tok == tok {
             self.bump();
@@ -132,6 +141,7 @@ impl<'a> Parser<'a> {
         }
     }
 
+    /// Takes the current token, which must be `tok` (described as `what` otherwise).
     fn expect(&mut self, tok: Tok, what: &str) -> PResult<Span> {
         if self.peek().tok == tok {
             Ok(self.bump().span)
@@ -140,10 +150,12 @@ impl<'a> Parser<'a> {
         }
     }
 
+    /// Whether the current token is the keyword `kw`.
     fn is_kw(&self, kw: &str) -> bool {
         matches!(&self.peek().tok, Tok::Ident(s) if s == kw)
     }
 
+    /// Takes the keyword `kw` if it is the current token.
     fn eat_kw(&mut self, kw: &str) -> Option<Span> {
         if self.is_kw(kw) {
             Some(self.bump().span)
@@ -152,11 +164,13 @@ impl<'a> Parser<'a> {
         }
     }
 
+    /// Takes the keyword `kw`, which must be the current token.
     fn expect_kw(&mut self, kw: &str) -> PResult<Span> {
         self.eat_kw(kw)
             .ok_or_else(|| self.expected(&format!("`{kw}`")))
     }
 
+    /// A name.
     fn ident(&mut self) -> PResult<Ident> {
         match &self.peek().tok {
             Tok::Ident(s) => {
@@ -170,6 +184,7 @@ impl<'a> Parser<'a> {
         }
     }
 
+    /// A string literal, if one is next.
     fn string_opt(&mut self) -> Option<String> {
         if let Tok::Str(s) = &self.peek().tok {
             self.bump();
@@ -191,6 +206,7 @@ impl<'a> Parser<'a> {
         }
     }
 
+    /// One top-level statement; an error carries the syntax of its keyword's statement.
     fn statement(&mut self) -> PResult<Stmt> {
         let kw = match &self.peek().tok {
             Tok::Ident(s) => s.clone(),
@@ -199,6 +215,7 @@ impl<'a> Parser<'a> {
         self.statement_inner().map_err(|d| with_syntax(d, &kw))
     }
 
+    /// One top-level statement, by its keyword.
     fn statement_inner(&mut self) -> PResult<Stmt> {
         let kw = self.ident().map_err(|_| {
             let t = self.peek();
@@ -267,6 +284,7 @@ impl<'a> Parser<'a> {
         Ok(stmt)
     }
 
+    /// `NAME = VALUE` after `init`.
     fn init(&mut self) -> PResult<InitAst> {
         let name = self.ident()?;
         self.expect(Tok::Eq, "`=`")?;
@@ -274,6 +292,8 @@ impl<'a> Parser<'a> {
         Ok(InitAst { name, value })
     }
 
+    /// A body block `NAME { properties }` after `body`; a bad property is reported and its
+    /// line skipped.
     fn body(&mut self) -> PResult<BodyAst> {
         let name = self.ident()?;
         self.expect(Tok::LBrace, "`{`")?;
@@ -308,6 +328,7 @@ impl<'a> Parser<'a> {
         }
     }
 
+    /// One body property; an error carries the syntax of its keyword's property.
     fn property(&mut self) -> PResult<BodyPropAt> {
         let kw = match &self.peek().tok {
             Tok::Ident(s) => s.clone(),
@@ -316,6 +337,7 @@ impl<'a> Parser<'a> {
         self.property_inner().map_err(|d| with_syntax(d, &kw))
     }
 
+    /// One body property, by its keyword.
     fn property_inner(&mut self) -> PResult<BodyPropAt> {
         let kw = self.ident().map_err(|_| {
             let t = self.peek();
@@ -378,6 +400,7 @@ impl<'a> Parser<'a> {
         })
     }
 
+    /// A `joint` line's kind and clauses; `start` is the keyword.
     fn joint(&mut self, start: Span) -> PResult<JointAst> {
         let k = self.ident().map_err(|_| {
             self.expected("a joint kind")
@@ -466,6 +489,7 @@ impl<'a> Parser<'a> {
         Ok(j)
     }
 
+    /// A list of names `(a, b, …)`, with its span.
     fn name_list(&mut self) -> PResult<(Vec<Ident>, Span)> {
         let open = self.expect(Tok::LParen, "`(`")?;
         let mut names = vec![self.ident()?];
@@ -476,6 +500,7 @@ impl<'a> Parser<'a> {
         Ok((names, open.to(close)))
     }
 
+    /// An inertia: its diagonal `(A, B, C)` or the full matrix.
     fn inertia(&mut self) -> PResult<InertiaAst> {
         if matches!(self.peek().tok, Tok::LParen) {
             return Ok(InertiaAst::Diag(Box::new(self.vector()?)));
@@ -515,6 +540,7 @@ impl<'a> Parser<'a> {
         }
     }
 
+    /// A `force` line: a line force `between` two points, or a point force.
     fn force(&mut self) -> PResult<ForceAst> {
         let name = self.ident()?;
         if self.eat_kw("between").is_some() {
@@ -565,6 +591,7 @@ impl<'a> Parser<'a> {
         }
     }
 
+    /// A `moment NAME on BODY` line.
     fn moment(&mut self) -> PResult<ForceAst> {
         let name = self.ident()?;
         self.expect_kw("on")?;
