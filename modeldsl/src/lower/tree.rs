@@ -351,11 +351,11 @@ fn gather<'a>(lw: &mut Lowerer, b: &'a BodyAst) -> BodyInfo<'a> {
 
 /// Whether `p` is a second line of a property a body has once (reported); records the
 /// first in `seen`.
-fn given_twice<'a>(
+fn given_twice(
     lw: &mut Lowerer,
     b: &BodyAst,
     p: &ast::BodyPropAt,
-    seen: &mut HashMap<&'a str, Span>,
+    seen: &mut HashMap<&'static str, Span>,
 ) -> bool {
     let key = prop_name(&p.prop);
     if !SINGLE.contains(&key) {
