@@ -96,35 +96,7 @@ pub const MAX_PER_REV: u64 = 100;
 
 /// Runs `kanesim campbell`.
 pub fn run(args: &CampbellArgs) -> Result<(), String> {
-    ImageFormat::of_path(&args.out).map_err(|e| format!("error: --out {e}"))?;
-    let mut inputs = vec![args.model.model.as_path()];
-    inputs.extend(args.at.file());
-    super::check_out(Some(&args.out), &inputs)?;
-    super::finite("--from", args.from)?;
-    super::finite("--to", args.to)?;
-    super::finite("--time", args.time)?;
-    if !(args.to - args.from).is_finite() {
-        return Err(format!(
-            "error: --from {:e} --to {:e}: the range is too wide to step through (its width \
-             overflows)",
-            args.from, args.to
-        ));
-    }
-    if let Some(hz) = args.max_hz {
-        super::positive("--max-hz", hz)?;
-    }
-    super::within_cap(
-        "--per-rev",
-        args.per_rev as f64,
-        MAX_PER_REV,
-        "draw at most that many per-revolution lines",
-    )?;
-    super::within_cap(
-        "--steps",
-        args.steps as f64,
-        MAX_STEPS,
-        "each step is one eigen-analysis; sweep in pieces",
-    )?;
+    check_args(args)?;
     let mut model = open_model(&args.model)?;
     let point = match &args.at.at {
         At::Equilibrium => SweepPoint::Equilibrium(EquilibriumOptions {
@@ -164,61 +136,105 @@ pub fn run(args: &CampbellArgs) -> Result<(), String> {
     plot(args, &c, &title, &unit)?;
     crate::note!("kanesim: wrote {}", args.out.display());
     let text = if args.json {
-        let doc = json!({
-            "param": c.param,
-            "values": c.values,
-            "mac_min": MAC_MIN,
-            "rigid_modes": c.rigid,
-            "tracks": c.tracks.iter().map(|t| json!({
-                "label": t.label,
-                "points": t.points.iter().map(|p| json!({
-                    "value": c.values[p.step],
-                    "mac": p.mac,
-                    "mode": mode_json(&p.mode),
-                })).collect::<Vec<_>>(),
-            })).collect::<Vec<_>>(),
-        });
-        let mut s = serde_json::to_string_pretty(&doc).map_err(super::user_error)?;
-        s.push('\n');
-        s
+        json_report(&c)?
     } else {
-        let mut s = String::new();
-        let _ = writeln!(
-            s,
-            "{} tracked modes over {} = {} .. {} ({} steps)",
-            c.tracks.len(),
-            c.param,
-            args.from,
-            args.to,
-            args.steps
-        );
-        let _ = writeln!(
-            s,
-            "{:<28} {:>12} {:>12} {:>12} {:>12} {:>9}",
-            "mode", "from", "f (Hz)", "to", "f (Hz)", "min MAC"
-        );
-        for t in &c.tracks {
-            let (Some(a), Some(b)) = (t.points.first(), t.points.last()) else {
-                continue;
-            };
-            let min_mac = t
-                .points
-                .iter()
-                .skip(1)
-                .map(|p| p.mac)
-                .fold(1.0f64, f64::min);
-            let _ = writeln!(
-                s,
-                "{:<28} {:>12.4} {:>12.4} {:>12.4} {:>12.4} {:>9.3}",
-                t.label,
-                c.values[a.step],
-                a.mode.frequency_hz,
-                c.values[b.step],
-                b.mode.frequency_hz,
-                min_mac
-            );
-        }
-        s
+        text_report(args, &c)
     };
     write_output(&crate::io::Output::stdout(), &text)
+}
+
+/// Every check of the options that needs no model: the picture's name, the files, the
+/// numbers and the caps.
+fn check_args(args: &CampbellArgs) -> Result<(), String> {
+    ImageFormat::of_path(&args.out).map_err(|e| format!("error: --out {e}"))?;
+    let mut inputs = vec![args.model.model.as_path()];
+    inputs.extend(args.at.file());
+    super::check_out(Some(&args.out), &inputs)?;
+    super::finite("--from", args.from)?;
+    super::finite("--to", args.to)?;
+    super::finite("--time", args.time)?;
+    if !(args.to - args.from).is_finite() {
+        return Err(format!(
+            "error: --from {:e} --to {:e}: the range is too wide to step through (its width \
+             overflows)",
+            args.from, args.to
+        ));
+    }
+    if let Some(hz) = args.max_hz {
+        super::positive("--max-hz", hz)?;
+    }
+    super::within_cap(
+        "--per-rev",
+        args.per_rev as f64,
+        MAX_PER_REV,
+        "draw at most that many per-revolution lines",
+    )?;
+    super::within_cap(
+        "--steps",
+        args.steps as f64,
+        MAX_STEPS,
+        "each step is one eigen-analysis; sweep in pieces",
+    )
+}
+
+/// The sweep as JSON (`--json`): the tracks, point by point, with their modes.
+fn json_report(c: &CampbellResult) -> Result<String, String> {
+    let doc = json!({
+        "param": c.param,
+        "values": c.values,
+        "mac_min": MAC_MIN,
+        "rigid_modes": c.rigid,
+        "tracks": c.tracks.iter().map(|t| json!({
+            "label": t.label,
+            "points": t.points.iter().map(|p| json!({
+                "value": c.values[p.step],
+                "mac": p.mac,
+                "mode": mode_json(&p.mode),
+            })).collect::<Vec<_>>(),
+        })).collect::<Vec<_>>(),
+    });
+    let mut s = serde_json::to_string_pretty(&doc).map_err(super::user_error)?;
+    s.push('\n');
+    Ok(s)
+}
+
+/// The sweep as a table: each tracked mode's frequency at both ends and its lowest MAC.
+fn text_report(args: &CampbellArgs, c: &CampbellResult) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{} tracked modes over {} = {} .. {} ({} steps)",
+        c.tracks.len(),
+        c.param,
+        args.from,
+        args.to,
+        args.steps
+    );
+    let _ = writeln!(
+        s,
+        "{:<28} {:>12} {:>12} {:>12} {:>12} {:>9}",
+        "mode", "from", "f (Hz)", "to", "f (Hz)", "min MAC"
+    );
+    for t in &c.tracks {
+        let (Some(a), Some(b)) = (t.points.first(), t.points.last()) else {
+            continue;
+        };
+        let min_mac = t
+            .points
+            .iter()
+            .skip(1)
+            .map(|p| p.mac)
+            .fold(1.0f64, f64::min);
+        let _ = writeln!(
+            s,
+            "{:<28} {:>12.4} {:>12.4} {:>12.4} {:>12.4} {:>9.3}",
+            t.label,
+            c.values[a.step],
+            a.mode.frequency_hz,
+            c.values[b.step],
+            b.mode.frequency_hz,
+            min_mac
+        );
+    }
+    s
 }

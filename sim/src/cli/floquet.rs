@@ -8,7 +8,7 @@ use serde_json::json;
 
 use super::linearize::matrix_json;
 use super::{ModelArgs, open_model, write_output};
-use crate::linear::{UNSTABLE_MARGIN, floquet, period_of};
+use crate::linear::{FloquetResult, UNSTABLE_MARGIN, floquet, period_of};
 
 /// Arguments of `kanesim floquet`.
 #[derive(Debug, Args)]
@@ -95,74 +95,87 @@ pub fn run(args: &FloquetArgs) -> Result<(), String> {
         );
     }
     let text = if args.json {
-        let doc = json!({
-            "period": f.period,
-            "states": f.states,
-            "stable": f.stable,
-            "periodic": gap.is_none(),
-            "initial_state": x0,
-            "unstable_margin": UNSTABLE_MARGIN,
-            "multipliers": f.multipliers.iter().map(|m| json!({
-                "multiplier": [m.multiplier_re, m.multiplier_im],
-                "modulus": m.modulus,
-                "exponent": [m.exponent_re, m.exponent_im],
-                "frequency_hz": m.frequency_hz,
-                "damping_ratio": m.damping_ratio,
-                "unstable": m.unstable,
-            })).collect::<Vec<_>>(),
-            "monodromy": matrix_json(&f.monodromy),
-        });
-        let mut s = serde_json::to_string_pretty(&doc).map_err(super::user_error)?;
-        s.push('\n');
-        s
+        json_report(&f, &x0, gap.is_none())?
     } else {
-        let mut s = String::new();
-        let _ = writeln!(
-            s,
-            "Floquet analysis of {} over T = {} s ({} Hz); frequencies are known modulo {} Hz",
-            model.ir().name,
-            f.period,
-            1.0 / f.period,
-            1.0 / f.period
-        );
-        let _ = writeln!(
-            s,
-            "{:>3}  {:>12}  {:>11}  {:>14}  {:>11}  {:>9}",
-            "#", "|mu|", "arg(mu) deg", "growth Re s 1/s", "freq (Hz)", "damping"
-        );
-        for (k, m) in f.multipliers.iter().enumerate() {
-            let _ = writeln!(
-                s,
-                "{:>3}  {:>12.9}  {:>11.4}  {:>14.6e}  {:>11.5}  {:>9.5}{}",
-                k + 1,
-                m.modulus,
-                m.multiplier_im.atan2(m.multiplier_re).to_degrees(),
-                m.exponent_re,
-                m.frequency_hz,
-                m.damping_ratio,
-                if m.unstable { "  UNSTABLE" } else { "" }
-            );
-        }
-        if let Some((g, state)) = &gap {
-            let _ = writeln!(
-                s,
-                "not periodic: the orbit from the initial state does not close ({state} off by {g:.3e} after T){}",
-                if args.shoot { "" } else { "; try --shoot" }
-            );
-        }
-        let n_unstable = f.multipliers.iter().filter(|m| m.unstable).count();
-        if n_unstable == 0 {
-            let _ = writeln!(
-                s,
-                "stable: every multiplier has |mu| <= 1 + {UNSTABLE_MARGIN:e}"
-            );
-        } else {
-            let _ = writeln!(
-                s,
-                "UNSTABLE: {n_unstable} multiplier(s) outside the unit circle"
-            );
-        }
-        s
+        text_report(&model.ir().name, &f, gap.as_ref(), args.shoot)
     };
     write_output(&crate::io::Output::stdout(), &text)
+}
+
+/// The analysis as JSON (`--json`): the multipliers, the monodromy matrix, and whether the
+/// orbit from `x0` closed.
+fn json_report(f: &FloquetResult, x0: &[f64], periodic: bool) -> Result<String, String> {
+    let doc = json!({
+        "period": f.period,
+        "states": f.states,
+        "stable": f.stable,
+        "periodic": periodic,
+        "initial_state": x0,
+        "unstable_margin": UNSTABLE_MARGIN,
+        "multipliers": f.multipliers.iter().map(|m| json!({
+            "multiplier": [m.multiplier_re, m.multiplier_im],
+            "modulus": m.modulus,
+            "exponent": [m.exponent_re, m.exponent_im],
+            "frequency_hz": m.frequency_hz,
+            "damping_ratio": m.damping_ratio,
+            "unstable": m.unstable,
+        })).collect::<Vec<_>>(),
+        "monodromy": matrix_json(&f.monodromy),
+    });
+    let mut s = serde_json::to_string_pretty(&doc).map_err(super::user_error)?;
+    s.push('\n');
+    Ok(s)
+}
+
+/// The analysis as a table of multipliers of model `name`, with the verdict; `gap` is
+/// the state (and by how much) that did not close after one period, `shoot` whether the
+/// orbit was found by shooting.
+fn text_report(name: &str, f: &FloquetResult, gap: Option<&(f64, String)>, shoot: bool) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "Floquet analysis of {} over T = {} s ({} Hz); frequencies are known modulo {} Hz",
+        name,
+        f.period,
+        1.0 / f.period,
+        1.0 / f.period
+    );
+    let _ = writeln!(
+        s,
+        "{:>3}  {:>12}  {:>11}  {:>14}  {:>11}  {:>9}",
+        "#", "|mu|", "arg(mu) deg", "growth Re s 1/s", "freq (Hz)", "damping"
+    );
+    for (k, m) in f.multipliers.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "{:>3}  {:>12.9}  {:>11.4}  {:>14.6e}  {:>11.5}  {:>9.5}{}",
+            k + 1,
+            m.modulus,
+            m.multiplier_im.atan2(m.multiplier_re).to_degrees(),
+            m.exponent_re,
+            m.frequency_hz,
+            m.damping_ratio,
+            if m.unstable { "  UNSTABLE" } else { "" }
+        );
+    }
+    if let Some((g, state)) = gap {
+        let _ = writeln!(
+            s,
+            "not periodic: the orbit from the initial state does not close ({state} off by {g:.3e} after T){}",
+            if shoot { "" } else { "; try --shoot" }
+        );
+    }
+    let n_unstable = f.multipliers.iter().filter(|m| m.unstable).count();
+    if n_unstable == 0 {
+        let _ = writeln!(
+            s,
+            "stable: every multiplier has |mu| <= 1 + {UNSTABLE_MARGIN:e}"
+        );
+    } else {
+        let _ = writeln!(
+            s,
+            "UNSTABLE: {n_unstable} multiplier(s) outside the unit circle"
+        );
+    }
+    s
 }

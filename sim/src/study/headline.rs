@@ -132,6 +132,13 @@ fn vibration(s: &mut String, v: &Value) {
         "—",
     );
     s.push('\n');
+    vibration_findings(s, v);
+    s.push('\n');
+}
+
+/// The vibration study's findings below its table: the sweeps' fits, the controller's
+/// effect, the lift-off imbalance and the spectral resolution.
+fn vibration_findings(s: &mut String, v: &Value) {
     let checks = &v["checks"];
     let _ = writeln!(
         s,
@@ -180,7 +187,6 @@ fn vibration(s: &mut String, v: &Value) {
             num(&Value::from(r))
         );
     }
-    s.push('\n');
 }
 
 /// The stability maps: stable, unstable and orbit-less points per map, and the line maps.
