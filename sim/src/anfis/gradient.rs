@@ -30,14 +30,8 @@ pub fn sse_gradient(model: &Anfis, data: &Samples, consequent: bool) -> Result<G
     }
     let offsets = model.mf_offsets();
     let n_mf = offsets[n];
-    // where each membership function's parameters start in the premise vector
-    let mut p_off = Vec::with_capacity(n_mf + 1);
-    let mut total = 0;
-    for mf in model.inputs.iter().flat_map(|i| i.mfs.iter()) {
-        p_off.push(total);
-        total += mf.kind.param_count();
-    }
-    p_off.push(total);
+    let p_off = premise_offsets(model);
+    let total = p_off[n_mf];
     let n_rules = model.rules.len();
     let width = model.consequent_width();
 
@@ -97,16 +91,7 @@ pub fn sse_gradient(model: &Anfis, data: &Samples, consequent: bool) -> Result<G
             }
             if consequent {
                 let g = de_dout * w[r] / sum_w;
-                let c = &mut cons[r * width..(r + 1) * width];
-                match model.order {
-                    Order::Zero => c[0] += g,
-                    Order::First => {
-                        for (cj, &xj) in c[..n].iter_mut().zip(x) {
-                            *cj += g * xj;
-                        }
-                        c[n] += g;
-                    }
-                }
+                add_consequent_gradient(model.order, &mut cons[r * width..(r + 1) * width], g, x);
             }
         }
         for mfi in 0..n_mf {
@@ -123,6 +108,34 @@ pub fn sse_gradient(model: &Anfis, data: &Samples, consequent: bool) -> Result<G
         premise,
         consequent: cons,
     })
+}
+
+/// Where each membership function's parameters start in the premise vector, in
+/// [`Anfis::premise_params`] order, and (last) the vector's length.
+fn premise_offsets(model: &Anfis) -> Vec<usize> {
+    let mut p_off = Vec::new();
+    let mut total = 0;
+    for mf in model.inputs.iter().flat_map(|i| i.mfs.iter()) {
+        p_off.push(total);
+        total += mf.kind.param_count();
+    }
+    p_off.push(total);
+    p_off
+}
+
+/// Adds `g` times the derivative of a rule's output with respect to its consequent
+/// coefficients `c` at input `x`: 1 for a constant, `(x, 1)` for a first-order rule.
+fn add_consequent_gradient(order: Order, c: &mut [f64], g: f64, x: &[f64]) {
+    match order {
+        Order::Zero => c[0] += g,
+        Order::First => {
+            let n = x.len();
+            for (cj, &xj) in c[..n].iter_mut().zip(x) {
+                *cj += g * xj;
+            }
+            c[n] += g;
+        }
+    }
 }
 
 #[cfg(test)]

@@ -7,7 +7,7 @@ use nalgebra::{DMatrix, DVector};
 
 use super::data::Samples;
 use super::error::{AnfisError, Result};
-use super::gradient::sse_gradient;
+use super::gradient::{Gradient, sse_gradient};
 use super::lse::least_squares;
 use super::model::{Anfis, Order};
 use super::stepsize::{DEFAULT_DECREASE, DEFAULT_INCREASE, DEFAULT_INITIAL, StepSchedule};
@@ -98,29 +98,8 @@ pub fn train(
     opts: &TrainOptions,
     mut on_epoch: impl FnMut(&EpochRecord),
 ) -> Result<TrainReport> {
-    model.validate()?;
-    if train.is_empty() {
-        return Err(AnfisError::Data("no training samples".into()));
-    }
-    if train.n_inputs != model.n_inputs() {
-        return Err(AnfisError::Data(format!(
-            "training data has {} inputs, the system {}",
-            train.n_inputs,
-            model.n_inputs()
-        )));
-    }
+    check_training(model, train, opts)?;
     let check = check.filter(|c| !c.is_empty());
-    if opts.epochs == 0 {
-        return Err(AnfisError::Model("at least one epoch is needed".into()));
-    }
-    let ok_rate = |v: f64| v.is_finite() && v > 0.0;
-    let rates_ok =
-        ok_rate(opts.initial_step) && ok_rate(opts.step_increase) && ok_rate(opts.step_decrease);
-    if !rates_ok || opts.goal.is_nan() || opts.goal < 0.0 {
-        return Err(AnfisError::Model(
-            "the step size and its rates must be positive, the goal non-negative".into(),
-        ));
-    }
     let mut schedule = StepSchedule::new(opts.initial_step, opts.step_increase, opts.step_decrease);
     // Grown as epochs run (an early stop keeps it short; nothing sized by `epochs`).
     let mut records = Vec::new();
@@ -154,36 +133,12 @@ pub fn train(
         if train_rmse <= opts.goal {
             stop = StopReason::GoalReached;
         } else if epoch < opts.epochs {
-            // normalised gradient step: every update has length `step`
-            let norm = grad
-                .premise
-                .iter()
-                .chain(&grad.consequent)
-                .map(|g| g * g)
-                .sum::<f64>()
-                .sqrt();
-            if !norm.is_finite() || norm <= 0.0 {
-                stop = StopReason::ZeroGradient;
-            } else {
-                let scale = step / norm;
-                let p: Vec<f64> = model
-                    .premise_params()
-                    .iter()
-                    .zip(&grad.premise)
-                    .map(|(v, g)| v - scale * g)
-                    .collect();
-                model.set_premise_params(&p);
-                if !grad.consequent.is_empty() {
-                    let c: Vec<f64> = model
-                        .consequent_params()
-                        .iter()
-                        .zip(&grad.consequent)
-                        .map(|(v, g)| v - scale * g)
-                        .collect();
-                    model.set_consequent_params(&c);
+            match gradient_step(model, &grad, step) {
+                Some(constrained) => {
+                    record.constrained = constrained;
+                    schedule.observe(train_rmse);
                 }
-                record.constrained = model.project();
-                schedule.observe(train_rmse);
+                None => stop = StopReason::ZeroGradient,
             }
         }
         on_epoch(&record);
@@ -198,6 +153,68 @@ pub fn train(
         best_epoch,
         stop,
     })
+}
+
+/// The checks `train` makes before any work: a valid system, training data with its
+/// number of inputs, at least one epoch, positive step rates and a non-negative goal.
+fn check_training(model: &Anfis, train: &Samples, opts: &TrainOptions) -> Result<()> {
+    model.validate()?;
+    if train.is_empty() {
+        return Err(AnfisError::Data("no training samples".into()));
+    }
+    if train.n_inputs != model.n_inputs() {
+        return Err(AnfisError::Data(format!(
+            "training data has {} inputs, the system {}",
+            train.n_inputs,
+            model.n_inputs()
+        )));
+    }
+    if opts.epochs == 0 {
+        return Err(AnfisError::Model("at least one epoch is needed".into()));
+    }
+    let ok_rate = |v: f64| v.is_finite() && v > 0.0;
+    let rates_ok =
+        ok_rate(opts.initial_step) && ok_rate(opts.step_increase) && ok_rate(opts.step_decrease);
+    if !rates_ok || opts.goal.is_nan() || opts.goal < 0.0 {
+        return Err(AnfisError::Model(
+            "the step size and its rates must be positive, the goal non-negative".into(),
+        ));
+    }
+    Ok(())
+}
+
+/// One normalised gradient step of length `step` on every trained parameter, then the
+/// premise parameters projected back into their valid ranges: the number of them the
+/// projection moved, or `None` when the gradient is zero or not finite (no step taken).
+fn gradient_step(model: &mut Anfis, grad: &Gradient, step: f64) -> Option<usize> {
+    let norm = grad
+        .premise
+        .iter()
+        .chain(&grad.consequent)
+        .map(|g| g * g)
+        .sum::<f64>()
+        .sqrt();
+    if !norm.is_finite() || norm <= 0.0 {
+        return None;
+    }
+    let scale = step / norm;
+    let p: Vec<f64> = model
+        .premise_params()
+        .iter()
+        .zip(&grad.premise)
+        .map(|(v, g)| v - scale * g)
+        .collect();
+    model.set_premise_params(&p);
+    if !grad.consequent.is_empty() {
+        let c: Vec<f64> = model
+            .consequent_params()
+            .iter()
+            .zip(&grad.consequent)
+            .map(|(v, g)| v - scale * g)
+            .collect();
+        model.set_consequent_params(&c);
+    }
+    Some(model.project())
 }
 
 /// The least-squares half of the hybrid rule: with the premise fixed the output is linear
