@@ -121,18 +121,63 @@ struct CaseDef {
 /// Every case's values are the `--set` values, then its configuration's switches, then
 /// its own: a case is what its configuration says.
 pub(super) fn case_specs(config: &VibrationConfig, d: &Defaults) -> Vec<CaseSpec> {
-    use Configuration::{Ground, Hover, PaperLiteral};
-    let no_tail = || (names::OMEGA_T.to_string(), 0.0);
-    let mb2 = |v: f64| (names::MB2.to_string(), v);
-    let imbalance_g = (d.mb2 - d.mb) * 1e3;
-    let def = |name, title: String, configuration, own, start| CaseDef {
+    let mut defs = hover_cases(config, d);
+    defs.extend(paper_and_ground_cases(config, d));
+    defs.into_iter()
+        .map(|c| CaseSpec {
+            name: c.name.into(),
+            title: c.title,
+            configuration: c.configuration,
+            run: RunSpec {
+                name: c.name.to_string(),
+                overrides: config
+                    .sets
+                    .iter()
+                    .cloned()
+                    .chain(d.switches(c.configuration))
+                    .chain(c.own)
+                    .collect(),
+                start: c.start,
+                t_end: config.t_end,
+                dt_out: config.dt_out,
+                find_orbit: true,
+            },
+        })
+        .collect()
+}
+
+/// One case's definition.
+fn def(
+    name: &'static str,
+    title: String,
+    configuration: Configuration,
+    own: Vec<(String, f64)>,
+    start: Start,
+) -> CaseDef {
+    CaseDef {
         name,
         title,
         configuration,
         own,
         start,
-    };
-    let defs = vec![
+    }
+}
+
+/// The tail rotor stopped.
+fn no_tail() -> (String, f64) {
+    (names::OMEGA_T.to_string(), 0.0)
+}
+
+/// The second main blade's mass set to `v` (kg).
+fn mb2(v: f64) -> (String, f64) {
+    (names::MB2.to_string(), v)
+}
+
+/// The hovering cases of the model as it is and of its variants, in report order.
+fn hover_cases(config: &VibrationConfig, d: &Defaults) -> Vec<CaseDef> {
+    use Configuration::Hover;
+    let imbalance_g = (d.mb2 - d.mb) * 1e3;
+    vec![
         def(
             "main_rotor_only",
             format!(
@@ -186,6 +231,15 @@ pub(super) fn case_specs(config: &VibrationConfig, d: &Defaults) -> Vec<CaseSpec
             vec![no_tail(), mb2(d.mb + 5e-4)],
             config.start,
         ),
+    ]
+}
+
+/// The paper's imbalances hovering, the ground cases and the paper's own set-up, in report
+/// order.
+fn paper_and_ground_cases(config: &VibrationConfig, d: &Defaults) -> Vec<CaseDef> {
+    use Configuration::{Ground, Hover, PaperLiteral};
+    let imbalance_g = (d.mb2 - d.mb) * 1e3;
+    vec![
         def(
             "paper_double",
             format!(
@@ -228,28 +282,7 @@ pub(super) fn case_specs(config: &VibrationConfig, d: &Defaults) -> Vec<CaseSpec
             vec![no_tail(), mb2(PAPER_MB2)],
             Start::Rest,
         ),
-    ];
-    defs.into_iter()
-        .map(|c| CaseSpec {
-            name: c.name.into(),
-            title: c.title,
-            configuration: c.configuration,
-            run: RunSpec {
-                name: c.name.to_string(),
-                overrides: config
-                    .sets
-                    .iter()
-                    .cloned()
-                    .chain(d.switches(c.configuration))
-                    .chain(c.own)
-                    .collect(),
-                start: c.start,
-                t_end: config.t_end,
-                dt_out: config.dt_out,
-                find_orbit: true,
-            },
-        })
-        .collect()
+    ]
 }
 
 /// A perturbed run of a case before it runs.
