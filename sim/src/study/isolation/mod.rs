@@ -235,54 +235,11 @@ impl IsolationStudy {
 
 /// Runs the whole study.
 pub fn run_study(config: &IsolationConfig) -> Result<IsolationStudy, String> {
-    let table = match &config.table {
-        TableSource::Compute(settings) => table::compute(&TableJob {
-            source: config.platform.clone(),
-            settings: settings.clone(),
-            shard: None,
-            threads: config.threads,
-            progress: config.progress,
-        })?,
-        TableSource::File(path) => {
-            let text =
-                crate::io::bounded::read_text_within(path, crate::io::bounded::MAX_JSON_BYTES)?;
-            let table = Table::from_json(&text, &path.display().to_string())?;
-            let hash = format!(
-                "{:016x}",
-                model_registry::source_hash(&config.platform.text()?)
-            );
-            if table.provenance.model_hash != hash {
-                return Err(format!(
-                    "{}: the table was computed for another platform model (text hash {}, this one {hash})",
-                    path.display(),
-                    table.provenance.model_hash
-                ));
-            }
-            table
-        }
-    };
+    let table = load_table(config)?;
     let best_c = table.complete_best_c()?;
     let learned = learn::fit(&table, &config.fit)?;
     let loop_settings = LoopSettings::new(table.c_candidates.clone());
-    let probe = config.platform.open()?;
-    let p = |name: &str| platform::param(probe.as_ref(), name);
-    let platform_figures = PlatformFigures {
-        file: match &config.platform {
-            PlatformSource::Builtin => platform::MODEL_FILE.to_string(),
-            PlatformSource::File(f) => f.display().to_string(),
-        },
-        payload_kg: p(platform::names::PAYLOAD_MASS)?,
-        stiffness: [
-            p(platform::names::STIFFNESS[0])?,
-            p(platform::names::STIFFNESS[1])?,
-        ],
-        servo_hz: p("f_servo")? / (2.0 * std::f64::consts::PI),
-        x_cam_m: p("x_cam")?,
-        modes_nominal: decay::platform_modes(
-            config.platform.open()?.as_mut(),
-            loop_settings.c_nominal,
-        )?,
-    };
+    let platform_figures = platform_figures(config, loop_settings.c_nominal)?;
     let from_rest_cell = compare_from_rest(&config.platform, &table, (28.0, 56.0))?;
     let scenario_list = build_scenarios(config)?;
     let pool = rayon::ThreadPoolBuilder::new()
@@ -308,77 +265,16 @@ pub fn run_study(config: &IsolationConfig) -> Result<IsolationStudy, String> {
     let (log_c, grid_5x5) = (variant("anfis_3x3_log_c")?, variant("anfis_5x5")?);
     let log_c = |fy: f64, fz: f64| log_c.damping(fy.clamp(f_lo, f_hi), fz.clamp(f_lo, f_hi));
     let grid_5x5 = |fy: f64, fz: f64| grid_5x5.damping(fy.clamp(f_lo, f_hi), fz.clamp(f_lo, f_hi));
-    let mut scenarios = Vec::new();
-    for scenario in scenario_list {
-        let plant: Box<dyn Plant> = match &scenario.drive {
-            Drive::Recorded(m) => Box::new(RecordedPlant::new(config.platform.clone(), m)?),
-            Drive::Coupled(p) => Box::new(p.clone()),
-        };
-        let plant = plant.as_ref();
-        let strategies: Vec<Strategy> = Strategy::ALL
-            .into_iter()
-            .filter(|&s| {
-                s != Strategy::AnfisLookAhead || matches!(scenario.drive, Drive::Recorded(_))
-            })
-            .collect();
-        let results: Vec<Result<(StrategyRun, Extra), String>> = pool.install(|| {
-            strategies
-                .par_iter()
-                .map(|&s| -> Result<(StrategyRun, Extra), String> {
-                    let ls = &loop_settings;
-                    let run = match s {
-                        Strategy::Rigid => closed_loop::rigid(plant, ls)?,
-                        Strategy::PassiveNominal => {
-                            closed_loop::passive(plant, ls, s, ls.c_nominal)?
-                        }
-                        Strategy::PassiveBest => {
-                            let (run, sweep) = closed_loop::best_passive(plant, ls)?;
-                            return Ok((run, Extra::Sweep(sweep)));
-                        }
-                        Strategy::Anfis => closed_loop::scheduled(plant, ls, s, &anfis)?,
-                        Strategy::Table => closed_loop::scheduled(plant, ls, s, &lookup)?,
-                        Strategy::AnfisLogC => closed_loop::scheduled(plant, ls, s, &log_c)?,
-                        Strategy::Anfis5x5 => closed_loop::scheduled(plant, ls, s, &grid_5x5)?,
-                        Strategy::AnfisLookAhead => match &scenario.drive {
-                            Drive::Recorded(m) => closed_loop::look_ahead(plant, ls, &anfis, m)?,
-                            Drive::Coupled(_) => {
-                                return Err("no look-ahead on a coupled drive".into());
-                            }
-                        },
-                        Strategy::Skyhook => closed_loop::skyhook(plant, ls)?,
-                        Strategy::Oracle => {
-                            let o = oracle::oracle(plant, ls)?;
-                            return Ok((o.run, Extra::Oracle(o.searches)));
-                        }
-                    };
-                    Ok((run, Extra::None))
-                })
-                .collect()
-        });
-        let mut runs = Vec::new();
-        let mut oracle_searches = Vec::new();
-        let mut passive_sweep = Vec::new();
-        for r in results {
-            let (run, extra) = r.map_err(|e| format!("scenario {}: {e}", scenario.name))?;
-            match extra {
-                Extra::None => {}
-                Extra::Oracle(searches) => oracle_searches = searches,
-                Extra::Sweep(sweep) => passive_sweep = sweep,
-            }
-            runs.push(run);
-        }
-        let mount = match &scenario.drive {
-            Drive::Recorded(m) => m.clone(),
-            Drive::Coupled(_) => mount_of(&runs, Strategy::PassiveNominal)?,
-        };
-        scenarios.push(ScenarioResult {
-            scenario,
-            mount,
-            runs,
-            oracle_searches,
-            passive_sweep,
-        });
-    }
+    let controllers = Controllers {
+        anfis: &anfis,
+        table: &lookup,
+        log_c: &log_c,
+        grid_5x5: &grid_5x5,
+    };
+    let scenarios = scenario_list
+        .into_iter()
+        .map(|scenario| run_scenario(scenario, config, &pool, &loop_settings, &controllers))
+        .collect::<Result<Vec<_>, String>>()?;
     Ok(IsolationStudy {
         config: config.clone(),
         table,
@@ -390,7 +286,146 @@ pub fn run_study(config: &IsolationConfig) -> Result<IsolationStudy, String> {
     })
 }
 
+/// The reference table: computed, or read from a file made for this platform model.
+fn load_table(config: &IsolationConfig) -> Result<Table, String> {
+    match &config.table {
+        TableSource::Compute(settings) => table::compute(&TableJob {
+            source: config.platform.clone(),
+            settings: settings.clone(),
+            shard: None,
+            threads: config.threads,
+            progress: config.progress,
+        }),
+        TableSource::File(path) => {
+            let text =
+                crate::io::bounded::read_text_within(path, crate::io::bounded::MAX_JSON_BYTES)?;
+            let table = Table::from_json(&text, &path.display().to_string())?;
+            let hash = format!(
+                "{:016x}",
+                model_registry::source_hash(&config.platform.text()?)
+            );
+            if table.provenance.model_hash != hash {
+                return Err(format!(
+                    "{}: the table was computed for another platform model (text hash {}, this one {hash})",
+                    path.display(),
+                    table.provenance.model_hash
+                ));
+            }
+            Ok(table)
+        }
+    }
+}
+
+/// The platform's figures for the report, its modes at the nominal damping `c_nominal`.
+fn platform_figures(config: &IsolationConfig, c_nominal: f64) -> Result<PlatformFigures, String> {
+    let probe = config.platform.open()?;
+    let p = |name: &str| platform::param(probe.as_ref(), name);
+    Ok(PlatformFigures {
+        file: match &config.platform {
+            PlatformSource::Builtin => platform::MODEL_FILE.to_string(),
+            PlatformSource::File(f) => f.display().to_string(),
+        },
+        payload_kg: p(platform::names::PAYLOAD_MASS)?,
+        stiffness: [
+            p(platform::names::STIFFNESS[0])?,
+            p(platform::names::STIFFNESS[1])?,
+        ],
+        servo_hz: p("f_servo")? / (2.0 * std::f64::consts::PI),
+        x_cam_m: p("x_cam")?,
+        modes_nominal: decay::platform_modes(config.platform.open()?.as_mut(), c_nominal)?,
+    })
+}
+
+/// The damping schedules the loop runs: the fitted ANFIS, exact table lookup, and the
+/// two fitted variants.
+struct Controllers<'a> {
+    anfis: closed_loop::Controller<'a>,
+    table: closed_loop::Controller<'a>,
+    log_c: closed_loop::Controller<'a>,
+    grid_5x5: closed_loop::Controller<'a>,
+}
+
+/// Every strategy on one scenario, in parallel on `pool`, in [`Strategy::ALL`] order.
+fn run_scenario(
+    scenario: Scenario,
+    config: &IsolationConfig,
+    pool: &rayon::ThreadPool,
+    ls: &LoopSettings,
+    controllers: &Controllers,
+) -> Result<ScenarioResult, String> {
+    let plant: Box<dyn Plant> = match &scenario.drive {
+        Drive::Recorded(m) => Box::new(RecordedPlant::new(config.platform.clone(), m)?),
+        Drive::Coupled(p) => Box::new(p.clone()),
+    };
+    let plant = plant.as_ref();
+    let strategies: Vec<Strategy> = Strategy::ALL
+        .into_iter()
+        .filter(|&s| s != Strategy::AnfisLookAhead || matches!(scenario.drive, Drive::Recorded(_)))
+        .collect();
+    let results: Vec<Result<(StrategyRun, Extra), String>> = pool.install(|| {
+        strategies
+            .par_iter()
+            .map(|&s| run_strategy(s, plant, ls, &scenario.drive, controllers))
+            .collect()
+    });
+    let mut runs = Vec::new();
+    let mut oracle_searches = Vec::new();
+    let mut passive_sweep = Vec::new();
+    for r in results {
+        let (run, extra) = r.map_err(|e| format!("scenario {}: {e}", scenario.name))?;
+        match extra {
+            Extra::None => {}
+            Extra::Oracle(searches) => oracle_searches = searches,
+            Extra::Sweep(sweep) => passive_sweep = sweep,
+        }
+        runs.push(run);
+    }
+    let mount = match &scenario.drive {
+        Drive::Recorded(m) => m.clone(),
+        Drive::Coupled(_) => mount_of(&runs, Strategy::PassiveNominal)?,
+    };
+    Ok(ScenarioResult {
+        scenario,
+        mount,
+        runs,
+        oracle_searches,
+        passive_sweep,
+    })
+}
+
 /// The mount's motion in one strategy's run, about its drift line, from 0 at `t = 0`.
+/// One strategy's closed-loop run on `plant`, with what it brings besides.
+fn run_strategy(
+    s: Strategy,
+    plant: &dyn Plant,
+    ls: &LoopSettings,
+    drive: &Drive,
+    c: &Controllers,
+) -> Result<(StrategyRun, Extra), String> {
+    let run = match s {
+        Strategy::Rigid => closed_loop::rigid(plant, ls)?,
+        Strategy::PassiveNominal => closed_loop::passive(plant, ls, s, ls.c_nominal)?,
+        Strategy::PassiveBest => {
+            let (run, sweep) = closed_loop::best_passive(plant, ls)?;
+            return Ok((run, Extra::Sweep(sweep)));
+        }
+        Strategy::Anfis => closed_loop::scheduled(plant, ls, s, c.anfis)?,
+        Strategy::Table => closed_loop::scheduled(plant, ls, s, c.table)?,
+        Strategy::AnfisLogC => closed_loop::scheduled(plant, ls, s, c.log_c)?,
+        Strategy::Anfis5x5 => closed_loop::scheduled(plant, ls, s, c.grid_5x5)?,
+        Strategy::AnfisLookAhead => match drive {
+            Drive::Recorded(m) => closed_loop::look_ahead(plant, ls, c.anfis, m)?,
+            Drive::Coupled(_) => return Err("no look-ahead on a coupled drive".into()),
+        },
+        Strategy::Skyhook => closed_loop::skyhook(plant, ls)?,
+        Strategy::Oracle => {
+            let o = oracle::oracle(plant, ls)?;
+            return Ok((o.run, Extra::Oracle(o.searches)));
+        }
+    };
+    Ok((run, Extra::None))
+}
+
 fn mount_of(runs: &[StrategyRun], strategy: Strategy) -> Result<MountRecord, String> {
     let run = runs
         .iter()
