@@ -248,6 +248,25 @@ fn floquet_says_when_its_orbit_is_not_periodic_and_shoots_for_one() {
     assert!(!stderr(&o).contains("not periodic"), "{}", stderr(&o));
 }
 
+/// `--shoot` knows no model: on the hovering Calibre 3 it leaves out exactly the
+/// coordinates the equations do not contain (the free fuselage's position, with gravity
+/// balanced) and finds the orbit that closes.
+#[test]
+fn floquet_shoots_for_the_helicopter_orbit_knowing_only_its_equations() {
+    let m = model("calibre3");
+    let o = kanesim(&["floquet", &m, "--period-of", "psi", "--shoot", "--json"]);
+    let doc = json(&o);
+    assert_eq!(doc["periodic"], true, "{}", stderr(&o));
+    // The three neutral positions give three multipliers of exactly 1.
+    let ones = doc["multipliers"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|m| (m["modulus"].as_f64().unwrap() - 1.0).abs() < 1e-12)
+        .count();
+    assert_eq!(ones, 3, "{}", stdout(&o));
+}
+
 #[test]
 fn the_time_column_is_the_decimal_grid_and_ends_at_t_end() {
     let o = kanesim(&[

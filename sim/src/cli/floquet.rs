@@ -69,7 +69,7 @@ pub fn run(args: &FloquetArgs) -> Result<(), String> {
     };
     let mut repeat: Vec<usize> = (0..model.n_states()).collect();
     if args.shoot {
-        let (orbit, sets) = crate::study::vibration::steady::shoot(&mut *model, period)
+        let (orbit, sets) = crate::linear::periodic::shoot(&mut *model, period)
             .map_err(|e| format!("error: --shoot: {e}"))?;
         crate::note!(
             "kanesim: periodic orbit found by shooting in {} Newton steps (mismatch {:.3e})",

@@ -1,7 +1,7 @@
 //! Linear models and what is done with them: the state-space matrices of a model about an
 //! operating point ([`linearize`], from the symbolic Jacobians of
 //! [`codegen::jacobian`] evaluated by tapes), its modes ([`modes`]), Campbell diagrams
-//! ([`campbell`]), operating points ([`equilibrium`]) and the Floquet stability of time-periodic models ([`floquet`]).
+//! ([`campbell`]), operating points ([`equilibrium`]), the Floquet stability of time-periodic models ([`floquet`]) and their periodic orbits ([`periodic`]).
 
 mod campbell;
 mod eigen;
@@ -10,6 +10,7 @@ mod floquet;
 #[cfg(test)]
 mod floquet_tests;
 mod modes;
+pub mod periodic;
 #[cfg(test)]
 mod tests;
 

@@ -180,7 +180,8 @@ fn a_map_point_agrees_with_a_floquet_run_of_its_parameters() {
     let period = crate::linear::period_of(m.as_ref(), "psi").unwrap();
     // With gravity on, the helicopter settles on its skids: the variational equations are
     // taken about the same orbit the map found.
-    let (orbit, _) = crate::study::vibration::steady::shoot(m.as_mut(), period).unwrap();
+    let x0 = m.values().initial.clone();
+    let orbit = crate::study::vibration::steady::steady_orbit(m.as_mut(), &x0, period).unwrap();
     m.values_mut().initial = orbit.x0;
     let f = crate::linear::floquet(m.as_mut(), period).unwrap();
     let top = f.multipliers[0].modulus;

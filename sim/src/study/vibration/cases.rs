@@ -9,8 +9,8 @@ use crate::model::Model;
 use crate::simulate::{SimOptions, simulate};
 
 use super::names;
-use super::periodic::PeriodicOrbit;
 use super::steady::{period, remove_drift_of, steady_orbit};
+use crate::linear::periodic::PeriodicOrbit;
 
 /// How a run starts.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -354,14 +354,10 @@ impl Run {
 /// (the position lines are micrometres on a drift-free record). On the main case it takes
 /// less than half the right-hand sides of the 5(4) pair at these tolerances, with the same
 /// record to 1e-12 m.
+/// They are shooting's ([`crate::linear::periodic::shooting_options`]), so that a case's
+/// run and its periodic orbit are integrated alike.
 pub fn integrator() -> Options {
-    Options {
-        method: crate::integrate::Method::Dop853,
-        rtol: 1e-9,
-        atol: 1e-9,
-        max_steps: 400_000,
-        ..Options::default()
-    }
+    crate::linear::periodic::shooting_options()
 }
 
 /// Loads the model and applies the run's overrides.

@@ -16,7 +16,6 @@ pub mod ground;
 mod headline;
 pub mod leakage;
 pub mod names;
-pub mod periodic;
 mod plots;
 mod report;
 pub mod rotor;
@@ -359,7 +358,7 @@ pub(crate) fn case_lines(
 ) -> Result<Vec<rotor::Line>, String> {
     let mut lines = rotor_lines(config, run)?;
     match &run.orbit {
-        Some(o) => lines.extend(o.mode_lines()),
+        Some(o) => lines.extend(rotor::floquet_lines(o)),
         None => lines.extend(balanced_mode_lines(config, run)?),
     }
     if let Some(w) = sidebands::wobble(run, &config.analysis, wobble_hint) {

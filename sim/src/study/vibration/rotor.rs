@@ -64,6 +64,31 @@ pub struct Line {
     pub cause: String,
 }
 
+/// The lines a lightly damped Floquet mode of the periodic `orbit` puts in the spectrum:
+/// a multiplier `|μ| e^{iθ}` (θ in (0, π], modulus above 0.9) rings at `θ / (2π T)` plus
+/// any multiple of `1 / T`; the first three such frequencies are returned.
+pub fn floquet_lines(orbit: &crate::linear::periodic::PeriodicOrbit) -> Vec<Line> {
+    let mut lines = Vec::new();
+    for &(re, im) in &orbit.multipliers {
+        let (modulus, theta) = (re.hypot(im), im.atan2(re));
+        if modulus < 0.9 || theta < 1e-3 {
+            continue;
+        }
+        let f0 = theta / (2.0 * std::f64::consts::PI * orbit.period);
+        let f1 = 1.0 / orbit.period;
+        for (label, f) in [("f_F", f0), ("1/T − f_F", f1 - f0), ("1/T + f_F", f1 + f0)] {
+            lines.push(Line {
+                label: format!("Floquet {label}"),
+                frequency_hz: f,
+                cause: format!(
+                    "a coupled fuselage–rotor mode of the periodic orbit (multiplier modulus {modulus:.4}, f_F = {f0:.3} Hz)"
+                ),
+            });
+        }
+    }
+    lines
+}
+
 /// Lag frequency of a blade (rad/s), as in the module documentation.
 pub fn lag_frequency(omega: f64, hinge_offset: f64, m: f64, l: f64, c: f64, k_lag: f64) -> f64 {
     let inertia = m * (l * l / 3.0 + c * c / 12.0);

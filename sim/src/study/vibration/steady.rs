@@ -7,7 +7,7 @@ use crate::model::Model;
 
 use super::cases::{integrator, state_index};
 use super::names;
-use super::periodic::{PeriodicOrbit, find_periodic, sample_period};
+use crate::linear::periodic::{OrbitSets, PeriodicOrbit, find_periodic, sample_period};
 
 /// The rotor period: one main-rotor revolution, or a whole number of them when the tail
 /// rotor turns at a rational multiple (up to 1/8 revolution steps) of the main rotor.
@@ -108,16 +108,6 @@ pub fn steady_orbit(
     )
 }
 
-/// Which states of a periodic orbit repeat after a period, and which of them shooting
-/// solves for.
-#[derive(Clone, Debug, PartialEq)]
-pub struct OrbitSets {
-    /// State indices that return to their values.
-    pub repeat: Vec<usize>,
-    /// State indices changed by the shooting (a subset of `repeat`).
-    pub unknown: Vec<usize>,
-}
-
 /// The sets of [`steady_orbit`] for a model with the Calibre 3 fuselage.
 fn orbit_sets(model: &dyn Model) -> Result<OrbitSets, String> {
     let n_states = 2 * model.n_speeds();
@@ -149,38 +139,4 @@ fn orbit_sets(model: &dyn Model) -> Result<OrbitSets, String> {
         .filter(|i| !angles.contains(i))
         .collect();
     Ok(OrbitSets { repeat, unknown })
-}
-
-/// The periodic orbit of any driven model near its initial state, by the study's
-/// shooting: a model with the Calibre 3's fuselage as [`steady_orbit`] does (its drift
-/// removed first when it is free); any other with its whole state repeating. Returns the
-/// orbit and its sets.
-pub fn shoot(model: &mut dyn Model, period: f64) -> Result<(PeriodicOrbit, OrbitSets), String> {
-    let mut x0 = model.values().initial.clone();
-    let has_fuselage = names::FUSELAGE_SPEEDS
-        .iter()
-        .chain(&names::FUSELAGE_POSITION)
-        .chain(&names::ANGLES)
-        .all(|c| state_index(model, c).is_ok());
-    let sets = if has_fuselage {
-        remove_drift_of(model, &mut x0, period)?;
-        orbit_sets(model)?
-    } else {
-        let all: Vec<usize> = (0..2 * model.n_speeds()).collect();
-        OrbitSets {
-            repeat: all.clone(),
-            unknown: all,
-        }
-    };
-    let orbit = find_periodic(
-        model,
-        &x0,
-        &sets.repeat,
-        &sets.unknown,
-        period,
-        &integrator(),
-        1e-9,
-        14,
-    )?;
-    Ok((orbit, sets))
 }

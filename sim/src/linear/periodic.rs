@@ -1,12 +1,14 @@
-//! The rotor's periodic steady state: the initial state that the driven model repeats
-//! after one rotor period (shooting with Newton's method on the period map), and the
-//! Floquet multipliers of that orbit (the eigenvalues of the period map's Jacobian).
+//! Periodic orbits of a time-periodic model: the initial state that the model repeats
+//! after one period (shooting with Newton's method on the period map, its Jacobian by
+//! finite differences), and the Floquet multipliers of that orbit (the eigenvalues of the
+//! period map's Jacobian).
 //!
-//! With gravity off the model is invariant under translations and rotations of the whole
-//! vehicle and under a uniform velocity added to it, so the period map has neutral
-//! directions (multipliers 1): the Newton steps take the minimum-norm solution of a
-//! truncated singular value decomposition, which moves only along the directions that
-//! matter. The fuselage position coordinates are not required to repeat.
+//! A model's neutral directions (a free vehicle's translations and rotations, a uniform
+//! velocity added to it) make the period map's Jacobian singular: the Newton steps take
+//! the minimum-norm solution of a truncated singular value decomposition, which moves
+//! only along the directions that matter. Which states must repeat is the caller's to say;
+//! [`shoot`] decides it from the model alone: every state but the coordinates the
+//! right-hand side does not depend on.
 
 use nalgebra::{DMatrix, DVector, SVD};
 
@@ -30,31 +32,6 @@ pub struct PeriodicOrbit {
 }
 
 impl PeriodicOrbit {
-    /// The lines a lightly damped Floquet mode puts in the spectrum: a multiplier
-    /// `|μ| e^{iθ}` (θ in (0, π], modulus above 0.9) rings at `θ / (2π T)` plus any multiple
-    /// of `1 / T`; the first three such frequencies are returned.
-    pub fn mode_lines(&self) -> Vec<super::rotor::Line> {
-        let mut lines = Vec::new();
-        for &(re, im) in &self.multipliers {
-            let (modulus, theta) = (re.hypot(im), im.atan2(re));
-            if modulus < 0.9 || theta < 1e-3 {
-                continue;
-            }
-            let f0 = theta / (2.0 * std::f64::consts::PI * self.period);
-            let f1 = 1.0 / self.period;
-            for (label, f) in [("f_F", f0), ("1/T − f_F", f1 - f0), ("1/T + f_F", f1 + f0)] {
-                lines.push(super::rotor::Line {
-                    label: format!("Floquet {label}"),
-                    frequency_hz: f,
-                    cause: format!(
-                        "a coupled fuselage–rotor mode of the periodic orbit (multiplier modulus {modulus:.4}, f_F = {f0:.3} Hz)"
-                    ),
-                });
-            }
-        }
-        lines
-    }
-
     /// The largest multiplier modulus (above 1: the orbit is unstable).
     pub fn max_modulus(&self) -> f64 {
         self.multipliers
@@ -238,4 +215,133 @@ fn multipliers(jac: &DMatrix<f64>) -> Vec<(f64, f64)> {
             .then(b.1.total_cmp(&a.1))
     });
     ev
+}
+
+/// Which states of a periodic orbit repeat after a period, and which of them shooting
+/// solves for.
+#[derive(Clone, Debug, PartialEq)]
+pub struct OrbitSets {
+    /// State indices that return to their values.
+    pub repeat: Vec<usize>,
+    /// State indices changed by the shooting (a subset of `repeat`).
+    pub unknown: Vec<usize>,
+}
+
+/// The integrator settings of shooting: Dormand–Prince 8(5,3) at tolerances 1e-9
+/// (relative and absolute), tight enough for finite differences of the period map.
+pub fn shooting_options() -> Options {
+    Options {
+        method: crate::integrate::Method::Dop853,
+        rtol: 1e-9,
+        atol: 1e-9,
+        max_steps: 400_000,
+        ..Options::default()
+    }
+}
+
+/// The free coordinates (by state index) the right-hand side does not depend on: moving
+/// one changes no derivative, bit for bit, at the initial state and at a second state
+/// (the initial state moved by a fixed pattern, so that a coordinate whose terms vanish
+/// at rest is not taken for one). A free vehicle's position in a uniform field is such a
+/// coordinate: its orbit may drift along it, so it need not repeat.
+pub fn ignorable_coordinates(model: &mut dyn Model, t: f64) -> Result<Vec<usize>, String> {
+    let n = model.n_states();
+    let x0 = model.values().initial.clone();
+    let moved: Vec<f64> = x0
+        .iter()
+        .enumerate()
+        .map(|(i, v)| v + 0.1 * (0.37 + i as f64 * 0.61).sin())
+        .collect();
+    let rhs = |model: &mut dyn Model, x: &[f64]| -> Result<Vec<f64>, String> {
+        let mut dx = vec![0.0; n];
+        model.rhs(t, x, &mut dx).map_err(|e| e.to_string())?;
+        Ok(dx)
+    };
+    let bases = [rhs(model, &x0)?, rhs(model, &moved)?];
+    let mut ignorable = Vec::new();
+    for j in 0..model.n_speeds() {
+        let mut unchanged = true;
+        for (x, base) in [&x0, &moved].into_iter().zip(&bases) {
+            let mut x = x.clone();
+            x[j] += 0.25;
+            unchanged &= rhs(model, &x)?
+                .iter()
+                .zip(base)
+                .all(|(a, b)| a.to_bits() == b.to_bits());
+        }
+        if unchanged {
+            ignorable.push(j);
+        }
+    }
+    Ok(ignorable)
+}
+
+/// The periodic orbit of period `period` near the model's initial state, knowing nothing
+/// of the model but its equations: every state repeats except the coordinates the
+/// right-hand side does not depend on ([`ignorable_coordinates`]), and shooting solves
+/// for all that repeat (the neutral families are handled by the minimum-norm steps).
+/// Returns the orbit and its sets.
+pub fn shoot(model: &mut dyn Model, period: f64) -> Result<(PeriodicOrbit, OrbitSets), String> {
+    let ignorable = ignorable_coordinates(model, 0.0)?;
+    let repeat: Vec<usize> = (0..model.n_states())
+        .filter(|i| !ignorable.contains(i))
+        .collect();
+    let sets = OrbitSets {
+        repeat: repeat.clone(),
+        unknown: repeat,
+    };
+    let x0 = model.values().initial.clone();
+    let orbit = find_periodic(
+        model,
+        &x0,
+        &sets.repeat,
+        &sets.unknown,
+        period,
+        &shooting_options(),
+        1e-9,
+        14,
+    )?;
+    Ok((orbit, sets))
+}
+
+#[cfg(test)]
+mod tests {
+    use std::path::PathBuf;
+
+    use super::*;
+    use crate::model::{EngineChoice, load};
+
+    fn open(name: &str) -> Box<dyn Model> {
+        let p = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../models")).join(name);
+        load(&p, EngineChoice::Auto).expect("model loads")
+    }
+
+    /// The cart's position appears nowhere in a pendulum on a cart; every angle does.
+    #[test]
+    fn the_cart_position_is_the_one_ignorable_coordinate() {
+        let mut m = open("pendulum_cart.mdl");
+        let s = m.coordinate_names().iter().position(|c| c == "s").unwrap();
+        assert_eq!(ignorable_coordinates(m.as_mut(), 0.0).unwrap(), [s]);
+        // A pendulum's angle is in its gravity moment.
+        let mut pendulum = open("pendulum.mdl");
+        assert!(
+            ignorable_coordinates(pendulum.as_mut(), 0.0)
+                .unwrap()
+                .is_empty()
+        );
+    }
+
+    /// A driven flapping blade: shooting finds the orbit the model repeats, and it closes.
+    #[test]
+    fn shooting_closes_the_orbit_of_a_driven_rotor() {
+        let mut m = open("rotor_flap.mdl");
+        let period = crate::linear::period_of(m.as_ref(), "psi").unwrap();
+        let (orbit, sets) = shoot(m.as_mut(), period).unwrap();
+        assert!(orbit.residual < 1e-9, "{}", orbit.residual);
+        assert_eq!(sets.repeat.len(), m.n_states());
+        let end = period_map(m.as_mut(), &orbit.x0, period, &shooting_options()).unwrap();
+        for (a, b) in end.iter().zip(&orbit.x0) {
+            assert!((a - b).abs() < 1e-8, "{a} vs {b}");
+        }
+    }
 }
