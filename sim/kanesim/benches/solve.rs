@@ -150,7 +150,8 @@ fn check<const K: usize>(
 }
 
 /// The signature of a generated module's `solve`.
-type EmittedSolve<const K: usize> = fn(&[[f64; K]; K], &[f64; K]) -> Result<[f64; K], usize>;
+type EmittedSolve<const K: usize> =
+    fn(&[[f64; K]; K], &[f64; K]) -> Result<[f64; K], generated::calibre3::SingularMass>;
 
 /// Benchmarks the dense LDLᵀ, the executed plan, nalgebra and, if given, the emitted
 /// solve, after checking them.
