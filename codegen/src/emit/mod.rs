@@ -25,8 +25,8 @@ pub use fmu::{FmuFiles, FmuStarts, emit_fmu};
 pub use intermediates::{Definition, Intermediates};
 pub use linear_model::{Defaults, emit_linear_markdown, emit_matlab};
 pub use markdown::emit_markdown;
+/// The hash that selects a model's compiled code (defined beside the registry it keys).
+pub use model_registry::source_hash;
 pub use names::{Names, intermediate, tex_name, tex_sym};
 pub use registry::{RegistryEntry, emit_registry};
 pub use rust::{RustOptions, emit_rust};
-/// The hash that selects a model's compiled code (defined beside the registry it keys).
-pub use model_registry::source_hash;

@@ -31,8 +31,7 @@ pub type TermsFn =
     fn(f64, &[f64], &[f64], &[f64], &mut [f64], &mut [f64], &mut [f64]) -> Result<(), EvalError>;
 
 /// Outputs over slices: `(t, x, udot, params, inputs, out)`.
-pub type OutputsFn =
-    fn(f64, &[f64], &[f64], &[f64], &[f64], &mut [f64]) -> Result<(), EvalError>;
+pub type OutputsFn = fn(f64, &[f64], &[f64], &[f64], &[f64], &mut [f64]) -> Result<(), EvalError>;
 
 /// Switching functions over slices: `(t, x, params, inputs, g)`.
 pub type SwitchesFn = fn(f64, &[f64], &[f64], &[f64], &mut [f64]) -> Result<(), EvalError>;

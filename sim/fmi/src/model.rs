@@ -9,8 +9,7 @@ pub type RhsFn = fn(f64, &[f64], &[f64], &[f64], &mut [f64]) -> Result<(), EvalE
 
 /// Outputs over slices: `(t, x, udot, params, inputs, out)` — `outputs_dyn` of the
 /// generated module's slice interface.
-pub type OutputsFn =
-    fn(f64, &[f64], &[f64], &[f64], &[f64], &mut [f64]) -> Result<(), EvalError>;
+pub type OutputsFn = fn(f64, &[f64], &[f64], &[f64], &[f64], &mut [f64]) -> Result<(), EvalError>;
 
 /// Recomputes the calculated (derived) parameters from the others, in place.
 pub type DerivedFn = fn(&mut [f64]);
