@@ -1,6 +1,6 @@
-//! Probes for the outside programs this package's tests run (FMPy, Slurm, Python), so that a
-//! test whose program is missing shows as ignored (see `kanesim-test-tools`). The binary
-//! itself does not depend on the result.
+//! Probes for the outside programs this package's tests run (FMPy, Slurm, Python,
+//! Chromium), so that a test whose program is missing shows as ignored (see
+//! `kanesim-test-tools`). The binary itself does not depend on the result.
 
 fn main() {
     let manifest =
@@ -10,6 +10,7 @@ fn main() {
             kanesim_test_tools::Tool::Fmpy,
             kanesim_test_tools::Tool::Slurm,
             kanesim_test_tools::Tool::Python,
+            kanesim_test_tools::Tool::Chromium,
         ],
         &manifest.join("../.."),
     );

@@ -2,15 +2,20 @@
 //! amplitude axis) and Campbell diagrams (points and lines), written atomically as SVG or
 //! PNG ([`picture`]).
 
+mod antialias;
+pub mod axis;
+mod chart;
+pub mod heat;
 pub mod picture;
+pub mod units;
 
 use std::fmt;
 use std::path::Path;
 
 use plotters::coord::Shift;
-use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::prelude::*;
 
+pub use chart::{PALETTE, series_colour};
 pub use picture::{Drawing, ImageFormat, render, write_picture};
 
 /// How a series is drawn.
@@ -59,8 +64,12 @@ pub struct PlotOptions {
     pub x_range: Option<(f64, f64)>,
     /// Shown y range; `None`: the data's, with a margin.
     pub y_range: Option<(f64, f64)>,
-    /// Picture size in pixels.
+    /// Picture size in pixels (of the main panel: a zoomed panel adds to the height).
     pub size: (u32, u32),
+    /// A zoomed second panel.
+    pub zoom: Zoom,
+    /// A numerical floor to draw.
+    pub floor: Option<Floor>,
 }
 
 impl Default for PlotOptions {
@@ -70,6 +79,8 @@ impl Default for PlotOptions {
             x_range: None,
             y_range: None,
             size: (900, 500),
+            zoom: Zoom::None,
+            floor: None,
         }
     }
 }
@@ -86,65 +97,80 @@ impl fmt::Display for PlotError {
 
 impl std::error::Error for PlotError {}
 
+/// How a chart zooms into a window of x, drawn as a second panel under the whole.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Zoom {
+    /// One panel.
+    #[default]
+    None,
+    /// A second panel when the history is long: more than 60 periods of its fastest
+    /// oscillation shown (a line of it is then a solid band); it shows the last eight.
+    Auto,
+    /// A second panel of this x window.
+    Window(f64, f64),
+}
+
+/// A level below which the values are numerical noise (a log axis's spectrum below the
+/// integration tolerance): drawn as a line with the band under it shaded, and named in
+/// the legend; the data under it are drawn too.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Floor {
+    /// The level, in the y axis's unit.
+    pub value: f64,
+    /// Its legend entry.
+    pub label: String,
+}
+
 /// A line chart: what [`line_plot`] draws, as a [`Drawing`] for either format.
-struct LineChart<'a> {
-    labels: Labels<'a>,
+fn line_chart<'a>(
+    labels: chart::Labels<'a>,
     series: &'a [Series],
-    data: Vec<Vec<(f64, f64)>>,
     opts: &'a PlotOptions,
-}
-
-impl<'a> LineChart<'a> {
-    fn new(
-        labels: Labels<'a>,
-        series: &'a [Series],
-        opts: &'a PlotOptions,
-    ) -> Result<Self, PlotError> {
-        let data = visible_points(series, opts)?;
-        Ok(Self {
-            labels,
-            series,
-            data,
-            opts,
-        })
-    }
-}
-
-impl Drawing for LineChart<'_> {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
-        let (opts, data) = (self.opts, &self.data);
-        let (x0, x1) = match opts.x_range {
-            Some(r) => checked_range(r, "x")?,
-            None => widen(bounds(data.iter().flatten().map(|p| p.0))?, 0.0),
-        };
-        let ys = data.iter().flatten().map(|p| p.1);
-        if opts.log_y {
-            let (y0, y1) = match opts.y_range {
-                Some(r) => checked_range(r, "y")?,
-                None => {
-                    let (lo, hi) = bounds(ys)?;
-                    if hi > lo {
-                        (lo / 2.0, hi * 2.0)
-                    } else {
-                        (lo / 10.0, hi * 10.0)
-                    }
-                }
-            };
-            draw(
-                root,
-                &self.labels,
-                self.series,
-                data,
-                x0..x1,
-                (y0..y1).log_scale(),
-            )
-        } else {
-            let (y0, y1) = match opts.y_range {
-                Some(r) => checked_range(r, "y")?,
-                None => widen(bounds(ys)?, 0.05),
-            };
-            draw(root, &self.labels, self.series, data, x0..x1, y0..y1)
+) -> Result<chart::LineChart<'a>, PlotError> {
+    let data = visible_points(series, opts)?;
+    let x = match opts.x_range {
+        Some(r) => checked_range(r, "x")?,
+        // Room for a marker at either end.
+        None => {
+            let markers = series.iter().any(|s| s.style != SeriesStyle::Line);
+            let margin = if markers { 0.03 } else { 0.0 };
+            widen(bounds(data.iter().flatten().map(|p| p.0))?, margin)
         }
+    };
+    let y = match opts.y_range {
+        Some(r) => checked_range(r, "y")?,
+        None => chart::y_range_within(&data, x, opts.log_y)
+            .ok_or_else(|| PlotError("no plottable points".to_string()))?,
+    };
+    let y = match (&opts.floor, opts.y_range) {
+        // Show the floor with a decade of room under it.
+        (Some(f), None) if opts.log_y && f.value > 0.0 => (y.0.min(f.value / 10.0), y.1),
+        _ => y,
+    };
+    let window = match opts.zoom {
+        Zoom::None => None,
+        Zoom::Auto => chart::auto_zoom(&data, x),
+        Zoom::Window(a, b) => Some(checked_range((a, b), "zoom")?),
+    };
+    let zoom = window.and_then(|w| {
+        Some(chart::View {
+            x: w,
+            y: chart::y_range_within(&data, w, opts.log_y)?,
+        })
+    });
+    Ok(chart::LineChart {
+        labels,
+        series,
+        data,
+        opts,
+        main: chart::View { x, y },
+        zoom,
+    })
+}
+
+impl Drawing for chart::LineChart<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
+        self.draw_on(root)
     }
 }
 
@@ -157,12 +183,13 @@ pub fn line_plot_bytes(
     format: ImageFormat,
 ) -> Result<Vec<u8>, PlotError> {
     let [title, x_label, y_label] = labels;
-    let labels = Labels {
+    let labels = chart::Labels {
         title,
         x_label,
         y_label,
     };
-    render(&LineChart::new(labels, series, opts)?, opts.size, format)
+    let chart = line_chart(labels, series, opts)?;
+    render(&chart, chart.size(), format)
 }
 
 /// Renders the chart to SVG text. Axis labels should carry units, e.g. `"time (s)"`.
@@ -187,12 +214,13 @@ pub fn line_plot(
     series: &[Series],
     opts: &PlotOptions,
 ) -> Result<(), PlotError> {
-    let labels = Labels {
+    let labels = chart::Labels {
         title,
         x_label,
         y_label,
     };
-    write_picture(path, &LineChart::new(labels, series, opts)?, opts.size)
+    let chart = line_chart(labels, series, opts)?;
+    write_picture(path, &chart, chart.size())
 }
 
 /// The folder a study writes its pictures into, and their format (`--plots`).
@@ -234,12 +262,6 @@ impl PictureDir<'_> {
     ) -> Result<(), String> {
         write_picture(self.dir.join(file), drawing, size).map_err(|e| format!("{file}: {e}"))
     }
-}
-
-struct Labels<'a> {
-    title: &'a str,
-    x_label: &'a str,
-    y_label: &'a str,
 }
 
 /// The finite points of each series inside the shown x range (and positive, on a log
@@ -302,83 +324,6 @@ fn checked_range((a, b): (f64, f64), axis: &str) -> Result<(f64, f64), PlotError
     } else {
         Err(PlotError(format!("invalid {axis} range [{a}, {b}]")))
     }
-}
-
-fn draw_error(e: impl std::error::Error) -> PlotError {
-    PlotError(format!("drawing failed: {e}"))
-}
-
-/// A tick label with at most six significant digits and no float noise
-/// (`1e-5`, not `9.999999999999999e-6`).
-fn tick_label(v: &f64) -> String {
-    let rounded: f64 = format!("{v:.5e}").parse().unwrap_or(*v);
-    let text = format!("{rounded:?}");
-    text.strip_suffix(".0").map(str::to_string).unwrap_or(text)
-}
-
-fn draw<DB, Y>(
-    root: &DrawingArea<DB, Shift>,
-    labels: &Labels<'_>,
-    series: &[Series],
-    data: &[Vec<(f64, f64)>],
-    x: std::ops::Range<f64>,
-    y: Y,
-) -> Result<(), PlotError>
-where
-    DB: DrawingBackend,
-    Y: AsRangedCoord<Value = f64>,
-    Y::CoordDescType: ValueFormatter<f64>,
-{
-    let mut chart = ChartBuilder::on(root)
-        .caption(labels.title, (picture::FONT_FAMILY, 22))
-        .margin(12)
-        .x_label_area_size(45)
-        .y_label_area_size(80)
-        .build_cartesian_2d(x, y)
-        .map_err(draw_error)?;
-    chart
-        .configure_mesh()
-        .x_desc(labels.x_label)
-        .y_desc(labels.y_label)
-        .light_line_style(WHITE.mix(0.0))
-        .label_style((picture::FONT_FAMILY, 13))
-        .axis_desc_style((picture::FONT_FAMILY, 15))
-        .x_label_formatter(&tick_label)
-        .y_label_formatter(&tick_label)
-        .draw()
-        .map_err(draw_error)?;
-    for (i, (s, points)) in series.iter().zip(data).enumerate() {
-        let color = Palette99::pick(i).to_rgba();
-        let style = ShapeStyle::from(&color).stroke_width(2);
-        let legend =
-            move |(px, py): (i32, i32)| PathElement::new(vec![(px, py), (px + 20, py)], style);
-        if matches!(s.style, SeriesStyle::Line | SeriesStyle::LinePoints) {
-            let drawn = chart
-                .draw_series(LineSeries::new(points.iter().copied(), style))
-                .map_err(draw_error)?;
-            drawn.label(s.name.clone()).legend(legend);
-        }
-        if matches!(s.style, SeriesStyle::Points | SeriesStyle::LinePoints) {
-            let marker = ShapeStyle::from(&color).filled();
-            let drawn = chart
-                .draw_series(points.iter().map(|&p| Circle::new(p, 3, marker)))
-                .map_err(draw_error)?;
-            if s.style == SeriesStyle::Points {
-                drawn
-                    .label(s.name.clone())
-                    .legend(move |(px, py)| Circle::new((px + 10, py), 3, marker));
-            }
-        }
-    }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font((picture::FONT_FAMILY, 14))
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()
-        .map_err(draw_error)?;
-    Ok(())
 }
 
 /// A colour for `u` in [0, 1] (clamped) for heat maps: dark blue through green to
@@ -488,14 +433,6 @@ mod tests {
         .unwrap();
         let text = std::fs::read_to_string(&path).unwrap();
         assert!(text.contains("<circle") && text.contains("lag mode") && text.contains("1P"));
-    }
-
-    #[test]
-    fn tick_labels_have_no_float_noise() {
-        assert_eq!(tick_label(&9.999999999999999e-6), "1e-5");
-        assert_eq!(tick_label(&0.30000000000000004), "0.3");
-        assert_eq!(tick_label(&20.0), "20");
-        assert_eq!(tick_label(&-0.0008), "-0.0008");
     }
 
     #[test]

@@ -9,7 +9,9 @@
 //! - [`toml_string`]: a basic string of a `Cargo.toml`;
 //! - [`markdown_text`] and [`markdown_code`]: running text and code spans of a Markdown
 //!   document, [`markdown_cell`] a table cell;
-//! - [`xml_attribute`]: an attribute value of `modelDescription.xml`.
+//! - [`xml_attribute`]: an attribute value of `modelDescription.xml`;
+//! - [`html_text`]: text and attribute values of an HTML page (`kanesim animate`), and
+//!   [`json_in_script`]: JSON data inside its `<script>` element.
 //!
 //! Rust string literals are written by `quote`/`{:?}`, which escape every character
 //! themselves; JSON by `serde_json`; CSV headers by the CSV writer's quoting.
@@ -121,6 +123,43 @@ pub fn xml_attribute(text: &str) -> String {
     out
 }
 
+/// `text` as HTML text or a double-quoted attribute value: markup characters as
+/// entities, and [hazardous](is_hazardous) characters made [visible].
+pub fn html_text(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in visible(text).chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&#39;"),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// JSON text (as `serde_json` writes it) made safe as the contents of a `<script>`
+/// element: `<`, `>` and `&` as `\u003c`, `\u003e`, `\u0026` (so neither `</script`
+/// nor `<!--` can occur), and the line separators U+2028 and U+2029 as `\u2028` and
+/// `\u2029`. Outside strings JSON has none of these characters, and inside a string
+/// each escape reads back as the character, so `JSON.parse` gives the same value.
+pub fn json_in_script(json: &str) -> String {
+    let mut out = String::with_capacity(json.len());
+    for c in json.chars() {
+        match c {
+            '<' => out.push_str("\\u003c"),
+            '>' => out.push_str("\\u003e"),
+            '&' => out.push_str("\\u0026"),
+            '\u{2028}' => out.push_str("\\u2028"),
+            '\u{2029}' => out.push_str("\\u2029"),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -153,5 +192,56 @@ mod tests {
             xml_attribute("<a href=\"x\">&'\n\u{0}"),
             "&lt;a href=&quot;x&quot;&gt;&amp;&apos;&#10;\\u{0000}"
         );
+    }
+
+    #[test]
+    fn html_keeps_markup_out() {
+        assert_eq!(
+            html_text("<b a=\"x\">&'\n"),
+            "&lt;b a=&quot;x&quot;&gt;&amp;&#39;\\n"
+        );
+        assert_eq!(
+            json_in_script("{\"a\":\"</script><!--\u{2028}&\"}"),
+            r#"{"a":"\u003c/script\u003e\u003c!--\u2028\u0026"}"#
+        );
+    }
+
+    /// Reads back the escapes of a JSON string's contents: `\\` and `\uXXXX`.
+    fn unescape(s: &str) -> String {
+        let mut out = String::new();
+        let mut it = s.chars();
+        while let Some(c) = it.next() {
+            if c != '\\' {
+                out.push(c);
+                continue;
+            }
+            match it.next() {
+                Some('u') => {
+                    let hex: String = it.by_ref().take(4).collect();
+                    let code = u32::from_str_radix(&hex, 16).unwrap();
+                    out.push(char::from_u32(code).unwrap());
+                }
+                Some(other) => out.push(other),
+                None => panic!("a lone backslash"),
+            }
+        }
+        out
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn neither_the_script_nor_the_markup_can_be_ended(text in "\\PC*", raw in ".*") {
+            for s in [text, raw] {
+                // As inside a JSON string: a backslash is doubled.
+                let json = s.replace('\\', "\\\\");
+                let safe = json_in_script(&json);
+                let forbidden = ['<', '>', '&', '\u{2028}', '\u{2029}'];
+                proptest::prop_assert!(!safe.contains(forbidden), "{safe:?}");
+                proptest::prop_assert_eq!(unescape(&safe), s.clone());
+                let html = html_text(&s);
+                proptest::prop_assert!(!html.contains(['<', '>', '"', '\'']), "{html:?}");
+                proptest::prop_assert!(!html.chars().any(is_hazardous));
+            }
+        }
     }
 }

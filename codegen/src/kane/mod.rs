@@ -12,6 +12,7 @@ mod inertia;
 mod joint;
 mod kinematics;
 mod lower;
+pub mod poses;
 mod rates;
 mod vec3;
 

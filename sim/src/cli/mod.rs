@@ -2,6 +2,7 @@
 //! each returns `Err(message)` for a user error, which `main` prints with exit status 1.
 
 mod anfis;
+mod animate;
 mod campbell;
 mod check;
 mod common;
@@ -14,6 +15,7 @@ mod isolation;
 mod linearize;
 mod modes;
 mod operating;
+mod plot;
 mod simulate;
 mod stability;
 mod study;
@@ -52,6 +54,10 @@ pub enum Command {
     Eval(eval::EvalArgs),
     /// Integrate from the initial state; CSV of coordinates, speeds and outputs.
     Simulate(simulate::SimulateArgs),
+    /// The motion of a run in 3D: one self-contained HTML page (play, pause, time, speed).
+    Animate(animate::AnimateArgs),
+    /// Plot columns of a CSV file kanesim wrote (SVG or PNG), with the model's units.
+    Plot(plot::PlotArgs),
     /// An operating point: a state where x' = 0 (Newton's method, symbolic Jacobian).
     Equilibrium(equilibrium::EquilibriumArgs),
     /// Linear state-space model A, B, C, D about an operating point.
@@ -142,6 +148,8 @@ pub fn main(compiled: &'static [model_registry::CompiledModel]) -> ExitCode {
         Command::Equations(a) => equations::run(a),
         Command::Eval(a) => eval::run(a),
         Command::Simulate(a) => simulate::run(a),
+        Command::Animate(a) => animate::run(a),
+        Command::Plot(a) => plot::run(a),
         Command::Equilibrium(a) => equilibrium::run(a),
         Command::Linearize(a) => linearize::run(a),
         Command::Modes(a) => modes::run(a),

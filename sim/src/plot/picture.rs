@@ -89,7 +89,8 @@ pub fn register_font() -> Result<(), PlotError> {
 }
 
 /// The picture's bytes: SVG text or a PNG file, `size` pixels wide and high, on a white
-/// background.
+/// background. A PNG is drawn supersampled ([`super::antialias`]): its lines and text are
+/// anti-aliased.
 pub fn render(
     drawing: &impl Drawing,
     size: (u32, u32),
@@ -114,14 +115,17 @@ pub fn render(
             Ok(svg.into_bytes())
         }
         ImageFormat::Png => {
-            let mut rgb = vec![0u8; 3 * w as usize * h as usize];
+            // Drawn k times larger and averaged down: anti-aliased lines and text.
+            let k = super::antialias::factor(size, MAX_PIXELS);
+            let mut large = vec![0u8; 3 * (w * k) as usize * (h * k) as usize];
             {
-                let root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
+                let backend = super::antialias::Supersampled::new(&mut large, size, k);
+                let root = backend.into_drawing_area();
                 root.fill(&WHITE)?;
                 drawing.draw(&root)?;
                 root.present()?;
             }
-            encode_png(&rgb, size)
+            encode_png(&super::antialias::downsample(&large, size, k), size)
         }
     }
 }

@@ -1,12 +1,13 @@
 //! Which outside programs the tests need are on this machine, for the build scripts of
-//! the packages whose tests run them (`kanesim-tests`: Octave; `kanesim`: FMPy, Slurm).
+//! the packages whose tests run them (`kanesim-tests`: Octave; `kanesim`: FMPy, Slurm,
+//! Python, Chromium).
 //!
 //! A test that needs a program carries `#[cfg_attr(kanesim_missing_<tool>, ignore =
 //! "needs …")]`. The build script sets `kanesim_missing_<tool>` when the program is not
 //! there, so `cargo test` reports the test as ignored, never as passed. Under `CI=true`
 //! it is never set: the test runs, and fails saying what is missing (`.ci/run` installs
-//! every program first). The probe runs again when `CI`, `PATH` or
-//! `KANESIM_FMPY_PYTHON` change; after installing a program by hand, `touch` the
+//! every program first). The probe runs again when `CI`, `PATH`, `KANESIM_FMPY_PYTHON`
+//! or `KANESIM_BROWSER_PYTHON` change; after installing a program by hand, `touch` the
 //! package's `build.rs` (or `cargo clean -p` it) to probe again.
 
 use std::path::{Path, PathBuf};
@@ -25,6 +26,10 @@ pub enum Tool {
     /// `python3` able to make a virtualenv with pip (Debian's `python3-venv`), in which
     /// the Python module is built and its pytest suite run.
     Python,
+    /// A headless browser: `chromium` and `chromedriver` (Debian's `chromium` and
+    /// `chromium-driver`), and a Python with Selenium (PyPI's `selenium`) to drive them,
+    /// in which `kanesim animate`'s pages are opened.
+    Chromium,
 }
 
 impl Tool {
@@ -35,6 +40,7 @@ impl Tool {
             Tool::Fmpy => "kanesim_missing_fmpy",
             Tool::Slurm => "kanesim_missing_slurm",
             Tool::Python => "kanesim_missing_python",
+            Tool::Chromium => "kanesim_missing_chromium",
         }
     }
 }
@@ -57,6 +63,14 @@ pub fn fmpy_python(workspace: &Path) -> PathBuf {
         .unwrap_or_else(|| workspace.join("target/fmpy-venv/bin/python"))
 }
 
+/// The Python the browser tests run Selenium from: `KANESIM_BROWSER_PYTHON`, else the
+/// venv `.ci/run` makes under the workspace's `target/`.
+pub fn browser_python(workspace: &Path) -> PathBuf {
+    std::env::var_os("KANESIM_BROWSER_PYTHON")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| workspace.join("target/browser-venv/bin/python"))
+}
+
 /// Why `tool` cannot run here, or `None` when it can. `workspace` is the workspace root.
 pub fn missing(tool: Tool, workspace: &Path) -> Option<String> {
     match tool {
@@ -71,6 +85,29 @@ pub fn missing(tool: Tool, workspace: &Path) -> Option<String> {
             (!works).then(|| {
                 format!(
                     "no Python with FMPy at {} (set KANESIM_FMPY_PYTHON or run .ci/run)",
+                    python.display()
+                )
+            })
+        }
+        Tool::Chromium => {
+            let absent: Vec<&str> = ["chromium", "chromedriver"]
+                .into_iter()
+                .filter(|t| !on_path(t))
+                .collect();
+            if !absent.is_empty() {
+                return Some(format!(
+                    "{} not found (apt-get install chromium chromium-driver)",
+                    absent.join(", ")
+                ));
+            }
+            let python = browser_python(workspace);
+            let works = Command::new(&python)
+                .args(["-c", "import selenium"])
+                .output()
+                .is_ok_and(|o| o.status.success());
+            (!works).then(|| {
+                format!(
+                    "no Python with Selenium at {} (set KANESIM_BROWSER_PYTHON or run .ci/run)",
                     python.display()
                 )
             })
@@ -118,6 +155,7 @@ pub fn declare(tools: &[Tool], workspace: &Path) {
     println!("cargo::rerun-if-env-changed=CI");
     println!("cargo::rerun-if-env-changed=PATH");
     println!("cargo::rerun-if-env-changed=KANESIM_FMPY_PYTHON");
+    println!("cargo::rerun-if-env-changed=KANESIM_BROWSER_PYTHON");
     println!("cargo::rerun-if-changed=build.rs");
     for &tool in tools {
         println!("cargo::rustc-check-cfg=cfg({})", tool.cfg());

@@ -1,7 +1,7 @@
 //! The PNG path against the SVG path: the same chart, the same size, the same pixels
 //! where the SVG draws the data.
 
-use super::super::{PlotOptions, Series, line_plot, line_plot_bytes};
+use super::super::{PlotOptions, Series, line_plot, line_plot_bytes, series_colour};
 use super::*;
 
 /// A decoded PNG: size and 8-bit RGB pixels.
@@ -96,7 +96,7 @@ fn the_png_is_the_svg_chart_drawn_in_pixels() {
     assert_eq!(bitmap.pixel(0, 0), [255, 255, 255], "white background");
     // Every vertex of the SVG's data polyline is drawn in the PNG, in the line's colour,
     // at the same place.
-    let rgb = Palette99::pick(0).to_rgba().rgb();
+    let rgb = series_colour(0);
     let colour = [rgb.0, rgb.1, rgb.2];
     // The data line is the longest polyline (the others are the legend's sample).
     let points = attributes(&svg, "polyline", "points")
@@ -150,13 +150,17 @@ fn text_is_drawn_in_the_png() {
         Bitmap::decode(&with.unwrap()),
         Bitmap::decode(&without.unwrap()),
     );
+    // (Left of the legend's column, which starts at the top.)
     let dark = |b: &Bitmap, rows: std::ops::Range<u32>| {
-        rows.flat_map(|y| (0..b.width).map(move |x| (x, y)))
+        rows.flat_map(|y| (0..b.width * 6 / 10).map(move |x| (x, y)))
             .filter(|&(x, y)| b.pixel(x, y).iter().all(|&c| c < 128))
             .count()
     };
-    assert!(dark(&with, 0..30) > 100, "title glyphs");
-    assert_eq!(dark(&without, 0..30), 0);
+    assert!(
+        dark(&with, 0..30) > dark(&without, 0..30) + 100,
+        "title glyphs"
+    );
+    assert_eq!(dark(&without, 0..10), 0, "the margin above the axes");
 }
 
 #[test]

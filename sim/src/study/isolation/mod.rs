@@ -23,6 +23,7 @@ pub mod search;
 pub mod steady;
 mod summary;
 pub mod table;
+pub mod view;
 
 #[cfg(test)]
 mod tests;
@@ -393,7 +394,6 @@ fn run_scenario(
     })
 }
 
-/// The mount's motion in one strategy's run, about its drift line, from 0 at `t = 0`.
 /// One strategy's closed-loop run on `plant`, with what it brings besides.
 fn run_strategy(
     s: Strategy,
@@ -426,6 +426,7 @@ fn run_strategy(
     Ok((run, Extra::None))
 }
 
+/// The mount's motion in one strategy's run, about its drift line, from 0 at `t = 0`.
 fn mount_of(runs: &[StrategyRun], strategy: Strategy) -> Result<MountRecord, String> {
     let run = runs
         .iter()
@@ -537,13 +538,14 @@ pub const SCENARIOS: [&str; 5] = [
 ];
 
 /// Every file the study writes into `out` with pictures of format `plots`: `table.json`,
-/// the plots, one CSV per scenario, `summary.json` and `report.md`. The command line checks
-/// them before the work; [`write_outputs`] writes no other.
+/// the plots, one CSV per scenario, `summary.json`, `report.md` and `view.html`. The
+/// command line checks them before the work; [`write_outputs`] writes no other.
 pub fn output_files(out: &Path, plots: ImageFormat) -> StudyFiles {
     let mut names = vec!["table.json".to_string()];
     names.extend(plots::STEMS.iter().map(|stem| plots.file_name(stem)));
     names.extend(SCENARIOS.iter().map(|s| format!("{s}.csv")));
     names.extend(["summary.json".to_string(), "report.md".to_string()]);
+    names.push(view::FILE.to_string());
     StudyFiles::new(out, names)
 }
 
@@ -574,6 +576,9 @@ pub fn write_outputs(
     let text = serde_json::to_string_pretty(&json).map_err(|e| e.to_string())?;
     files.write("summary.json", format!("{text}\n").as_bytes())?;
     files.write("report.md", report::report(study, &figures).as_bytes())?;
+    if let Some(page) = view::page(study)? {
+        files.write(view::FILE, page.as_bytes())?;
+    }
     files.path("report.md")
 }
 

@@ -2,11 +2,8 @@
 //! without isolation, the dominant frequencies per window, ANFIS against passive), the
 //! reference table as a heat map of the best damping, and transmissibility curves.
 
-use plotters::coord::Shift;
-use plotters::prelude::*;
-
-use crate::plot::picture::FONT_FAMILY;
-use crate::plot::{Drawing, PictureDir, PlotError, PlotOptions, Series, SeriesStyle, colour};
+use crate::plot::heat::{ColourScale, HeatMap};
+use crate::plot::{PictureDir, PlotOptions, Series, SeriesStyle, Zoom};
 
 use super::closed_loop::Strategy;
 use super::metrics::detrend;
@@ -81,7 +78,10 @@ fn camera_without_isolation(s: &ScenarioResult, out: &PictureDir) -> Result<Figu
         "time (s)",
         "displacement about its trend (mm)",
         &series,
-        &PlotOptions::default(),
+        &PlotOptions {
+            zoom: Zoom::Auto,
+            ..PlotOptions::default()
+        },
     )?;
     Ok(Figure {
         file: file.into(),
@@ -155,13 +155,27 @@ fn anfis_against_passive(
         "Camera vertical displacement, ANFIS against passive ({})",
         s.scenario.name
     );
+    // The slow rocking every strategy carries dominates the whole record; the last half
+    // second, zoomed, shows what the dampers change.
+    let t_end = series
+        .iter()
+        .filter_map(|s| s.xs.last().copied())
+        .fold(f64::NEG_INFINITY, f64::max);
+    let zoom = if t_end.is_finite() && t_end > 1.0 {
+        Zoom::Window(t_end - 0.5, t_end)
+    } else {
+        Zoom::None
+    };
     out.line_plot(
         file,
         &title,
         "time (s)",
         "displacement about its trend (mm)",
         &series,
-        &PlotOptions::default(),
+        &PlotOptions {
+            zoom,
+            ..PlotOptions::default()
+        },
     )?;
     Ok(Figure {
         file: file.into(),
@@ -211,13 +225,28 @@ fn transmissibility(study: &IsolationStudy, out: &PictureDir) -> Result<Figure, 
     })
 }
 
-/// The reference table: best damping per cell, colour on a log scale over the range.
+/// The reference table: best damping per cell, colour on a log scale over the range,
+/// ticks at the cells' frequencies.
 fn heat_map(study: &IsolationStudy, out: &PictureDir) -> Result<Figure, String> {
     let file = &out.file(TABLE_BEST_C);
     let t = &study.table;
-    let drawing = TableHeatMap {
-        table: t,
-        best: t.complete_best_c()?,
+    let best = t.complete_best_c()?;
+    let [lo, hi] = t.provenance.settings.c_range;
+    let value = |i: usize, j: usize| best.get(j).and_then(|row| row.get(i)).copied();
+    let drawing = HeatMap {
+        title: "Reference table: best damping C",
+        x_label: "vertical dominant frequency f_z (Hz)".into(),
+        y_label: "lateral dominant frequency f_y (Hz)".into(),
+        xs: &t.f_z_hz,
+        ys: &t.f_y_hz,
+        value: &value,
+        scale: ColourScale {
+            lo,
+            hi,
+            log: true,
+            title: "best damping C (N s/m), log scale".into(),
+        },
+        missing: "",
     };
     out.write(file, &drawing, (820, 700))?;
     Ok(Figure {
@@ -225,62 +254,4 @@ fn heat_map(study: &IsolationStudy, out: &PictureDir) -> Result<Figure, String> 
         caption: "The reference table: best C per pair of dominant frequencies (log colour scale)"
             .into(),
     })
-}
-
-/// The reference table's heat map with its colour legend.
-struct TableHeatMap<'a> {
-    table: &'a super::table::Table,
-    /// The best damping of every cell, [i_y][i_z].
-    best: Vec<Vec<f64>>,
-}
-
-impl Drawing for TableHeatMap<'_> {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
-        let (t, best) = (self.table, &self.best);
-        let [lo, hi] = t.provenance.settings.c_range;
-        let step = t.provenance.settings.f_step_hz;
-        let (f0, f1) = (
-            t.f_z_hz[0] - step / 2.0,
-            t.f_z_hz[t.f_z_hz.len() - 1] + step / 2.0,
-        );
-        let (plot, legend) = root.split_horizontally(700);
-        let mut chart = ChartBuilder::on(&plot)
-            .caption("Reference table: best damping C (N s/m)", (FONT_FAMILY, 18))
-            .margin(10)
-            .x_label_area_size(40)
-            .y_label_area_size(50)
-            .build_cartesian_2d(f0..f1, f0..f1)?;
-        chart
-            .configure_mesh()
-            .x_desc("vertical dominant frequency f_z (Hz)")
-            .y_desc("lateral dominant frequency f_y (Hz)")
-            .disable_mesh()
-            .draw()?;
-        let scale = |c: f64| (c / lo).ln() / (hi / lo).ln();
-        chart.draw_series(t.f_y_hz.iter().enumerate().flat_map(|(i, fy)| {
-            t.f_z_hz.iter().enumerate().map(move |(j, fz)| {
-                Rectangle::new(
-                    [
-                        (fz - step / 2.0, fy - step / 2.0),
-                        (fz + step / 2.0, fy + step / 2.0),
-                    ],
-                    colour(scale(best[i][j])).filled(),
-                )
-            })
-        }))?;
-        for k in 0..=6 {
-            let c = lo * (hi / lo).powf(k as f64 / 6.0);
-            let y = 620 - k * 90;
-            legend.draw(&Rectangle::new(
-                [(10, y - 30), (40, y + 30)],
-                colour(scale(c)).filled(),
-            ))?;
-            legend.draw(&Text::new(
-                format!("{c:.2}"),
-                (46, y - 6),
-                (FONT_FAMILY, 14),
-            ))?;
-        }
-        Ok(())
-    }
 }

@@ -320,6 +320,9 @@ pub struct Run {
     pub orbit: Option<PeriodicOrbit>,
     /// Why the orbit search of a run from rest failed.
     pub orbit_error: Option<String>,
+    /// The state the run started from (`[q, u]`, after the drift removal and the orbit
+    /// search).
+    pub x0: Vec<f64>,
     /// Sample times (s).
     pub t: Vec<f64>,
     /// The signals of [`SignalId::all`], in that order.
@@ -436,7 +439,7 @@ pub fn run(model_path: &Path, spec: &RunSpec, skip: f64) -> Result<Run, String> 
         }
         Start::Rest => {}
     }
-    model.values_mut().initial = x0;
+    model.values_mut().initial = x0.clone();
     let sim = SimOptions {
         t0: 0.0,
         t_end: spec.t_end,
@@ -493,6 +496,7 @@ pub fn run(model_path: &Path, spec: &RunSpec, skip: f64) -> Result<Run, String> 
         omega_t,
         orbit,
         orbit_error,
+        x0,
         t: traj.t,
         signals,
         angles,

@@ -24,6 +24,7 @@ pub mod specs;
 pub mod steady;
 mod summary;
 pub mod sweeps;
+pub mod view;
 
 use std::path::{Path, PathBuf};
 
@@ -475,8 +476,8 @@ pub(crate) fn rotor_lines(config: &VibrationConfig, run: &Run) -> Result<Vec<rot
 }
 
 /// Every file a study of `config` writes into `out` with pictures of format `plots`: the
-/// plots, one CSV per case, `summary.json` and `report.md`. The command line checks them
-/// before the work; [`write_outputs`] writes no other.
+/// plots, one CSV per case, `summary.json`, `report.md` and `view.html`. The command line
+/// checks them before the work; [`write_outputs`] writes no other.
 pub fn output_files(config: &VibrationConfig, out: &Path, plots: ImageFormat) -> StudyFiles {
     let mut names: Vec<String> = plots::stems(config)
         .iter()
@@ -484,11 +485,12 @@ pub fn output_files(config: &VibrationConfig, out: &Path, plots: ImageFormat) ->
         .collect();
     names.extend(specs::case_names(config).iter().map(|c| format!("{c}.csv")));
     names.extend(["summary.json".to_string(), "report.md".to_string()]);
+    names.push(view::FILE.to_string());
     StudyFiles::new(out, names)
 }
 
-/// Writes the report, the summary, the CSV series and the plots into `out`, the files of
-/// [`output_files`]; returns the report's path.
+/// Writes the report, the summary, the CSV series, the plots and the main case's
+/// `view.html` into `out`, the files of [`output_files`]; returns the report's path.
 pub fn write_outputs(
     study: &VibrationStudy,
     out: &Path,
@@ -513,6 +515,9 @@ pub fn write_outputs(
     let text = serde_json::to_string_pretty(&json).map_err(|e| e.to_string())?;
     files.write("summary.json", format!("{text}\n").as_bytes())?;
     files.write("report.md", report::report(study, &figures).as_bytes())?;
+    if let Some(page) = view::page(study)? {
+        files.write(view::FILE, page.as_bytes())?;
+    }
     files.path("report.md")
 }
 

@@ -4,7 +4,8 @@
 use super::VibrationStudy;
 use super::cases::{Axis, SignalId};
 use super::sweeps::SweepKind;
-use crate::plot::{PictureDir, PlotOptions, Series, SeriesStyle};
+use crate::plot::{Floor, PictureDir, PlotOptions, Series, SeriesStyle, Zoom};
+use crate::spectrum::{SpectrumOptions, spectrum as fft};
 
 /// A written picture: file name (relative to the output folder) and caption.
 pub type Figure = (String, String);
@@ -88,7 +89,10 @@ fn time_history(study: &VibrationStudy, out: &PictureDir, axis: Axis) -> Result<
         "time (s)",
         &format!("{a} displacement (mm)"),
         &series,
-        &PlotOptions::default(),
+        &PlotOptions {
+            zoom: Zoom::Auto,
+            ..PlotOptions::default()
+        },
     )?;
     Ok((
         file,
@@ -100,25 +104,47 @@ fn time_history(study: &VibrationStudy, out: &PictureDir, axis: Axis) -> Result<
     ))
 }
 
-/// Amplitude spectra of the mass-centre position along one axis, logarithmic amplitude.
+/// Amplitude spectra of the mass-centre position along one axis, logarithmic amplitude:
+/// the FFT bins without zero padding (the padded transform only interpolates between
+/// them, and drawn it is a band of ripples between interpolation nulls), every value as
+/// computed, with the integrator's absolute tolerance drawn as the level below which a
+/// line is numerical noise.
 fn spectrum(study: &VibrationStudy, out: &PictureDir, axis: Axis) -> Result<Figure, String> {
     let id = SignalId::cm_position(axis);
+    let unpadded = SpectrumOptions {
+        pad_factor: 1,
+        ..study.config.analysis.spectrum.clone()
+    };
     let mut series = Vec::new();
     for name in DRAWN {
-        if let Some(s) = study.case(name).and_then(|c| c.spectrum(id)) {
-            let floor = s.curve.1.iter().fold(0.0f64, |m, v| m.max(*v)) * 1e-7;
+        if let Some(case) = study.case(name) {
+            let s = fft(case.run.signal(id), case.run.spec.dt_out, &unpadded)
+                .map_err(|e| format!("{name}: {} spectrum: {e}", id.column()))?;
+            let keep = s
+                .freqs
+                .iter()
+                .take_while(|&&f| f <= study.config.analysis.plot_max_hz)
+                .count();
             series.push(Series::line(
                 name,
-                s.curve.0.clone(),
-                s.curve.1.iter().map(|v| 1e3 * v.max(floor)).collect(),
+                s.freqs[..keep].to_vec(),
+                s.amps[..keep].iter().map(|v| 1e3 * v).collect(),
             ));
         }
     }
+    let atol_mm = 1e3 * super::cases::integrator().atol;
     let a = id.axis_name();
     let file = out.file(&spectrum_stem(axis));
     let opts = PlotOptions {
         log_y: true,
         x_range: Some((0.0, study.config.analysis.plot_max_hz)),
+        floor: Some(Floor {
+            value: atol_mm,
+            label: format!(
+                "noise: below atol, {} mm",
+                crate::plot::axis::significant(atol_mm, 3)
+            ),
+        }),
         ..PlotOptions::default()
     };
     out.line_plot(
@@ -132,7 +158,7 @@ fn spectrum(study: &VibrationStudy, out: &PictureDir, axis: Axis) -> Result<Figu
     Ok((
         file,
         format!(
-            "Amplitude spectrum of the mass-centre position along {} (cf. the paper's Figure {}).",
+            "Amplitude spectrum of the mass-centre position along {} (cf. the paper's Figure {}): the FFT bins without zero padding; the shaded band is below the integrator's absolute tolerance, where a value is numerical noise.",
             a.to_uppercase(),
             if axis == Axis::X { 3 } else { 4 }
         ),
