@@ -2,19 +2,15 @@
 //! of a simulation's columns as a user gets them, SVG read as text and PNG decoded, and
 //! every mistake an error naming the option, the column or the line.
 
+mod support;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
+
+use support::{kanesim_in, stderr, workspace};
 
 fn kanesim(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_kanesim"))
-        .args(args)
-        .current_dir(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../.."))
-        .output()
-        .expect("kanesim runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
+    kanesim_in(&workspace(), args)
 }
 
 fn s(p: &Path) -> &str {
