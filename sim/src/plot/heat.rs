@@ -198,9 +198,10 @@ impl HeatMap<'_> {
             ))?;
         }
         let span = (bottom - top).max(1);
-        for y in top..=bottom {
+        // One pixel row each (a rectangle from y to y has no height in SVG).
+        for y in top..bottom {
             let u = f64::from(bottom - y) / f64::from(span);
-            area.draw(&Rectangle::new([(x0, y), (x1, y)], colour(u).filled()))?;
+            area.draw(&Rectangle::new([(x0, y), (x1, y + 1)], colour(u).filled()))?;
         }
         area.draw(&Rectangle::new(
             [(x0, top), (x1, bottom)],
@@ -299,5 +300,13 @@ mod tests {
         let grey = format!("#{:02X}{:02X}{:02X}", MISSING.0, MISSING.1, MISSING.2);
         // One grey cell and the legend's swatch.
         assert_eq!(svg.matches(&grey).count(), 2, "{grey}");
+        // The colour bar is drawn: rows of the gradient with a height, its two ends'
+        // colours among them.
+        assert!(!svg.contains("height=\"0\""), "a rectangle without height");
+        for u in [0.0, 1.0 - 1.0 / 470.0] {
+            let c = colour(u);
+            let fill = format!("#{:02X}{:02X}{:02X}", c.0, c.1, c.2);
+            assert!(svg.contains(&fill), "no {fill} (u = {u}) in the colour bar");
+        }
     }
 }
