@@ -1,11 +1,12 @@
 #!/usr/bin/env python3
 """Lists the workspace's non-test Rust functions longer than a limit (default 100 lines),
-longest first: `python3 bench/long_functions.py [--limit N] [--top K]`.
+longest first: `python3 bench/long_functions.py [--limit N] [--top K] [--check]`.
 
 A function's length is the count of lines from its `fn` line to its closing brace. Test
 code is left out: files under a `tests/` or `benches/` folder, files named `tests.rs` or
 `*_tests.rs`, and `#[cfg(test)]` modules. Comments and string literals are skipped when
-matching braces. Exit status 0 always: this is a report, the count is its last line.
+matching braces. The count is the last line; the exit status is 0, or with `--check` 1 when
+any function is over the limit (`.ci/run` checks so).
 """
 import argparse
 import pathlib
@@ -119,6 +120,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--limit", type=int, default=100)
     ap.add_argument("--top", type=int, default=0, help="also list the K longest")
+    ap.add_argument("--check", action="store_true", help="exit 1 when any is over the limit")
     args = ap.parse_args()
     root = pathlib.Path(__file__).resolve().parent.parent
     files = subprocess.run(
@@ -137,7 +139,7 @@ def main():
     for length, where, name in shown:
         print(f"{length:5d}  {where}  {name}")
     print(f"{len(long)} non-test functions over {args.limit} lines")
-    return 0
+    return 1 if args.check and long else 0
 
 
 if __name__ == "__main__":
