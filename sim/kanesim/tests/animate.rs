@@ -108,7 +108,7 @@ fn set_values_shape_the_geometry_and_the_window_and_cap_apply() {
             "0.25",
         ],
     );
-    assert!(out.contains("11 frames"), "{out}");
+    assert!(out.contains("11 frames of 1 body,"), "{out}");
     let o = kanesim_in(
         &dir,
         &[

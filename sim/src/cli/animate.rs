@@ -80,10 +80,11 @@ pub fn run(args: &AnimateArgs) -> Result<(), String> {
         crate::note!("kanesim: {w}");
     }
     out.write_all(html::page(&scene).as_bytes())?;
+    let bodies = scene.bodies.len();
     crate::note!(
-        "kanesim: {} frames of {} bodies, t from {} to {} s, {}x real time",
+        "kanesim: {} frames of {bodies} {}, t from {} to {} s, {}x real time",
         scene.t.len(),
-        scene.bodies.len(),
+        if bodies == 1 { "body" } else { "bodies" },
         crate::io::Shortest(scene.t[0]),
         crate::io::Shortest(scene.t[scene.t.len() - 1]),
         crate::io::Shortest(scene.speed)
