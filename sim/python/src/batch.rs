@@ -72,11 +72,6 @@ impl Batch {
     }
 }
 
-/// The generated code's error as the engine's error (as `GeneratedModel` maps it).
-fn generated_error(e: generated::EvalError) -> EvalError {
-    EvalError::from(e)
-}
-
 /// Every column's derivative, in parts (one per thread).
 fn evaluate(engine: &mut Engine, batch: &Batch, threads: usize) -> Vec<Part> {
     match engine {
@@ -91,7 +86,7 @@ fn evaluate(engine: &mut Engine, batch: &Batch, threads: usize) -> Vec<Part> {
                     .map(|range| {
                         s.spawn(move || {
                             batch.part(range, &mut |t, x, dx| {
-                                (code.rhs)(t, x, params, inputs, dx).map_err(generated_error)
+                                (code.rhs)(t, x, params, inputs, dx).map_err(EvalError::from)
                             })
                         })
                     })

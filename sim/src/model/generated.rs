@@ -12,11 +12,6 @@ pub struct GeneratedModel {
     code: &'static CompiledModel,
 }
 
-/// The compiled code's error as the engines' error.
-fn err(e: model_registry::EvalError) -> EvalError {
-    EvalError::from(e)
-}
-
 impl From<model_registry::EvalError> for EvalError {
     fn from(e: model_registry::EvalError) -> Self {
         match e {
@@ -76,11 +71,11 @@ impl Model for GeneratedModel {
             mass,
             forcing,
         )
-        .map_err(err)
+        .map_err(EvalError::from)
     }
 
     fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), EvalError> {
-        (self.code.rhs)(t, x, &self.values.params, &self.values.inputs, dx).map_err(err)
+        (self.code.rhs)(t, x, &self.values.params, &self.values.inputs, dx).map_err(EvalError::from)
     }
 
     fn outputs(
@@ -91,7 +86,7 @@ impl Model for GeneratedModel {
         out: &mut [f64],
     ) -> Result<(), EvalError> {
         (self.code.outputs_fn)(t, x, udot, &self.values.params, &self.values.inputs, out)
-            .map_err(err)
+            .map_err(EvalError::from)
     }
 
     fn switch_count(&self) -> usize {
@@ -99,6 +94,7 @@ impl Model for GeneratedModel {
     }
 
     fn switches(&mut self, t: f64, x: &[f64], g: &mut [f64]) -> Result<(), EvalError> {
-        (self.code.switches)(t, x, &self.values.params, &self.values.inputs, g).map_err(err)
+        (self.code.switches)(t, x, &self.values.params, &self.values.inputs, g)
+            .map_err(EvalError::from)
     }
 }
