@@ -1,9 +1,9 @@
 //! Floquet stability of a time-periodic model.
 //!
-//! The state `x` and the variational equations `Φ' = A(t, x(t)) Φ`, `Φ(0) = I`, are
-//! integrated together over one period `T` from the model's initial state with the
-//! project's DOP853 integrator (tolerances 1e-11 relative, 1e-13 absolute), `A` coming
-//! from the symbolic Jacobians at every stage. `Φ(T)` is the monodromy matrix; its
+//! The monodromy matrix `Φ(T) = ∂x(T)/∂x(0)` of the trajectory from the model's initial
+//! state is the derivative of the period map, by central differences
+//! ([`crate::linear::periodic::monodromy`]), the period map integrated with the
+//! project's DOP853 integrator at 1e-11 relative and 1e-13 absolute tolerance. Its
 //! eigenvalues `μ` are the Floquet multipliers and `s = ln(μ) / T` the exponents. The
 //! exponent's real part is the growth rate; its imaginary part is known only modulo the
 //! period's frequency `2π/T` (the rotor frequency when `T` is one revolution): the
@@ -13,15 +13,22 @@
 //! When the initial state is a periodic solution (an equilibrium of the periodic system,
 //! such as the undisturbed rotor), this is the classical Floquet analysis of that
 //! solution; for a linear model the reference trajectory does not matter at all.
+//!
+//! The differences need only the model's right-hand side, so non-smooth models (contact
+//! penalties, `max`, `if`) are treated as a simulation treats them. The variational
+//! equations `Φ' = A Φ` were measured beside them and removed: on a damped oscillator
+//! (`exp(λT)` known) both were within 3e-12 of the closed form, and the variational
+//! equations took a sixth of the time on the hovering helicopter, but on the helicopter
+//! on its skids their step size underflowed at the first contact switch (the Jacobian
+//! jumps where the contact forces only kink).
 
 use nalgebra::DMatrix;
 
-use crate::integrate::{Method, OdeSystem, Options, RhsError, integrate};
+use crate::integrate::{Method, Options};
 use crate::model::Model;
 
-use super::Linearizer;
 use super::eigen::eigen;
-use super::linearizer_for;
+use super::periodic::{Differences, monodromy};
 
 /// `|μ|` above `1 + UNSTABLE_MARGIN` counts as unstable.
 pub const UNSTABLE_MARGIN: f64 = 1e-6;
@@ -64,89 +71,21 @@ pub struct FloquetResult {
     pub end_state: Vec<f64>,
 }
 
-/// The state and the variational equations as one ODE system.
-struct Variational<'a> {
-    model: &'a mut dyn Model,
-    lin: &'a Linearizer,
-    params: Vec<f64>,
-    inputs: Vec<f64>,
-}
-
-impl OdeSystem for Variational<'_> {
-    fn dim(&self) -> usize {
-        let m = self.model.n_states();
-        m + m * m
-    }
-
-    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), RhsError> {
-        let m = self.model.n_states();
-        let (x, phi) = y.split_at(m);
-        let (dx, dphi) = dy.split_at_mut(m);
-        self.model
-            .rhs(t, x, dx)
-            .map_err(|e| RhsError::new(e.to_string()))?;
-        let a = self
-            .lin
-            .a_matrix(t, x, &self.params, &self.inputs)
-            .map_err(RhsError::new)?;
-        // Φ is stored column-major, as nalgebra does.
-        let phi = DMatrix::from_column_slice(m, m, phi);
-        let prod = a * phi;
-        dphi.copy_from_slice(prod.as_slice());
-        Ok(())
-    }
-
-    /// The model's switching functions of the state part: the Jacobian changes branch
-    /// where the model does, so the integrator ends a step there as in a simulation.
-    fn switch_count(&self) -> usize {
-        self.model.switch_count()
-    }
-
-    fn switches(&mut self, t: f64, y: &[f64], g: &mut [f64]) -> Result<(), RhsError> {
-        let m = self.model.n_states();
-        self.model
-            .switches(t, &y[..m], g)
-            .map_err(|e| RhsError::new(e.to_string()))
-    }
-}
-
-/// The Floquet multipliers of `model` over `period`, about the trajectory from its
-/// initial state (see the [module docs](self)).
-pub fn floquet(model: &mut dyn Model, period: f64) -> Result<FloquetResult, String> {
-    if !(period.is_finite() && period > 0.0) {
-        return Err(format!(
-            "error: the period must be positive and finite, got {period}"
-        ));
-    }
-    let lin = linearizer_for(model.ir())?;
-    let m = model.n_states();
-    let values = model.values().clone();
-    let mut y0 = values.initial.clone();
-    let eye = DMatrix::<f64>::identity(m, m);
-    y0.extend_from_slice(eye.as_slice());
-    let states = lin.jacobians().state_names();
-    let mut sys = Variational {
-        model,
-        lin: &lin,
-        params: values.params.clone(),
-        inputs: values.inputs.clone(),
-    };
-    let opts = Options {
+/// The integrator settings of [`floquet`]'s period map: Dormand–Prince 8(5,3) at 1e-11
+/// relative and 1e-13 absolute tolerance.
+pub fn floquet_options() -> Options {
+    Options {
         method: Method::Dop853,
         rtol: 1e-11,
         atol: 1e-13,
         ..Options::default()
-    };
-    let mut last: Option<Vec<f64>> = None;
-    integrate(&mut sys, 0.0, &y0, period, period, &opts, |t, y| {
-        if t > 0.0 {
-            last = Some(y.to_vec());
-        }
-    })
-    .map_err(|e| format!("error: Floquet integration: {e}"))?;
-    let y = last.ok_or("error: Floquet integration gave no end state")?;
-    let monodromy = DMatrix::from_column_slice(m, m, &y[m..]);
-    let e = eigen(&monodromy)?;
+    }
+}
+
+/// The multipliers of a monodromy matrix over `period` with their exponents, largest
+/// modulus first (equal moduli: larger imaginary part first).
+pub fn exponents(monodromy: &DMatrix<f64>, period: f64) -> Result<Vec<FloquetExponent>, String> {
+    let e = eigen(monodromy)?;
     let mut multipliers: Vec<FloquetExponent> = e
         .values
         .iter()
@@ -172,14 +111,37 @@ pub fn floquet(model: &mut dyn Model, period: f64) -> Result<FloquetResult, Stri
             .total_cmp(&a.modulus)
             .then(b.exponent_im.total_cmp(&a.exponent_im))
     });
+    Ok(multipliers)
+}
+
+/// The Floquet multipliers of `model` over `period`, about the trajectory from its
+/// initial state (see the [module docs](self)).
+pub fn floquet(model: &mut dyn Model, period: f64) -> Result<FloquetResult, String> {
+    if !(period.is_finite() && period > 0.0) {
+        return Err(format!(
+            "error: the period must be positive and finite, got {period}"
+        ));
+    }
+    let x0 = model.values().initial.clone();
+    let all: Vec<usize> = (0..model.n_states()).collect();
+    let phi = monodromy(
+        model,
+        &x0,
+        &all,
+        period,
+        Differences::Central,
+        &floquet_options(),
+    )
+    .map_err(|e| format!("error: Floquet integration: {e}"))?;
+    let multipliers = exponents(&phi.matrix, period)?;
     let stable = !multipliers.iter().any(|f| f.unstable);
     Ok(FloquetResult {
         period,
-        states,
-        monodromy,
+        states: super::equilibrium::state_names(model),
+        monodromy: phi.matrix,
         multipliers,
         stable,
-        end_state: y[..m].to_vec(),
+        end_state: phi.end_state,
     })
 }
 

@@ -29,7 +29,9 @@ pub use equilibrium::{
     EQUILIBRIUM_TOL, Equilibrium, EquilibriumOptions, Residual, equilibrium, moving_coordinates,
     residual_at, state_names,
 };
-pub use floquet::{FloquetExponent, FloquetResult, UNSTABLE_MARGIN, floquet, period_of};
+pub use floquet::{
+    FloquetExponent, FloquetResult, UNSTABLE_MARGIN, exponents, floquet, floquet_options, period_of,
+};
 pub use modes::{DOMINANT_MIN, Mode, mac, modes};
 
 /// A linear state-space model `δx' = A δx + B δw`, `δy = C δx + D δw` about an operating
@@ -184,7 +186,7 @@ impl Linearizer {
         }
     }
 
-    /// `A` only, at `(t, x)` (what the Floquet variational equations need).
+    /// `A` only, at `(t, x)` (what an equilibrium's Newton steps need).
     pub fn a_matrix(
         &self,
         t: f64,

@@ -1,7 +1,8 @@
-//! Periodic orbits of a time-periodic model: the initial state that the model repeats
-//! after one period (shooting with Newton's method on the period map, its Jacobian by
-//! finite differences), and the Floquet multipliers of that orbit (the eigenvalues of the
-//! period map's Jacobian).
+//! The period map of a time-periodic model and its derivative, the monodromy matrix (by
+//! forward differences, [`monodromy`]: the project's one computation of it, also behind
+//! [`crate::linear::floquet`]); periodic orbits, the initial state that the model repeats
+//! after one period (shooting with Newton's method on the period map); and the Floquet
+//! multipliers of that orbit (the eigenvalues of the same matrix).
 //!
 //! A model's neutral directions (a free vehicle's translations and rotations, a uniform
 //! velocity added to it) make the period map's Jacobian singular: the Newton steps take
@@ -16,6 +17,8 @@ use crate::integrate::{Options, integrate};
 use crate::model::Model;
 use crate::simulate::ModelOde;
 
+use super::floquet::{FloquetExponent, exponents};
+
 /// A periodic orbit of the driven model.
 #[derive(Clone, Debug)]
 pub struct PeriodicOrbit {
@@ -27,8 +30,9 @@ pub struct PeriodicOrbit {
     pub residual: f64,
     /// Newton iterations taken.
     pub iterations: usize,
-    /// Floquet multipliers (real, imaginary), largest modulus first.
-    pub multipliers: Vec<(f64, f64)>,
+    /// The Floquet multipliers of the period map on the repeating components, largest
+    /// modulus first; empty if their eigenvalue iteration failed.
+    pub multipliers: Vec<FloquetExponent>,
 }
 
 impl PeriodicOrbit {
@@ -36,7 +40,7 @@ impl PeriodicOrbit {
     pub fn max_modulus(&self) -> f64 {
         self.multipliers
             .iter()
-            .map(|&(re, im)| re.hypot(im))
+            .map(|m| m.modulus)
             .fold(0.0, f64::max)
     }
 }
@@ -80,8 +84,70 @@ pub fn sample_period(
     Ok(out)
 }
 
-/// The Jacobian `∂x_r(T)/∂x_c(0)` of the period map for rows `rows` and columns `cols`,
-/// by forward differences, and the map's value at `x0`.
+/// Columns of the monodromy matrix and where the trajectory ends.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Monodromy {
+    /// `∂x(T)/∂x_c(0)` for the requested columns `c` (all rows).
+    pub matrix: DMatrix<f64>,
+    /// The state after one period from the unperturbed start, `x(T)`.
+    pub end_state: Vec<f64>,
+}
+
+/// How [`monodromy`] differences the period map, each column `c` with the step
+/// `h = 1e-6 max(|x_c|, 1)`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Differences {
+    /// `(x(T; x0 + h e_c) − x(T; x0)) / h`: one period map a column, error `O(h)` where
+    /// the model is nonlinear (shooting, whose Newton steps need no more).
+    Forward,
+    /// `(x(T; x0 + h e_c) − x(T; x0 − h e_c)) / 2h`: two a column, error `O(h²)`
+    /// (Floquet analysis: near-neutral multipliers within 1e-6 of the unit circle).
+    Central,
+}
+
+impl Differences {
+    /// The step `h` relative to `max(|x_c|, 1)`.
+    pub fn relative_step(self) -> f64 {
+        match self {
+            Differences::Forward => 1e-6,
+            Differences::Central => 1e-5,
+        }
+    }
+}
+
+/// The columns `cols` of the monodromy matrix of `model` over `period` about the
+/// trajectory from `x0` at `t = 0`, with the period map integrated at `opts`.
+pub fn monodromy(
+    model: &mut dyn Model,
+    x0: &[f64],
+    cols: &[usize],
+    period: f64,
+    scheme: Differences,
+    opts: &Options,
+) -> Result<Monodromy, String> {
+    let end_state = period_map(model, x0, period, opts)?;
+    let mut matrix = DMatrix::zeros(x0.len(), cols.len());
+    for (c, &j) in cols.iter().enumerate() {
+        let h = scheme.relative_step() * x0[j].abs().max(1.0);
+        let mut x = x0.to_vec();
+        x[j] += h;
+        let ahead = period_map(model, &x, period, opts)?;
+        let (behind, span) = match scheme {
+            Differences::Forward => (end_state.clone(), h),
+            Differences::Central => {
+                x[j] = x0[j] - h;
+                (period_map(model, &x, period, opts)?, 2.0 * h)
+            }
+        };
+        for (i, (a, b)) in ahead.iter().zip(&behind).enumerate() {
+            matrix[(i, c)] = (a - b) / span;
+        }
+    }
+    Ok(Monodromy { matrix, end_state })
+}
+
+/// The Jacobian `∂x_r(T)/∂x_c(0)` of the period map for rows `rows` and columns `cols`
+/// (part of the monodromy matrix), and the map's value at `x0`.
 fn jacobian(
     model: &mut dyn Model,
     x0: &[f64],
@@ -90,18 +156,8 @@ fn jacobian(
     period: f64,
     opts: &Options,
 ) -> Result<(DMatrix<f64>, Vec<f64>), String> {
-    let base = period_map(model, x0, period, opts)?;
-    let mut jac = DMatrix::zeros(rows.len(), cols.len());
-    for (c, &j) in cols.iter().enumerate() {
-        let h = 1e-6 * x0[j].abs().max(1.0);
-        let mut x = x0.to_vec();
-        x[j] += h;
-        let y = period_map(model, &x, period, opts)?;
-        for (r, &i) in rows.iter().enumerate() {
-            jac[(r, c)] = (y[i] - base[i]) / h;
-        }
-    }
-    Ok((jac, base))
+    let phi = monodromy(model, x0, cols, period, Differences::Forward, opts)?;
+    Ok((phi.matrix.select_rows(rows), phi.end_state))
 }
 
 /// Finds the periodic orbit from the guess `x0`: the components `repeat` must return to
@@ -133,13 +189,13 @@ pub fn find_periodic(
             return Err("the periodic-orbit search diverged (non-finite state)".into());
         }
         if residual < tol {
-            let monodromy = jacobian(model, &x, repeat, repeat, period, opts)?.0;
+            let phi = jacobian(model, &x, repeat, repeat, period, opts)?.0;
             return Ok(PeriodicOrbit {
                 x0: x,
                 period,
                 residual,
                 iterations: iteration,
-                multipliers: multipliers(&monodromy),
+                multipliers: exponents(&phi, period).unwrap_or_default(),
             });
         }
         if iteration == max_iter {
@@ -200,21 +256,6 @@ fn min_norm_solve(a: DMatrix<f64>, b: &DVector<f64>) -> Result<DVector<f64>, Str
         SVD::try_new(a, true, true, f64::EPSILON, 10_000).ok_or("the SVD did not converge")?;
     let smax = svd.singular_values.max();
     svd.solve(b, 1e-9 * smax).map_err(|e| e.to_string())
-}
-
-/// Eigenvalues of the monodromy matrix, largest modulus first (balanced Schur form with
-/// an iteration limit, [`crate::linear::eigen`]); empty if the iteration fails.
-fn multipliers(jac: &DMatrix<f64>) -> Vec<(f64, f64)> {
-    let Ok(e) = crate::linear::eigen(jac) else {
-        return Vec::new();
-    };
-    let mut ev: Vec<(f64, f64)> = e.values.iter().map(|z| (z.re, z.im)).collect();
-    ev.sort_by(|a, b| {
-        b.0.hypot(b.1)
-            .total_cmp(&a.0.hypot(a.1))
-            .then(b.1.total_cmp(&a.1))
-    });
-    ev
 }
 
 /// Which states of a periodic orbit repeat after a period, and which of them shooting

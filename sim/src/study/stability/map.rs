@@ -166,12 +166,12 @@ fn stability(model_path: &Path, overrides: &[(String, f64)]) -> Result<(f64, Opt
     let mut x0 = model.values().initial.clone();
     crate::study::vibration::steady::remove_drift_of(model.as_mut(), &mut x0, period)?;
     let orbit = crate::study::vibration::steady::steady_orbit(model.as_mut(), &x0, period)?;
-    let (re, im) = orbit
+    let top = orbit
         .multipliers
         .first()
-        .copied()
         .ok_or("the Floquet multipliers did not converge")?;
-    let f = im.atan2(re).abs() / (2.0 * std::f64::consts::PI * period);
+    let f =
+        top.multiplier_im.atan2(top.multiplier_re).abs() / (2.0 * std::f64::consts::PI * period);
     Ok((orbit.max_modulus(), Some(f)))
 }
 

@@ -159,8 +159,9 @@ fn points_follow_the_grid_row_major() {
 #[test]
 fn a_map_point_agrees_with_a_floquet_run_of_its_parameters() {
     // A balanced rotor on the ground: the orbit the map's shooting finds is the rest state,
-    // and its largest multiplier (finite-difference monodromy) must match the one of the
-    // variational equations (`kanesim floquet`) at the same parameters.
+    // and its largest multiplier (forward differences at the shooting tolerances) must
+    // match the one of `kanesim floquet` (central differences, tighter tolerances) at the
+    // same parameters.
     let model = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../models/calibre3.mdl");
     let spec = MapSpec {
         name: "check".into(),
@@ -178,8 +179,8 @@ fn a_map_point_agrees_with_a_floquet_run_of_its_parameters() {
     let from_map = point.value.unwrap_or_else(|| panic!("{point:?}"));
     let mut m = cases::open(&model, &spec.overrides(0)).unwrap();
     let period = crate::linear::period_of(m.as_ref(), "psi").unwrap();
-    // With gravity on, the helicopter settles on its skids: the variational equations are
-    // taken about the same orbit the map found.
+    // With gravity on, the helicopter settles on its skids: the Floquet analysis is taken
+    // about the same orbit the map found.
     let x0 = m.values().initial.clone();
     let orbit = crate::study::vibration::steady::steady_orbit(m.as_mut(), &x0, period).unwrap();
     m.values_mut().initial = orbit.x0;

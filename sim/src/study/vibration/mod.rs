@@ -373,7 +373,7 @@ pub(crate) fn case_lines(
 /// blades at the mean of `Mb` and `Mb2`; free, its steady state is the rest state): each
 /// lightly damped mode at `f_F` and its 1P sidebands `1/T ± f_F`. On the ground the rest
 /// state is not the steady state (the helicopter sags onto its skids), so there are none;
-/// nor are there when the variational equations cannot be integrated (the candidates are
+/// nor are there when the period map cannot be integrated (the candidates are
 /// then only the others).
 fn balanced_mode_lines(config: &VibrationConfig, run: &Run) -> Result<Vec<rotor::Line>, String> {
     let mut model = cases::open(&config.model, &run.spec.overrides)?;

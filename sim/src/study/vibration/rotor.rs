@@ -69,8 +69,8 @@ pub struct Line {
 /// any multiple of `1 / T`; the first three such frequencies are returned.
 pub fn floquet_lines(orbit: &crate::linear::periodic::PeriodicOrbit) -> Vec<Line> {
     let mut lines = Vec::new();
-    for &(re, im) in &orbit.multipliers {
-        let (modulus, theta) = (re.hypot(im), im.atan2(re));
+    for m in &orbit.multipliers {
+        let (modulus, theta) = (m.modulus, m.multiplier_im.atan2(m.multiplier_re));
         if modulus < 0.9 || theta < 1e-3 {
             continue;
         }

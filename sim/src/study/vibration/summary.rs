@@ -162,7 +162,7 @@ fn case(c: &CaseResult) -> Value {
             json!({
                 "period_s": o.period, "residual": o.residual, "newton_iterations": o.iterations,
                 "max_multiplier_modulus": o.max_modulus(),
-                "multipliers": o.multipliers.iter().map(|(re, im)| json!([re, im])).collect::<Vec<_>>(),
+                "multipliers": o.multipliers.iter().map(|m| json!([m.multiplier_re, m.multiplier_im])).collect::<Vec<_>>(),
             }),
         );
     }
