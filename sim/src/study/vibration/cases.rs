@@ -456,7 +456,6 @@ pub fn run(model_path: &Path, spec: &RunSpec, skip: f64) -> Result<Run, String> 
             .ok_or_else(|| format!("model has no column `{name}` (the vibration study needs it)"))
     };
     let mut signals = Vec::new();
-    let camera = camera_offset(model.as_ref())?;
     let (yaw, pitch, roll) = (
         col(names::ANGLES[0])?,
         col(names::ANGLES[1])?,
@@ -472,9 +471,7 @@ pub fn run(model_path: &Path, spec: &RunSpec, skip: f64) -> Result<Run, String> 
             (Point::MassCentre, Quantity::Position) => cm[axis].clone(),
             (Point::MassCentre, Quantity::Acceleration) => col(names::CM_ACCELERATION[axis])?,
             (Point::Camera, Quantity::Acceleration) => col(names::CAMERA_ACCELERATION[axis])?,
-            (Point::Camera, Quantity::Position) => (0..traj.t.len())
-                .map(|k| cm[axis][k] + rotate(yaw[k], pitch[k], roll[k], camera)[axis])
-                .collect(),
+            (Point::Camera, Quantity::Position) => col(names::CAMERA_POSITION[axis])?,
         };
         signals.push(v);
     }
@@ -504,48 +501,6 @@ pub fn run(model_path: &Path, spec: &RunSpec, skip: f64) -> Result<Run, String> 
         contacts,
         stats: traj.stats,
     })
-}
-
-/// The camera mount point in the fuselage frame, relative to the mass centre.
-fn camera_offset(model: &dyn Model) -> Result<[f64; 3], String> {
-    let ir = model.ir();
-    let body = ir
-        .bodies
-        .iter()
-        .find(|b| b.name == names::FUSELAGE)
-        .ok_or_else(|| format!("model `{}` has no body `{}`", ir.name, names::FUSELAGE))?;
-    let point = body
-        .points
-        .iter()
-        .find(|p| p.name == names::CAMERA)
-        .ok_or_else(|| {
-            format!(
-                "body `{}` has no point `{}`",
-                names::FUSELAGE,
-                names::CAMERA
-            )
-        })?;
-    let params = &model.values().params;
-    let mut r = [0.0; 3];
-    for (k, rk) in r.iter_mut().enumerate() {
-        let p = modeldsl::eval_expr(&point.pos[k], params)
-            .ok_or("the camera point must be given by parameters")?;
-        let c = modeldsl::eval_expr(&body.cm[k], params)
-            .ok_or("the fuselage mass centre must be given by parameters")?;
-        *rk = p - c;
-    }
-    Ok(r)
-}
-
-/// `R v` for the 3-2-1 (yaw z, pitch y, roll x) rotation of the fuselage.
-fn rotate(yaw: f64, pitch: f64, roll: f64, v: [f64; 3]) -> [f64; 3] {
-    let (sy, cy) = yaw.sin_cos();
-    let (sp, cp) = pitch.sin_cos();
-    let (sr, cr) = roll.sin_cos();
-    // Roll about x, then pitch about y, then yaw about z.
-    let a = [v[0], cr * v[1] - sr * v[2], sr * v[1] + cr * v[2]];
-    let b = [cp * a[0] + sp * a[2], a[1], -sp * a[0] + cp * a[2]];
-    [cy * b[0] - sy * b[1], sy * b[0] + cy * b[1], b[2]]
 }
 
 /// Largest magnitudes and the yaw drift after `skip`.
@@ -582,17 +537,6 @@ fn motion(t: &[f64], angles: &[(String, Vec<f64>)], skip: f64) -> Motion {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn rotation_matches_hand_values() {
-        // Yaw 90 deg turns x into y; pitch 90 deg turns x into -z; roll 90 deg turns y into z.
-        let r = rotate(std::f64::consts::FRAC_PI_2, 0.0, 0.0, [1.0, 0.0, 0.0]);
-        assert!((r[1] - 1.0).abs() < 1e-15 && r[0].abs() < 1e-15);
-        let r = rotate(0.0, std::f64::consts::FRAC_PI_2, 0.0, [1.0, 0.0, 0.0]);
-        assert!((r[2] + 1.0).abs() < 1e-15);
-        let r = rotate(0.0, 0.0, std::f64::consts::FRAC_PI_2, [0.0, 1.0, 0.0]);
-        assert!((r[2] - 1.0).abs() < 1e-15);
-    }
 
     #[test]
     fn period_covers_both_rotors() {

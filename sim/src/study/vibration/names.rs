@@ -24,10 +24,6 @@ pub const K_SUPPORT_HORIZONTAL: &str = "k_gh";
 pub const K_SUPPORT_VERTICAL: &str = "k_gz";
 /// Fuselage roll inertia (kg m^2).
 pub const IXX_F: &str = "Ixx_f";
-/// The fuselage body.
-pub const FUSELAGE: &str = "fuselage";
-/// The camera mount point on the fuselage.
-pub const CAMERA: &str = "camera";
 /// The fuselage's position coordinates (free joint translations).
 pub const FUSELAGE_POSITION: [&str; 3] = ["fuselage_x", "fuselage_y", "fuselage_z"];
 /// The fuselage's velocity speeds (inertial components).
@@ -45,6 +41,8 @@ pub const BLADE_ANGLES: [&str; 6] = ["xi1", "xi2", "beta1", "beta2", "theta1", "
 pub const CM_POSITION: [&str; 3] = ["x_f", "y_f", "z_f"];
 /// Outputs: inertial acceleration of the fuselage mass centre.
 pub const CM_ACCELERATION: [&str; 3] = ["ax_f", "ay_f", "az_f"];
+/// Outputs: inertial position of the camera mount point.
+pub const CAMERA_POSITION: [&str; 3] = ["x_cam", "y_cam", "z_cam"];
 /// Outputs: inertial acceleration of the camera mount point.
 pub const CAMERA_ACCELERATION: [&str; 3] = ["ax_cam", "ay_cam", "az_cam"];
 
