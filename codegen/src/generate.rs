@@ -1,8 +1,8 @@
 //! One call per model file, for `generated/build.rs` and the CLI: text → checked model →
 //! equations → their intermediates → Rust source and Markdown document.
 
-use crate::emit::{Intermediates, RustOptions, emit_markdown, emit_rust, source_hash};
-use crate::kane::{Equations, derive};
+use crate::emit::{EmitError, Intermediates, RustOptions, emit_markdown, emit_rust, source_hash};
+use crate::kane::{DeriveError, Equations, derive};
 
 /// What codegen makes of one model file.
 #[derive(Clone, Debug)]
@@ -18,24 +18,23 @@ pub struct Generated {
 }
 
 /// Why codegen failed on a model file.
-#[derive(Debug)]
+#[derive(Debug, thiserror::Error)]
 pub enum GenerateError {
     /// The model text did not parse or check; the diagnostics name file, line and column.
+    #[error("{0}")]
     Model(modeldsl::Diagnostics),
-    /// The equations could not be derived or emitted.
-    Derive(String),
+    /// The equations of the model in `file` could not be derived.
+    #[error("error: {file}: {error}")]
+    Derive {
+        /// The model file's name as given.
+        file: String,
+        /// Why.
+        error: DeriveError,
+    },
+    /// The derived equations could not be emitted.
+    #[error("error: {0}")]
+    Emit(EmitError),
 }
-
-impl std::fmt::Display for GenerateError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            GenerateError::Model(d) => write!(f, "{d}"),
-            GenerateError::Derive(s) => write!(f, "error: {s}"),
-        }
-    }
-}
-
-impl std::error::Error for GenerateError {}
 
 /// Compiles, derives and emits the model in `source`; `file_name` is used in
 /// diagnostics and in the generated code's header.
@@ -52,8 +51,10 @@ pub fn generate_model(
     hash: u64,
     file_name: &str,
 ) -> Result<Generated, GenerateError> {
-    let equations =
-        derive(model).map_err(|e| GenerateError::Derive(format!("{file_name}: {e}")))?;
+    let equations = derive(model).map_err(|error| GenerateError::Derive {
+        file: file_name.to_string(),
+        error,
+    })?;
     let intermediates = Intermediates::of(&equations);
     let rust = emit_rust(
         &equations,
@@ -63,7 +64,7 @@ pub fn generate_model(
             source_hash: hash,
         },
     )
-    .map_err(GenerateError::Derive)?;
+    .map_err(GenerateError::Emit)?;
     let markdown = emit_markdown(&equations, &intermediates, file_name);
     Ok(Generated {
         equations,

@@ -9,7 +9,7 @@ use codegen::emit::names::MODULE_ITEMS;
 fn own_names() -> Vec<&'static str> {
     let mut names: Vec<&str> = MODULE_ITEMS.to_vec();
     names.extend([
-        "t", "x", "p", "inputs", "dx", "udot", "qdot", "mass", "forcing",
+        "t", "x", "p", "inputs", "dx", "udot", "qdot", "mass", "shared",
     ]);
     names.extend(["Some", "None", "Ok", "Err", "z1", "m0_0", "f_v", "y_pos"]);
     names.retain(|n| modeldsl::compile(&model_text(&[n]), "one.mdl").is_ok());

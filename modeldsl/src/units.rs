@@ -34,10 +34,43 @@ pub fn factor_of(name: &str) -> Option<f64> {
     UNITS.iter().find(|u| u.0 == name).map(|u| u.1)
 }
 
+/// A unit text that is not a product of known units: the first part that is not one.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum UnitError {
+    /// A name that is not in [`UNITS`].
+    UnknownName {
+        /// The name.
+        name: String,
+    },
+    /// A part whose power is not an integer from -12 to 12 (`s^x`).
+    BadPower {
+        /// The whole part, name and power.
+        part: String,
+    },
+}
+
+impl UnitError {
+    /// The part of the unit text that is not a known unit.
+    pub fn part(&self) -> &str {
+        match self {
+            UnitError::UnknownName { name } => name,
+            UnitError::BadPower { part } => part,
+        }
+    }
+}
+
+impl std::fmt::Display for UnitError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "unknown unit `{}`", self.part())
+    }
+}
+
+impl std::error::Error for UnitError {}
+
 /// The factor of a whole unit text like `N*m/rad` or `kg*m^2` (as the parser writes it:
-/// names joined by `*` and `/`, each with an optional `^POWER`). On failure, returns the
-/// first part that is not a known unit.
-pub fn factor(text: &str) -> Result<f64, String> {
+/// names joined by `*` and `/`, each with an optional `^POWER`). On failure, the error
+/// names the first part that is not a known unit.
+pub fn factor(text: &str) -> Result<f64, UnitError> {
     let mut f = 1.0;
     let mut rest = text;
     let mut divide = false;
@@ -47,11 +80,17 @@ pub fn factor(text: &str) -> Result<f64, String> {
         let (name, power) = match part.split_once('^') {
             Some((n, p)) => match p.parse::<i32>() {
                 Ok(p) if p.abs() <= 12 => (n, p),
-                _ => return Err(part.to_string()),
+                _ => {
+                    return Err(UnitError::BadPower {
+                        part: part.to_string(),
+                    });
+                }
             },
             None => (part, 1),
         };
-        let uf = factor_of(name).ok_or_else(|| name.to_string())?;
+        let uf = factor_of(name).ok_or_else(|| UnitError::UnknownName {
+            name: name.to_string(),
+        })?;
         let uf = uf.powi(power);
         if divide {
             f /= uf;
@@ -84,7 +123,17 @@ mod tests {
         assert!((factor("mm").unwrap() * 30.0 - 0.030).abs() < 1e-15);
         assert!((factor("Hz").unwrap() * 28.32 - 177.94).abs() < 1e-2);
         assert_eq!(factor("N*m*s/rad"), Ok(1.0));
-        assert_eq!(factor("kgs"), Err("kgs".to_string()));
-        assert_eq!(factor("m/s^x"), Err("s^x".to_string()));
+        let unknown = factor("kgs").unwrap_err();
+        assert_eq!(
+            unknown,
+            UnitError::UnknownName {
+                name: "kgs".to_string()
+            }
+        );
+        assert_eq!(unknown.to_string(), "unknown unit `kgs`");
+        let power = factor("m/s^x").unwrap_err();
+        assert_eq!(power.part(), "s^x");
+        assert!(matches!(power, UnitError::BadPower { .. }));
+        assert_eq!(factor("m/s^13").unwrap_err().part(), "s^13");
     }
 }

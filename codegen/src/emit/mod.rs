@@ -10,6 +10,7 @@
 //! - [`fmu`]: the FMU back end (`modelDescription.xml` and the FMU's cargo project);
 //! - [`linear_model`]: the documents of its linear model.
 
+mod error;
 pub mod escape;
 pub mod expr;
 pub mod fmu;
@@ -20,6 +21,7 @@ pub mod names;
 pub mod registry;
 pub mod rust;
 
+pub use error::EmitError;
 pub use expr::{latex, rust_tokens, text};
 pub use fmu::{FmuFiles, FmuStarts, emit_fmu};
 pub use intermediates::{Definition, Intermediates};

@@ -16,6 +16,7 @@ use modeldsl::Model;
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::{ToTokens, quote};
 
+use super::EmitError;
 use crate::sym::Sym;
 
 /// The name of intermediate variable `k` in Rust and MATLAB.
@@ -54,6 +55,9 @@ pub const MODULE_ITEMS: &[&str] = &[
     "INITIAL_STATE",
     "Terms",
     "terms",
+    "Shared",
+    "mass_matrix",
+    "forcing",
     "outputs",
     "switches",
     "sign",
@@ -69,7 +73,7 @@ pub const MODULE_ITEMS: &[&str] = &[
 /// Names the generated function bodies use for themselves (arguments and locals), and
 /// the prelude's enum variants, which a `let` cannot bind.
 const RESERVED: &[&str] = &[
-    "t", "x", "p", "inputs", "dx", "udot", "qdot", "mass", "Some", "None", "Ok", "Err",
+    "t", "x", "p", "inputs", "dx", "udot", "qdot", "mass", "shared", "Some", "None", "Ok", "Err",
 ];
 
 /// Allocates unique, valid Rust identifiers for model names.
@@ -107,9 +111,11 @@ impl Names {
     }
 
     /// An identifier for `name`, unique among those allocated so far.
-    pub fn ident(&mut self, name: &str) -> Result<Ident, String> {
+    pub fn ident(&mut self, name: &str) -> Result<Ident, EmitError> {
         if !is_plain_ident(name) {
-            return Err(format!("`{name}` is not a valid identifier"));
+            return Err(EmitError::InvalidIdentifier {
+                name: name.to_string(),
+            });
         }
         let mut s = name.to_string();
         while RESERVED.contains(&s.as_str())
@@ -145,9 +151,9 @@ pub struct RustNames {
 
 impl RustNames {
     /// Allocates the identifiers of `m`'s symbols.
-    pub fn new(m: &Model) -> Result<RustNames, String> {
+    pub fn new(m: &Model) -> Result<RustNames, EmitError> {
         let mut n = Names::new();
-        let mut all = |names: Vec<String>| -> Result<Vec<Ident>, String> {
+        let mut all = |names: Vec<String>| -> Result<Vec<Ident>, EmitError> {
             names.iter().map(|x| n.ident(x)).collect()
         };
         let params = all(m.params.iter().map(|x| x.name.clone()).collect())?;
@@ -345,13 +351,15 @@ pub struct MatlabNames {
 
 impl MatlabNames {
     /// Allocates the names of `m`'s symbols.
-    pub fn new(m: &Model) -> Result<MatlabNames, String> {
+    pub fn new(m: &Model) -> Result<MatlabNames, EmitError> {
         let mut taken: HashSet<String> = HashSet::new();
-        let mut alloc = |name: &str| -> Result<String, String> {
+        let mut alloc = |name: &str| -> Result<String, EmitError> {
             let ok = name.chars().next().is_some_and(|c| c.is_ascii_alphabetic())
                 && name.chars().all(|c| c == '_' || c.is_ascii_alphanumeric());
             if !ok {
-                return Err(format!("`{name}` is not a valid MATLAB identifier"));
+                return Err(EmitError::InvalidMatlabIdentifier {
+                    name: name.to_string(),
+                });
             }
             let is_var = name
                 .strip_prefix('z')
@@ -388,7 +396,7 @@ impl MatlabNames {
             .collect::<Result<Vec<_>, _>>()?;
         let speed_dots_clash = speeds.iter().any(|s| taken.contains(&format!("{s}_dot")));
         if speed_dots_clash {
-            return Err("a model name ends in `_dot` and clashes with a speed derivative".into());
+            return Err(EmitError::SpeedDotClash);
         }
         Ok(MatlabNames {
             params,

@@ -107,9 +107,28 @@ impl Jacobians {
     }
 }
 
+/// Why the Jacobians of a model could not be derived.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum JacobianError {
+    /// Substituting the driven and dependent coordinates' values never ends.
+    #[error("the driven and dependent coordinates depend on each other in a cycle")]
+    CoordinateCycle,
+}
+
+/// For callers whose errors are still strings: the message.
+impl From<JacobianError> for String {
+    fn from(e: JacobianError) -> String {
+        e.to_string()
+    }
+}
+
 /// Replaces the driven and dependent coordinates in `roots` by their values until none is
 /// left (a value may itself use another dependent coordinate).
-fn substitute_coords(pool: &mut Pool, eq: &Equations, roots: &[Id]) -> Result<Vec<Id>, String> {
+fn substitute_coords(
+    pool: &mut Pool,
+    eq: &Equations,
+    roots: &[Id],
+) -> Result<Vec<Id>, JacobianError> {
     let map: HashMap<Sym, Id> = eq
         .coord_values
         .iter()
@@ -125,7 +144,7 @@ fn substitute_coords(pool: &mut Pool, eq: &Equations, roots: &[Id]) -> Result<Ve
         }
         out = pool.subs_many(&out, &map);
     }
-    Err("the driven and dependent coordinates depend on each other in a cycle".into())
+    Err(JacobianError::CoordinateCycle)
 }
 
 fn jac(pool: &mut Pool, rows: &[Id], wrt: &[Sym]) -> Vec<Vec<Id>> {
@@ -135,7 +154,7 @@ fn jac(pool: &mut Pool, rows: &[Id], wrt: &[Sym]) -> Vec<Vec<Id>> {
 }
 
 /// Derives the symbolic Jacobians of `eq` (see the [module docs](self)).
-pub fn jacobians(eq: &Equations) -> Result<Jacobians, String> {
+pub fn jacobians(eq: &Equations) -> Result<Jacobians, JacobianError> {
     let m = &eq.model;
     let n = m.speeds.len();
     let mut pool = eq.pool.clone();

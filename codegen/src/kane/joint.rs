@@ -4,6 +4,7 @@
 
 use modeldsl::{Body, CoordKind, Joint, Model};
 
+use super::DeriveError;
 use super::kinematics::Partials;
 use super::lower::cos_sin;
 use super::rates::Rates;
@@ -59,7 +60,7 @@ impl JointMotion {
         model: &Model,
         body: &Body,
         rates: &Rates,
-    ) -> Result<JointMotion, String> {
+    ) -> Result<JointMotion, DeriveError> {
         let mut m = JointMotion::fixed(p, model.speeds.len());
         match &body.joint {
             Joint::Fixed => {}
@@ -140,17 +141,16 @@ pub fn free_joint_speeds(
     model: &Model,
     body: &Body,
     coords: &[usize; 6],
-) -> Result<[usize; 6], String> {
+) -> Result<[usize; 6], DeriveError> {
     let mut speeds = [0usize; 6];
     for (k, &c) in coords.iter().enumerate() {
         match &model.coords[c].kind {
             CoordKind::Free { speed } => speeds[k] = *speed,
             _ => {
-                return Err(format!(
-                    "coordinate `{}` of the free joint of `{}` must be free \
-                     (free-joint coordinates cannot be driven or constrained)",
-                    model.coords[c].name, body.name
-                ));
+                return Err(DeriveError::FreeJointCoordinate {
+                    coord: model.coords[c].name.clone(),
+                    body: body.name.clone(),
+                });
             }
         }
     }

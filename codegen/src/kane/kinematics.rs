@@ -8,6 +8,7 @@
 
 use modeldsl::{Body, Frame, Model, PointKind, PointRef};
 
+use super::DeriveError;
 use super::joint::JointMotion;
 use super::lower::{cos_sin, lower_plain};
 use super::rates::Rates;
@@ -105,7 +106,7 @@ impl BodyKin {
 }
 
 /// The fixed rotation before a body's joint (its `orient` list): parent ← `O`.
-fn fixed_orientation(p: &mut Pool, body: &Body) -> Result<M3, String> {
+fn fixed_orientation(p: &mut Pool, body: &Body) -> Result<M3, DeriveError> {
     let mut r_o = M3::identity(p);
     for (axis, angle) in &body.orient {
         let ax = axis_of(p, axis)?;
@@ -128,7 +129,7 @@ fn sum_partials(p: &mut Pool, a: Option<V3>, b: Option<V3>) -> Option<V3> {
 
 impl Kinematics {
     /// Builds the kinematics of every body of `model`.
-    pub fn build(p: &mut Pool, model: &Model, rates: &Rates) -> Result<Kinematics, String> {
+    pub fn build(p: &mut Pool, model: &Model, rates: &Rates) -> Result<Kinematics, DeriveError> {
         let ns = model.speeds.len();
         let mut bodies: Vec<BodyKin> = Vec::with_capacity(model.bodies.len());
         for body in &model.bodies {
@@ -275,17 +276,15 @@ fn child(p: &mut Pool, body: &Body, parent: &BodyKin, r_o: &M3, joint: &JointMot
     }
 }
 
-fn axis_of(p: &mut Pool, axis: &modeldsl::Vec3) -> Result<[f64; 3], String> {
+fn axis_of(p: &mut Pool, axis: &modeldsl::Vec3) -> Result<[f64; 3], DeriveError> {
     let mut out = [0.0; 3];
     for (i, e) in axis.iter().enumerate() {
         let id = lower_plain(p, e);
-        out[i] = p
-            .as_f64(id)
-            .ok_or_else(|| "an `orient` axis must be a constant vector".to_string())?;
+        out[i] = p.as_f64(id).ok_or(DeriveError::AxisNotConstant)?;
     }
     let n = (out[0] * out[0] + out[1] * out[1] + out[2] * out[2]).sqrt();
     if n == 0.0 || !n.is_finite() {
-        return Err("an `orient` axis must not be the zero vector".into());
+        return Err(DeriveError::AxisZero);
     }
     Ok(out.map(|x| x / n))
 }

@@ -7,6 +7,7 @@
 //! mass matrix (`M_rs = Σ m v_r·v_s + ω_r·I·ω_s`, symmetric by construction) and the
 //! forcing vector (everything that does not multiply a speed derivative).
 
+mod error;
 mod forces;
 mod inertia;
 mod joint;
@@ -16,6 +17,7 @@ pub mod poses;
 mod rates;
 mod vec3;
 
+pub use error::{DeriveError, DrivenSignal};
 pub use joint::JointMotion;
 pub use kinematics::{BodyKin, Kinematics, Partials, PointKin};
 pub use lower::{KinResolver, NoKin, lower, lower_plain};
@@ -60,18 +62,6 @@ pub struct Equations {
     /// Coordinate rates (for documents and further analysis).
     pub rates: Rates,
 }
-
-/// Why a derivation failed.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct DeriveError(pub String);
-
-impl std::fmt::Display for DeriveError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-impl std::error::Error for DeriveError {}
 
 /// Resolves kinematic terms of outputs and forces from the derived kinematics.
 pub struct KinCtx<'a> {
@@ -136,23 +126,22 @@ fn with_speed_dots(p: &mut Pool, rem: V3, partials: &Partials, ns: usize) -> V3 
 pub const MAX_NODES: usize = 40_000_000;
 
 /// An error when `p` has grown past [`MAX_NODES`] by the end of `stage`.
-fn within_budget(p: &Pool, stage: &str) -> Result<(), DeriveError> {
+fn within_budget(p: &Pool, stage: &'static str) -> Result<(), DeriveError> {
     if p.len() <= MAX_NODES {
         return Ok(());
     }
-    Err(DeriveError(format!(
-        "the derivation built {} expression nodes by the end of {stage}, more than the \
-         {MAX_NODES} a model may take; simplify the model (fewer bodies in a chain, fewer \
-         speeds)",
-        p.len()
-    )))
+    Err(DeriveError::TooManyNodes {
+        nodes: p.len(),
+        stage,
+        max: MAX_NODES,
+    })
 }
 
 /// Derives the equations of motion of `model` with Kane's method.
 pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
     let mut p = Pool::new();
-    let rates = Rates::build(&mut p, model).map_err(DeriveError)?;
-    let kin = Kinematics::build(&mut p, model, &rates).map_err(DeriveError)?;
+    let rates = Rates::build(&mut p, model)?;
+    let kin = Kinematics::build(&mut p, model, &rates)?;
     within_budget(&p, "the kinematics")?;
     let n = model.speeds.len();
     // Gravity in N: symbolic when the model writes it with parameters (so `--set g=…` acts).

@@ -8,6 +8,7 @@ use std::collections::HashMap;
 
 use modeldsl::{Frame, Joint, Model};
 
+use super::DeriveError;
 use super::kinematics::Kinematics;
 use super::lower::lower_plain;
 use super::rates::Rates;
@@ -92,7 +93,7 @@ fn vec3_of(p: &mut Pool, v: &modeldsl::Vec3) -> V3 {
 
 /// The poses of the bodies of `model`. Fails where the kinematics cannot be built (the
 /// same errors as [`super::derive`]).
-pub fn poses(model: &Model) -> Result<Poses, String> {
+pub fn poses(model: &Model) -> Result<Poses, DeriveError> {
     let mut p = Pool::new();
     let rates = Rates::build(&mut p, model)?;
     let kin = Kinematics::build(&mut p, model, &rates)?;

@@ -15,6 +15,7 @@ use modeldsl::{CoordKind, Joint, Model};
 
 use super::joint::free_joint_speeds;
 use super::lower::lower_plain;
+use super::{DeriveError, DrivenSignal};
 use crate::sym::{Id, Pool, Sym};
 
 /// Rates of every coordinate of a model.
@@ -34,17 +35,20 @@ pub struct Rates {
 impl Rates {
     /// The total time derivative of `e`, with the speed derivatives set to zero when
     /// `with_udot` is false. An error names the signal whose third derivative it would need.
-    pub fn dt(&self, p: &mut Pool, model: &Model, e: Id, with_udot: bool) -> Result<Id, String> {
-        dt_with(p, model, &self.rate, e, with_udot).map_err(|s| {
-            format!(
-                "the time derivative would need the third time derivative of signal `{}`, which is not available",
-                model.signals[s].name
-            )
+    pub fn dt(
+        &self,
+        p: &mut Pool,
+        model: &Model,
+        e: Id,
+        with_udot: bool,
+    ) -> Result<Id, DeriveError> {
+        dt_with(p, model, &self.rate, e, with_udot).map_err(|s| DeriveError::ThirdDerivative {
+            signal: model.signals[s].name.clone(),
         })
     }
 
     /// Builds the rates of every coordinate of `model`.
-    pub fn build(p: &mut Pool, model: &Model) -> Result<Rates, String> {
+    pub fn build(p: &mut Pool, model: &Model) -> Result<Rates, DeriveError> {
         let nc = model.coords.len();
         let zero = p.zero();
         let mut w = Work {
@@ -82,7 +86,7 @@ struct Work {
 
 /// Free coordinates: q' = u for one-coordinate joints; free joints follow the 3-2-1
 /// angle rates of the body-axis angular velocity.
-fn free_rates(p: &mut Pool, model: &Model, w: &mut Work) -> Result<(), String> {
+fn free_rates(p: &mut Pool, model: &Model, w: &mut Work) -> Result<(), DeriveError> {
     let nc = model.coords.len();
     let zero = p.zero();
     let Work { rate, partials, .. } = w;
@@ -128,7 +132,9 @@ fn free_rates(p: &mut Pool, model: &Model, w: &mut Work) -> Result<(), String> {
     }
     for (j, c) in model.coords.iter().enumerate() {
         if let (CoordKind::Free { .. }, None) = (&c.kind, rate[j]) {
-            return Err(format!("free coordinate `{}` belongs to no joint", c.name));
+            return Err(DeriveError::CoordinateWithoutJoint {
+                coord: c.name.clone(),
+            });
         }
     }
     // Partials and remainders of the free coordinates' rates.
@@ -144,7 +150,7 @@ fn free_rates(p: &mut Pool, model: &Model, w: &mut Work) -> Result<(), String> {
 }
 
 /// Driven coordinates: known functions of time and of the signals' slots.
-fn driven_rates(p: &mut Pool, model: &Model, w: &mut Work) -> Result<(), String> {
+fn driven_rates(p: &mut Pool, model: &Model, w: &mut Work) -> Result<(), DeriveError> {
     let Work {
         rate,
         accel_rem,
@@ -167,7 +173,7 @@ fn driven_rates(p: &mut Pool, model: &Model, w: &mut Work) -> Result<(), String>
 }
 
 /// Dependent coordinates, in an order where what each uses is known first.
-fn dependent_rates(p: &mut Pool, model: &Model, w: &mut Work) -> Result<(), String> {
+fn dependent_rates(p: &mut Pool, model: &Model, w: &mut Work) -> Result<(), DeriveError> {
     let nc = model.coords.len();
     let zero = p.zero();
     let Work {
@@ -215,14 +221,10 @@ fn dependent_rates(p: &mut Pool, model: &Model, w: &mut Work) -> Result<(), Stri
             value[j] = Some(p.subs(f, &map));
         }
         if still.len() == before {
-            let names: Vec<&str> = still
-                .iter()
-                .map(|&j| model.coords[j].name.as_str())
-                .collect();
-            return Err(format!(
-                "constraints form a cycle through {}",
-                names.join(", ")
-            ));
+            let coords = still.iter().map(|&j| model.coords[j].name.clone());
+            return Err(DeriveError::ConstraintCycle {
+                coords: coords.collect(),
+            });
         }
         pending = still;
     }
@@ -232,7 +234,7 @@ fn dependent_rates(p: &mut Pool, model: &Model, w: &mut Work) -> Result<(), Stri
 /// The acceleration remainders of free coordinates whose rate is not their speed (those of
 /// free joints' angles: the remainder of W(q) u). Driven rates use no coordinates or
 /// speeds, so their remainders are already complete.
-fn free_remainders(p: &mut Pool, model: &Model, w: &mut Work) -> Result<(), String> {
+fn free_remainders(p: &mut Pool, model: &Model, w: &mut Work) -> Result<(), DeriveError> {
     let nc = model.coords.len();
     let zero = p.zero();
     let Work {
@@ -245,10 +247,10 @@ fn free_remainders(p: &mut Pool, model: &Model, w: &mut Work) -> Result<(), Stri
             if r != plain {
                 let known: Vec<Id> = rate.iter().map(|r| r.unwrap_or(zero)).collect();
                 accel_rem[j] = dt_with(p, model, &known, r, false).map_err(|s| {
-                    format!(
-                        "the rate of free coordinate `{}` depends on signal `{}`",
-                        model.coords[j].name, model.signals[s].name
-                    )
+                    DeriveError::FreeRateUsesSignal {
+                        coord: model.coords[j].name.clone(),
+                        signal: model.signals[s].name.clone(),
+                    }
                 })?;
             }
         }
@@ -333,28 +335,32 @@ fn with_signal_rates(p: &mut Pool, model: &Model, e: Id, partial_t: Id) -> Resul
 
 /// The error of a driven coordinate whose derivative of order `order` (1 = rate,
 /// 2 = acceleration) would need the third time derivative of signal `s`.
-fn driven_error(model: &Model, coord: usize, s: usize, order: u8) -> String {
-    let c = &model.coords[coord].name;
+fn driven_error(model: &Model, coord: usize, s: usize, order: u8) -> DeriveError {
     let [y, y_dot, y_ddot] = model.signals[s]
         .inputs
-        .map(|k| model.inputs[k].name.as_str());
-    let (what, uses) = if order == 1 {
-        ("rate", y_ddot)
+        .map(|k| model.inputs[k].name.clone());
+    let (derivative, uses) = if order == 1 {
+        ("rate", y_ddot.clone())
     } else {
-        ("acceleration", y_dot)
+        ("acceleration", y_dot.clone())
     };
-    format!(
-        "the {what} of driven coordinate `{c}` would need the third time derivative of signal `{y}`, which is not available (the driven expression uses `{uses}`); drive `{c}` with `{y}` itself: its rate and acceleration then use `{y_dot}` and `{y_ddot}`"
-    )
+    DeriveError::DrivenThirdDerivative(Box::new(DrivenSignal {
+        derivative,
+        coord: model.coords[coord].name.clone(),
+        signal: y,
+        uses,
+        signal_dot: y_dot,
+        signal_ddot: y_ddot,
+    }))
 }
 
 /// The error of a dependent coordinate whose rate or acceleration would need the third
 /// time derivative of signal `s`.
-fn dependent_error(model: &Model, coord: usize, s: usize) -> String {
-    format!(
-        "the acceleration of dependent coordinate `{}` would need the third time derivative of signal `{}`, which is not available",
-        model.coords[coord].name, model.signals[s].name
-    )
+fn dependent_error(model: &Model, coord: usize, s: usize) -> DeriveError {
+    DeriveError::DependentThirdDerivative {
+        coord: model.coords[coord].name.clone(),
+        signal: model.signals[s].name.clone(),
+    }
 }
 
 #[cfg(test)]

@@ -66,7 +66,9 @@ fn a_third_derivative_is_refused_naming_the_signal_and_coordinate() {
     let (y, y_dot, y_ddot) = (Expr::Input(0), Expr::Input(1), Expr::Input(2));
     let err = |f: Expr| {
         let mut p = Pool::new();
-        Rates::build(&mut p, &with_driven(f)).unwrap_err()
+        Rates::build(&mut p, &with_driven(f))
+            .unwrap_err()
+            .to_string()
     };
     let e = err(Expr::Mul(b(Expr::Num(2.0)), b(y_dot.clone())));
     assert!(
@@ -85,7 +87,11 @@ fn a_third_derivative_is_refused_naming_the_signal_and_coordinate() {
     // Through derive too, as a DeriveError.
     let sin = Expr::Call(modeldsl::Func::Sin, vec![y_dot]);
     let d = crate::derive(&with_driven(sin)).unwrap_err();
-    assert!(d.0.contains("signal `y`"), "{d}");
+    assert!(d.to_string().contains("signal `y`"), "{d}");
+    assert!(
+        matches!(d, crate::DeriveError::DrivenThirdDerivative(_)),
+        "{d:?}"
+    );
     // The value alone is fine.
     let mut p = Pool::new();
     let sin_y = Expr::Call(modeldsl::Func::Sin, vec![y]);

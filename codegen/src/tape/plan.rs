@@ -19,6 +19,7 @@
 //! `y_a = w_a · (1 / d_a)`, and `x_a = y_a − Σ_k L_ka x_k` in reverse order
 //! ([`SolvePlan::backward`]); `x` is `u'` in speed order.
 
+use super::TapeError;
 use crate::kane::Equations;
 
 /// One step of the numeric factorisation, in speed indices.
@@ -128,14 +129,20 @@ impl SolvePlan {
         n: usize,
         pattern: &dyn Fn(usize, usize) -> bool,
         order: &[usize],
-    ) -> Result<SolvePlan, String> {
+    ) -> Result<SolvePlan, TapeError> {
         let mut seen = vec![false; n];
         if order.len() != n {
-            return Err(format!("an order of {} speeds for {n}", order.len()));
+            return Err(TapeError::OrderLength {
+                len: order.len(),
+                n,
+            });
         }
         for &k in order {
             if k >= n || seen[k] {
-                return Err(format!("{order:?} is not a permutation of 0..{n}"));
+                return Err(TapeError::NotAPermutation {
+                    order: order.to_vec(),
+                    n,
+                });
             }
             seen[k] = true;
         }

@@ -5,7 +5,7 @@
 use crate::kane::Equations;
 use std::collections::HashMap;
 
-use super::Tape;
+use super::{Tape, TapeError};
 use crate::sym::{Id, Sym};
 
 /// Where each symbol lives in the slot vector a [`Program`] evaluates over.
@@ -125,7 +125,7 @@ impl Program {
     /// parameters, inputs, free coordinates, speeds (and speed derivatives): the driven
     /// and dependent coordinates are replaced by their values, so that an evaluation
     /// runs one tape and no separate coordinate pass.
-    pub fn compile(eq: &Equations) -> Result<Program, String> {
+    pub fn compile(eq: &Equations) -> Result<Program, TapeError> {
         let layout = Layout::of(eq);
         let slot = |s: Sym| layout.slot_of(s);
         let n = eq.model.speeds.len();
@@ -142,10 +142,10 @@ impl Program {
             .collect();
         let roots = pool.subs_many(&roots, &values);
         let outputs = pool.subs_many(&eq.outputs, &values);
-        let dynamics = Tape::compile(&pool, &roots, &slot).map_err(|e| format!("{e:?}"))?;
-        let outputs = Tape::compile(&pool, &outputs, &slot).map_err(|e| format!("{e:?}"))?;
+        let dynamics = Tape::compile(&pool, &roots, &slot)?;
+        let outputs = Tape::compile(&pool, &outputs, &slot)?;
         let switches = pool.subs_many(&eq.switches, &values);
-        let switches = Tape::compile(&pool, &switches, &slot).map_err(|e| format!("{e:?}"))?;
+        let switches = Tape::compile(&pool, &switches, &slot)?;
         Ok(Program {
             free_coords: eq.model.speeds.iter().map(|s| s.coord).collect(),
             layout,

@@ -5,7 +5,6 @@
 use super::exec::Code;
 use crate::sym::{FxMap, Id, Node, Num, Pool, Sym};
 use modeldsl::{Cmp, Func};
-use std::fmt;
 use std::ops::Neg as _;
 
 /// One tape instruction; operands are register indices.
@@ -38,22 +37,36 @@ pub(crate) enum Op {
     Select { cmp: Cmp, args: (u32, u32) },
 }
 
-/// Why a tape could not be compiled.
-#[derive(Clone, Debug, PartialEq, Eq)]
+/// Why a tape, a program or a solve plan could not be built.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 pub enum TapeError {
     /// The expression uses a symbol that the slot layout does not place.
+    #[error("symbol {0:?} has no slot in the layout")]
     UnboundSymbol(Sym),
+    /// An elimination order of the wrong length.
+    #[error("an order of {len} speeds for {n}")]
+    OrderLength {
+        /// The order's length.
+        len: usize,
+        /// The number of speeds.
+        n: usize,
+    },
+    /// An elimination order that is not a permutation.
+    #[error("{order:?} is not a permutation of 0..{n}")]
+    NotAPermutation {
+        /// The order given.
+        order: Vec<usize>,
+        /// The number of speeds.
+        n: usize,
+    },
 }
 
-impl fmt::Display for TapeError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            TapeError::UnboundSymbol(s) => write!(f, "symbol {s:?} has no slot in the layout"),
-        }
+/// For callers whose errors are still strings: the message.
+impl From<TapeError> for String {
+    fn from(e: TapeError) -> String {
+        e.to_string()
     }
 }
-
-impl std::error::Error for TapeError {}
 
 /// Compiled, allocation-free evaluator of a list of root expressions.
 #[derive(Clone, Debug)]

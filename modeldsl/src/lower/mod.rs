@@ -175,9 +175,9 @@ impl Lowerer {
         };
         match units::factor(text) {
             Ok(f) => Some(f),
-            Err(part) => {
+            Err(e) => {
                 self.errs.push(
-                    Diagnostic::new(format!("unknown unit `{part}`"), *span)
+                    Diagnostic::new(e.to_string(), *span)
                         .label("not a known unit")
                         .help(format!(
                             "known units: {}; combine them with `*`, `/` and `^`, e.g. `N*m/rad`",

@@ -19,6 +19,7 @@ pub mod description;
 pub mod sources;
 pub mod units;
 
+use crate::emit::EmitError;
 use crate::generate::Generated;
 
 /// The start values of an FMU (the model file's, or changed with `--set`), in the
@@ -108,7 +109,7 @@ pub fn emit_fmu(
     starts: &FmuStarts,
     runtime: &std::path::Path,
     tool: &str,
-) -> Result<FmuFiles, String> {
+) -> Result<FmuFiles, EmitError> {
     let model = &g.equations.model;
     check_sizes(model, starts)?;
     let identifier = identifier(&model.name)?;
@@ -124,7 +125,7 @@ pub fn emit_fmu(
     })
 }
 
-fn check_sizes(model: &modeldsl::Model, starts: &FmuStarts) -> Result<(), String> {
+fn check_sizes(model: &modeldsl::Model, starts: &FmuStarts) -> Result<(), EmitError> {
     let n = model.speeds.len();
     let ok = starts.params.len() == model.params.len()
         && starts.calculated.len() == model.params.len()
@@ -133,16 +134,15 @@ fn check_sizes(model: &modeldsl::Model, starts: &FmuStarts) -> Result<(), String
     if ok {
         Ok(())
     } else {
-        Err(format!(
-            "the FMU's start values do not match model `{}`",
-            model.name
-        ))
+        Err(EmitError::StartSizes {
+            model: model.name.clone(),
+        })
     }
 }
 
 /// The model's name as a `modelIdentifier` (a C and crate name): letters, digits and `_`,
 /// not starting with a digit.
-fn identifier(name: &str) -> Result<String, String> {
+fn identifier(name: &str) -> Result<String, EmitError> {
     let valid = name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
         && name
             .chars()
@@ -151,9 +151,9 @@ fn identifier(name: &str) -> Result<String, String> {
     if valid {
         Ok(name.to_string())
     } else {
-        Err(format!(
-            "model name `{name}` cannot name an FMU (letters, digits and `_` only)"
-        ))
+        Err(EmitError::FmuIdentifier {
+            name: name.to_string(),
+        })
     }
 }
 

@@ -5,10 +5,14 @@
 
 use std::fmt::Write;
 
-use modeldsl::{Expr, Func};
+use proc_macro2::{Literal, TokenStream};
+use quote::quote;
 
 use super::FmuStarts;
+use crate::emit::EmitError;
 use crate::emit::escape::{rust_comment, toml_string};
+use crate::emit::expr::{ir_uses_sign, rust_tokens_ir, sign_fn_item};
+use crate::sym::Sym;
 
 /// `Cargo.toml`: a `cdylib` named `identifier`, depending on `kanesim-fmi` at `runtime`
 /// only, in its own workspace (so it never joins one it is written inside of).
@@ -61,13 +65,16 @@ export the model again with `kanesim fmu`.
 }
 
 /// `src/lib.rs`: the model table with the start values, and the calculated parameters.
-pub fn lib_rs(model: &modeldsl::Model, starts: &FmuStarts, guid: &str) -> Result<String, String> {
+pub fn lib_rs(
+    model: &modeldsl::Model,
+    starts: &FmuStarts,
+    guid: &str,
+) -> Result<String, EmitError> {
     let mut s = String::new();
     let _ = writeln!(
         s,
         "//! The FMU of model `{}`, written by `kanesim fmu`: the generated module, the\n\
-         //! calculated parameters, and the table the `kanesim-fmi` run-time exports.\n\
-         #![allow(unused_parens)]\n",
+         //! calculated parameters, and the table the `kanesim-fmi` run-time exports.\n",
         model.name
     );
     s.push_str(
@@ -76,22 +83,7 @@ pub fn lib_rs(model: &modeldsl::Model, starts: &FmuStarts, guid: &str) -> Result
          /// The generated module's slice interface (`rhs_dyn`, `outputs_dyn`, …).\n\
          pub mod slices {\n    use super::model::*;\n    kanesim_fmi::slice_interface!();\n}\n\n",
     );
-    s.push_str("/// Recomputes the calculated parameters from the others, in model order.\n");
-    s.push_str("#[allow(unused_variables)]\nfn derived(p: &mut [f64]) {\n");
-    for (i, p) in model.params.iter().enumerate() {
-        if !starts.calculated[i] {
-            continue;
-        }
-        let expr = p.expr.as_ref().ok_or_else(|| {
-            format!(
-                "parameter `{}` is marked calculated but has no expression",
-                p.name
-            )
-        })?;
-        let _ = writeln!(s, "    // {}", rust_comment(&p.name));
-        let _ = writeln!(s, "    p[{i}] = {};", rust_expr(expr)?);
-    }
-    s.push_str("}\n\n");
+    s.push_str(&derived(model, starts)?);
     s.push_str(
         "/// The model table; `kanesim-fmi` links against this symbol (the `unsafe` of\n\
          /// `no_mangle` is only that promise: one symbol of this name in the library).\n\
@@ -110,46 +102,68 @@ pub fn lib_rs(model: &modeldsl::Model, starts: &FmuStarts, guid: &str) -> Result
     Ok(s)
 }
 
+/// `fn derived`: the calculated parameters recomputed from the others in model order,
+/// each printed by the generated module's Rust printer (so `p[i] = …` computes what the
+/// simulator's `modeldsl::eval_expr` computes), with the module's `sign` if they use it.
+fn derived(model: &modeldsl::Model, starts: &FmuStarts) -> Result<String, EmitError> {
+    let mut uses_sign = false;
+    let mut body = String::new();
+    for (i, p) in model.params.iter().enumerate() {
+        if !starts.calculated[i] {
+            continue;
+        }
+        let expr = p
+            .expr
+            .as_ref()
+            .ok_or_else(|| EmitError::CalculatedWithoutExpression {
+                param: p.name.clone(),
+            })?;
+        uses_sign |= ir_uses_sign(expr);
+        let value = rust_tokens_ir(expr, &param_slot)?;
+        let k = Literal::usize_unsuffixed(i);
+        let _ = writeln!(body, "    // {}", rust_comment(&p.name));
+        body.push_str(&statement(quote!(p[#k] = #value;))?);
+    }
+    let mut s = String::new();
+    if uses_sign {
+        s.push_str(&unparse(sign_fn_item())?);
+        s.push('\n');
+    }
+    s.push_str("/// Recomputes the calculated parameters from the others, in model order.\n");
+    s.push_str("#[allow(unused_variables)]\nfn derived(p: &mut [f64]) {\n");
+    s.push_str(&body);
+    s.push_str("}\n\n");
+    Ok(s)
+}
+
+/// `p[i]`: where `derived` reads parameter `i`.
+fn param_slot(s: Sym) -> TokenStream {
+    let i = match s {
+        Sym::Param(i) => Literal::u32_unsuffixed(i),
+        // rust_tokens_ir prints no other symbol (it refuses the expression first)
+        _ => Literal::u32_unsuffixed(u32::MAX),
+    };
+    quote!(p[#i])
+}
+
+/// Items formatted by prettyplease.
+fn unparse(items: TokenStream) -> Result<String, EmitError> {
+    let file: syn::File = syn::parse2(items).map_err(|e| EmitError::CodeDoesNotParse {
+        message: e.to_string(),
+    })?;
+    Ok(prettyplease::unparse(&file))
+}
+
+/// One statement of `derived`'s body, formatted by prettyplease and indented as the body.
+fn statement(stmt: TokenStream) -> Result<String, EmitError> {
+    let text = unparse(quote!(fn derived() { #stmt }))?;
+    let lines: Vec<&str> = text.lines().collect();
+    let inner = lines.get(1..lines.len().saturating_sub(1)).unwrap_or(&[]);
+    Ok(inner.iter().map(|l| format!("{l}\n")).collect())
+}
+
 /// Float literals that read back to the same bits.
 fn floats(values: &[f64]) -> String {
     let v: Vec<String> = values.iter().map(|x| format!("{x:?}_f64")).collect();
     v.join(", ")
-}
-
-/// A parameter's expression as Rust over the parameter array `p`.
-fn rust_expr(e: &Expr) -> Result<String, String> {
-    let r = rust_expr;
-    Ok(match e {
-        Expr::Num(v) => format!("({v:?}_f64)"),
-        Expr::Pi => "core::f64::consts::PI".to_string(),
-        Expr::Param(i) => format!("p[{i}]"),
-        Expr::Neg(a) => format!("(-{})", r(a)?),
-        Expr::Add(a, b) => format!("({} + {})", r(a)?, r(b)?),
-        Expr::Sub(a, b) => format!("({} - {})", r(a)?, r(b)?),
-        Expr::Mul(a, b) => format!("({} * {})", r(a)?, r(b)?),
-        Expr::Div(a, b) => format!("({} / {})", r(a)?, r(b)?),
-        Expr::Pow(a, b) => format!("{}.powf({})", r(a)?, r(b)?),
-        Expr::Call(f, args) => {
-            let a: Vec<String> = args.iter().map(r).collect::<Result<_, _>>()?;
-            match (f, a.as_slice()) {
-                (Func::Atan2 | Func::Min | Func::Max, [y, x]) => {
-                    format!("{y}.{}({x})", f.name())
-                }
-                // sign(0) = 0 (f64::signum(0.0) is 1)
-                (Func::Sign, [x]) => format!(
-                    "{{ let s = {x}; if s > 0.0 {{ 1.0 }} else if s < 0.0 {{ -1.0 }} else {{ s * 0.0 }} }}"
-                ),
-                (Func::If(c), [l, r, x, y]) => {
-                    format!("(if {l} {} {r} {{ {x} }} else {{ {y} }})", c.symbol())
-                }
-                (f, [x]) => format!("{x}.{}()", f.name()),
-                _ => return Err(format!("`{}` with {} arguments", f.name(), a.len())),
-            }
-        }
-        Expr::Time | Expr::Input(_) | Expr::Coord(_) | Expr::Speed(_) | Expr::Kin { .. } => {
-            return Err(
-                "a calculated parameter depends on time, an input or the state".to_string(),
-            );
-        }
-    })
 }

@@ -12,6 +12,7 @@ use std::collections::HashSet;
 use std::fmt::Write;
 
 use super::LinearIntermediates;
+use crate::emit::EmitError;
 use crate::emit::escape::matlab_comment;
 use crate::emit::expr::text_with_conditional;
 use crate::emit::names::MatlabNames;
@@ -173,7 +174,7 @@ fn header(f: &mut MFile, source_file: &str) {
 }
 
 /// The defaults of omitted arguments and the size checks.
-fn arguments(f: &mut MFile) -> Result<(), String> {
+fn arguments(f: &mut MFile) -> Result<(), EmitError> {
     let MFile {
         jac,
         defaults,
@@ -188,7 +189,7 @@ fn arguments(f: &mut MFile) -> Result<(), String> {
         || defaults.inputs.len() != nw
         || defaults.state.len() != 2 * n
     {
-        return Err("emit_matlab: the defaults do not match the model's sizes".into());
+        return Err(EmitError::DefaultsSizes);
     }
     let _ = writeln!(
         out,
@@ -404,7 +405,7 @@ pub fn emit_matlab(
     jac: &Jacobians,
     defaults: &Defaults,
     source_file: &str,
-) -> Result<String, String> {
+) -> Result<String, EmitError> {
     let z = LinearIntermediates::of(jac);
     let mut f = MFile {
         jac,

@@ -1,12 +1,13 @@
-//! The generated module's two evaluation functions: `terms` (the kinematical equations,
-//! the mass matrix and the forcing) and `outputs`, with the `Terms` struct.
+//! The generated module's `outputs` and `switches`, and what every evaluation function
+//! shares: the symbols it uses and how it unpacks them from its arguments.
 
 use std::collections::HashSet;
 
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::quote;
 
-use super::super::expr::{SIGN_FN, rust_tokens, text, uses_sign};
+use super::super::EmitError;
+use super::super::expr::{rust_tokens, sign_fn_item, text, uses_sign};
 use super::super::names::intermediate;
 use super::{Module, index};
 use crate::sym::walk::postorder;
@@ -14,7 +15,7 @@ use crate::sym::{Id, Node, Pool, Sym};
 
 impl Module<'_> {
     /// Rust tokens for a dynamics expression of the intermediates' pool.
-    fn expr(&self, e: Id) -> TokenStream {
+    pub(super) fn expr(&self, e: Id) -> TokenStream {
         let namer = self.z.dynamics_namer();
         rust_tokens(&self.z.pool, e, &|s| self.names.sym(namer(s)))
     }
@@ -27,7 +28,7 @@ impl Module<'_> {
     }
 
     /// `let z<k> = …;` for each of the dynamics' definitions.
-    fn dynamics_lets(&self) -> Vec<TokenStream> {
+    pub(super) fn dynamics_lets(&self) -> Vec<TokenStream> {
         self.z
             .dynamics_defs()
             .iter()
@@ -53,38 +54,55 @@ impl Module<'_> {
 
 /// The symbols one generated function uses: what it unpacks from its arguments, and which
 /// arguments it reads at all (an unread one is named `_t`, `_p`, …).
-struct Used {
-    syms: HashSet<Sym>,
+pub(super) struct Used {
+    pub(super) syms: HashSet<Sym>,
 }
 
 impl Used {
     /// The symbols of `roots` (expressions of `pool`) as printed by `namer`, with those of
     /// the driven and dependent coordinates' values they need, transitively.
-    fn of(module: &Module, pool: &Pool, roots: &[Id], namer: &dyn Fn(Sym) -> Sym) -> Used {
+    pub(super) fn of(
+        module: &Module,
+        pool: &Pool,
+        roots: &[Id],
+        namer: &dyn Fn(Sym) -> Sym,
+    ) -> Used {
+        let mut used = Used::direct(pool, roots, namer);
+        used.close(module);
+        used
+    }
+
+    /// The symbols of `roots` (expressions of `pool`) as printed by `namer`.
+    pub(super) fn direct(pool: &Pool, roots: &[Id], namer: &dyn Fn(Sym) -> Sym) -> Used {
         let mut syms: HashSet<Sym> = HashSet::new();
         for n in postorder(pool, roots) {
             if let Node::Sym(s) = pool.node(n) {
                 syms.insert(namer(*s));
             }
         }
+        Used { syms }
+    }
+
+    /// Adds the symbols of the driven and dependent coordinates' values that the symbols
+    /// need, transitively.
+    pub(super) fn close(&mut self, module: &Module) {
         let eq = module.eq;
         // A value may use coordinates whose values come earlier: later first, repeated
         // until nothing is added.
         loop {
-            let before = syms.len();
+            let before = self.syms.len();
             for &(j, e) in eq.coord_values.iter().rev() {
-                if syms.contains(&Sym::Coord(j as u32)) {
-                    syms.extend(eq.pool.free_syms(e));
+                if self.syms.contains(&Sym::Coord(j as u32)) {
+                    self.syms.extend(eq.pool.free_syms(e));
                 }
             }
-            if syms.len() == before {
+            if self.syms.len() == before {
                 break;
             }
         }
-        Used { syms }
     }
 
-    fn has(&self, s: Sym) -> bool {
+    pub(super) fn has(&self, s: Sym) -> bool {
         self.syms.contains(&s)
     }
 
@@ -103,7 +121,7 @@ impl Used {
     }
 
     /// The names of the arguments `t`, `x`, `p` and `inputs`.
-    fn args(&self) -> [Ident; 4] {
+    pub(super) fn args(&self) -> [Ident; 4] {
         let x = self.any(|s| matches!(s, Sym::Coord(_) | Sym::Speed(_)));
         [
             self.arg("t", self.has(Sym::Time)),
@@ -122,7 +140,7 @@ impl Used {
 /// The arguments a function reads unpacked into named locals: parameters, inputs, the
 /// state (free coordinates, speeds) and speed derivatives; then the values of the driven
 /// and dependent coordinates. Only what `used` names is bound.
-fn unpack(module: &Module, used: &Used) -> TokenStream {
+pub(super) fn unpack(module: &Module, used: &Used) -> TokenStream {
     let m = &module.eq.model;
     let names = &module.names;
     let n = m.speeds.len();
@@ -177,95 +195,8 @@ fn unpack(module: &Module, used: &Used) -> TokenStream {
     }
 }
 
-/// The mass matrix: its nonzero entries on and above the diagonal, row by row, then each
-/// nonzero entry above the diagonal copied below it; structural zeros stay `0.0`.
-fn mass_matrix(module: &Module) -> TokenStream {
-    let n = module.eq.model.speeds.len();
-    let z = module.z;
-    let mut entries = Vec::new();
-    let mut mirrors = Vec::new();
-    for r in 0..n {
-        for s in r..n {
-            let e = z.mass(r, s);
-            if z.pool.is_zero(e) {
-                continue;
-            }
-            let (ri, si, rhs) = (index(r), index(s), module.expr(e));
-            entries.push(quote!(mass[#ri][#si] = #rhs;));
-            if s > r {
-                mirrors.push(quote!(mass[#si][#ri] = mass[#ri][#si];));
-            }
-        }
-    }
-    if entries.is_empty() {
-        return quote!(let mass = [[0.0; N_SPEEDS]; N_SPEEDS];);
-    }
-    quote! {
-        let mut mass = [[0.0; N_SPEEDS]; N_SPEEDS];
-        #(#entries)*
-        #(#mirrors)*
-    }
-}
-
-/// `let f_<speed> = …;` for each forcing entry, and the names in speed order.
-fn forcing(module: &mut Module) -> Result<(Vec<TokenStream>, Vec<TokenStream>), String> {
-    let mut lets = Vec::new();
-    let mut names = Vec::new();
-    for (i, s) in module.eq.model.speeds.iter().enumerate() {
-        let f = module.names.alloc.ident(&format!("f_{}", s.name))?;
-        let rhs = module.expr(module.z.forcing()[i]);
-        lets.push(quote!(let #f = #rhs;));
-        names.push(quote!(#f));
-    }
-    Ok((lets, names))
-}
-
-/// The `Terms` struct and the `terms` function.
-pub(super) fn terms(module: &mut Module) -> Result<TokenStream, String> {
-    let z = module.z;
-    let mut roots: Vec<Id> = z.dynamics_defs().iter().map(|d| d.expr).collect();
-    roots.extend(z.qdot());
-    let n = module.eq.model.speeds.len();
-    roots.extend((0..n).flat_map(|r| (r..n).map(move |s| z.mass(r, s))));
-    roots.extend(z.forcing());
-    let used = Used::of(module, &z.pool, &roots, &z.dynamics_namer());
-    let [t, x, p, inputs] = used.args();
-    let unpack = unpack(module, &used);
-    let lets = module.dynamics_lets();
-    let qdot: Vec<TokenStream> = module.z.qdot().iter().map(|&e| module.expr(e)).collect();
-    let mass = mass_matrix(module);
-    let (forcing_lets, forcing) = forcing(module)?;
-    Ok(quote! {
-        /// Kinematical equations, mass matrix and forcing at one state.
-        #[derive(Clone, Debug, PartialEq)]
-        pub struct Terms {
-            /// Rates of the free coordinates.
-            pub qdot: [f64; N_SPEEDS],
-            /// The symmetric mass matrix.
-            pub mass: [[f64; N_SPEEDS]; N_SPEEDS],
-            /// The forcing vector: `mass · u' = forcing`.
-            pub forcing: [f64; N_SPEEDS],
-        }
-
-        /// Evaluates the kinematical equations, the mass matrix (row and column `i` belong
-        /// to speed `SPEEDS[i]`) and the forcing (`f_<speed>`, the entry of each speed).
-        pub fn terms(#t: f64, #x: &[f64; N_STATES], #p: &[f64; N_PARAMS], #inputs: &[f64; N_INPUTS]) -> Terms {
-            #unpack
-            #(#lets)*
-            let qdot = [#(#qdot),*];
-            #mass
-            #(#forcing_lets)*
-            Terms {
-                qdot,
-                mass,
-                forcing: [#(#forcing),*],
-            }
-        }
-    })
-}
-
 /// The `outputs` function, each output a named local.
-pub(super) fn outputs(module: &mut Module) -> Result<TokenStream, String> {
+pub(super) fn outputs(module: &mut Module) -> Result<TokenStream, EmitError> {
     let z = module.z;
     let mut roots: Vec<Id> = z.output_defs().iter().map(|d| d.expr).collect();
     roots.extend(z.outputs());
@@ -347,18 +278,5 @@ pub(super) fn sign_fn(module: &Module) -> Option<TokenStream> {
     if !uses_sign(&eq.pool, &roots) {
         return None;
     }
-    let f = proc_macro2::Ident::new(SIGN_FN, proc_macro2::Span::call_site());
-    Some(quote! {
-        /// The sign of `x`: 1 if positive, -1 if negative, 0 at zero (where `f64::signum`
-        /// gives 1), NaN for NaN.
-        fn #f(x: f64) -> f64 {
-            if x > 0.0 {
-                1.0
-            } else if x < 0.0 {
-                -1.0
-            } else {
-                x
-            }
-        }
-    })
+    Some(sign_fn_item())
 }

@@ -7,6 +7,7 @@ use proc_macro2::{Literal, TokenStream};
 use quote::quote;
 
 use super::{Module, index, lit};
+use crate::emit::EmitError;
 use crate::emit::escape::rust_comment;
 
 /// How a value's unit is described: the model file's unit if it is already SI, else that
@@ -67,7 +68,7 @@ fn input_docs(m: &Model) -> Vec<String> {
 }
 
 /// The module's constants.
-pub(super) fn constants(module: &Module) -> Result<TokenStream, String> {
+pub(super) fn constants(module: &Module) -> Result<TokenStream, EmitError> {
     let m = &module.eq.model;
     let n = m.speeds.len();
     let n_speeds = index(n);
@@ -81,7 +82,7 @@ pub(super) fn constants(module: &Module) -> Result<TokenStream, String> {
     let file = &module.opts.source_file;
     let hash: Literal = format!("{:#018x}", module.opts.source_hash)
         .parse()
-        .map_err(|_| "cannot format the source hash".to_string())?;
+        .map_err(|_| EmitError::SourceHash)?;
     let free_names: Vec<&str> = m
         .speeds
         .iter()
