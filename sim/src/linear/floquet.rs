@@ -28,7 +28,7 @@ use crate::integrate::{Method, Options};
 use crate::model::Model;
 
 use super::eigen::eigen;
-use super::periodic::{Differences, monodromy};
+use super::periodic::{Differences, ignorable_coordinates, monodromy};
 
 /// `|μ|` above `1 + UNSTABLE_MARGIN` counts as unstable.
 pub const UNSTABLE_MARGIN: f64 = 1e-6;
@@ -123,22 +123,24 @@ pub fn floquet(model: &mut dyn Model, period: f64) -> Result<FloquetResult, Stri
         ));
     }
     let x0 = model.values().initial.clone();
-    let all: Vec<usize> = (0..model.n_states()).collect();
-    let phi = monodromy(
-        model,
-        &x0,
-        &all,
-        period,
-        Differences::Central,
-        &floquet_options(),
-    )
-    .map_err(|e| format!("error: Floquet integration: {e}"))?;
-    let multipliers = exponents(&phi.matrix, period)?;
+    let n = model.n_states();
+    // A coordinate no derivative depends on only carries itself along: its column of the
+    // monodromy is exactly its unit vector, which differences would only blur.
+    let ignorable = ignorable_coordinates(model, 0.0)?;
+    let moving: Vec<usize> = (0..n).filter(|j| !ignorable.contains(j)).collect();
+    let opts = floquet_options();
+    let phi = monodromy(model, &x0, &moving, period, Differences::Central, &opts)
+        .map_err(|e| format!("error: Floquet integration: {e}"))?;
+    let mut matrix = DMatrix::identity(n, n);
+    for (c, &j) in moving.iter().enumerate() {
+        matrix.set_column(j, &phi.matrix.column(c));
+    }
+    let multipliers = exponents(&matrix, period)?;
     let stable = !multipliers.iter().any(|f| f.unstable);
     Ok(FloquetResult {
         period,
         states: super::equilibrium::state_names(model),
-        monodromy: phi.matrix,
+        monodromy: matrix,
         multipliers,
         stable,
         end_state: phi.end_state,
