@@ -5,17 +5,18 @@
 mod antialias;
 pub mod axis;
 mod chart;
+mod error;
 pub mod heat;
 pub mod picture;
 pub mod units;
 
-use std::fmt;
 use std::path::Path;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
 pub use chart::{PALETTE, series_colour};
+pub use error::PlotError;
 pub use picture::{Drawing, ImageFormat, render, write_picture};
 
 /// How a series is drawn.
@@ -85,18 +86,6 @@ impl Default for PlotOptions {
     }
 }
 
-/// Why a chart could not be made.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct PlotError(pub String);
-
-impl fmt::Display for PlotError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-impl std::error::Error for PlotError {}
-
 /// How a chart zooms into a window of x, drawn as a second panel under the whole.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub enum Zoom {
@@ -139,8 +128,7 @@ fn line_chart<'a>(
     };
     let y = match opts.y_range {
         Some(r) => checked_range(r, "y")?,
-        None => chart::y_range_within(&data, x, opts.log_y)
-            .ok_or_else(|| PlotError("no plottable points".to_string()))?,
+        None => chart::y_range_within(&data, x, opts.log_y).ok_or_else(|| PlotError::NoPoints)?,
     };
     let y = match (&opts.floor, opts.y_range) {
         // Show the floor with a decade of room under it.
@@ -201,7 +189,7 @@ pub fn line_plot_svg(
     opts: &PlotOptions,
 ) -> Result<String, PlotError> {
     let bytes = line_plot_bytes([title, x_label, y_label], series, opts, ImageFormat::Svg)?;
-    String::from_utf8(bytes).map_err(|e| PlotError(format!("SVG text is not UTF-8: {e}")))
+    String::from_utf8(bytes).map_err(PlotError::NotUtf8)
 }
 
 /// Renders the chart and writes it atomically to `path`, as SVG or PNG by its extension
@@ -248,9 +236,13 @@ impl PictureDir<'_> {
         y_label: &str,
         series: &[Series],
         opts: &PlotOptions,
-    ) -> Result<(), String> {
-        line_plot(self.dir.join(file), title, x_label, y_label, series, opts)
-            .map_err(|e| format!("{file}: {e}"))
+    ) -> Result<(), PlotError> {
+        line_plot(self.dir.join(file), title, x_label, y_label, series, opts).map_err(|e| {
+            PlotError::InFile {
+                file: file.into(),
+                source: Box::new(e),
+            }
+        })
     }
 
     /// Writes `drawing` into the file `file` of the folder, the error naming the file.
@@ -259,8 +251,11 @@ impl PictureDir<'_> {
         file: &str,
         drawing: &impl Drawing,
         size: (u32, u32),
-    ) -> Result<(), String> {
-        write_picture(self.dir.join(file), drawing, size).map_err(|e| format!("{file}: {e}"))
+    ) -> Result<(), PlotError> {
+        write_picture(self.dir.join(file), drawing, size).map_err(|e| PlotError::InFile {
+            file: file.into(),
+            source: Box::new(e),
+        })
     }
 }
 
@@ -271,18 +266,17 @@ fn visible_points(
     opts: &PlotOptions,
 ) -> Result<Vec<Vec<(f64, f64)>>, PlotError> {
     if series.is_empty() {
-        return Err(PlotError("no series to plot".to_string()));
+        return Err(PlotError::NoSeries);
     }
     let data: Vec<Vec<(f64, f64)>> = series
         .iter()
         .map(|s| {
             if s.xs.len() != s.ys.len() {
-                return Err(PlotError(format!(
-                    "series `{}` has {} x values and {} y values",
-                    s.name,
-                    s.xs.len(),
-                    s.ys.len()
-                )));
+                return Err(PlotError::Lengths {
+                    name: s.name.clone(),
+                    xs: s.xs.len(),
+                    ys: s.ys.len(),
+                });
             }
             Ok(s.xs
                 .iter()
@@ -294,7 +288,7 @@ fn visible_points(
         })
         .collect::<Result<_, _>>()?;
     if data.iter().all(Vec::is_empty) {
-        return Err(PlotError("no plottable points".to_string()));
+        return Err(PlotError::NoPoints);
     }
     Ok(data)
 }
@@ -304,7 +298,7 @@ fn bounds(values: impl Iterator<Item = f64>) -> Result<(f64, f64), PlotError> {
         .fold(None, |acc: Option<(f64, f64)>, v| {
             Some(acc.map_or((v, v), |(lo, hi)| (lo.min(v), hi.max(v))))
         })
-        .ok_or_else(|| PlotError("no plottable points".to_string()))
+        .ok_or_else(|| PlotError::NoPoints)
 }
 
 /// Adds a relative margin; a degenerate range becomes one unit (or 10 %) wide.
@@ -322,7 +316,11 @@ fn checked_range((a, b): (f64, f64), axis: &str) -> Result<(f64, f64), PlotError
     if a.is_finite() && b.is_finite() && b > a {
         Ok((a, b))
     } else {
-        Err(PlotError(format!("invalid {axis} range [{a}, {b}]")))
+        Err(PlotError::Range {
+            axis: axis.into(),
+            from: a,
+            to: b,
+        })
     }
 }
 
@@ -443,7 +441,7 @@ mod tests {
         assert!(
             line_plot_svg("t", "x", "y", &[bad], &o)
                 .unwrap_err()
-                .0
+                .to_string()
                 .contains("2 x values")
         );
         let negative = Series::line("a", vec![1.0, 2.0], vec![-1.0, 0.0]);
@@ -455,7 +453,8 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let jpg = dir.path().join("a.jpg");
         let e = line_plot(&jpg, "t", "x", "y", &[sine()], &o).unwrap_err();
-        assert!(e.0.contains("a.jpg") && e.0.contains("SVG or PNG"), "{e}");
+        let text = e.to_string();
+        assert!(text.contains("a.jpg") && text.contains("SVG or PNG"), "{e}");
         assert!(!jpg.exists());
     }
 }

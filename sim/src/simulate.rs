@@ -5,7 +5,7 @@
 
 use crate::integrate::{IntegrationError, OdeSystem, Options, RhsError, Stats, integrate_observed};
 use crate::model::Model;
-use crate::signal::{Drive, InputBinding, SignalBinding};
+use crate::signal::{Drive, DriveError, InputBinding, SignalBinding};
 
 /// The sampled result of a simulation.
 #[derive(Clone, Debug, Default)]
@@ -104,7 +104,7 @@ impl<'a> ModelOde<'a> {
     }
 
     /// Writes the bound series' values at `t` into the model's inputs.
-    pub fn drive_inputs(&mut self, t: f64) -> Result<(), String> {
+    pub fn drive_inputs(&mut self, t: f64) -> Result<(), DriveError> {
         if self.drive.is_empty() {
             return Ok(());
         }
@@ -118,7 +118,8 @@ impl OdeSystem for ModelOde<'_> {
     }
 
     fn rhs(&mut self, t: f64, x: &[f64], dxdt: &mut [f64]) -> Result<(), RhsError> {
-        self.drive_inputs(t).map_err(RhsError::new)?;
+        self.drive_inputs(t)
+            .map_err(|e| RhsError::new(e.to_string()))?;
         self.model
             .rhs(t, x, dxdt)
             .map_err(|e| RhsError::new(e.to_string()))
@@ -131,7 +132,8 @@ impl OdeSystem for ModelOde<'_> {
     /// The model's switching functions, with the bound series' inputs at `t` (a switch
     /// inside the model's expressions; a step of an input is a breakpoint instead).
     fn switches(&mut self, t: f64, x: &[f64], g: &mut [f64]) -> Result<(), RhsError> {
-        self.drive_inputs(t).map_err(RhsError::new)?;
+        self.drive_inputs(t)
+            .map_err(|e| RhsError::new(e.to_string()))?;
         self.model
             .switches(t, x, g)
             .map_err(|e| RhsError::new(e.to_string()))
@@ -145,14 +147,29 @@ pub fn simulate(model: &mut dyn Model, opts: &SimOptions) -> Result<Trajectory, 
 
 /// Where the samples of a run go, one row at a time as they are computed (so a run's
 /// memory does not grow with its length). A sink that cannot take a row returns
-/// `Err(message)`, which stops the run at that sample.
+/// an error, which stops the run at that sample.
 pub trait SampleSink {
     /// Takes the sample at `t`: the state, then the outputs, in [`sample_columns`] order.
-    fn sample(&mut self, t: f64, row: &[f64]) -> Result<(), String>;
+    fn sample(&mut self, t: f64, row: &[f64]) -> Result<(), SampleError>;
+}
+
+/// Why a sample could not be taken: it stops the run (the integrator reports the message
+/// with the time).
+#[derive(Debug, thiserror::Error)]
+pub enum SampleError {
+    /// A [`SampleSink`] could not write the row.
+    #[error("the samples cannot be written: {0}")]
+    Write(#[source] std::io::Error),
+    /// A bound series does not cover the sample's time.
+    #[error(transparent)]
+    Drive(#[from] DriveError),
+    /// The model's equations or outputs could not be evaluated at the sample.
+    #[error(transparent)]
+    Eval(#[from] crate::model::EvalError),
 }
 
 impl SampleSink for Trajectory {
-    fn sample(&mut self, t: f64, row: &[f64]) -> Result<(), String> {
+    fn sample(&mut self, t: f64, row: &[f64]) -> Result<(), SampleError> {
         self.t.push(t);
         self.rows.push(row.to_vec());
         Ok(())
@@ -160,7 +177,7 @@ impl SampleSink for Trajectory {
 }
 
 impl<T: SampleSink + ?Sized> SampleSink for &mut T {
-    fn sample(&mut self, t: f64, row: &[f64]) -> Result<(), String> {
+    fn sample(&mut self, t: f64, row: &[f64]) -> Result<(), SampleError> {
         (**self).sample(t, row)
     }
 }
@@ -208,7 +225,7 @@ impl<W: std::io::Write> CsvSamples<W> {
 }
 
 impl<W: std::io::Write> SampleSink for CsvSamples<W> {
-    fn sample(&mut self, t: f64, row: &[f64]) -> Result<(), String> {
+    fn sample(&mut self, t: f64, row: &[f64]) -> Result<(), SampleError> {
         use std::fmt::Write as _;
         self.line.clear();
         // Writing into a String cannot fail.
@@ -223,9 +240,9 @@ impl<W: std::io::Write> SampleSink for CsvSamples<W> {
                 Ok(())
             }
             Err(e) => {
-                let message = format!("the samples cannot be written: {e}");
+                let reported = std::io::Error::new(e.kind(), e.to_string());
                 self.failed = Some(e);
-                Err(message)
+                Err(SampleError::Write(reported))
             }
         }
     }
@@ -316,8 +333,10 @@ fn run<K: SampleSink>(
             if let Some(bar) = &bar {
                 bar.set_position(progress_pos(opts, t));
             }
-            let values = row.of(s, t, x)?;
-            sink.borrow_mut().sample(t, values)
+            let values = row.of(s, t, x).map_err(|e| e.to_string())?;
+            sink.borrow_mut()
+                .sample(t, values)
+                .map_err(|e| e.to_string())
         },
         |t, s: &mut ModelOde<'_>, _x| {
             // Only the caller's switch times are decisions; a series' sample times are not.
@@ -352,13 +371,12 @@ struct Row {
 
 impl Row {
     /// The row of the sample `(t, x)`: the state, then the outputs evaluated there.
-    fn of(&mut self, s: &mut ModelOde<'_>, t: f64, x: &[f64]) -> Result<&[f64], String> {
+    fn of(&mut self, s: &mut ModelOde<'_>, t: f64, x: &[f64]) -> Result<&[f64], SampleError> {
         let n = self.dx.len() / 2;
         s.drive_inputs(t)?;
         s.model
             .rhs(t, x, &mut self.dx)
-            .and_then(|_| s.model.outputs(t, x, &self.dx[n..], &mut self.out))
-            .map_err(|e| e.to_string())?;
+            .and_then(|_| s.model.outputs(t, x, &self.dx[n..], &mut self.out))?;
         self.values.clear();
         self.values.extend_from_slice(x);
         self.values.extend_from_slice(&self.out);

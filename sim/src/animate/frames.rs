@@ -5,7 +5,7 @@
 use codegen::kane::poses::{Poses, poses};
 use codegen::tape::{Layout, Tape};
 
-use super::Motion;
+use super::{AnimateError, Motion};
 
 /// A point fixed in a body, evaluated.
 #[derive(Clone, Debug, PartialEq)]
@@ -62,9 +62,12 @@ pub struct PoseEvaluator {
 
 impl PoseEvaluator {
     /// Derives and compiles the poses of `model`.
-    pub fn new(model: &modeldsl::Model) -> Result<PoseEvaluator, String> {
-        let poses =
-            poses(model).map_err(|e| format!("error: the poses of `{}`: {e}", model.name))?;
+    pub fn new(model: &modeldsl::Model) -> Result<PoseEvaluator, AnimateError> {
+        let failed = |detail: String| AnimateError::Poses {
+            model: model.name.clone(),
+            detail,
+        };
+        let poses = poses(model).map_err(failed)?;
         let layout = Layout {
             n_params: model.params.len(),
             n_inputs: model.inputs.len(),
@@ -73,8 +76,7 @@ impl PoseEvaluator {
         };
         let slot = |s| layout.slot_of(s);
         let compile = |roots: &[codegen::Id]| {
-            Tape::compile(&poses.pool, roots, &slot)
-                .map_err(|e| format!("error: the poses of `{}`: {e:?}", model.name))
+            Tape::compile(&poses.pool, roots, &slot).map_err(|e| failed(format!("{e:?}")))
         };
         let moving = compile(&poses.moving_roots())?;
         let fixed = compile(&poses.fixed_roots())?;
@@ -141,7 +143,11 @@ impl PoseEvaluator {
 
     /// The poses of every body at every sample of `motion`, with `params`; an error
     /// names the body and the time where a pose is not finite.
-    pub fn evaluate(&self, motion: &Motion, params: &[f64]) -> Result<Vec<Vec<Pose>>, String> {
+    pub fn evaluate(
+        &self,
+        motion: &Motion,
+        params: &[f64],
+    ) -> Result<Vec<Vec<Pose>>, AnimateError> {
         let mut scratch = vec![0.0; self.moving.scratch_len()];
         let mut v = vec![0.0; self.moving.outputs_len()];
         let mut out = Vec::with_capacity(motion.t.len());
@@ -151,12 +157,11 @@ impl PoseEvaluator {
             let mut frame = Vec::with_capacity(self.poses.bodies.len());
             for (b, chunk) in v.chunks_exact(12).enumerate() {
                 if let Some(bad) = chunk.iter().find(|x| !x.is_finite()) {
-                    return Err(format!(
-                        "error: the pose of body `{}` is {bad} at t = {} (a coordinate or \
-                         parameter out of range?)",
-                        self.poses.bodies[b].name,
-                        crate::io::Shortest(t)
-                    ));
+                    return Err(AnimateError::NotFinite {
+                        body: self.poses.bodies[b].name.clone(),
+                        value: *bad,
+                        t,
+                    });
                 }
                 frame.push(Pose {
                     origin: [chunk[0], chunk[1], chunk[2]],

@@ -12,6 +12,7 @@
 //! the scene's size and rotations as unit quaternions to 5 decimals, so a frame takes
 //! under 70 bytes per body.
 
+mod error;
 pub mod frames;
 pub mod html;
 #[cfg(test)]
@@ -19,9 +20,10 @@ mod tests;
 
 use std::path::Path;
 
-use crate::io::{CsvTable, Shortest};
+use crate::io::CsvTable;
 use crate::model::Model;
 use crate::simulate::{SimOptions, Trajectory};
+pub use error::AnimateError;
 pub use frames::{BodyGeometry, FixedPoint, Pose, PoseEvaluator, quaternion};
 
 /// The default largest number of frames a page holds.
@@ -59,20 +61,19 @@ impl Default for Window {
 impl Window {
     /// The sample indices shown of the times `t` (increasing): those within the window,
     /// at most `max_frames` of them, spread evenly, the first and last kept.
-    pub fn select(&self, t: &[f64]) -> Result<Vec<usize>, String> {
+    pub fn select(&self, t: &[f64]) -> Result<Vec<usize>, AnimateError> {
         let from = self.from.unwrap_or(f64::NEG_INFINITY);
         let to = self.to.unwrap_or(f64::INFINITY);
         let inside: Vec<usize> = (0..t.len())
             .filter(|&k| t[k] >= from && t[k] <= to)
             .collect();
         if inside.is_empty() {
-            return Err(format!(
-                "error: no sample lies within --from {} --to {} (the run covers [{}, {}] s)",
-                Shortest(from),
-                Shortest(to),
-                Shortest(t.first().copied().unwrap_or(f64::NAN)),
-                Shortest(t.last().copied().unwrap_or(f64::NAN))
-            ));
+            return Err(AnimateError::EmptyWindow {
+                from,
+                to,
+                first: t.first().copied().unwrap_or(f64::NAN),
+                last: t.last().copied().unwrap_or(f64::NAN),
+            });
         }
         let m = inside.len().min(self.max_frames.max(2));
         if m == inside.len() {
@@ -98,15 +99,14 @@ pub struct Motion {
 }
 
 /// Times must increase from row to row; `line(k)` names row `k` in an error.
-fn check_increasing(t: &[f64], place: &dyn Fn(usize) -> String) -> Result<(), String> {
+fn check_increasing(t: &[f64], place: &dyn Fn(usize) -> String) -> Result<(), AnimateError> {
     for k in 1..t.len() {
         if t[k] <= t[k - 1] {
-            return Err(format!(
-                "error: {}: t = {} does not increase from the row before (t = {})",
-                place(k),
-                Shortest(t[k]),
-                Shortest(t[k - 1])
-            ));
+            return Err(AnimateError::NotIncreasing {
+                place: place(k),
+                t: t[k],
+                before: t[k - 1],
+            });
         }
     }
     Ok(())
@@ -122,16 +122,17 @@ impl Motion {
         table: &CsvTable,
         file: &Path,
         window: &Window,
-    ) -> Result<Motion, String> {
+    ) -> Result<Motion, AnimateError> {
         let shown = file.display();
         let column = |name: &str, what: &str| {
-            table.column_index(name).ok_or_else(|| {
-                format!(
-                    "error: {shown}: no column `{name}` ({what}); `kanesim simulate` writes \
-                     t and every free coordinate (the columns are: {})",
-                    table.header.join(", ")
-                )
-            })
+            table
+                .column_index(name)
+                .ok_or_else(|| AnimateError::NoColumn {
+                    file: file.to_path_buf(),
+                    name: name.into(),
+                    what: what.into(),
+                    columns: table.header.clone(),
+                })
         };
         let ti = column("t", "the time")?;
         let what = format!("a free coordinate of model `{}`", model.ir().name);
@@ -175,13 +176,13 @@ impl Motion {
         model: &dyn Model,
         traj: &Trajectory,
         window: &Window,
-    ) -> Result<Motion, String> {
+    ) -> Result<Motion, AnimateError> {
         let qi: Vec<usize> = model
             .coordinate_names()
             .iter()
             .map(|c| {
                 traj.column(c)
-                    .ok_or_else(|| format!("error: the trajectory has no column `{c}`"))
+                    .ok_or_else(|| AnimateError::NoTrajectoryColumn(c.clone()))
             })
             .collect::<Result<_, _>>()?;
         check_increasing(&traj.t, &|k| format!("the trajectory's sample {k}"))?;
@@ -235,9 +236,8 @@ pub struct Scene {
 
 /// The page of `model` simulated from its initial state as `opts` says, every sample a
 /// frame up to [`MAX_FRAMES`] (the studies' `view.html`).
-pub fn simulated_page(model: &mut dyn Model, opts: &SimOptions) -> Result<String, String> {
-    let traj = crate::simulate::simulate(model, opts)
-        .map_err(|e| format!("the run of the animation failed: {e}"))?;
+pub fn simulated_page(model: &mut dyn Model, opts: &SimOptions) -> Result<String, AnimateError> {
+    let traj = crate::simulate::simulate(model, opts).map_err(AnimateError::Run)?;
     trajectory_page(model, &traj, &Window::default())
 }
 
@@ -246,7 +246,7 @@ pub fn trajectory_page(
     model: &dyn Model,
     traj: &Trajectory,
     window: &Window,
-) -> Result<String, String> {
+) -> Result<String, AnimateError> {
     let motion = Motion::from_trajectory(model, traj, window)?;
     let scene = Scene::build(model, &motion, None)?;
     Ok(html::page(&scene))
@@ -260,7 +260,11 @@ impl Scene {
     /// The scene of `model` (its current parameter values) over `motion`; `speed` the
     /// initial playback speed, else the fastest of [`SPEEDS`] at which no body turns
     /// more than one revolution per second.
-    pub fn build(model: &dyn Model, motion: &Motion, speed: Option<f64>) -> Result<Scene, String> {
+    pub fn build(
+        model: &dyn Model,
+        motion: &Motion,
+        speed: Option<f64>,
+    ) -> Result<Scene, AnimateError> {
         let ir = model.ir();
         let eval = PoseEvaluator::new(ir)?;
         let params = &model.values().params;

@@ -13,6 +13,10 @@ fn table(text: &str) -> CsvTable {
 }
 
 fn motion(m: &dyn Model, csv: &str) -> Result<Motion, String> {
+    typed_motion(m, csv).map_err(|e| e.to_string())
+}
+
+fn typed_motion(m: &dyn Model, csv: &str) -> Result<Motion, super::AnimateError> {
     Motion::from_csv(m, &table(csv), Path::new("run.csv"), &Window::default())
 }
 
@@ -116,6 +120,24 @@ fn a_driven_rotor_turns_with_time_and_sets_the_speed() {
 }
 
 #[test]
+fn a_missing_column_error_carries_the_file_the_column_and_the_columns_present() {
+    let m = model(DOUBLE);
+    match typed_motion(m.as_ref(), "t,theta1\n0,0\n").unwrap_err() {
+        super::AnimateError::NoColumn {
+            file,
+            name,
+            columns,
+            ..
+        } => {
+            assert_eq!(file, Path::new("run.csv"));
+            assert_eq!(name, "theta2");
+            assert_eq!(columns, ["t", "theta1"]);
+        }
+        other => panic!("not a missing column: {other:?}"),
+    }
+}
+
+#[test]
 fn csv_errors_name_the_file_and_the_column() {
     let m = model(DOUBLE);
     let e = motion(m.as_ref(), "t,theta1\n0,0\n").unwrap_err();
@@ -140,7 +162,8 @@ fn csv_errors_name_the_file_and_the_column() {
         Path::new("r.csv"),
         &w,
     )
-    .unwrap_err();
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("no sample lies within --from 5"), "{e}");
 }
 

@@ -13,6 +13,7 @@ use crate::anfis::membership::MfKind;
 use crate::anfis::model::{Anfis, Order, Structure};
 use crate::anfis::rules::RuleKind;
 use crate::anfis::stepsize::{DEFAULT_DECREASE, DEFAULT_INCREASE, DEFAULT_INITIAL};
+use crate::cli::CliError;
 use crate::io::Output;
 
 /// The `kanesim anfis` subcommands.
@@ -32,7 +33,7 @@ pub const MAX_EPOCHS: u64 = 1_000_000;
 pub const MAX_RULES: u64 = 10_000;
 
 /// Runs `kanesim anfis …`.
-pub fn run(cmd: &AnfisCommand) -> Result<(), String> {
+pub fn run(cmd: &AnfisCommand) -> Result<(), CliError> {
     match cmd {
         AnfisCommand::Train(a) => run_train(a),
         AnfisCommand::Eval(a) => run_eval(a),
@@ -142,14 +143,12 @@ pub struct EvalArgs {
 /// Runs `kanesim anfis train`: per-epoch progress on stderr, the JSON summary
 /// (`epochs`, `train_rmse`, `check_rmse`, `step_size`, `best_epoch`) on stdout, the
 /// trained system in `--out`.
-pub fn run_train(args: &TrainArgs) -> Result<(), String> {
+pub fn run_train(args: &TrainArgs) -> Result<(), CliError> {
     let mut inputs: Vec<&Path> = vec![&args.data];
     inputs.extend(args.check.as_deref());
     let out = check_out(Some(&args.out), &inputs)?;
     if out.is_stdout() {
-        return Err(
-            "error: --out -: the trained system goes to a file (stdout has the summary)".into(),
-        );
+        return Err("--out -: the trained system goes to a file (stdout has the summary)".into());
     }
     within_cap(
         "--epochs",
@@ -158,9 +157,9 @@ pub fn run_train(args: &TrainArgs) -> Result<(), String> {
         "train in several runs",
     )?;
     if args.epochs == 0 {
-        return Err("error: --epochs must be at least 1, got 0".into());
+        return Err("--epochs must be at least 1, got 0".into());
     }
-    let summary = train_inner(args, &out).map_err(super::user_error)?;
+    let summary = train_inner(args, &out)?;
     print_stdout(&format!("{summary}\n"))
 }
 
@@ -177,7 +176,7 @@ fn check_rules(args: &TrainArgs, n_inputs: usize) -> Result<(), AnfisError> {
         MAX_RULES,
         "use fewer --mfs or --rules paired",
     )
-    .map_err(|e| AnfisError::Model(e.trim_start_matches("error: ").to_string()))
+    .map_err(|e| AnfisError::Model(e.to_string()))
 }
 
 fn train_inner(args: &TrainArgs, out: &Output) -> Result<serde_json::Value, AnfisError> {
@@ -249,7 +248,7 @@ fn train_inner(args: &TrainArgs, out: &Output) -> Result<serde_json::Value, Anfi
     let mut text = model.to_json()?;
     text.push('\n');
     out.write_all(text.as_bytes())
-        .map_err(|e| AnfisError::Model(e.trim_start_matches("error: ").to_string()))?;
+        .map_err(|e| AnfisError::Model(e.to_string()))?;
     crate::note!(
         "anfis: kept the system of epoch {}; written to {}",
         report.best_epoch,
@@ -289,10 +288,10 @@ fn progress_line(r: &EpochRecord, total: usize) -> String {
 
 /// Runs `kanesim anfis eval`: the input columns, the data's output column (if it has
 /// one) and the prediction `<output>_pred` as CSV.
-pub fn run_eval(args: &EvalArgs) -> Result<(), String> {
+pub fn run_eval(args: &EvalArgs) -> Result<(), CliError> {
     let out = check_out(args.out.as_deref(), &[&args.fis, &args.data])?;
-    let csv = eval_inner(args).map_err(super::user_error)?;
-    out.write_all(csv.as_bytes())
+    let csv = eval_inner(args)?;
+    Ok(out.write_all(csv.as_bytes())?)
 }
 
 fn eval_inner(args: &EvalArgs) -> Result<String, AnfisError> {
@@ -429,7 +428,7 @@ mod tests {
         // user errors come back as messages, not panics
         let mut bad = t.args.clone();
         bad.output = "nope".into();
-        assert!(run_train(&bad).unwrap_err().contains("nope"));
+        assert!(run_train(&bad).unwrap_err().to_string().contains("nope"));
         assert!(
             Train::try_parse_from([
                 "train", "x.csv", "--output", "C", "--check", "c.csv", "--split", "0.5"

@@ -8,6 +8,7 @@ use clap::Args;
 
 use super::{ModelArgs, check_out, finite, open_model, positive};
 use crate::animate::{MAX_FRAMES, MAX_FRAMES_LIMIT, Motion, Scene, Window, html};
+use crate::cli::CliError;
 
 /// Arguments of `kanesim animate`.
 #[derive(Debug, Args)]
@@ -37,23 +38,23 @@ pub struct AnimateArgs {
 }
 
 /// The window of samples the arguments ask for, every number checked by name.
-fn window(args: &AnimateArgs) -> Result<Window, String> {
+fn window(args: &AnimateArgs) -> Result<Window, CliError> {
     let from = args.from.map(|v| finite("--from", v)).transpose()?;
     let to = args.to.map(|v| finite("--to", v)).transpose()?;
     if let (Some(a), Some(b)) = (from, to)
         && a >= b
     {
-        return Err(format!(
-            "error: --from {} must be before --to {}",
+        return Err(CliError::Failed(format!(
+            "--from {} must be before --to {}",
             crate::io::Shortest(a),
             crate::io::Shortest(b)
-        ));
+        )));
     }
     if !(2..=MAX_FRAMES_LIMIT).contains(&args.max_frames) {
-        return Err(format!(
-            "error: --max-frames must be from 2 to {MAX_FRAMES_LIMIT}, got {}",
+        return Err(CliError::Failed(format!(
+            "--max-frames must be from 2 to {MAX_FRAMES_LIMIT}, got {}",
             args.max_frames
-        ));
+        )));
     }
     Ok(Window {
         from,
@@ -63,16 +64,16 @@ fn window(args: &AnimateArgs) -> Result<Window, String> {
 }
 
 /// Runs `kanesim animate`.
-pub fn run(args: &AnimateArgs) -> Result<(), String> {
+pub fn run(args: &AnimateArgs) -> Result<(), CliError> {
     let window = window(args)?;
     let speed = args.speed.map(|s| positive("--speed", s)).transpose()?;
     let out = check_out(args.out.as_deref(), &[&args.model.model, &args.result])?;
     let model = open_model(&args.model)?;
     let shown = args.result.display();
     let table = crate::io::read_csv(&args.result).map_err(|e| match e {
-        crate::io::CsvError::Io { source, .. } => format!("error: {shown}: cannot read: {source}"),
-        e @ crate::io::CsvError::TooLarge { .. } => format!("error: {e}"),
-        e => format!("error: {shown}: {e}"),
+        crate::io::CsvError::Io { source, .. } => format!("{shown}: cannot read: {source}"),
+        e @ crate::io::CsvError::TooLarge { .. } => format!("{e}"),
+        e => format!("{shown}: {e}"),
     })?;
     let motion = Motion::from_csv(model.as_ref(), &table, &args.result, &window)?;
     let scene = Scene::build(model.as_ref(), &motion, speed)?;

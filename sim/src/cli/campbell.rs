@@ -11,6 +11,7 @@ use serde_json::json;
 use super::modes::mode_json;
 use super::operating::{At, AtArgs, apply_at, warn_if_not_equilibrium};
 use super::{ModelArgs, open_model, write_output};
+use crate::cli::CliError;
 use crate::linear::{CampbellResult, EquilibriumOptions, MAC_MIN, SweepPoint, campbell};
 use crate::plot::{ImageFormat, PlotOptions, Series, SeriesStyle, line_plot};
 
@@ -53,7 +54,7 @@ pub struct CampbellArgs {
     pub json: bool,
 }
 
-fn plot(args: &CampbellArgs, c: &CampbellResult, title: &str, unit: &str) -> Result<(), String> {
+fn plot(args: &CampbellArgs, c: &CampbellResult, title: &str, unit: &str) -> Result<(), CliError> {
     let mut series: Vec<Series> = c
         .tracks
         .iter()
@@ -84,8 +85,8 @@ fn plot(args: &CampbellArgs, c: &CampbellResult, title: &str, unit: &str) -> Res
         "frequency (Hz)",
         &series,
         &opts,
-    )
-    .map_err(super::user_error)
+    )?;
+    Ok(())
 }
 
 /// The largest `--steps` (values of the swept parameter).
@@ -95,7 +96,7 @@ pub const MAX_STEPS: u64 = 10_000;
 pub const MAX_PER_REV: u64 = 100;
 
 /// Runs `kanesim campbell`.
-pub fn run(args: &CampbellArgs) -> Result<(), String> {
+pub fn run(args: &CampbellArgs) -> Result<(), CliError> {
     check_args(args)?;
     let mut model = open_model(&args.model)?;
     let point = match &args.at.at {
@@ -145,8 +146,8 @@ pub fn run(args: &CampbellArgs) -> Result<(), String> {
 
 /// Every check of the options that needs no model: the picture's name, the files, the
 /// numbers and the caps.
-fn check_args(args: &CampbellArgs) -> Result<(), String> {
-    ImageFormat::of_path(&args.out).map_err(|e| format!("error: --out {e}"))?;
+fn check_args(args: &CampbellArgs) -> Result<(), CliError> {
+    ImageFormat::of_path(&args.out).map_err(|e| format!("--out {e}"))?;
     let mut inputs = vec![args.model.model.as_path()];
     inputs.extend(args.at.file());
     super::check_out(Some(&args.out), &inputs)?;
@@ -154,11 +155,11 @@ fn check_args(args: &CampbellArgs) -> Result<(), String> {
     super::finite("--to", args.to)?;
     super::finite("--time", args.time)?;
     if !(args.to - args.from).is_finite() {
-        return Err(format!(
-            "error: --from {:e} --to {:e}: the range is too wide to step through (its width \
+        return Err(CliError::Failed(format!(
+            "--from {:e} --to {:e}: the range is too wide to step through (its width \
              overflows)",
             args.from, args.to
-        ));
+        )));
     }
     if let Some(hz) = args.max_hz {
         super::positive("--max-hz", hz)?;
@@ -178,7 +179,7 @@ fn check_args(args: &CampbellArgs) -> Result<(), String> {
 }
 
 /// The sweep as JSON (`--json`): the tracks, point by point, with their modes.
-fn json_report(c: &CampbellResult) -> Result<String, String> {
+fn json_report(c: &CampbellResult) -> Result<String, CliError> {
     let doc = json!({
         "param": c.param,
         "values": c.values,
@@ -193,7 +194,7 @@ fn json_report(c: &CampbellResult) -> Result<String, String> {
             })).collect::<Vec<_>>(),
         })).collect::<Vec<_>>(),
     });
-    let mut s = serde_json::to_string_pretty(&doc).map_err(super::user_error)?;
+    let mut s = serde_json::to_string_pretty(&doc)?;
     s.push('\n');
     Ok(s)
 }

@@ -2,6 +2,7 @@
 
 use std::path::PathBuf;
 
+use crate::cli::CliError;
 use clap::Args;
 
 /// Arguments of `kanesim check`.
@@ -19,10 +20,10 @@ pub struct CheckArgs {
 }
 
 /// Runs `kanesim check`.
-pub fn run(args: &CheckArgs) -> Result<(), String> {
+pub fn run(args: &CheckArgs) -> Result<(), CliError> {
     let (_, model) = super::common::model_with_sets(&args.model, &args.set)?;
     let text = if args.json {
-        let mut s = serde_json::to_string_pretty(&model).map_err(super::user_error)?;
+        let mut s = serde_json::to_string_pretty(&model)?;
         s.push('\n');
         s
     } else {

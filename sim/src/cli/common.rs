@@ -4,6 +4,7 @@ use std::path::{Path, PathBuf};
 
 use clap::Args;
 
+use crate::cli::CliError;
 use crate::io::Output;
 use crate::model::{EngineChoice, Model, load};
 
@@ -21,11 +22,11 @@ pub struct ModelArgs {
 }
 
 /// Loads the model with the overrides applied, saying on stderr which engine runs.
-pub fn open_model(args: &ModelArgs) -> Result<Box<dyn Model>, String> {
-    let mut model = load(&args.model, args.engine).map_err(|e| e.to_string())?;
+pub fn open_model(args: &ModelArgs) -> Result<Box<dyn Model>, CliError> {
+    let mut model = load(&args.model, args.engine)?;
     let ir = model.ir().clone();
     for s in &args.set {
-        model.values_mut().set_str(&ir, s).map_err(user_error)?;
+        model.values_mut().set_str(&ir, s)?;
     }
     check_overrides(args, &ir)?;
     crate::note!(
@@ -39,7 +40,7 @@ pub fn open_model(args: &ModelArgs) -> Result<Box<dyn Model>, String> {
 /// Runs the model's own checks (masses, inertias, …) at the parameter values set with
 /// `--set`, so that a value the model file could not have is refused with the line it
 /// breaks.
-pub(super) fn check_overrides(args: &ModelArgs, ir: &modeldsl::Model) -> Result<(), String> {
+pub(super) fn check_overrides(args: &ModelArgs, ir: &modeldsl::Model) -> Result<(), CliError> {
     let overrides: Vec<(String, f64)> = args
         .set
         .iter()
@@ -50,8 +51,10 @@ pub(super) fn check_overrides(args: &ModelArgs, ir: &modeldsl::Model) -> Result<
     if overrides.is_empty() {
         return Ok(());
     }
-    let source = modeldsl::read_model_text(&args.model)
-        .map_err(|e| format!("error: cannot read {}: {e}", args.model.display()))?;
+    let source = modeldsl::read_model_text(&args.model).map_err(|source| CliError::Read {
+        path: args.model.clone(),
+        source,
+    })?;
     let shown = args.model.display().to_string();
     let sets: Vec<String> = overrides
         .iter()
@@ -59,93 +62,82 @@ pub(super) fn check_overrides(args: &ModelArgs, ir: &modeldsl::Model) -> Result<
         .collect();
     modeldsl::compile_with_params(&source, &shown, &overrides)
         .map(|_| ())
-        .map_err(|d| {
-            format!(
-                "error: {}: the model is invalid with these values:\n{d}",
-                sets.join(" ")
-            )
+        .map_err(|source| CliError::InvalidWithSets {
+            sets: sets.join(" "),
+            source,
         })
 }
 
 /// Checks `--out` (`None` or `-`: stdout) before the work starts, against the command's
 /// `inputs` (see [`Output::check`]).
-pub fn check_out(out: Option<&Path>, inputs: &[&Path]) -> Result<Output, String> {
-    Output::check("--out", out, inputs)
+pub fn check_out(out: Option<&Path>, inputs: &[&Path]) -> Result<Output, CliError> {
+    Ok(Output::check("--out", out, inputs)?)
 }
 
 /// Writes the whole of `text` to `out` (a file atomically; stdout, a FIFO or a device
 /// directly).
-pub fn write_output(out: &Output, text: &str) -> Result<(), String> {
-    out.write_all(text.as_bytes())
+pub fn write_output(out: &Output, text: &str) -> Result<(), CliError> {
+    Ok(out.write_all(text.as_bytes())?)
 }
 
 /// `value` of `option` when it is a finite number greater than zero; otherwise the
 /// error naming both (`--t-end must be > 0, got -1`).
-pub fn positive(option: &str, value: f64) -> Result<f64, String> {
+pub fn positive(option: &str, value: f64) -> Result<f64, CliError> {
     if value.is_finite() && value > 0.0 {
         Ok(value)
     } else {
-        Err(format!(
-            "error: {option} must be a finite number > 0, got {}",
-            crate::io::Shortest(value)
-        ))
+        Err(CliError::NotPositive {
+            option: option.into(),
+            value,
+        })
     }
 }
 
 /// `value` of `option` when it is a finite number; otherwise the error naming both.
-pub fn finite(option: &str, value: f64) -> Result<f64, String> {
+pub fn finite(option: &str, value: f64) -> Result<f64, CliError> {
     if value.is_finite() {
         Ok(value)
     } else {
-        Err(format!(
-            "error: {option} must be a finite number, got {}",
-            crate::io::Shortest(value)
-        ))
+        Err(CliError::NotFinite {
+            option: option.into(),
+            value,
+        })
     }
 }
 
 /// Refuses a size or count `what` (computed from the user's numbers) above `limit`, with
 /// how to raise the limit (`raise`: the option, or what to change).
-pub fn within_cap(what: &str, value: f64, limit: u64, raise: &str) -> Result<(), String> {
+pub fn within_cap(what: &str, value: f64, limit: u64, raise: &str) -> Result<(), CliError> {
     if value <= limit as f64 {
         Ok(())
     } else {
-        Err(format!(
-            "error: {what} would be {value:.4e}, above the limit of {limit}; {raise}"
-        ))
+        Err(CliError::OverLimit {
+            what: what.into(),
+            value,
+            limit,
+            raise: raise.into(),
+        })
     }
 }
 
 /// Prints `text` on stdout; a failed write (a closed pipe, a full device) is an error
 /// naming stdout, not a panic.
-pub fn print_stdout(text: &str) -> Result<(), String> {
-    Output::stdout().write_all(text.as_bytes())
+pub fn print_stdout(text: &str) -> Result<(), CliError> {
+    Ok(Output::stdout().write_all(text.as_bytes())?)
 }
 
 /// Checks a folder given with `--out` before the work starts: it, or the nearest of its
 /// ancestors that exists, must be a folder.
-pub fn check_out_dir(out: &Path) -> Result<(), String> {
+pub fn check_out_dir(out: &Path) -> Result<(), CliError> {
     match out
         .ancestors()
         .find(|a| a.as_os_str().is_empty() || a.exists())
     {
-        Some(a) if !a.as_os_str().is_empty() && !a.is_dir() => Err(format!(
-            "error: --out {}: `{}` exists and is not a folder",
-            out.display(),
-            a.display()
-        )),
+        Some(a) if !a.as_os_str().is_empty() && !a.is_dir() => Err(CliError::OutNotFolder {
+            out: out.to_path_buf(),
+            blocker: a.to_path_buf(),
+        }),
         _ => Ok(()),
-    }
-}
-
-/// A user error's message with exactly one `error: ` in front (some messages carry it
-/// already).
-pub fn user_error(e: impl std::fmt::Display) -> String {
-    let text = e.to_string();
-    if text.starts_with("error: ") {
-        text
-    } else {
-        format!("error: {text}")
     }
 }
 
@@ -153,16 +145,21 @@ pub fn user_error(e: impl std::fmt::Display) -> String {
 /// it (parameters, with the derived ones recomputed, inputs, and the initial values of
 /// free coordinates and speeds), for the commands that print a model rather than run it.
 /// A value the model cannot have is refused with the line it breaks.
-pub fn model_with_sets(path: &Path, sets: &[String]) -> Result<(String, modeldsl::Model), String> {
-    let mut ir = modeldsl::load(path).map_err(|d| d.render(false))?;
-    let source = modeldsl::read_model_text(path)
-        .map_err(|e| format!("error: cannot read {}: {e}", path.display()))?;
+pub fn model_with_sets(
+    path: &Path,
+    sets: &[String],
+) -> Result<(String, modeldsl::Model), CliError> {
+    let mut ir = modeldsl::load(path)?;
+    let source = modeldsl::read_model_text(path).map_err(|source| CliError::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
     if sets.is_empty() {
         return Ok((source, ir));
     }
     let mut values = crate::model::Values::defaults(&ir);
     for s in sets {
-        values.set_str(&ir, s).map_err(user_error)?;
+        values.set_str(&ir, s)?;
     }
     let args = ModelArgs {
         model: path.to_path_buf(),

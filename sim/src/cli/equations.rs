@@ -2,6 +2,7 @@
 
 use std::path::PathBuf;
 
+use crate::cli::CliError;
 use clap::{Args, ValueEnum};
 
 /// Output formats of `kanesim equations`.
@@ -31,12 +32,12 @@ pub struct EquationsArgs {
 }
 
 /// Runs `kanesim equations`.
-pub fn run(args: &EquationsArgs) -> Result<(), String> {
+pub fn run(args: &EquationsArgs) -> Result<(), CliError> {
     let out = super::check_out(args.out.as_deref(), &[&args.model])?;
     let (text, model) = super::common::model_with_sets(&args.model, &args.set)?;
     let shown = args.model.display().to_string();
     let hash = model_registry::source_hash(&text);
-    let g = codegen::generate_model(&model, hash, &shown).map_err(|e| e.to_string())?;
+    let g = codegen::generate_model(&model, hash, &shown)?;
     let body = match args.format {
         Format::Markdown => g.markdown,
         Format::Rust => g.rust,

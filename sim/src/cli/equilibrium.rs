@@ -8,6 +8,7 @@ use clap::Args;
 
 use super::operating::point_json;
 use super::{ModelArgs, open_model, write_output};
+use crate::cli::CliError;
 use crate::linear::{EQUILIBRIUM_TOL, EquilibriumOptions, equilibrium};
 
 /// Arguments of `kanesim equilibrium`.
@@ -39,7 +40,7 @@ pub struct EquilibriumArgs {
 }
 
 /// Runs `kanesim equilibrium`.
-pub fn run(args: &EquilibriumArgs) -> Result<(), String> {
+pub fn run(args: &EquilibriumArgs) -> Result<(), CliError> {
     let out = super::check_out(args.out.as_deref(), &[&args.model.model])?;
     super::finite("--time", args.time)?;
     super::positive("--tol", args.tol)?;
@@ -48,7 +49,7 @@ pub fn run(args: &EquilibriumArgs) -> Result<(), String> {
         None
     } else {
         let idx = crate::linear::moving_coordinates(&*model, &args.free)
-            .map_err(|e| format!("error: --free {e}"))?;
+            .map_err(|e| format!("--free {e}"))?;
         Some(idx)
     };
     let opts = EquilibriumOptions {
@@ -59,8 +60,7 @@ pub fn run(args: &EquilibriumArgs) -> Result<(), String> {
     };
     let e = equilibrium(&mut *model, &opts)?;
     let text = if args.json {
-        let mut s = serde_json::to_string_pretty(&point_json(&*model, &e, &opts))
-            .map_err(super::user_error)?;
+        let mut s = serde_json::to_string_pretty(&point_json(&*model, &e, &opts))?;
         s.push('\n');
         s
     } else {

@@ -4,6 +4,7 @@ use clap::Args;
 use serde_json::{Map, Value, json};
 
 use super::{ModelArgs, open_model};
+use crate::cli::CliError;
 use crate::io::Shortest;
 
 /// Arguments of `kanesim eval`.
@@ -18,7 +19,7 @@ pub struct EvalArgs {
 }
 
 /// Runs `kanesim eval`.
-pub fn run(args: &EvalArgs) -> Result<(), String> {
+pub fn run(args: &EvalArgs) -> Result<(), CliError> {
     let t = super::finite("--time", args.time)?;
     let mut model = open_model(&args.model)?;
     let n = model.n_speeds();
@@ -26,16 +27,16 @@ pub fn run(args: &EvalArgs) -> Result<(), String> {
     let (mut qdot, mut mass, mut forcing) = (vec![0.0; n], vec![0.0; n * n], vec![0.0; n]);
     model
         .terms(t, &x, &mut qdot, &mut mass, &mut forcing)
-        .map_err(|e| format!("error: at t = {}: {e}", Shortest(t)))?;
+        .map_err(|e| format!("at t = {}: {e}", Shortest(t)))?;
     let mut dx = vec![0.0; 2 * n];
     model
         .rhs(t, &x, &mut dx)
-        .map_err(|e| format!("error: at t = {}: {e}", Shortest(t)))?;
+        .map_err(|e| format!("at t = {}: {e}", Shortest(t)))?;
     let names = model.output_names();
     let mut out = vec![0.0; names.len()];
     model
         .outputs(t, &x, &dx[n..], &mut out)
-        .map_err(|e| format!("error: at t = {}: {e}", Shortest(t)))?;
+        .map_err(|e| format!("at t = {}: {e}", Shortest(t)))?;
     let values = [
         ("qdot", &qdot[..]),
         ("mass_matrix", &mass[..]),
@@ -45,11 +46,11 @@ pub fn run(args: &EvalArgs) -> Result<(), String> {
     ];
     for (what, v) in values {
         if let Some((k, bad)) = v.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-            return Err(format!(
-                "error: at t = {}: {what}[{k}] is {bad}, not a finite number: the equations \
+            return Err(CliError::Failed(format!(
+                "at t = {}: {what}[{k}] is {bad}, not a finite number: the equations \
                  overflow at this state with these parameter values",
                 Shortest(t)
-            ));
+            )));
         }
     }
     let mut outputs = Map::new();
@@ -68,7 +69,7 @@ pub fn run(args: &EvalArgs) -> Result<(), String> {
         "forcing": forcing,
         "outputs": Value::Object(outputs),
     });
-    let mut s = serde_json::to_string_pretty(&doc).map_err(super::user_error)?;
+    let mut s = serde_json::to_string_pretty(&doc)?;
     s.push('\n');
     super::write_output(&crate::io::Output::stdout(), &s)
 }

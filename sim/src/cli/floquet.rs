@@ -8,6 +8,7 @@ use serde_json::json;
 
 use super::linearize::matrix_json;
 use super::{ModelArgs, open_model, write_output};
+use crate::cli::CliError;
 use crate::linear::{FloquetResult, UNSTABLE_MARGIN, floquet, period_of};
 
 /// Arguments of `kanesim floquet`.
@@ -57,7 +58,7 @@ fn not_closed(
 }
 
 /// Runs `kanesim floquet`.
-pub fn run(args: &FloquetArgs) -> Result<(), String> {
+pub fn run(args: &FloquetArgs) -> Result<(), CliError> {
     if let Some(t) = args.period {
         super::positive("--period", t)?;
     }
@@ -65,12 +66,12 @@ pub fn run(args: &FloquetArgs) -> Result<(), String> {
     let period = match (&args.period_of, args.period) {
         (Some(c), _) => period_of(&*model, c)?,
         (None, Some(t)) => t,
-        (None, None) => return Err("error: give --period-of COORD or --period SECONDS".into()),
+        (None, None) => return Err("give --period-of COORD or --period SECONDS".into()),
     };
     let mut repeat: Vec<usize> = (0..model.n_states()).collect();
     if args.shoot {
         let (orbit, sets) = crate::linear::periodic::shoot(&mut *model, period)
-            .map_err(|e| format!("error: --shoot: {e}"))?;
+            .map_err(|e| format!("--shoot: {e}"))?;
         crate::note!(
             "kanesim: periodic orbit found by shooting in {} Newton steps (mismatch {:.3e})",
             orbit.iterations,
@@ -104,7 +105,7 @@ pub fn run(args: &FloquetArgs) -> Result<(), String> {
 
 /// The analysis as JSON (`--json`): the multipliers, the monodromy matrix, and whether the
 /// orbit from `x0` closed.
-fn json_report(f: &FloquetResult, x0: &[f64], periodic: bool) -> Result<String, String> {
+fn json_report(f: &FloquetResult, x0: &[f64], periodic: bool) -> Result<String, CliError> {
     let doc = json!({
         "period": f.period,
         "states": f.states,
@@ -122,7 +123,7 @@ fn json_report(f: &FloquetResult, x0: &[f64], periodic: bool) -> Result<String, 
         })).collect::<Vec<_>>(),
         "monodromy": matrix_json(&f.monodromy),
     });
-    let mut s = serde_json::to_string_pretty(&doc).map_err(super::user_error)?;
+    let mut s = serde_json::to_string_pretty(&doc)?;
     s.push('\n');
     Ok(s)
 }

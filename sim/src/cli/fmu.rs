@@ -7,7 +7,8 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::common::check_overrides;
-use super::{ModelArgs, check_out, user_error};
+use super::{ModelArgs, check_out};
+use crate::cli::CliError;
 use crate::fmu::{Platform, Runtime, build_library, package};
 use crate::model::{EngineChoice, Values};
 
@@ -27,24 +28,23 @@ pub struct FmuArgs {
 }
 
 /// Runs `kanesim fmu`.
-pub fn run(args: &FmuArgs) -> Result<(), String> {
+pub fn run(args: &FmuArgs) -> Result<(), CliError> {
     if args.out.extension().is_none_or(|e| e != "fmu") {
-        return Err(format!(
-            "error: --out {}: an FMU's file name must end in .fmu",
+        return Err(CliError::Failed(format!(
+            "--out {}: an FMU's file name must end in .fmu",
             args.out.display()
-        ));
+        )));
     }
     let out = check_out(Some(&args.out), &[&args.model])?;
     let platform = Platform::host()?;
     let runtime = Runtime::of_source_tree()?;
     let text = modeldsl::read_model_text(&args.model)
-        .map_err(|e| format!("error: cannot read {}: {e}", args.model.display()))?;
+        .map_err(|e| format!("cannot read {}: {e}", args.model.display()))?;
     let shown = args.model.display().to_string();
-    let generated = codegen::generate(&text, &shown).map_err(|e| e.to_string())?;
+    let generated = codegen::generate(&text, &shown)?;
     let starts = start_values(args, &generated.equations.model)?;
     let tool = format!("kanesim {}", env!("CARGO_PKG_VERSION"));
-    let files = codegen::emit::emit_fmu(&generated, &starts, &runtime.crate_dir, &tool)
-        .map_err(user_error)?;
+    let files = codegen::emit::emit_fmu(&generated, &starts, &runtime.crate_dir, &tool)?;
     crate::note!(
         "kanesim: compiling the FMU of `{}` (cargo build --release)",
         files.identifier
@@ -71,10 +71,13 @@ pub fn run(args: &FmuArgs) -> Result<(), String> {
 
 /// The model file's start values with the `--set` overrides, checked as every command
 /// checks them.
-fn start_values(args: &FmuArgs, ir: &modeldsl::Model) -> Result<codegen::emit::FmuStarts, String> {
+fn start_values(
+    args: &FmuArgs,
+    ir: &modeldsl::Model,
+) -> Result<codegen::emit::FmuStarts, CliError> {
     let mut values = Values::defaults(ir);
     for s in &args.set {
-        values.set_str(ir, s).map_err(user_error)?;
+        values.set_str(ir, s)?;
     }
     let model_args = ModelArgs {
         model: args.model.clone(),

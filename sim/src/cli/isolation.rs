@@ -5,6 +5,7 @@ use std::path::PathBuf;
 
 use clap::{Args, Subcommand};
 
+use crate::cli::CliError;
 use crate::io::bounded::{MAX_JSON_BYTES, read_text_within};
 use crate::study::isolation::platform::PlatformSource;
 use crate::study::isolation::table::{self, Shard, Table, TableJob, TableSettings};
@@ -71,14 +72,14 @@ pub struct MergeArgs {
 }
 
 /// Runs a `kanesim isolation` subcommand.
-pub fn run(cmd: &IsolationCommand) -> Result<(), String> {
+pub fn run(cmd: &IsolationCommand) -> Result<(), CliError> {
     match cmd {
         IsolationCommand::Table(a) => run_table(a),
         IsolationCommand::Merge(a) => run_merge(a),
     }
 }
 
-fn run_table(a: &TableArgs) -> Result<(), String> {
+fn run_table(a: &TableArgs) -> Result<(), CliError> {
     let inputs: Vec<&std::path::Path> = a.model.iter().map(|p| p.as_path()).collect();
     let out = super::check_out(Some(&a.out), &inputs)?;
     let settings = TableSettings {
@@ -91,7 +92,7 @@ fn run_table(a: &TableArgs) -> Result<(), String> {
         refine_iterations: a.refine,
         ..TableSettings::default()
     };
-    settings.validate().map_err(super::user_error)?;
+    settings.validate()?;
     let threads = super::study::threads_of(a.threads)?;
     let job = TableJob {
         source: a
@@ -103,22 +104,19 @@ fn run_table(a: &TableArgs) -> Result<(), String> {
         threads,
         progress: true,
     };
-    let table = table::compute(&job).map_err(super::user_error)?;
+    let table = table::compute(&job)?;
     super::write_output(&out, &table.to_json())
 }
 
-fn run_merge(a: &MergeArgs) -> Result<(), String> {
+fn run_merge(a: &MergeArgs) -> Result<(), CliError> {
     let inputs: Vec<&std::path::Path> = a.parts.iter().map(|p| p.as_path()).collect();
     let out = super::check_out(Some(&a.out), &inputs)?;
     let mut parts = Vec::new();
     for p in &a.parts {
         let name = p.display().to_string();
-        let text = read_text_within(p, MAX_JSON_BYTES).map_err(super::user_error)?;
-        parts.push((
-            name.clone(),
-            Table::from_json(&text, &name).map_err(super::user_error)?,
-        ));
+        let text = read_text_within(p, MAX_JSON_BYTES)?;
+        parts.push((name.clone(), Table::from_json(&text, &name)?));
     }
-    let whole = table::merge(&parts).map_err(super::user_error)?;
+    let whole = table::merge(&parts)?;
     super::write_output(&out, &whole.to_json())
 }

@@ -9,6 +9,7 @@ use serde_json::{Value, json};
 
 use super::operating::{AtArgs, apply_at};
 use super::{ModelArgs, open_model, write_output};
+use crate::cli::CliError;
 use crate::linear::{LinearModel, linearize, linearizer_for};
 
 /// Output formats of `kanesim linearize`.
@@ -66,21 +67,20 @@ pub fn linear_json(lin: &LinearModel) -> Value {
 }
 
 /// Runs `kanesim linearize`.
-pub fn run(args: &LinearizeArgs) -> Result<(), String> {
+pub fn run(args: &LinearizeArgs) -> Result<(), CliError> {
     let mut inputs = vec![args.model.model.as_path()];
     inputs.extend(args.at.file());
     let out = super::check_out(args.out.as_deref(), &inputs)?;
     let mut model = open_model(&args.model)?;
     if !args.time.is_finite() {
-        return Err("error: --time must be a finite number".into());
+        return Err("--time must be a finite number".into());
     }
     apply_at(&mut *model, &args.at.at, args.time)?;
     let source = args.model.model.display().to_string();
     let text = match args.format {
         LinearFormat::Json => {
             let lin = linearize(&*model, args.time)?;
-            let mut s =
-                serde_json::to_string_pretty(&linear_json(&lin)).map_err(super::user_error)?;
+            let mut s = serde_json::to_string_pretty(&linear_json(&lin))?;
             s.push('\n');
             s
         }
@@ -93,8 +93,7 @@ pub fn run(args: &LinearizeArgs) -> Result<(), String> {
                 state: &v.initial,
                 time: args.time,
             };
-            codegen::emit::emit_matlab(l.jacobians(), &defaults, &source)
-                .map_err(super::user_error)?
+            codegen::emit::emit_matlab(l.jacobians(), &defaults, &source)?
         }
         LinearFormat::Markdown => {
             let l = linearizer_for(model.ir())?;

@@ -1,5 +1,6 @@
 //! The `kanesim` command line (reference: `docs/CLI.md`). One module per subcommand;
-//! each returns `Err(message)` for a user error, which `main` prints with exit status 1.
+//! each returns a [`CliError`] for a user error, which `main` alone renders (`error: …`)
+//! with exit status 1.
 
 mod anfis;
 mod animate;
@@ -8,6 +9,7 @@ mod check;
 mod common;
 mod equations;
 mod equilibrium;
+mod error;
 mod eval;
 mod floquet;
 mod fmu;
@@ -26,9 +28,9 @@ use clap::{Parser, Subcommand};
 
 pub use anfis::AnfisCommand;
 pub use common::{
-    ModelArgs, check_out, finite, open_model, positive, print_stdout, user_error, within_cap,
-    write_output,
+    ModelArgs, check_out, finite, open_model, positive, print_stdout, within_cap, write_output,
 };
+pub use error::CliError;
 
 /// kanesim: symbolic multibody equations (Kane's method) and a code-generated simulator.
 #[derive(Debug, Parser)]
@@ -165,8 +167,8 @@ pub fn main(compiled: &'static [model_registry::CompiledModel]) -> ExitCode {
     crate::io::cleanup::wait_if_interrupted();
     match result {
         Ok(()) => ExitCode::SUCCESS,
-        Err(message) => {
-            crate::note!("{}", message.trim_end());
+        Err(error) => {
+            crate::note!("{}", error.report().trim_end());
             ExitCode::from(1)
         }
     }

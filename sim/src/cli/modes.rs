@@ -7,6 +7,7 @@ use serde_json::{Value, json};
 
 use super::operating::{AtArgs, apply_at};
 use super::{ModelArgs, open_model, write_output};
+use crate::cli::CliError;
 use crate::linear::{Mode, linearize, modes};
 
 /// Arguments of `kanesim modes`.
@@ -49,14 +50,14 @@ pub fn dominant_text(m: &Mode) -> String {
 }
 
 /// Runs `kanesim modes`.
-pub fn run(args: &ModesArgs) -> Result<(), String> {
+pub fn run(args: &ModesArgs) -> Result<(), CliError> {
     super::finite("--time", args.time)?;
     let mut model = open_model(&args.model)?;
     let residual = apply_at(&mut *model, &args.at.at, args.time)?;
     let lin = linearize(&*model, args.time)?;
     let ms = modes(&lin);
     if ms.is_empty() && lin.a.nrows() > 0 {
-        return Err("error: the eigenvalues of A could not be computed".into());
+        return Err("the eigenvalues of A could not be computed".into());
     }
     let text = if args.json {
         let doc = json!({
@@ -66,7 +67,7 @@ pub fn run(args: &ModesArgs) -> Result<(), String> {
             "residual": residual.value,
             "modes": ms.iter().map(mode_json).collect::<Vec<_>>(),
         });
-        let mut s = serde_json::to_string_pretty(&doc).map_err(super::user_error)?;
+        let mut s = serde_json::to_string_pretty(&doc)?;
         s.push('\n');
         s
     } else {

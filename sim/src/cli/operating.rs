@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 use serde_json::{Map, Value, json};
 
+use crate::cli::CliError;
 use crate::linear::{
     EQUILIBRIUM_TOL, Equilibrium, EquilibriumOptions, Residual, equilibrium, residual_at,
 };
@@ -61,7 +62,7 @@ impl AtArgs {
 
 /// Moves `model`'s initial state to the operating point `at` (at time `t`), then warns on
 /// stderr when it is not an equilibrium. Returns the residual there.
-pub fn apply_at(model: &mut dyn Model, at: &At, t: f64) -> Result<Residual, String> {
+pub fn apply_at(model: &mut dyn Model, at: &At, t: f64) -> Result<Residual, CliError> {
     match at {
         At::Initial => {}
         At::Equilibrium => {
@@ -137,23 +138,18 @@ pub fn point_json(model: &dyn Model, e: &Equilibrium, opts: &EquilibriumOptions)
 
 /// Reads the state of an operating-point file for `model`: every free coordinate and
 /// speed by name, the model's name matching.
-pub fn read_point(model: &dyn Model, path: &Path) -> Result<Vec<f64>, String> {
+pub fn read_point(model: &dyn Model, path: &Path) -> Result<Vec<f64>, CliError> {
     let shown = path.display();
     let text = crate::io::bounded::read_text_within(path, crate::io::bounded::MAX_JSON_BYTES)
-        .map_err(|e| format!("error: --at {shown}: {e}"))?;
-    let doc: Value = serde_json::from_str(&text).map_err(|e| {
-        format!(
-            "error: --at {shown}:{}:{}: not JSON: {e}",
-            e.line(),
-            e.column()
-        )
-    })?;
+        .map_err(|e| format!("--at {shown}: {e}"))?;
+    let doc: Value = serde_json::from_str(&text)
+        .map_err(|e| format!("--at {shown}:{}:{}: not JSON: {e}", e.line(), e.column()))?;
     let name = doc.get("model").and_then(Value::as_str).unwrap_or("");
     if name != model.ir().name {
-        return Err(format!(
-            "error: --at {shown}: the operating point is of model `{name}`, not `{}`",
+        return Err(CliError::Failed(format!(
+            "--at {shown}: the operating point is of model `{name}`, not `{}`",
             model.ir().name
-        ));
+        )));
     }
     let mut x = Vec::with_capacity(model.n_states());
     for (group, names) in [
@@ -161,12 +157,12 @@ pub fn read_point(model: &dyn Model, path: &Path) -> Result<Vec<f64>, String> {
         ("speeds", model.speed_names()),
     ] {
         let values = doc.get(group).and_then(Value::as_object).ok_or_else(|| {
-            format!("error: --at {shown}: no `{group}` object (write it with kanesim equilibrium --json)")
+            format!("--at {shown}: no `{group}` object (write it with kanesim equilibrium --json)")
         })?;
         if let Some(unknown) = values.keys().find(|k| !names.contains(k)) {
-            return Err(format!(
-                "error: --at {shown}: `{unknown}` is not one of the model's free {group}"
-            ));
+            return Err(CliError::Failed(format!(
+                "--at {shown}: `{unknown}` is not one of the model's free {group}"
+            )));
         }
         for n in &names {
             let v = values
@@ -174,7 +170,7 @@ pub fn read_point(model: &dyn Model, path: &Path) -> Result<Vec<f64>, String> {
                 .and_then(Value::as_f64)
                 .filter(|v| v.is_finite());
             x.push(v.ok_or_else(|| {
-                format!("error: --at {shown}: `{group}.{n}` is missing or not a finite number")
+                format!("--at {shown}: `{group}.{n}` is missing or not a finite number")
             })?);
         }
     }

@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 
 use clap::Args;
 
+use crate::cli::CliError;
 use crate::io::Output;
 use crate::io::csv::{CsvTable, read_csv};
 use crate::plot::units::{column_unit, with_unit};
@@ -46,15 +47,15 @@ pub struct PlotArgs {
 }
 
 /// Runs `kanesim plot`.
-pub fn run(args: &PlotArgs) -> Result<(), String> {
+pub fn run(args: &PlotArgs) -> Result<(), CliError> {
     let out_path = match &args.out {
         Some(p) => p.clone(),
         None => args.csv.with_extension("svg"),
     };
     if out_path.as_os_str() == "-" {
-        return Err("error: --out -: a picture is written to a file (FILE.svg or FILE.png)".into());
+        return Err("--out -: a picture is written to a file (FILE.svg or FILE.png)".into());
     }
-    let format = ImageFormat::of_path(&out_path).map_err(|e| format!("error: --out {e}"))?;
+    let format = ImageFormat::of_path(&out_path).map_err(|e| format!("--out {e}"))?;
     let mut inputs: Vec<&Path> = vec![&args.csv];
     if let Some(m) = &args.model {
         inputs.push(m);
@@ -65,9 +66,9 @@ pub fn run(args: &PlotArgs) -> Result<(), String> {
     let table = read_csv(&args.csv).map_err(|e| {
         let text = e.to_string();
         if text.contains(&args.csv.display().to_string()) {
-            format!("error: {text}")
+            format!("{text}")
         } else {
-            format!("error: {}: {text}", args.csv.display())
+            format!("{}: {text}", args.csv.display())
         }
     })?;
     let model = args.model.as_deref().map(load_ir).transpose()?;
@@ -118,7 +119,7 @@ pub fn run(args: &PlotArgs) -> Result<(), String> {
         ..PlotOptions::default()
     };
     let bytes = line_plot_bytes([&title, &x_label, &y_label], &series, &opts, format)
-        .map_err(|e| format!("error: {}: {e}", args.csv.display()))?;
+        .map_err(|e| format!("{}: {e}", args.csv.display()))?;
     out.write_all(&bytes)?;
     crate::note!(
         "kanesim: wrote {} ({} rows, {} series)",
@@ -130,18 +131,18 @@ pub fn run(args: &PlotArgs) -> Result<(), String> {
 }
 
 /// The names of `--y`, checked: none empty, none twice.
-fn y_names(text: &str) -> Result<Vec<String>, String> {
+fn y_names(text: &str) -> Result<Vec<String>, CliError> {
     let names: Vec<String> = text.split(',').map(|s| s.trim().to_string()).collect();
     if names.iter().any(String::is_empty) {
-        return Err(format!(
-            "error: --y {text}: an empty column name (give NAME[,NAME...])"
-        ));
+        return Err(CliError::Failed(format!(
+            "--y {text}: an empty column name (give NAME[,NAME...])"
+        )));
     }
     for (k, n) in names.iter().enumerate() {
         if names[..k].contains(n) {
-            return Err(format!(
-                "error: --y {text}: the column `{n}` is named twice"
-            ));
+            return Err(CliError::Failed(format!(
+                "--y {text}: the column `{n}` is named twice"
+            )));
         }
     }
     Ok(names)
@@ -149,24 +150,23 @@ fn y_names(text: &str) -> Result<Vec<String>, String> {
 
 /// The column `name` of `table`, or an error naming the option, the column and the
 /// columns there are.
-fn column(table: &CsvTable, name: &str, option: &str, csv: &Path) -> Result<Vec<f64>, String> {
+fn column(table: &CsvTable, name: &str, option: &str, csv: &Path) -> Result<Vec<f64>, CliError> {
     table.column(name).ok_or_else(|| {
-        format!(
-            "error: {option} {name}: {} has no column `{name}`; its columns are: {}",
+        CliError::Failed(format!(
+            "{option} {name}: {} has no column `{name}`; its columns are: {}",
             csv.display(),
             table.header.join(", ")
-        )
+        ))
     })
 }
 
 /// The IR of the model at `path` (a default name with no such file: the compiled-in
 /// model).
-fn load_ir(path: &Path) -> Result<modeldsl::Model, String> {
-    let text =
-        crate::study::builtin::model_text(path).map_err(|e| format!("error: --model {e}"))?;
+fn load_ir(path: &Path) -> Result<modeldsl::Model, CliError> {
+    let text = crate::study::builtin::model_text(path).map_err(|e| format!("--model {e}"))?;
     let shown = path.display().to_string();
     modeldsl::compile(&text, &shown)
-        .map_err(|d| format!("error: --model {shown}: the model is invalid:\n{d}"))
+        .map_err(|d| CliError::Failed(format!("--model {shown}: the model is invalid:\n{d}")))
 }
 
 /// The y axis's title: the column and its unit; for several, their names and the unit
@@ -190,8 +190,8 @@ fn y_axis_label(names: &[String], unit: &dyn Fn(&str) -> Option<String>) -> Stri
 }
 
 /// `--size WxH`: both sides whole numbers of pixels, 100 to 4096.
-fn parse_size(text: &str) -> Result<(u32, u32), String> {
-    let bad = || format!("error: --size {text}: give WIDTHxHEIGHT in pixels, each 100 to 4096");
+fn parse_size(text: &str) -> Result<(u32, u32), CliError> {
+    let bad = || format!("--size {text}: give WIDTHxHEIGHT in pixels, each 100 to 4096");
     let (w, h) = text.split_once(['x', 'X']).ok_or_else(bad)?;
     let side = |s: &str| {
         s.trim()
@@ -204,12 +204,12 @@ fn parse_size(text: &str) -> Result<(u32, u32), String> {
 
 /// `--zoom`: auto (a zoomed panel for a long history against `t` only), none, or a
 /// window T0,T1 with T0 < T1.
-fn parse_zoom(text: &str, x: &str) -> Result<Zoom, String> {
+fn parse_zoom(text: &str, x: &str) -> Result<Zoom, CliError> {
     match text.trim() {
         "auto" => Ok(if x == "t" { Zoom::Auto } else { Zoom::None }),
         "none" => Ok(Zoom::None),
         window => {
-            let bad = || format!("error: --zoom {text}: give auto, none, or T0,T1 with T0 < T1");
+            let bad = || format!("--zoom {text}: give auto, none, or T0,T1 with T0 < T1");
             let (a, b) = window.split_once(',').ok_or_else(bad)?;
             let (a, b): (f64, f64) = (
                 a.trim().parse().map_err(|_| bad())?,
@@ -218,7 +218,7 @@ fn parse_zoom(text: &str, x: &str) -> Result<Zoom, String> {
             if a.is_finite() && b.is_finite() && a < b {
                 Ok(Zoom::Window(a, b))
             } else {
-                Err(bad())
+                Err(bad().into())
             }
         }
     }
@@ -230,15 +230,25 @@ mod tests {
 
     #[test]
     fn options_are_checked_by_name() {
-        assert_eq!(parse_size("640x480"), Ok((640, 480)));
-        assert!(parse_size("0x480").unwrap_err().contains("--size 0x480"));
+        assert_eq!(parse_size("640x480").unwrap(), (640, 480));
+        assert!(
+            parse_size("0x480")
+                .unwrap_err()
+                .to_string()
+                .contains("--size 0x480")
+        );
         assert!(parse_size("big").is_err());
-        assert_eq!(parse_zoom("auto", "t"), Ok(Zoom::Auto));
-        assert_eq!(parse_zoom("auto", "f_hz"), Ok(Zoom::None));
-        assert_eq!(parse_zoom("4.5, 5", "t"), Ok(Zoom::Window(4.5, 5.0)));
-        assert!(parse_zoom("5,4", "t").unwrap_err().contains("--zoom 5,4"));
-        assert!(y_names("a,,b").unwrap_err().contains("empty"));
-        assert!(y_names("a,a").unwrap_err().contains("twice"));
+        assert_eq!(parse_zoom("auto", "t").unwrap(), Zoom::Auto);
+        assert_eq!(parse_zoom("auto", "f_hz").unwrap(), Zoom::None);
+        assert_eq!(parse_zoom("4.5, 5", "t").unwrap(), Zoom::Window(4.5, 5.0));
+        assert!(
+            parse_zoom("5,4", "t")
+                .unwrap_err()
+                .to_string()
+                .contains("--zoom 5,4")
+        );
+        assert!(y_names("a,,b").unwrap_err().to_string().contains("empty"));
+        assert!(y_names("a,a").unwrap_err().to_string().contains("twice"));
         assert_eq!(y_names(" a , b").unwrap(), vec!["a", "b"]);
     }
 

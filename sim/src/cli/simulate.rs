@@ -8,6 +8,7 @@ use std::sync::Arc;
 use clap::Args;
 
 use super::{ModelArgs, check_out, open_model, positive, within_cap};
+use crate::cli::CliError;
 use crate::integrate::{Method, Options};
 use crate::signal::{Binding, Interp, Series, Target};
 use crate::simulate::{CsvSamples, SimOptions, sample_columns, simulate_streaming};
@@ -62,7 +63,7 @@ pub struct SimulateArgs {
 pub const MAX_SAMPLES: u64 = 10_000_000;
 
 /// Runs `kanesim simulate`.
-pub fn run(args: &SimulateArgs) -> Result<(), String> {
+pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     let opts = sim_options(args)?;
     let mut inputs: Vec<&Path> = vec![&args.model.model];
     inputs.extend(
@@ -76,17 +77,17 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
     let opts = bind_inputs(model.ir(), args, opts)?;
     let started = std::time::Instant::now();
     let mut csv =
-        CsvSamples::new(out.open()?, &sample_columns(&*model)).map_err(|e| out.write_error(&e))?;
+        CsvSamples::new(out.open()?, &sample_columns(&*model)).map_err(|e| out.write_error(e))?;
     let result = simulate_streaming(model.as_mut(), &opts, &mut csv);
     let rows = csv.rows();
-    let sink = csv.finish().map_err(|e| out.write_error(&e))?;
+    let sink = csv.finish().map_err(|e| out.write_error(e))?;
     match result {
         Ok(stats) => {
             crate::note!(
                 "kanesim: {rows} samples, {stats} in {:.3} s",
                 started.elapsed().as_secs_f64()
             );
-            sink.commit()
+            Ok(sink.commit()?)
         }
         Err(e) => {
             // Keep what was computed up to the failure (never over a good file), then
@@ -100,28 +101,28 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
                 None => format!("; the {rows} samples before it were written"),
             };
             if e.stats.steps + e.stats.rejected >= opts.integrator.max_steps {
-                return Err(format!(
-                    "error: integration stopped at t = {}: the step limit was reached (raise --max-steps, now {}, or loosen --rtol/--atol){kept}",
+                return Err(CliError::Failed(format!(
+                    "integration stopped at t = {}: the step limit was reached (raise --max-steps, now {}, or loosen --rtol/--atol){kept}",
                     e.t, opts.integrator.max_steps
-                ));
+                )));
             }
-            Err(format!("error: {e}{kept}"))
+            Err(CliError::Failed(format!("{e}{kept}")))
         }
     }
 }
 
 /// The simulation options of the command line, every number checked by name.
-fn sim_options(args: &SimulateArgs) -> Result<SimOptions, String> {
+fn sim_options(args: &SimulateArgs) -> Result<SimOptions, CliError> {
     let t_end = positive("--t-end", args.t_end)?;
     let dt_out = positive("--dt-out", args.dt_out)?;
     let rtol = positive("--rtol", args.rtol)?;
     let atol = positive("--atol", args.atol)?;
     let dt = args.dt.map(|dt| positive("--dt", dt)).transpose()?;
     if args.method == Method::Rk4 && dt.is_none() {
-        return Err("error: --method rk4 needs a fixed step: --dt H".into());
+        return Err("--method rk4 needs a fixed step: --dt H".into());
     }
     if args.max_steps == 0 {
-        return Err("error: --max-steps must be at least 1, got 0".into());
+        return Err("--max-steps must be at least 1, got 0".into());
     }
     within_cap(
         "the number of samples (--t-end / --dt-out + 1)",
@@ -163,14 +164,14 @@ fn bind_inputs(
     model: &modeldsl::Model,
     args: &SimulateArgs,
     mut opts: SimOptions,
-) -> Result<SimOptions, String> {
+) -> Result<SimOptions, CliError> {
     let mut seen: Vec<&str> = Vec::new();
     for spec in &args.inputs {
         let (name, binding) = input_binding(model, spec, args.interp, args.t_end)?;
         if seen.contains(&name) {
-            return Err(format!(
-                "error: `--input {spec}`: `{name}` is already bound by an earlier --input"
-            ));
+            return Err(CliError::Failed(format!(
+                "`--input {spec}`: `{name}` is already bound by an earlier --input"
+            )));
         }
         seen.push(name);
         let set_too = args
@@ -179,10 +180,10 @@ fn bind_inputs(
             .iter()
             .find(|s| s.split_once('=').is_some_and(|(n, _)| n.trim() == name));
         if let Some(set) = set_too {
-            return Err(format!(
-                "error: `--set {set}` has no effect: `--input {spec}` binds `{name}` to a series; \
+            return Err(CliError::Failed(format!(
+                "`--set {set}` has no effect: `--input {spec}` binds `{name}` to a series; \
                  give one or the other"
-            ));
+            )));
         }
         match binding {
             Binding::Signal(b) => opts.signals.push(b),
@@ -199,8 +200,8 @@ fn input_binding<'s>(
     spec: &'s str,
     interp: Interp,
     t_end: f64,
-) -> Result<(&'s str, Binding), String> {
-    let fail = |why: String| format!("error: `--input {spec}`: {why}");
+) -> Result<(&'s str, Binding), CliError> {
+    let fail = |why: String| format!("`--input {spec}`: {why}");
     let (name, file) = spec
         .split_once('=')
         .map(|(n, f)| (n.trim(), f.trim()))

@@ -6,6 +6,7 @@ use std::path::PathBuf;
 use clap::{Args, Subcommand};
 
 use super::study::{study_sets, threads_of};
+use crate::cli::CliError;
 use crate::io::bounded::{MAX_JSON_BYTES, read_text_within};
 use crate::study::isolation::table::Shard;
 use crate::study::stability::{self, map};
@@ -60,22 +61,20 @@ pub struct MergeArgs {
 }
 
 /// Runs a `kanesim stability` subcommand.
-pub fn run(cmd: &StabilityCommand) -> Result<(), String> {
+pub fn run(cmd: &StabilityCommand) -> Result<(), CliError> {
     match cmd {
         StabilityCommand::Map(a) => {
             if !(2..=60).contains(&a.points) {
-                return Err(format!(
-                    "error: --points must be from 2 to 60 per axis, got {}",
+                return Err(CliError::Failed(format!(
+                    "--points must be from 2 to 60 per axis, got {}",
                     a.points
-                ));
+                )));
             }
             let out = super::check_out(Some(&a.out), &[a.model.as_path()])?;
             let sets = study_sets(&a.model, &a.set)?;
-            let spec = stability::default_map(&a.model, &a.name, a.points, &sets)
-                .map_err(super::user_error)?;
+            let spec = stability::default_map(&a.model, &a.name, a.points, &sets)?;
             let threads = threads_of(a.threads)?;
-            let m =
-                map::compute(&a.model, &spec, a.shard, threads, true).map_err(super::user_error)?;
+            let m = map::compute(&a.model, &spec, a.shard, threads, true)?;
             super::write_output(&out, &m.to_json())
         }
         StabilityCommand::Merge(a) => {
@@ -84,11 +83,11 @@ pub fn run(cmd: &StabilityCommand) -> Result<(), String> {
             let mut parts = Vec::new();
             for p in &a.parts {
                 let name = p.display().to_string();
-                let text = read_text_within(p, MAX_JSON_BYTES).map_err(super::user_error)?;
-                let part = map::StabilityMap::from_json(&text, &name).map_err(super::user_error)?;
+                let text = read_text_within(p, MAX_JSON_BYTES)?;
+                let part = map::StabilityMap::from_json(&text, &name)?;
                 parts.push((name, part));
             }
-            let whole = map::merge(&parts).map_err(super::user_error)?;
+            let whole = map::merge(&parts)?;
             super::write_output(&out, &whole.to_json())
         }
     }

@@ -5,6 +5,8 @@ use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
 
+use crate::cli::CliError;
+use crate::model::SetError;
 use crate::plot::ImageFormat;
 use crate::spectrum::Window;
 use crate::study::isolation::platform::PlatformSource;
@@ -160,7 +162,7 @@ pub struct VibrationArgs {
 }
 
 /// Runs a `kanesim study` subcommand.
-pub fn run(cmd: &StudyCommand) -> Result<(), String> {
+pub fn run(cmd: &StudyCommand) -> Result<(), CliError> {
     match cmd {
         StudyCommand::Vibration(a) => run_vibration(&prepare_vibration(a)?),
         StudyCommand::Isolation(a) => run_isolation(&prepare_isolation(a)?),
@@ -218,36 +220,36 @@ struct Prepared<C> {
 }
 
 /// Checks the vibration study's options and every file it writes.
-fn prepare_vibration(a: &VibrationArgs) -> Result<Prepared<VibrationConfig>, String> {
+fn prepare_vibration(a: &VibrationArgs) -> Result<Prepared<VibrationConfig>, CliError> {
     for (name, v) in [
         ("--t-end", a.t_end),
         ("--sweep-t-end", a.sweep_t_end),
         ("--dt-out", a.dt_out),
     ] {
         if !(v.is_finite() && v > 0.0) {
-            return Err(format!(
-                "error: {name} must be a positive number of seconds, got {v}"
-            ));
+            return Err(CliError::Failed(format!(
+                "{name} must be a positive number of seconds, got {v}"
+            )));
         }
     }
     if !a.pad.is_power_of_two() {
-        return Err(format!(
-            "error: --pad must be a power of two (1, 2, 4, 8, …), got {}",
+        return Err(CliError::Failed(format!(
+            "--pad must be a power of two (1, 2, 4, 8, …), got {}",
             a.pad
-        ));
+        )));
     }
     if a.pad > MAX_PAD {
-        return Err(format!(
-            "error: --pad {} is above the limit of {MAX_PAD} (the padded FFT grows with it)",
+        return Err(CliError::Failed(format!(
+            "--pad {} is above the limit of {MAX_PAD} (the padded FFT grows with it)",
             a.pad
-        ));
+        )));
     }
     super::common::check_out_dir(&a.out)?;
     if !(a.skip.is_finite() && a.skip >= 0.0 && a.skip < a.t_end.min(a.sweep_t_end)) {
-        return Err(format!(
-            "error: --skip must be at least 0 and shorter than the runs, got {}",
+        return Err(CliError::Failed(format!(
+            "--skip must be at least 0 and shorter than the runs, got {}",
             a.skip
-        ));
+        )));
     }
     let mut config = VibrationConfig::new(&a.model);
     config.sets = study_sets(&a.model, &a.set)?;
@@ -275,10 +277,10 @@ fn prepare_vibration(a: &VibrationArgs) -> Result<Prepared<VibrationConfig>, Str
 }
 
 /// Runs a prepared vibration study and writes its files.
-fn run_vibration(p: &Prepared<VibrationConfig>) -> Result<(), String> {
+fn run_vibration(p: &Prepared<VibrationConfig>) -> Result<(), CliError> {
     let started = std::time::Instant::now();
-    let study = run_study(&p.config).map_err(super::user_error)?;
-    let report = write_outputs(&study, &p.out, p.plots).map_err(super::user_error)?;
+    let study = run_study(&p.config)?;
+    let report = write_outputs(&study, &p.out, p.plots)?;
     let checks = crate::study::vibration::checks_line(&study);
     crate::note!(
         "kanesim: vibration study done in {:.1} s",
@@ -292,23 +294,27 @@ fn run_vibration(p: &Prepared<VibrationConfig>) -> Result<(), String> {
 pub(crate) fn study_sets(
     model: &std::path::Path,
     sets: &[String],
-) -> Result<Vec<(String, f64)>, String> {
+) -> Result<Vec<(String, f64)>, CliError> {
     if sets.is_empty() {
         return Ok(Vec::new());
     }
-    let mut m = crate::study::builtin::open_model(model).map_err(super::user_error)?;
+    let mut m = crate::study::builtin::open_model(model)?;
     let ir = m.ir().clone();
     let mut out = Vec::new();
     for s in sets {
-        m.values_mut().set_str(&ir, s).map_err(|e| {
-            if e.starts_with("`--set") {
-                super::user_error(e)
-            } else {
-                format!("error: --set {s}: {e}")
-            }
+        m.values_mut().set_str(&ir, s).map_err(|e| match e {
+            // These name the `--set` already.
+            SetError::NoEquals { .. } | SetError::NotANumber { .. } => CliError::Set(e),
+            e => CliError::Option {
+                option: format!("--set {s}"),
+                source: Box::new(CliError::Set(e)),
+            },
         })?;
         let (name, value) = s.split_once('=').unwrap_or((s, ""));
-        let value: f64 = value.trim().parse().map_err(super::user_error)?;
+        let value: f64 = value.trim().parse().map_err(|_| SetError::NotANumber {
+            assignment: s.clone(),
+            value: value.trim().into(),
+        })?;
         out.push((name.trim().to_string(), value));
     }
     Ok(out)
@@ -320,25 +326,25 @@ pub const MAX_THREADS: usize = 256;
 
 /// The worker threads of `--threads` (default: the available cores), from 1 to
 /// [`MAX_THREADS`].
-pub(crate) fn threads_of(option: Option<usize>) -> Result<usize, String> {
+pub(crate) fn threads_of(option: Option<usize>) -> Result<usize, CliError> {
     match option {
-        Some(0) => Err("error: --threads must be at least 1, got 0".into()),
-        Some(n) if n > MAX_THREADS => Err(format!(
-            "error: --threads must be at most {MAX_THREADS} (more threads than cores add \
+        Some(0) => Err("--threads must be at least 1, got 0".into()),
+        Some(n) if n > MAX_THREADS => Err(CliError::Failed(format!(
+            "--threads must be at most {MAX_THREADS} (more threads than cores add \
              only the cost of starting them), got {n}"
-        )),
+        ))),
         Some(n) => Ok(n),
         None => Ok(std::thread::available_parallelism().map_or(1, |n| n.get())),
     }
 }
 
 /// Checks the stability study's options and every file it writes.
-fn prepare_stability(a: &StabilityArgs) -> Result<Prepared<stability::StabilityConfig>, String> {
+fn prepare_stability(a: &StabilityArgs) -> Result<Prepared<stability::StabilityConfig>, CliError> {
     if !(2..=60).contains(&a.points) {
-        return Err(format!(
-            "error: --points must be from 2 to 60 per axis, got {}",
+        return Err(CliError::Failed(format!(
+            "--points must be from 2 to 60 per axis, got {}",
             a.points
-        ));
+        )));
     }
     super::common::check_out_dir(&a.out)?;
     let config = stability::StabilityConfig {
@@ -348,9 +354,7 @@ fn prepare_stability(a: &StabilityArgs) -> Result<Prepared<stability::StabilityC
         threads: threads_of(a.threads)?,
         progress: true,
     };
-    stability::output_files(&config, &a.out, a.plots)
-        .map_err(super::user_error)?
-        .check(&[a.model.as_path()])?;
+    stability::output_files(&config, &a.out, a.plots)?.check(&[a.model.as_path()])?;
     Ok(Prepared {
         config,
         out: a.out.clone(),
@@ -359,11 +363,10 @@ fn prepare_stability(a: &StabilityArgs) -> Result<Prepared<stability::StabilityC
 }
 
 /// Runs a prepared stability study and writes its files.
-fn run_stability(p: &Prepared<stability::StabilityConfig>) -> Result<(), String> {
+fn run_stability(p: &Prepared<stability::StabilityConfig>) -> Result<(), CliError> {
     let started = std::time::Instant::now();
-    let maps = stability::run_study(&p.config).map_err(|e| format!("error: {e}"))?;
-    let report =
-        stability::write_outputs(&maps, &p.out, p.plots).map_err(|e| format!("error: {e}"))?;
+    let maps = stability::run_study(&p.config).map_err(|e| format!("{e}"))?;
+    let report = stability::write_outputs(&maps, &p.out, p.plots).map_err(|e| format!("{e}"))?;
     crate::note!(
         "kanesim: stability study done in {:.1} s",
         started.elapsed().as_secs_f64()
@@ -374,12 +377,12 @@ fn run_stability(p: &Prepared<stability::StabilityConfig>) -> Result<(), String>
 }
 
 /// Checks the isolation study's options and every file it writes.
-fn prepare_isolation(a: &IsolationArgs) -> Result<Prepared<IsolationConfig>, String> {
+fn prepare_isolation(a: &IsolationArgs) -> Result<Prepared<IsolationConfig>, CliError> {
     if !(a.t_end.is_finite() && (1.0..=60.0).contains(&a.t_end)) {
-        return Err(format!(
-            "error: --t-end must be from 1 s (two scheduling windows) to 60 s, got {}",
+        return Err(CliError::Failed(format!(
+            "--t-end must be from 1 s (two scheduling windows) to 60 s, got {}",
             a.t_end
-        ));
+        )));
     }
     super::common::check_out_dir(&a.out)?;
     let mut config = IsolationConfig::new(&a.helicopter);
@@ -419,10 +422,10 @@ impl Prepared<IsolationConfig> {
 }
 
 /// Runs a prepared isolation study and writes its files.
-fn run_isolation(p: &Prepared<IsolationConfig>) -> Result<(), String> {
+fn run_isolation(p: &Prepared<IsolationConfig>) -> Result<(), CliError> {
     let started = std::time::Instant::now();
-    let study = isolation::run_study(&p.config).map_err(super::user_error)?;
-    let report = isolation::write_outputs(&study, &p.out, p.plots).map_err(super::user_error)?;
+    let study = isolation::run_study(&p.config)?;
+    let report = isolation::write_outputs(&study, &p.out, p.plots)?;
     crate::note!(
         "kanesim: isolation study done in {:.1} s",
         started.elapsed().as_secs_f64()

@@ -7,6 +7,8 @@ use std::process::{Command, Stdio};
 
 use codegen::emit::FmuFiles;
 
+use super::FmuError;
+
 /// The FMI platform of the host: the `binaries/` folder and the library's file name.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Platform {
@@ -20,7 +22,7 @@ pub struct Platform {
 
 impl Platform {
     /// The host's platform, or an error naming it when FMI 2.0 has no name for it.
-    pub fn host() -> Result<Platform, String> {
+    pub fn host() -> Result<Platform, FmuError> {
         let (os, arch) = (std::env::consts::OS, std::env::consts::ARCH);
         let bits64 = cfg!(target_pointer_width = "64");
         match (os, bits64) {
@@ -39,9 +41,7 @@ impl Platform {
                 cargo_prefix: "",
                 extension: "dll",
             }),
-            _ => Err(format!(
-                "error: FMI 2.0 names no platform for this host ({os}, {arch})"
-            )),
+            _ => Err(FmuError::NoPlatform { os, arch }),
         }
     }
 }
@@ -57,17 +57,14 @@ pub struct Runtime {
 impl Runtime {
     /// The run-time of the source tree this binary was built from, or an error saying
     /// that the tree is gone.
-    pub fn of_source_tree() -> Result<Runtime, String> {
+    pub fn of_source_tree() -> Result<Runtime, FmuError> {
         let crate_dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("fmi");
         if crate_dir.join("Cargo.toml").is_file()
             && crate_dir.join("../integrate/Cargo.toml").is_file()
         {
             Ok(Runtime { crate_dir })
         } else {
-            Err(format!(
-                "error: kanesim fmu builds the FMU against the kanesim source tree it was built from, but {} is missing (rebuild kanesim from a checkout of its source)",
-                crate_dir.display()
-            ))
+            Err(FmuError::NoSourceTree(crate_dir))
         }
     }
 }
@@ -78,24 +75,23 @@ impl Runtime {
 struct TempDir(PathBuf);
 
 impl TempDir {
-    fn new(stem: &str) -> Result<TempDir, String> {
+    fn new(stem: &str) -> Result<TempDir, FmuError> {
         let base = std::env::temp_dir();
         let dir = tempfile::Builder::new()
             .prefix(&format!("kanesim-fmu-{stem}-"))
             .tempdir_in(&base)
-            .map_err(|e| {
-                format!(
-                    "error: cannot create the FMU's build folder in {} (the temporary folder, \
-                     TMPDIR): {e}",
-                    base.display()
-                )
+            .map_err(|source| FmuError::TempDir {
+                base: base.clone(),
+                source,
             })?
             // Removed by `Drop` below, under the interrupt handler's lock.
             .keep();
         crate::io::cleanup::register_folder(&dir);
         let made = TempDir(dir);
-        std::fs::create_dir(made.path().join("src"))
-            .map_err(|e| format!("error: cannot create {}: {e}", made.path().display()))?;
+        std::fs::create_dir(made.path().join("src")).map_err(|source| FmuError::CreateDir {
+            path: made.path().to_path_buf(),
+            source,
+        })?;
         Ok(made)
     }
 
@@ -115,12 +111,11 @@ impl Drop for TempDir {
 /// when the build fails. `CARGO_TARGET_DIR`, when set, is used as cargo uses it (builds of
 /// several FMUs then share the compiled run-time); otherwise the build happens inside the
 /// temporary folder.
-pub fn build_library(files: &FmuFiles, platform: Platform) -> Result<Vec<u8>, String> {
+pub fn build_library(files: &FmuFiles, platform: Platform) -> Result<Vec<u8>, FmuError> {
     let dir = TempDir::new(&files.identifier)?;
     let write = |rel: &str, text: &str| {
         let path = dir.path().join(rel);
-        std::fs::write(&path, text)
-            .map_err(|e| format!("error: cannot write {}: {e}", path.display()))
+        std::fs::write(&path, text).map_err(|source| FmuError::Write { path, source })
     };
     for (rel, text) in files.project_files() {
         write(rel, text)?;
@@ -129,11 +124,9 @@ pub fn build_library(files: &FmuFiles, platform: Platform) -> Result<Vec<u8>, St
         .map(PathBuf::from)
         .unwrap_or_else(|| dir.path().join("target"));
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-    let cannot_run = |e: std::io::Error| {
-        format!(
-            "error: cannot run `{} build` (kanesim fmu compiles the FMU with cargo): {e}",
-            Path::new(&cargo).display()
-        )
+    let cannot_run = |source: std::io::Error| FmuError::Cargo {
+        cargo: PathBuf::from(&cargo),
+        source,
     };
     // In a process group of its own, so that an interrupt stops cargo and the compilers
     // it started together (`crate::io::cleanup`).
@@ -154,21 +147,18 @@ pub fn build_library(files: &FmuFiles, platform: Platform) -> Result<Vec<u8>, St
     let output = output.map_err(cannot_run)?;
     if !output.status.success() {
         let log = String::from_utf8_lossy(&output.stderr);
-        return Err(format!(
-            "error: cargo build of the FMU of `{}` failed ({}):\n{}",
-            files.identifier,
-            output.status,
-            log.trim_end()
-        ));
+        return Err(FmuError::BuildFailed {
+            identifier: files.identifier.clone(),
+            status: output.status,
+            log: log.trim_end().to_string(),
+        });
     }
     let library = target.join("release").join(format!(
         "{}{}.{}",
         platform.cargo_prefix, files.identifier, platform.extension
     ));
-    std::fs::read(&library).map_err(|e| {
-        format!(
-            "error: cargo built the FMU but {} cannot be read: {e}",
-            library.display()
-        )
+    std::fs::read(&library).map_err(|source| FmuError::Library {
+        library: library.clone(),
+        source,
     })
 }

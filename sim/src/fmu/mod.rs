@@ -3,7 +3,9 @@
 //! ([`package`]). `kanesim fmu` (`sim::cli`) is the command.
 
 pub mod build;
+mod error;
 pub mod package;
 
 pub use build::{Platform, Runtime, build_library};
+pub use error::FmuError;
 pub use package::package;

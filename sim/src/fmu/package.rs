@@ -17,7 +17,7 @@ pub fn package(
     library: &[u8],
     platform: Platform,
     sources: &[(String, &str)],
-) -> Result<Vec<u8>, String> {
+) -> Result<Vec<u8>, super::FmuError> {
     let mut zip = ZipWriter::new(Cursor::new(Vec::new()));
     let options = SimpleFileOptions::default()
         .compression_method(CompressionMethod::Deflated)
@@ -27,7 +27,6 @@ pub fn package(
         "binaries/{}/{identifier}.{}",
         platform.folder, platform.extension
     );
-    let fail = |e: &dyn std::fmt::Display| format!("error: cannot write the FMU archive: {e}");
     let texts = sources
         .iter()
         .map(|(name, text)| (name.as_str(), text.as_bytes()));
@@ -36,10 +35,12 @@ pub fn package(
         (binary.as_str(), library),
     ];
     for (name, bytes) in files.into_iter().chain(texts) {
-        zip.start_file(name, options).map_err(|e| fail(&e))?;
-        zip.write_all(bytes).map_err(|e| fail(&e))?;
+        zip.start_file(name, options)
+            .map_err(super::FmuError::Archive)?;
+        zip.write_all(bytes)
+            .map_err(super::FmuError::ArchiveWrite)?;
     }
-    let cursor = zip.finish().map_err(|e| fail(&e))?;
+    let cursor = zip.finish().map_err(super::FmuError::Archive)?;
     Ok(cursor.into_inner())
 }
 

@@ -11,29 +11,21 @@ use std::path::Path;
 /// largest grid (1000 × 1000 cells, four numbers each, pretty-printed) is about half that.
 pub const MAX_JSON_BYTES: u64 = 256 << 20;
 
-/// Why a bounded read failed.
-#[derive(Debug)]
-pub enum BoundedReadError {
-    /// The file could not be opened or read (or is not UTF-8).
-    Io(std::io::Error),
-    /// The file has more than `limit` bytes.
-    TooLarge {
-        /// The cap, in bytes.
-        limit: u64,
-    },
-}
+pub use super::error::{BoundedReadError, ReadTextError};
 
 /// Reads the whole of `path` as UTF-8 text, refusing more than `limit` bytes. The error
 /// names the file and, when it is too large, the limit: `cannot read a.json: …` or
 /// `a.json is larger than the limit of 268435456 bytes (256 MiB)`.
-pub fn read_text_within(path: &Path, limit: u64) -> Result<String, String> {
+pub fn read_text_within(path: &Path, limit: u64) -> Result<String, ReadTextError> {
     read_within(path, limit).map_err(|e| match e {
-        BoundedReadError::Io(e) => format!("cannot read {}: {e}", path.display()),
-        BoundedReadError::TooLarge { limit } => format!(
-            "{} is larger than the limit of {limit} bytes ({} MiB); refusing to read it",
-            path.display(),
-            limit >> 20
-        ),
+        BoundedReadError::Io(source) => ReadTextError::Io {
+            path: path.to_path_buf(),
+            source,
+        },
+        BoundedReadError::TooLarge { limit } => ReadTextError::TooLarge {
+            path: path.to_path_buf(),
+            limit,
+        },
     })
 }
 
@@ -64,15 +56,19 @@ mod tests {
         let path = dir.path().join("part.json");
         std::fs::write(&path, "0123456789").unwrap();
         assert_eq!(read_text_within(&path, 10).unwrap(), "0123456789");
-        let err = read_text_within(&path, 9).unwrap_err();
+        let err = read_text_within(&path, 9).unwrap_err().to_string();
         assert!(
             err.contains("part.json") && err.contains("limit of 9 bytes"),
             "{err}"
         );
         // A device is read up to the cap, not to its end.
-        let err = read_text_within(Path::new("/dev/zero"), 1 << 10).unwrap_err();
+        let err = read_text_within(Path::new("/dev/zero"), 1 << 10)
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("limit of 1024 bytes"), "{err}");
-        let err = read_text_within(&dir.path().join("nope.json"), 10).unwrap_err();
+        let err = read_text_within(&dir.path().join("nope.json"), 10)
+            .unwrap_err()
+            .to_string();
         assert!(
             err.starts_with("cannot read ") && err.contains("nope.json"),
             "{err}"

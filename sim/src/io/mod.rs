@@ -10,10 +10,12 @@
 pub mod bounded;
 pub mod cleanup;
 pub mod csv;
+mod error;
 pub mod output;
 pub mod stdio;
 
 pub use csv::{CsvError, CsvTable, CsvWriter, MAX_CSV_BYTES, parse_csv, read_csv, write_csv};
+pub use error::{BoundedReadError, OutputError, ReadTextError, Refusal};
 pub use output::{AtomicFile, Output, Sink, partial_path, write_atomic};
 
 /// An `f64` displayed with the fewest digits that read back to the same bits, in

@@ -21,6 +21,8 @@ use std::os::unix::fs::{FileTypeExt, MetadataExt};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
+use super::error::{OutputError, Refusal};
+
 /// Installs the handler that removes temporary files on SIGINT/SIGTERM/SIGHUP (see
 /// [`super::cleanup`]); the command line calls it before any work.
 pub fn install_cleanup_handler() {
@@ -240,50 +242,48 @@ impl Output {
     /// destination of a command that reads `inputs`: refused when it is one of them (after
     /// resolving links; hard links too), a directory, a read-only file, or under a path
     /// component that is not a directory. The error names the option and the path.
-    pub fn check(option: &str, path: Option<&Path>, inputs: &[&Path]) -> Result<Self, String> {
+    pub fn check(option: &str, path: Option<&Path>, inputs: &[&Path]) -> Result<Self, OutputError> {
         let Some(path) = path.filter(|p| p.as_os_str() != "-") else {
             if super::stdio::stdout_closed() {
-                return Err(format!(
-                    "error: {option} -: standard output is closed (the command was started \
-                     with `>&-`); give {option} FILE or open stdout"
-                ));
+                return Err(OutputError::StdoutClosed {
+                    option: option.into(),
+                });
             }
             return Ok(Output {
                 option: option.into(),
                 ..Output::stdout()
             });
         };
-        let fail = |why: &str| format!("error: {option} {}: {why}", path.display());
+        let fail = |reason: Refusal| OutputError::Refused {
+            option: option.into(),
+            path: path.to_path_buf(),
+            reason,
+        };
         if path.file_name().is_none() {
-            return Err(fail("does not name a file"));
+            return Err(fail(Refusal::NoFileName));
         }
-        let resolved = resolve(path).map_err(|e| fail(&e.to_string()))?;
+        let resolved = resolve(path).map_err(|e| fail(Refusal::Io(e)))?;
         if let Some(input) = inputs.iter().find(|i| same_file(&resolved, i)) {
-            return Err(fail(&format!(
-                "this is the input `{}`; refusing to overwrite it (choose another --out)",
-                input.display()
-            )));
+            return Err(fail(Refusal::IsInput(input.to_path_buf())));
         }
         let kind = match fs::metadata(&resolved) {
             Ok(meta) => {
                 let ty = meta.file_type();
                 if ty.is_dir() {
-                    return Err(fail("is a directory"));
+                    return Err(fail(Refusal::IsDirectory));
                 } else if is_special(&ty) {
                     Kind::Direct(resolved)
                 } else if meta.permissions().readonly() {
-                    return Err(fail(
-                        "the file is read-only; refusing to replace it (make it writable or choose another --out)",
-                    ));
+                    return Err(fail(Refusal::ReadOnly));
                 } else {
                     Kind::File(resolved)
                 }
             }
             Err(e) if e.kind() == io::ErrorKind::NotFound => {
-                check_ancestors(&resolved).map_err(|why| fail(&why))?;
+                check_ancestors(&resolved).map_err(fail)?;
                 Kind::File(resolved)
             }
-            Err(e) => return Err(fail(&e.to_string())),
+            Err(e) => return Err(fail(Refusal::Io(e))),
         };
         Ok(Output {
             option: option.into(),
@@ -303,10 +303,10 @@ impl Output {
     }
 
     /// Opens the destination for writing.
-    pub fn open(&self) -> Result<Sink, String> {
+    pub fn open(&self) -> Result<Sink, OutputError> {
         let inner = match &self.kind {
             Kind::Stdout if super::stdio::stdout_closed() => {
-                return Err(self.write_error(&io::Error::new(
+                return Err(self.write_error(io::Error::new(
                     io::ErrorKind::BrokenPipe,
                     "standard output is closed (the command was started with `>&-`)",
                 )));
@@ -316,10 +316,10 @@ impl Output {
                 OpenOptions::new()
                     .write(true)
                     .open(p)
-                    .map_err(|e| self.write_error(&e))?,
+                    .map_err(|e| self.write_error(e))?,
             )),
             Kind::File(p) => {
-                SinkKind::Atomic(AtomicFile::create(p).map_err(|e| self.write_error(&e))?)
+                SinkKind::Atomic(AtomicFile::create(p).map_err(|e| self.write_error(e))?)
             }
         };
         Ok(Sink {
@@ -329,17 +329,20 @@ impl Output {
     }
 
     /// Writes the whole of `bytes` (a command whose output is complete).
-    pub fn write_all(&self, bytes: &[u8]) -> Result<(), String> {
+    pub fn write_all(&self, bytes: &[u8]) -> Result<(), OutputError> {
         let mut sink = self.open()?;
-        sink.write_all(bytes).map_err(|e| self.write_error(&e))?;
+        sink.write_all(bytes).map_err(|e| self.write_error(e))?;
         sink.commit()
     }
 
-    /// The message for a failed write, naming the destination.
-    pub fn write_error(&self, e: &io::Error) -> String {
+    /// The error for a failed write, naming the destination.
+    pub fn write_error(&self, source: io::Error) -> OutputError {
         match self.kind {
-            Kind::Stdout => format!("error: cannot write to stdout: {e}"),
-            _ => format!("error: cannot write {}: {e}", self.shown.display()),
+            Kind::Stdout => OutputError::Stdout { source },
+            _ => OutputError::Write {
+                path: self.shown.clone(),
+                source,
+            },
         }
     }
 }
@@ -366,7 +369,7 @@ fn resolve(path: &Path) -> io::Result<PathBuf> {
 }
 
 /// The nearest existing ancestor of a path that does not exist must be a directory.
-fn check_ancestors(path: &Path) -> Result<(), String> {
+fn check_ancestors(path: &Path) -> Result<(), Refusal> {
     for dir in path.ancestors().skip(1) {
         if dir.as_os_str().is_empty() {
             return Ok(());
@@ -375,7 +378,7 @@ fn check_ancestors(path: &Path) -> Result<(), String> {
             return if meta.is_dir() {
                 Ok(())
             } else {
-                Err(format!("`{}` is not a directory", dir.display()))
+                Err(Refusal::NotADirectory(dir.to_path_buf()))
             };
         }
     }
@@ -407,20 +410,20 @@ pub struct Sink {
 
 impl Sink {
     /// Finishes the output: flushes it; a regular file replaces its target.
-    pub fn commit(self) -> Result<(), String> {
+    pub fn commit(self) -> Result<(), OutputError> {
         let output = self.output;
         match self.inner {
             SinkKind::Stdout(mut w) => w.flush(),
             SinkKind::Direct(mut w) => w.flush(),
             SinkKind::Atomic(f) => f.commit(),
         }
-        .map_err(|e| output.write_error(&e))
+        .map_err(|e| output.write_error(e))
     }
 
     /// After a failure: a regular file's target is left untouched and what was written
     /// goes beside it ([`partial_path`]), whose path is returned; on standard output, a
     /// FIFO or a device it was written already (`None`).
-    pub fn keep_partial(self) -> Result<Option<PathBuf>, String> {
+    pub fn keep_partial(self) -> Result<Option<PathBuf>, OutputError> {
         let output = self.output;
         match self.inner {
             SinkKind::Stdout(mut w) => w.flush().map(|()| None),
@@ -433,11 +436,11 @@ impl Sink {
                 f.finish_as(&partial).map(|()| Some(partial))
             }
         }
-        .map_err(|e| output.write_error(&e))
+        .map_err(|e| output.write_error(e))
     }
 
-    /// The message for a failed write, naming the destination.
-    pub fn write_error(&self, e: &io::Error) -> String {
+    /// The error for a failed write, naming the destination.
+    pub fn write_error(&self, e: io::Error) -> OutputError {
         self.output.write_error(e)
     }
 }

@@ -14,8 +14,8 @@
 use crate::model::Model;
 
 use super::equilibrium::{EquilibriumOptions, Residual, equilibrium, residual_at};
-use super::linearize;
 use super::modes::{Mode, ModeShape, mac, mode_shapes};
+use super::{LinearError, linearize};
 
 /// Smallest MAC that continues a track.
 pub const MAC_MIN: f64 = 0.5;
@@ -74,17 +74,20 @@ pub fn campbell(
     steps: usize,
     t: f64,
     point: &SweepPoint,
-) -> Result<CampbellResult, String> {
+) -> Result<CampbellResult, LinearError> {
     if steps < 2 {
-        return Err("error: a Campbell sweep needs at least 2 steps".into());
+        return Err(LinearError::TooFewSteps);
     }
     if !(from.is_finite() && to.is_finite()) {
-        return Err("error: the sweep bounds must be finite".into());
+        return Err(LinearError::NonFiniteBounds);
     }
     let ir = model.ir().clone();
     let k = ir
         .param_index(param)
-        .ok_or_else(|| format!("error: `{param}` is not a parameter of model `{}`", ir.name))?;
+        .ok_or_else(|| LinearError::NotAParameter {
+            name: param.into(),
+            model: ir.name.clone(),
+        })?;
     let saved = model.values().clone();
     let values: Vec<f64> = (0..steps)
         .map(|i| from + (to - from) * i as f64 / (steps - 1) as f64)
@@ -98,8 +101,11 @@ pub fn campbell(
         for (step, &v) in values.iter().enumerate() {
             model.values_mut().set(&ir, &ir.params[k].name, v)?;
             if let SweepPoint::Equilibrium(opts) = point {
-                let e = equilibrium(&mut *model, opts)
-                    .map_err(|e| format!("{e} (at {param} = {v})"))?;
+                let e = equilibrium(&mut *model, opts).map_err(|e| LinearError::AtValue {
+                    param: param.into(),
+                    value: v,
+                    source: Box::new(e),
+                })?;
                 model.values_mut().initial = e.state;
             }
             let x = model.values().initial.clone();
@@ -153,7 +159,7 @@ pub fn campbell(
                 last[ti] = (s.shape, step);
             }
         }
-        Ok::<(), String>(())
+        Ok::<(), LinearError>(())
     })();
     *model.values_mut() = saved;
     result?;

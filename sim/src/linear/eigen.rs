@@ -67,13 +67,13 @@ fn balance(a: &mut DMatrix<f64>) -> Vec<f64> {
 }
 
 /// Eigenvalues and eigenvectors of the square matrix `a`.
-pub fn eigen(a: &DMatrix<f64>) -> Result<Eigen, String> {
+pub fn eigen(a: &DMatrix<f64>) -> Result<Eigen, super::LinearError> {
     let n = a.nrows();
     if a.ncols() != n {
-        return Err("error: eigenvalues of a non-square matrix".into());
+        return Err(super::LinearError::NotSquare);
     }
     if a.iter().any(|v| !v.is_finite()) {
-        return Err("error: the matrix has a non-finite entry".into());
+        return Err(super::LinearError::NonFiniteMatrix);
     }
     if n == 0 {
         return Ok(Eigen {
@@ -89,7 +89,7 @@ pub fn eigen(a: &DMatrix<f64>) -> Result<Eigen, String> {
     let schur = [f64::EPSILON, 1e-14, 1e-12]
         .iter()
         .find_map(|&eps| Schur::try_new(bal.clone(), eps, 20_000))
-        .ok_or("error: the eigenvalue iteration (Schur form) did not converge")?;
+        .ok_or(super::LinearError::NoSchur)?;
     let values: Vec<Complex<f64>> = schur.complex_eigenvalues().iter().copied().collect();
     let scale = bal
         .iter()

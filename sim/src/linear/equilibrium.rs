@@ -15,7 +15,7 @@ use nalgebra::{DMatrix, DVector, SVD};
 
 use crate::model::Model;
 
-use super::linearizer_for;
+use super::{LinearError, linearizer_for};
 
 /// The default largest `|x'_i|` of a state accepted as an equilibrium.
 pub const EQUILIBRIUM_TOL: f64 = 1e-9;
@@ -36,17 +36,19 @@ pub struct EquilibriumOptions {
 /// The state indices of the free coordinates named in `names` (each once, in state
 /// order), for [`EquilibriumOptions::moving`]. The error names the first unknown name and
 /// the model's free coordinates.
-pub fn moving_coordinates(model: &dyn Model, names: &[String]) -> Result<Vec<usize>, String> {
+pub fn moving_coordinates(model: &dyn Model, names: &[String]) -> Result<Vec<usize>, LinearError> {
     let coords = model.coordinate_names();
     let mut idx = Vec::new();
     for c in names {
-        let i = coords.iter().position(|n| n == c).ok_or_else(|| {
-            format!(
-                "{c}: not a free coordinate of model `{}` (its free coordinates: {})",
-                model.ir().name,
-                coords.join(", ")
-            )
-        })?;
+        let i =
+            coords
+                .iter()
+                .position(|n| n == c)
+                .ok_or_else(|| LinearError::NotFreeCoordinate {
+                    name: c.clone(),
+                    model: model.ir().name.clone(),
+                    free: coords.clone(),
+                })?;
         if !idx.contains(&i) {
             idx.push(i);
         }
@@ -92,11 +94,11 @@ pub fn residual_at(
     t: f64,
     x: &[f64],
     rows: Option<&[usize]>,
-) -> Result<Residual, String> {
+) -> Result<Residual, LinearError> {
     let mut dx = vec![0.0; x.len()];
     model
         .rhs(t, x, &mut dx)
-        .map_err(|e| format!("error: at the operating point: {e}"))?;
+        .map_err(LinearError::AtOperatingPoint)?;
     let all: Vec<usize> = (0..x.len()).collect();
     let rows = rows.unwrap_or(&all);
     let names = state_names(model);
@@ -105,7 +107,7 @@ pub fn residual_at(
         .map(|&i| (dx[i].abs(), i))
         .fold((0.0, 0), |best, r| if r.0 > best.0 { r } else { best });
     if rows.iter().any(|&i| !dx[i].is_finite()) {
-        return Err("error: the equations are not finite at the operating point".into());
+        return Err(LinearError::NotFiniteAtOperatingPoint);
     }
     Ok(Residual {
         value,
@@ -126,15 +128,13 @@ pub fn state_names(model: &dyn Model) -> Vec<String> {
 pub fn equilibrium(
     model: &mut dyn Model,
     opts: &EquilibriumOptions,
-) -> Result<Equilibrium, String> {
+) -> Result<Equilibrium, LinearError> {
     let lin = linearizer_for(model.ir())?;
     let values = model.values().clone();
     let n = model.n_speeds();
     let moving: Vec<usize> = opts.moving.clone().unwrap_or_else(|| (0..n).collect());
     if let Some(&bad) = moving.iter().find(|&&i| i >= n) {
-        return Err(format!(
-            "error: coordinate index {bad} is out of range: the model has {n} free coordinates"
-        ));
+        return Err(LinearError::IndexOutOfRange { index: bad, n });
     }
     // Unknowns: the moving coordinates and every speed; equations: every q' and the u' of
     // the moving coordinates' speeds.
@@ -191,13 +191,12 @@ pub fn equilibrium(
         );
     let names = state_names(model);
     let name = names.get(rows[k]).cloned().unwrap_or_default();
-    Err(format!(
-        "error: no equilibrium of `{}` found from its initial state: the largest residual is \
-         {worst:.6e} (in {name}') after Newton's method stalled or ran {} steps; give another \
-         starting point with --set, or let fewer coordinates move with --free",
-        model.ir().name,
-        opts.max_iter
-    ))
+    Err(LinearError::NoEquilibrium {
+        model: model.ir().name.clone(),
+        residual: worst,
+        state: name,
+        max_iter: opts.max_iter,
+    })
 }
 
 /// The equations of an equilibrium search: every `q' = 0`, and for each moving
@@ -224,14 +223,12 @@ impl Held {
         }
     }
 
-    fn terms(&self, model: &mut dyn Model, t: f64, x: &[f64]) -> Result<Terms, String> {
+    fn terms(&self, model: &mut dyn Model, t: f64, x: &[f64]) -> Result<Terms, LinearError> {
         let n = self.n;
         let mut qdot = vec![0.0; n];
         let mut mass = vec![0.0; n * n];
         let mut forcing = vec![0.0; n];
-        model
-            .terms(t, x, &mut qdot, &mut mass, &mut forcing)
-            .map_err(|e| format!("error: {e}"))?;
+        model.terms(t, x, &mut qdot, &mut mass, &mut forcing)?;
         Ok(Terms {
             qdot,
             mass: DMatrix::from_row_slice(n, n, &mass),
@@ -243,15 +240,20 @@ impl Held {
     fn moving_mass(
         &self,
         mass: &DMatrix<f64>,
-    ) -> Result<nalgebra::linalg::Cholesky<f64, nalgebra::Dyn>, String> {
+    ) -> Result<nalgebra::linalg::Cholesky<f64, nalgebra::Dyn>, LinearError> {
         let m = &self.moving;
         DMatrix::from_fn(m.len(), m.len(), |i, j| mass[(m[i], m[j])])
             .cholesky()
-            .ok_or_else(|| "error: the mass matrix is not positive definite here".to_string())
+            .ok_or(LinearError::MassHere)
     }
 
     /// The residual: `q'`, then `a_m`.
-    fn residual(&self, model: &mut dyn Model, t: f64, x: &[f64]) -> Result<DVector<f64>, String> {
+    fn residual(
+        &self,
+        model: &mut dyn Model,
+        t: f64,
+        x: &[f64],
+    ) -> Result<DVector<f64>, LinearError> {
         let terms = self.terms(model, t, x)?;
         let fm = DVector::from_iterator(
             self.moving.len(),
@@ -265,7 +267,7 @@ impl Held {
         if r.iter().all(|v| v.is_finite()) {
             Ok(r)
         } else {
-            Err("error: the equations are not finite at this state".into())
+            Err(LinearError::NotFiniteHere)
         }
     }
 
@@ -279,7 +281,7 @@ impl Held {
         x: &[f64],
         a: &DMatrix<f64>,
         unknowns: &[usize],
-    ) -> Result<DMatrix<f64>, String> {
+    ) -> Result<DMatrix<f64>, LinearError> {
         let n = self.n;
         let terms = self.terms(model, t, x)?;
         let a_u = a.rows(n, n).into_owned();
@@ -299,15 +301,13 @@ impl Held {
 
 /// The minimum-norm least-squares solution of `a z = b`; singular values below 1e-12 of the
 /// largest count as zero (the neutral directions stay where they are).
-fn min_norm_solve(a: DMatrix<f64>, b: &DVector<f64>) -> Result<DVector<f64>, String> {
-    let svd = SVD::try_new(a, true, true, f64::EPSILON, 10_000)
-        .ok_or("error: the SVD of the Jacobian did not converge")?;
+fn min_norm_solve(a: DMatrix<f64>, b: &DVector<f64>) -> Result<DVector<f64>, LinearError> {
+    let svd = SVD::try_new(a, true, true, f64::EPSILON, 10_000).ok_or(LinearError::NoSvd)?;
     let smax = svd.singular_values.max();
     if smax == 0.0 {
-        return Err("error: the Jacobian of the equations is zero: no Newton step".into());
+        return Err(LinearError::ZeroJacobian);
     }
-    svd.solve(b, 1e-12 * smax)
-        .map_err(|e| format!("error: {e}"))
+    svd.solve(b, 1e-12 * smax).map_err(LinearError::Solve)
 }
 
 #[cfg(test)]
@@ -356,7 +356,9 @@ mod tests {
         let mut m = model("pendulum_cart");
         let ir = m.ir().clone();
         m.values_mut().set_str(&ir, "F=2").unwrap();
-        let e = equilibrium(&mut *m, &EquilibriumOptions::default()).unwrap_err();
+        let e = equilibrium(&mut *m, &EquilibriumOptions::default())
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("no equilibrium of `pendulum_cart`"), "{e}");
         assert!(e.contains("--free"), "{e}");
     }

@@ -21,7 +21,7 @@ use crate::model::Model;
 
 use super::Linearizer;
 use super::eigen::eigen;
-use super::linearizer_for;
+use super::{LinearError, linearizer_for};
 
 /// `|μ|` above `1 + UNSTABLE_MARGIN` counts as unstable.
 pub const UNSTABLE_MARGIN: f64 = 1e-6;
@@ -88,7 +88,7 @@ impl OdeSystem for Variational<'_> {
         let a = self
             .lin
             .a_matrix(t, x, &self.params, &self.inputs)
-            .map_err(RhsError::new)?;
+            .map_err(|e| RhsError::new(e.to_string()))?;
         // Φ is stored column-major, as nalgebra does.
         let phi = DMatrix::from_column_slice(m, m, phi);
         let prod = a * phi;
@@ -112,11 +112,9 @@ impl OdeSystem for Variational<'_> {
 
 /// The Floquet multipliers of `model` over `period`, about the trajectory from its
 /// initial state (see the [module docs](self)).
-pub fn floquet(model: &mut dyn Model, period: f64) -> Result<FloquetResult, String> {
+pub fn floquet(model: &mut dyn Model, period: f64) -> Result<FloquetResult, LinearError> {
     if !(period.is_finite() && period > 0.0) {
-        return Err(format!(
-            "error: the period must be positive and finite, got {period}"
-        ));
+        return Err(LinearError::BadPeriod(period));
     }
     let lin = linearizer_for(model.ir())?;
     let m = model.n_states();
@@ -143,8 +141,8 @@ pub fn floquet(model: &mut dyn Model, period: f64) -> Result<FloquetResult, Stri
             last = Some(y.to_vec());
         }
     })
-    .map_err(|e| format!("error: Floquet integration: {e}"))?;
-    let y = last.ok_or("error: Floquet integration gave no end state")?;
+    .map_err(LinearError::FloquetIntegration)?;
+    let y = last.ok_or(LinearError::NoEndState)?;
     let monodromy = DMatrix::from_column_slice(m, m, &y[m..]);
     let e = eigen(&monodromy)?;
     let mut multipliers: Vec<FloquetExponent> = e
@@ -186,15 +184,16 @@ pub fn floquet(model: &mut dyn Model, period: f64) -> Result<FloquetResult, Stri
 /// The period of one revolution of a driven coordinate `name` whose prescribed motion has
 /// a constant rate (`psi driven Omega*t` gives `2π/Omega`), with the model's current
 /// parameter values.
-pub fn period_of(model: &dyn Model, name: &str) -> Result<f64, String> {
+pub fn period_of(model: &dyn Model, name: &str) -> Result<f64, LinearError> {
     let ir = model.ir();
     let j = ir
         .coord_index(name)
-        .ok_or_else(|| format!("error: `{name}` is not a coordinate of model `{}`", ir.name))?;
+        .ok_or_else(|| LinearError::NotACoordinate {
+            name: name.into(),
+            model: ir.name.clone(),
+        })?;
     let modeldsl::CoordKind::Driven(expr) = &ir.coords[j].kind else {
-        return Err(format!(
-            "error: `{name}` is not a driven coordinate; give the period with --period"
-        ));
+        return Err(LinearError::NotDriven(name.into()));
     };
     let mut p = codegen::Pool::new();
     let e = codegen::kane::lower_plain(&mut p, expr);
@@ -205,9 +204,7 @@ pub fn period_of(model: &dyn Model, name: &str) -> Result<f64, String> {
         .iter()
         .all(|s| matches!(s, codegen::Sym::Param(_)));
     if !p.is_zero(accel) || !only_params {
-        return Err(format!(
-            "error: `{name}` does not turn at a constant rate; give the period with --period"
-        ));
+        return Err(LinearError::NotConstantRate(name.into()));
     }
     let params = &model.values().params;
     let w = p.eval(rate, &|s| match s {
@@ -215,7 +212,10 @@ pub fn period_of(model: &dyn Model, name: &str) -> Result<f64, String> {
         _ => 0.0,
     });
     if !(w.is_finite() && w != 0.0) {
-        return Err(format!("error: `{name}` turns at rate {w}; no period"));
+        return Err(LinearError::NoPeriod {
+            name: name.into(),
+            rate: w,
+        });
     }
     Ok(2.0 * std::f64::consts::PI / w.abs())
 }

@@ -6,6 +6,7 @@
 mod campbell;
 mod eigen;
 mod equilibrium;
+mod error;
 mod floquet;
 #[cfg(test)]
 mod floquet_tests;
@@ -29,6 +30,7 @@ pub use equilibrium::{
     EQUILIBRIUM_TOL, Equilibrium, EquilibriumOptions, Residual, equilibrium, moving_coordinates,
     residual_at, state_names,
 };
+pub use error::LinearError;
 pub use floquet::{FloquetExponent, FloquetResult, UNSTABLE_MARGIN, floquet, period_of};
 pub use modes::{DOMINANT_MIN, Mode, mac, modes};
 
@@ -72,14 +74,14 @@ struct Raw {
 
 impl Linearizer {
     /// Derives the equations and the symbolic Jacobians of `ir` and compiles their tapes.
-    pub fn new(ir: &modeldsl::Model) -> Result<Linearizer, String> {
-        let eq = codegen::derive(ir).map_err(|e| format!("error: {e}"))?;
-        let jac = codegen::jacobian::jacobians(&eq).map_err(|e| format!("error: {e}"))?;
+    pub fn new(ir: &modeldsl::Model) -> Result<Linearizer, LinearError> {
+        let eq = codegen::derive(ir)?;
+        let jac = codegen::jacobian::jacobians(&eq).map_err(LinearError::Jacobian)?;
         Linearizer::from_jacobians(jac)
     }
 
     /// Compiles the tapes of already derived Jacobians.
-    pub fn from_jacobians(jac: Jacobians) -> Result<Linearizer, String> {
+    pub fn from_jacobians(jac: Jacobians) -> Result<Linearizer, LinearError> {
         let m = &jac.model;
         let layout = Layout {
             n_params: m.params.len(),
@@ -94,15 +96,15 @@ impl Linearizer {
             mf.extend_from_slice(&jac.mass[r][r..]);
         }
         mf.extend_from_slice(&jac.forcing);
-        let mass_forcing =
-            Tape::compile(&jac.pool, &mf, &slot).map_err(|e| format!("error: {e:?}"))?;
+        let mass_forcing = Tape::compile(&jac.pool, &mf, &slot)
+            .map_err(|e| LinearError::Tape(format!("{e:?}")))?;
         let roots: Vec<_> = jac
             .blocks()
             .iter()
             .flat_map(|b| b.iter().flatten().copied())
             .collect();
-        let blocks =
-            Tape::compile(&jac.pool, &roots, &slot).map_err(|e| format!("error: {e:?}"))?;
+        let blocks = Tape::compile(&jac.pool, &roots, &slot)
+            .map_err(|e| LinearError::Tape(format!("{e:?}")))?;
         Ok(Linearizer {
             jac,
             layout,
@@ -116,18 +118,18 @@ impl Linearizer {
         &self.jac
     }
 
-    fn raw(&self, t: f64, x: &[f64], params: &[f64], inputs: &[f64]) -> Result<Raw, String> {
+    fn raw(&self, t: f64, x: &[f64], params: &[f64], inputs: &[f64]) -> Result<Raw, LinearError> {
         let l = &self.layout;
         let n = l.n_speeds;
         if x.len() != 2 * n || params.len() != l.n_params || inputs.len() != l.n_inputs {
-            return Err("error: the state, parameters or inputs do not match the model".into());
+            return Err(LinearError::Mismatch);
         }
         let mut slots = vec![0.0; l.len()];
         slots[l.time()] = t;
         slots[l.param(0)..l.param(0) + l.n_params].copy_from_slice(params);
         slots[l.input(0)..l.input(0) + l.n_inputs].copy_from_slice(inputs);
         for (k, s) in self.jac.state.iter().enumerate() {
-            let slot = l.slot_of(*s).ok_or("error: a state symbol has no slot")?;
+            let slot = l.slot_of(*s).ok_or(LinearError::NoSlot)?;
             slots[slot] = x[k];
         }
         let mut out = vec![0.0; n * (n + 1) / 2 + n];
@@ -191,7 +193,7 @@ impl Linearizer {
         x: &[f64],
         params: &[f64],
         inputs: &[f64],
-    ) -> Result<DMatrix<f64>, String> {
+    ) -> Result<DMatrix<f64>, LinearError> {
         let raw = self.raw(t, x, params, inputs)?;
         let n = self.layout.n_speeds;
         let mut a = DMatrix::zeros(2 * n, 2 * n);
@@ -208,7 +210,7 @@ impl Linearizer {
         x: &[f64],
         params: &[f64],
         inputs: &[f64],
-    ) -> Result<LinearModel, String> {
+    ) -> Result<LinearModel, LinearError> {
         let raw = self.raw(t, x, params, inputs)?;
         let n = self.layout.n_speeds;
         let nw = self.layout.n_inputs;
@@ -236,11 +238,8 @@ impl Linearizer {
 }
 
 /// Solves `M X = R` for the symmetric positive definite mass matrix.
-fn solve(mass: &DMatrix<f64>, rhs: &DMatrix<f64>, t: f64) -> Result<DMatrix<f64>, String> {
-    let chol = mass
-        .clone()
-        .cholesky()
-        .ok_or_else(|| format!("error: at t = {t}: the mass matrix is not positive definite"))?;
+fn solve(mass: &DMatrix<f64>, rhs: &DMatrix<f64>, t: f64) -> Result<DMatrix<f64>, LinearError> {
+    let chol = mass.clone().cholesky().ok_or(LinearError::MassAt { t })?;
     Ok(chol.solve(rhs))
 }
 
@@ -250,11 +249,11 @@ static LINEARIZERS: std::sync::OnceLock<Cache> = std::sync::OnceLock::new();
 
 /// The compiled Jacobians of `ir`, derived once per distinct model and kept for the
 /// process's lifetime (a Campbell sweep or a study linearizes the same model many times).
-pub fn linearizer_for(ir: &modeldsl::Model) -> Result<Arc<Linearizer>, String> {
+pub fn linearizer_for(ir: &modeldsl::Model) -> Result<Arc<Linearizer>, LinearError> {
     let cache = LINEARIZERS.get_or_init(|| Mutex::new(Vec::new()));
     if let Some((_, l)) = cache
         .lock()
-        .map_err(|_| "error: linearizer cache poisoned")?
+        .map_err(|_| LinearError::CachePoisoned)?
         .iter()
         .find(|(m, _)| m == ir)
     {
@@ -263,14 +262,14 @@ pub fn linearizer_for(ir: &modeldsl::Model) -> Result<Arc<Linearizer>, String> {
     let l = Arc::new(Linearizer::new(ir)?);
     cache
         .lock()
-        .map_err(|_| "error: linearizer cache poisoned")?
+        .map_err(|_| LinearError::CachePoisoned)?
         .push((ir.clone(), Arc::clone(&l)));
     Ok(l)
 }
 
 /// The linear model of `model` about its current initial state, parameters and inputs
 /// (`model.values()`) at time `t`.
-pub fn linearize(model: &dyn Model, t: f64) -> Result<LinearModel, String> {
+pub fn linearize(model: &dyn Model, t: f64) -> Result<LinearModel, LinearError> {
     let lin = linearizer_for(model.ir())?;
     let v = model.values();
     lin.linearize_at(t, &v.initial, &v.params, &v.inputs)

@@ -54,7 +54,7 @@ pub(crate) struct ModeShape {
 }
 
 /// The modes with their shapes, sorted by frequency then by `|λ|`.
-pub(crate) fn mode_shapes(lin: &LinearModel) -> Result<Vec<ModeShape>, String> {
+pub(crate) fn mode_shapes(lin: &LinearModel) -> Result<Vec<ModeShape>, super::LinearError> {
     let e = eigen(&lin.a)?;
     let n = lin.a.nrows() / 2;
     let lmax = e.values.iter().fold(1.0f64, |m, l| m.max(l.norm()));

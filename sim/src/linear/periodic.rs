@@ -14,6 +14,8 @@ use nalgebra::{DMatrix, DVector, SVD};
 
 use crate::integrate::{Options, integrate};
 use crate::model::Model;
+
+use super::LinearError;
 use crate::simulate::ModelOde;
 
 /// A periodic orbit of the driven model.
@@ -47,13 +49,12 @@ pub fn period_map(
     x0: &[f64],
     period: f64,
     opts: &Options,
-) -> Result<Vec<f64>, String> {
+) -> Result<Vec<f64>, LinearError> {
     let mut last = x0.to_vec();
     let mut sys = ModelOde::new(model);
     integrate(&mut sys, 0.0, x0, period, period, opts, |_, x| {
         last.copy_from_slice(x)
-    })
-    .map_err(|e| e.to_string())?;
+    })?;
     Ok(last)
 }
 
@@ -64,7 +65,7 @@ pub fn sample_period(
     period: f64,
     n: usize,
     opts: &Options,
-) -> Result<Vec<Vec<f64>>, String> {
+) -> Result<Vec<Vec<f64>>, LinearError> {
     let mut out = Vec::with_capacity(n + 1);
     let mut sys = ModelOde::new(model);
     integrate(
@@ -75,8 +76,7 @@ pub fn sample_period(
         period / n as f64,
         opts,
         |_, x| out.push(x.to_vec()),
-    )
-    .map_err(|e| e.to_string())?;
+    )?;
     Ok(out)
 }
 
@@ -89,7 +89,7 @@ fn jacobian(
     cols: &[usize],
     period: f64,
     opts: &Options,
-) -> Result<(DMatrix<f64>, Vec<f64>), String> {
+) -> Result<(DMatrix<f64>, Vec<f64>), LinearError> {
     let base = period_map(model, x0, period, opts)?;
     let mut jac = DMatrix::zeros(rows.len(), cols.len());
     for (c, &j) in cols.iter().enumerate() {
@@ -120,7 +120,7 @@ pub fn find_periodic(
     opts: &Options,
     tol: f64,
     max_iter: usize,
-) -> Result<PeriodicOrbit, String> {
+) -> Result<PeriodicOrbit, LinearError> {
     let mut x = x0.to_vec();
     let (mut jac, mut y) = jacobian(model, &x, repeat, unknown, period, opts)?;
     let mut jac_at_x = true;
@@ -130,7 +130,7 @@ pub fn find_periodic(
         let r: Vec<f64> = repeat.iter().map(|&i| y[i] - x[i]).collect();
         let residual = mismatch(&y, &x, repeat);
         if !residual.is_finite() {
-            return Err("the periodic-orbit search diverged (non-finite state)".into());
+            return Err(LinearError::OrbitDiverged);
         }
         if residual < tol {
             let monodromy = jacobian(model, &x, repeat, repeat, period, opts)?.0;
@@ -183,7 +183,7 @@ pub fn find_periodic(
         }
         jac_at_x = false;
     }
-    Err("no periodic orbit found (the forced response is too large or unstable)".to_string())
+    Err(LinearError::NoOrbit)
 }
 
 /// The largest `|y_i - x_i|` over `repeat`.
@@ -195,11 +195,11 @@ fn mismatch(y: &[f64], x: &[f64], repeat: &[usize]) -> f64 {
 
 /// The minimum-norm least-squares solution of `a z = b`, singular values below 1e-9 of
 /// the largest treated as zero (the neutral directions).
-fn min_norm_solve(a: DMatrix<f64>, b: &DVector<f64>) -> Result<DVector<f64>, String> {
+fn min_norm_solve(a: DMatrix<f64>, b: &DVector<f64>) -> Result<DVector<f64>, LinearError> {
     let svd =
-        SVD::try_new(a, true, true, f64::EPSILON, 10_000).ok_or("the SVD did not converge")?;
+        SVD::try_new(a, true, true, f64::EPSILON, 10_000).ok_or(LinearError::NoShootingSvd)?;
     let smax = svd.singular_values.max();
-    svd.solve(b, 1e-9 * smax).map_err(|e| e.to_string())
+    svd.solve(b, 1e-9 * smax).map_err(LinearError::Solve)
 }
 
 /// Eigenvalues of the monodromy matrix, largest modulus first (balanced Schur form with
@@ -244,7 +244,7 @@ pub fn shooting_options() -> Options {
 /// (the initial state moved by a fixed pattern, so that a coordinate whose terms vanish
 /// at rest is not taken for one). A free vehicle's position in a uniform field is such a
 /// coordinate: its orbit may drift along it, so it need not repeat.
-pub fn ignorable_coordinates(model: &mut dyn Model, t: f64) -> Result<Vec<usize>, String> {
+pub fn ignorable_coordinates(model: &mut dyn Model, t: f64) -> Result<Vec<usize>, LinearError> {
     let n = model.n_states();
     let x0 = model.values().initial.clone();
     let moved: Vec<f64> = x0
@@ -252,9 +252,9 @@ pub fn ignorable_coordinates(model: &mut dyn Model, t: f64) -> Result<Vec<usize>
         .enumerate()
         .map(|(i, v)| v + 0.1 * (0.37 + i as f64 * 0.61).sin())
         .collect();
-    let rhs = |model: &mut dyn Model, x: &[f64]| -> Result<Vec<f64>, String> {
+    let rhs = |model: &mut dyn Model, x: &[f64]| -> Result<Vec<f64>, LinearError> {
         let mut dx = vec![0.0; n];
-        model.rhs(t, x, &mut dx).map_err(|e| e.to_string())?;
+        model.rhs(t, x, &mut dx)?;
         Ok(dx)
     };
     let bases = [rhs(model, &x0)?, rhs(model, &moved)?];
@@ -281,7 +281,10 @@ pub fn ignorable_coordinates(model: &mut dyn Model, t: f64) -> Result<Vec<usize>
 /// right-hand side does not depend on ([`ignorable_coordinates`]), and shooting solves
 /// for all that repeat (the neutral families are handled by the minimum-norm steps).
 /// Returns the orbit and its sets.
-pub fn shoot(model: &mut dyn Model, period: f64) -> Result<(PeriodicOrbit, OrbitSets), String> {
+pub fn shoot(
+    model: &mut dyn Model,
+    period: f64,
+) -> Result<(PeriodicOrbit, OrbitSets), LinearError> {
     let ignorable = ignorable_coordinates(model, 0.0)?;
     let repeat: Vec<usize> = (0..model.n_states())
         .filter(|i| !ignorable.contains(i))

@@ -20,8 +20,8 @@ pub struct InterpretedModel {
 
 impl InterpretedModel {
     /// Compiles the tapes for `equations`.
-    pub fn new(equations: Equations) -> Result<InterpretedModel, String> {
-        let program = Program::compile(&equations)?;
+    pub fn new(equations: Equations) -> Result<InterpretedModel, super::LoadError> {
+        let program = Program::compile(&equations).map_err(super::LoadError::Tapes)?;
         let ws = program.workspace();
         let n = equations.model.speeds.len();
         Ok(InterpretedModel {

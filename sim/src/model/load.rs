@@ -1,7 +1,7 @@
 //! Loading a model file into an engine: the generated one when the file's text is the
 //! one compiled into the binary, the interpreted one otherwise (or as forced).
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use super::{GeneratedModel, InterpretedModel, Model, find_compiled};
 
@@ -18,26 +18,42 @@ pub enum EngineChoice {
 }
 
 /// Why a model could not be loaded.
-#[derive(Debug)]
+#[derive(Debug, thiserror::Error)]
 pub enum LoadError {
     /// The file could not be read.
-    Io(String),
+    #[error("cannot read {}: {source}", path.display())]
+    Io {
+        /// The model file.
+        path: PathBuf,
+        /// The failure.
+        #[source]
+        source: std::io::Error,
+    },
     /// The model has errors (rendered diagnostics with file, line and column).
-    Model(modeldsl::Diagnostics),
-    /// The equations could not be derived, or the requested engine is not available.
-    Other(String),
+    #[error(transparent)]
+    Model(#[from] modeldsl::Diagnostics),
+    /// The equations could not be derived.
+    #[error("{file}: {source}")]
+    Derive {
+        /// The model file, as shown.
+        file: String,
+        /// Why the derivation failed.
+        #[source]
+        source: codegen::DeriveError,
+    },
+    /// The generated engine was asked for but this model text is not compiled in.
+    #[error(
+        "{file} is not compiled into this program (no compiled model has its text); add it to \
+         models/ and rebuild, or use --engine interpreted"
+    )]
+    NotCompiled {
+        /// The model file, as shown.
+        file: String,
+    },
+    /// The interpreter's tapes could not be compiled (codegen's message).
+    #[error("{0}")]
+    Tapes(String),
 }
-
-impl std::fmt::Display for LoadError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            LoadError::Io(s) | LoadError::Other(s) => write!(f, "error: {s}"),
-            LoadError::Model(d) => write!(f, "{}", d.render(false)),
-        }
-    }
-}
-
-impl std::error::Error for LoadError {}
 
 /// From this many bodies on, deriving a model's equations at run time is announced on
 /// stderr with its duration (a chain of 20 bodies takes about a second).
@@ -45,8 +61,10 @@ pub const LONG_DERIVATION_BODIES: usize = 20;
 
 /// Loads the model file at `path` with the chosen engine.
 pub fn load(path: &Path, choice: EngineChoice) -> Result<Box<dyn Model>, LoadError> {
-    let text = modeldsl::read_model_text(path)
-        .map_err(|e| LoadError::Io(format!("cannot read {}: {e}", path.display())))?;
+    let text = modeldsl::read_model_text(path).map_err(|source| LoadError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
     load_source(&text, &path.display().to_string(), choice)
 }
 
@@ -63,10 +81,9 @@ pub fn load_source(
         (EngineChoice::Generated | EngineChoice::Auto, Some(code)) => {
             Ok(Box::new(GeneratedModel::new(ir, code)))
         }
-        (EngineChoice::Generated, None) => Err(LoadError::Other(format!(
-            "{file_name} is not compiled into this program (no compiled model has its text); \
-             add it to models/ and rebuild, or use --engine interpreted"
-        ))),
+        (EngineChoice::Generated, None) => Err(LoadError::NotCompiled {
+            file: file_name.to_string(),
+        }),
         _ => {
             // A large model takes seconds to derive: say so, and how long it took.
             let long = ir.bodies.len() >= LONG_DERIVATION_BODIES;
@@ -78,8 +95,10 @@ pub fn load_source(
                 );
             }
             let started = std::time::Instant::now();
-            let eq =
-                codegen::derive(&ir).map_err(|e| LoadError::Other(format!("{file_name}: {e}")))?;
+            let eq = codegen::derive(&ir).map_err(|source| LoadError::Derive {
+                file: file_name.to_string(),
+                source,
+            })?;
             if long {
                 crate::note!(
                     "kanesim: derived in {:.1} s ({} expression nodes)",
@@ -87,9 +106,7 @@ pub fn load_source(
                     eq.pool.len()
                 );
             }
-            Ok(Box::new(
-                InterpretedModel::new(eq).map_err(LoadError::Other)?,
-            ))
+            Ok(Box::new(InterpretedModel::new(eq)?))
         }
     }
 }

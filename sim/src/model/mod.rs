@@ -16,7 +16,7 @@ pub use compiled::{compiled_models, compiled_source, find_compiled, install_comp
 pub use generated::GeneratedModel;
 pub use interpreted::InterpretedModel;
 pub use load::{EngineChoice, LoadError, load, load_source};
-pub use values::Values;
+pub use values::{SetError, Values};
 
 /// Which engine evaluates a model.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -50,9 +50,9 @@ impl Values {
     /// Sets a parameter, input, or the initial value of a free coordinate or speed by
     /// name (SI units). Derived parameters that depend on a changed one are recomputed
     /// unless they were set themselves.
-    pub fn set(&mut self, m: &Model, name: &str, value: f64) -> Result<(), String> {
+    pub fn set(&mut self, m: &Model, name: &str, value: f64) -> Result<(), SetError> {
         if !value.is_finite() {
-            return Err(format!("the value for `{name}` must be a finite number"));
+            return Err(SetError::NotFinite { name: name.into() });
         }
         if let Some(i) = m.param_index(name) {
             self.params[i] = value;
@@ -75,26 +75,26 @@ impl Values {
                     self.initial[speed] = value;
                     Ok(())
                 }
-                _ => Err(format!(
-                    "`{name}` is a driven or dependent coordinate; it has no initial value to set"
-                )),
+                _ => Err(SetError::NotFree { name: name.into() }),
             };
         }
-        Err(format!(
-            "`{name}` is not a parameter, input, coordinate or speed of model `{}`",
-            m.name
-        ))
+        Err(SetError::Unknown {
+            name: name.into(),
+            model: m.name.clone(),
+        })
     }
 
     /// Parses and applies a `NAME=VALUE` override.
-    pub fn set_str(&mut self, m: &Model, assignment: &str) -> Result<(), String> {
+    pub fn set_str(&mut self, m: &Model, assignment: &str) -> Result<(), SetError> {
         let (name, value) = assignment
             .split_once('=')
-            .ok_or_else(|| format!("`--set {assignment}`: expected NAME=VALUE"))?;
-        let v: f64 = value
-            .trim()
-            .parse()
-            .map_err(|_| format!("`--set {assignment}`: `{}` is not a number", value.trim()))?;
+            .ok_or_else(|| SetError::NoEquals {
+                assignment: assignment.into(),
+            })?;
+        let v: f64 = value.trim().parse().map_err(|_| SetError::NotANumber {
+            assignment: assignment.into(),
+            value: value.trim().into(),
+        })?;
         self.set(m, name.trim(), v)
     }
 
@@ -112,4 +112,43 @@ impl Values {
             }
         }
     }
+}
+
+/// Why a value could not be set by name ([`Values::set`], [`Values::set_str`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SetError {
+    /// The value is NaN or infinite.
+    #[error("the value for `{name}` must be a finite number")]
+    NotFinite {
+        /// The name set.
+        name: String,
+    },
+    /// The coordinate is driven or dependent, so it has no initial value.
+    #[error("`{name}` is a driven or dependent coordinate; it has no initial value to set")]
+    NotFree {
+        /// The coordinate.
+        name: String,
+    },
+    /// The model has nothing of that name.
+    #[error("`{name}` is not a parameter, input, coordinate or speed of model `{model}`")]
+    Unknown {
+        /// The name set.
+        name: String,
+        /// The model's name.
+        model: String,
+    },
+    /// The assignment has no `=`.
+    #[error("`--set {assignment}`: expected NAME=VALUE")]
+    NoEquals {
+        /// The assignment as given.
+        assignment: String,
+    },
+    /// The value is not a number.
+    #[error("`--set {assignment}`: `{value}` is not a number")]
+    NotANumber {
+        /// The assignment as given.
+        assignment: String,
+        /// The value part.
+        value: String,
+    },
 }

@@ -124,7 +124,7 @@ impl Drawing for HeatMap<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
         let (xs, ys) = (self.xs, self.ys);
         if xs.is_empty() || ys.is_empty() {
-            return Err(PlotError("a heat map of an empty grid".to_string()));
+            return Err(PlotError::EmptyGrid);
         }
         let (hx, hy) = (half_step(xs), half_step(ys));
         let x_range = GridAxis::new(xs[0] - hx..xs[xs.len() - 1] + hx, cell_ticks(xs));

@@ -41,10 +41,7 @@ impl ImageFormat {
         } else if ext.eq_ignore_ascii_case("png") {
             Ok(Self::Png)
         } else {
-            Err(PlotError(format!(
-                "{}: a picture is written as SVG or PNG (use a .svg or .png name)",
-                path.display()
-            )))
+            Err(PlotError::Format(path.to_path_buf()))
         }
     }
 
@@ -71,21 +68,22 @@ pub trait Drawing {
 
 impl<E: std::error::Error + Send + Sync> From<DrawingAreaErrorKind<E>> for PlotError {
     fn from(e: DrawingAreaErrorKind<E>) -> Self {
-        PlotError(format!("drawing failed: {e}"))
+        PlotError::Drawing(e.to_string())
     }
 }
 
 /// Makes DejaVu Sans the charts' font (once per process). Text cannot be measured or
 /// drawn before this.
 pub fn register_font() -> Result<(), PlotError> {
-    static REGISTERED: OnceLock<Result<(), String>> = OnceLock::new();
-    REGISTERED
-        .get_or_init(|| {
-            plotters::style::register_font(FONT_FAMILY, FontStyle::Normal, FONT)
-                .map_err(|_| "the compiled-in font DejaVu Sans does not load".to_string())
-        })
-        .clone()
-        .map_err(PlotError)
+    static REGISTERED: OnceLock<bool> = OnceLock::new();
+    let loaded = REGISTERED.get_or_init(|| {
+        plotters::style::register_font(FONT_FAMILY, FontStyle::Normal, FONT).is_ok()
+    });
+    if *loaded {
+        Ok(())
+    } else {
+        Err(PlotError::Font)
+    }
 }
 
 /// The picture's bytes: SVG text or a PNG file, `size` pixels wide and high, on a white
@@ -99,9 +97,10 @@ pub fn render(
     register_font()?;
     let (w, h) = size;
     if w == 0 || h == 0 || u64::from(w) * u64::from(h) > MAX_PIXELS {
-        return Err(PlotError(format!(
-            "a picture of {w} x {h} pixels (at most {MAX_PIXELS} pixels, neither side 0)"
-        )));
+        return Err(PlotError::Size {
+            width: w,
+            height: h,
+        });
     }
     match format {
         ImageFormat::Svg => {
@@ -135,7 +134,7 @@ pub const MAX_PIXELS: u64 = 4096 * 4096;
 
 /// An 8-bit RGB buffer as a PNG file.
 fn encode_png(rgb: &[u8], (w, h): (u32, u32)) -> Result<Vec<u8>, PlotError> {
-    let fail = |e: png::EncodingError| PlotError(format!("PNG encoding failed: {e}"));
+    let fail = PlotError::Png;
     let mut bytes = Vec::new();
     {
         let mut encoder = png::Encoder::new(&mut bytes, w, h);
@@ -158,7 +157,10 @@ pub fn write_picture(
     let path = path.as_ref();
     let format = ImageFormat::of_path(path)?;
     let bytes = render(drawing, size, format)?;
-    crate::io::write_atomic(path, &bytes).map_err(|e| PlotError(format!("{}: {e}", path.display())))
+    crate::io::write_atomic(path, &bytes).map_err(|source| PlotError::Write {
+        path: path.to_path_buf(),
+        source,
+    })
 }
 
 #[cfg(test)]

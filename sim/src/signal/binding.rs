@@ -87,6 +87,17 @@ pub enum BindError {
     },
 }
 
+/// Why a bound series could not give its values at a time ([`Drive::apply`]).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{what}: {source}")]
+pub struct DriveError {
+    /// The signal or input driven (`signal `y``, `input `c``).
+    pub what: String,
+    /// The series' failure (a time outside its range).
+    #[source]
+    pub source: super::SeriesError,
+}
+
 /// What a name can be bound to: a signal or an ordinary input, by index.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Target {
@@ -221,12 +232,12 @@ impl Drive {
 
     /// Writes every bound slot of `inputs` (a model's input values) at time `t`; the error
     /// names the signal or input and the series' range.
-    pub fn apply(&self, t: f64, inputs: &mut [f64]) -> Result<(), String> {
+    pub fn apply(&self, t: f64, inputs: &mut [f64]) -> Result<(), DriveError> {
         for e in &self.entries {
-            let v = e
-                .series
-                .eval(t)
-                .map_err(|err| format!("{}: {err}", e.what))?;
+            let v = e.series.eval(t).map_err(|source| DriveError {
+                what: e.what.clone(),
+                source,
+            })?;
             for (slot, v) in e.slots.iter().zip(v) {
                 if let Some(i) = slot {
                     inputs[*i] = v;

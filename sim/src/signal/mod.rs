@@ -16,7 +16,9 @@ mod tests;
 
 use std::path::{Path, PathBuf};
 
-pub use binding::{BindError, Binding, Drive, InputBinding, SignalBinding, Target, bind};
+pub use binding::{
+    BindError, Binding, Drive, DriveError, InputBinding, SignalBinding, Target, bind,
+};
 
 use spline::Cubic;
 

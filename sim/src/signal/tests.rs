@@ -218,7 +218,7 @@ fn bindings_write_their_slots_and_refuse_what_would_be_wrong() {
     // c = 0.5 (value only); d untouched; y = 0.5, y_dot = 2, y_ddot = 0.
     assert_eq!(inputs, [0.5, 7.0, 0.5, 2.0, 0.0]);
     assert_eq!(
-        drive.apply(1.5, &mut inputs).unwrap_err(),
+        drive.apply(1.5, &mut inputs).unwrap_err().to_string(),
         "signal `y`: time 1.5 s is outside the series' range [0, 1] s"
     );
     assert_eq!(drive.check_span(0.0, 3.0).unwrap_err().0, 3.0);

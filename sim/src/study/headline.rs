@@ -6,6 +6,7 @@
 use std::fmt::Write;
 use std::path::Path;
 
+use crate::study::StudyError;
 use serde_json::Value;
 
 /// The line that opens the README's copy of the headline.
@@ -311,20 +312,24 @@ pub const HEADLINE_FILE: &str = "headline.md";
 
 /// Reads the three studies' `summary.json` under `out` and writes `out/headline.md`;
 /// returns its path.
-pub fn write_headline(out: &Path) -> Result<std::path::PathBuf, String> {
-    let read = |study: &str| -> Result<Value, String> {
+pub fn write_headline(out: &Path) -> Result<std::path::PathBuf, StudyError> {
+    let read = |study: &str| -> Result<Value, StudyError> {
         let path = out.join(study).join("summary.json");
         let size = std::fs::metadata(&path)
-            .map_err(|e| format!("cannot read {}: {e}", path.display()))?
+            .map_err(|source| StudyError::Read {
+                path: path.clone(),
+                source,
+            })?
             .len();
         if size > MAX_SUMMARY_BYTES {
-            return Err(format!(
+            return Err(StudyError::Failed(format!(
                 "{} is {size} bytes, more than a summary's {MAX_SUMMARY_BYTES}",
                 path.display()
-            ));
+            )));
         }
         let text = crate::io::bounded::read_text_within(&path, crate::io::bounded::MAX_JSON_BYTES)?;
-        serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))
+        serde_json::from_str(&text)
+            .map_err(|e| StudyError::Failed(format!("{}: {e}", path.display())))
     };
     let text = headline(
         &read("vibration")?,

@@ -3,9 +3,12 @@
 
 pub mod builtin;
 pub mod configuration;
+mod error;
 pub mod headline;
 pub mod isolation;
 pub mod outputs;
 pub mod shares;
 pub mod stability;
 pub mod vibration;
+
+pub use error::StudyError;

@@ -4,6 +4,7 @@
 
 use std::collections::BTreeMap;
 
+use crate::study::StudyError;
 use crate::study::isolation::table::Shard;
 
 /// How many missing shares an error lists.
@@ -21,7 +22,7 @@ pub struct DeclaredShare<'a> {
 /// Checks that `parts` declare shares `1/N`, …, `N/N` of one `N`, each exactly once;
 /// returns `N`. The error names the part and what is wrong (`part b.json declares share
 /// 2/2 but a.json declares 1/3`).
-pub fn check_shares(parts: &[DeclaredShare<'_>]) -> Result<usize, String> {
+pub fn check_shares(parts: &[DeclaredShare<'_>]) -> Result<usize, StudyError> {
     let first = parts.first().ok_or("a merge needs at least one part")?;
     let shard_of = |p: &DeclaredShare<'_>| {
         p.shard.ok_or_else(|| {
@@ -34,10 +35,10 @@ pub fn check_shares(parts: &[DeclaredShare<'_>]) -> Result<usize, String> {
     for p in parts {
         let s = shard_of(p)?;
         if s.index == 0 || s.index > s.count {
-            return Err(format!(
+            return Err(StudyError::Failed(format!(
                 "part {} declares share {}/{}, which is no share (K/N needs 1 <= K <= N)",
                 p.part, s.index, s.count
-            ));
+            )));
         }
     }
     let count = shard_of(first)?.count;
@@ -45,20 +46,20 @@ pub fn check_shares(parts: &[DeclaredShare<'_>]) -> Result<usize, String> {
     for p in parts {
         let s = shard_of(p)?;
         if s.count != count {
-            return Err(format!(
+            return Err(StudyError::Failed(format!(
                 "part {} declares share {}/{} but {} declares {}/{count}",
                 p.part,
                 s.index,
                 s.count,
                 first.part,
                 shard_of(first)?.index
-            ));
+            )));
         }
         if let Some(earlier) = owner.insert(s.index, p.part) {
-            return Err(format!(
+            return Err(StudyError::Failed(format!(
                 "part {} declares share {}/{count}, as {earlier} does: each share must be given once",
                 p.part, s.index
-            ));
+            )));
         }
     }
     if owner.len() < count {
@@ -73,10 +74,10 @@ pub fn check_shares(parts: &[DeclaredShare<'_>]) -> Result<usize, String> {
         } else {
             String::new()
         };
-        return Err(format!(
+        return Err(StudyError::Failed(format!(
             "no part declares share {}{more} (its values would be missing: no value for them)",
             missing.join(", ")
-        ));
+        )));
     }
     Ok(count)
 }
@@ -94,28 +95,39 @@ mod tests {
 
     #[test]
     fn every_share_of_one_count_exactly_once() {
-        assert_eq!(check_shares(&[part("b", 2, 2), part("a", 1, 2)]), Ok(2));
-        let err = check_shares(&[part("a.json", 1, 3), part("b.json", 2, 2)]).unwrap_err();
+        assert_eq!(
+            check_shares(&[part("b", 2, 2), part("a", 1, 2)]).unwrap(),
+            2
+        );
+        let err = check_shares(&[part("a.json", 1, 3), part("b.json", 2, 2)])
+            .unwrap_err()
+            .to_string();
         assert_eq!(
             err,
             "part b.json declares share 2/2 but a.json declares 1/3"
         );
-        let err = check_shares(&[part("a.json", 2, 2), part("b.json", 2, 2)]).unwrap_err();
+        let err = check_shares(&[part("a.json", 2, 2), part("b.json", 2, 2)])
+            .unwrap_err()
+            .to_string();
         assert!(
             err.contains("part b.json declares share 2/2, as a.json does"),
             "{err}"
         );
-        let err = check_shares(&[part("a.json", 1, 3), part("b.json", 3, 3)]).unwrap_err();
+        let err = check_shares(&[part("a.json", 1, 3), part("b.json", 3, 3)])
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("no part declares share 2/3"), "{err}");
         let whole = DeclaredShare {
             part: "w.json",
             shard: None,
         };
-        let err = check_shares(&[part("a.json", 1, 2), whole]).unwrap_err();
+        let err = check_shares(&[part("a.json", 1, 2), whole])
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("part w.json declares no share"), "{err}");
         for (index, count) in [(0, 2), (0, 0), (3, 2)] {
             let err = check_shares(&[part("a.json", 1, 2), part("z.json", index, count)]);
-            let err = err.unwrap_err();
+            let err = err.unwrap_err().to_string();
             assert!(
                 err.contains(&format!(
                     "part z.json declares share {index}/{count}, which is no share"
@@ -125,7 +137,9 @@ mod tests {
         }
         assert!(check_shares(&[]).is_err());
         // A huge N is a missing-shares error, not an allocation of N slots.
-        let err = check_shares(&[part("a.json", 1, usize::MAX)]).unwrap_err();
+        let err = check_shares(&[part("a.json", 1, usize::MAX)])
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("no part declares share 2/"), "{err}");
         assert!(err.contains("more"), "{err}");
     }

@@ -63,7 +63,9 @@ fn the_output_is_refused_when_it_is_an_input_even_through_a_link() {
     let hard = dir.path().join("hard.mdl");
     fs::hard_link(&input, &hard).unwrap();
     for out in [&input, &link, &hard] {
-        let e = Output::check("--out", Some(out), &[&input]).unwrap_err();
+        let e = Output::check("--out", Some(out), &[&input])
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("--out") && e.contains("is the input"), "{e}");
     }
     let ok = Output::check("--out", Some(&dir.path().join("x.csv")), &[&input]).unwrap();
@@ -77,11 +79,17 @@ fn read_only_files_directories_and_non_directories_are_refused() {
     let ro = dir.path().join("ro.csv");
     fs::write(&ro, b"keep").unwrap();
     fs::set_permissions(&ro, fs::Permissions::from_mode(0o444)).unwrap();
-    let e = Output::check("--out", Some(&ro), &[]).unwrap_err();
+    let e = Output::check("--out", Some(&ro), &[])
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("read-only"), "{e}");
-    let e = Output::check("--out", Some(dir.path()), &[]).unwrap_err();
+    let e = Output::check("--out", Some(dir.path()), &[])
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("is a directory"), "{e}");
-    let e = Output::check("--out", Some(&ro.join("x.csv")), &[]).unwrap_err();
+    let e = Output::check("--out", Some(&ro.join("x.csv")), &[])
+        .unwrap_err()
+        .to_string();
     assert!(
         e.contains("ro.csv/x.csv") && e.contains("Not a directory"),
         "{e}"
@@ -134,7 +142,7 @@ fn devices_are_written_directly_and_their_errors_named() {
     out.write_all(b"discarded").unwrap();
     assert!(Path::new("/dev/null").exists());
     let full = Output::check("--out", Some(Path::new("/dev/full")), &[]).unwrap();
-    let e = full.write_all(&[b'x'; 100_000]).unwrap_err();
+    let e = full.write_all(&[b'x'; 100_000]).unwrap_err().to_string();
     assert!(e.contains("cannot write /dev/full"), "{e}");
     assert!(
         Output::check("--out", Some(Path::new("-")), &[])
@@ -142,4 +150,21 @@ fn devices_are_written_directly_and_their_errors_named() {
             .is_stdout()
     );
     assert!(Output::check("--out", None, &[]).unwrap().is_stdout());
+}
+
+#[test]
+fn a_refused_destination_names_the_option_the_path_and_the_reason() {
+    let dir = tempfile::tempdir().unwrap();
+    let e = Output::check("--table", Some(dir.path()), &[]).unwrap_err();
+    match e {
+        crate::io::OutputError::Refused {
+            option,
+            path,
+            reason: crate::io::Refusal::IsDirectory,
+        } => {
+            assert_eq!(option, "--table");
+            assert_eq!(path, dir.path());
+        }
+        other => panic!("not a refused directory: {other:?}"),
+    }
 }

@@ -183,7 +183,7 @@ fn pictures_are_written_by_extension_and_byte_identical_on_rerun() {
     );
     let e = ImageFormat::of_path(Path::new("plot.pdf")).unwrap_err();
     assert!(
-        e.0.contains("plot.pdf") && e.0.contains(".svg or .png"),
+        e.to_string().contains("plot.pdf") && e.to_string().contains(".svg or .png"),
         "{e}"
     );
     assert!(ImageFormat::of_path(Path::new("noext")).is_err());
@@ -199,7 +199,17 @@ fn an_empty_or_huge_picture_is_refused() {
     }
     assert!(render(&Blank, (0, 10), ImageFormat::Png).is_err());
     let e = render(&Blank, (5000, 5000), ImageFormat::Png).unwrap_err();
-    assert!(e.0.contains("5000 x 5000"), "{e}");
+    assert!(e.to_string().contains("5000 x 5000"), "{e}");
+    assert!(
+        matches!(
+            e,
+            PlotError::Size {
+                width: 5000,
+                height: 5000
+            }
+        ),
+        "{e:?}"
+    );
     let png = render(&Blank, (3, 2), ImageFormat::Png).unwrap();
     let b = Bitmap::decode(&png);
     assert_eq!((b.width, b.height), (3, 2));

@@ -13,6 +13,7 @@ use serde::{Deserialize, Serialize};
 use crate::model::Model;
 use crate::simulate::{SimOptions, Trajectory};
 use crate::spectrum::{PeakOptions, SpectrumOptions, Window, peaks, spectrum};
+use crate::study::StudyError;
 
 use super::metrics::{
     AxisMetrics, Camera, LosMetrics, STEADY_FROM, peak, span, steady_jitter, window_jitter,
@@ -24,7 +25,7 @@ use super::search::refine_log;
 /// mount motion) or the platform riding on the helicopter (coupled).
 pub trait Plant: Sync {
     /// A fresh model, set up for the scenario (parameters set, initial state given).
-    fn open(&self) -> Result<Box<dyn Model>, String>;
+    fn open(&self) -> Result<Box<dyn Model>, StudyError>;
     /// Simulation settings over `[t0, t_end]` (with the scenario's signal bindings).
     fn options(&self, t0: f64, t_end: f64, dt_out: f64) -> SimOptions;
     /// The scenario's length (s).
@@ -225,13 +226,16 @@ pub struct StrategyMetrics {
     pub criterion_m: f64,
 }
 
-fn column(traj: &Trajectory, name: &str) -> Result<Vec<f64>, String> {
-    traj.series(name)
-        .ok_or_else(|| format!("the plant model has no column `{name}`"))
+fn column(traj: &Trajectory, name: &str) -> Result<Vec<f64>, StudyError> {
+    traj.series(name).ok_or_else(|| StudyError::Missing {
+        model: "plant",
+        what: "column",
+        name: name.into(),
+    })
 }
 
 /// The figures of a run, windows of `settings.window_s`.
-pub fn measure(traj: &Trajectory, settings: &LoopSettings) -> Result<StrategyMetrics, String> {
+pub fn measure(traj: &Trajectory, settings: &LoopSettings) -> Result<StrategyMetrics, StudyError> {
     let t = &traj.t;
     let t0 = t.first().copied().unwrap_or(0.0);
     let y = column(traj, names::CAMERA[0])?;
@@ -264,7 +268,7 @@ pub fn scheduled(
     settings: &LoopSettings,
     strategy: Strategy,
     controller: Controller<'_>,
-) -> Result<StrategyRun, String> {
+) -> Result<StrategyRun, StudyError> {
     let first = Decision {
         t_s: 0.0,
         f_y_hz: None,
@@ -281,7 +285,7 @@ pub fn look_ahead(
     settings: &LoopSettings,
     controller: Controller<'_>,
     mount: &super::scenarios::MountRecord,
-) -> Result<StrategyRun, String> {
+) -> Result<StrategyRun, StudyError> {
     let window = |x: &[f64]| {
         let w = span(&mount.t, x, 0.0, settings.window_s);
         dominant_frequency(
@@ -311,7 +315,7 @@ fn scheduled_from(
     strategy: Strategy,
     controller: Controller<'_>,
     first: Decision,
-) -> Result<StrategyRun, String> {
+) -> Result<StrategyRun, StudyError> {
     let mut model = plant.open()?;
     let t_end = plant.t_end();
     let opts = plant.options(0.0, t_end, settings.dt_out_s);
@@ -368,14 +372,18 @@ fn scheduled_from(
 }
 
 /// The column index of `name` in a trajectory of `model` (state, then outputs).
-fn index_of(model: &dyn Model, name: &str) -> Result<usize, String> {
+fn index_of(model: &dyn Model, name: &str) -> Result<usize, StudyError> {
     model
         .coordinate_names()
         .into_iter()
         .chain(model.speed_names())
         .chain(model.output_names())
         .position(|c| c == name)
-        .ok_or_else(|| format!("the plant model has no column `{name}`"))
+        .ok_or_else(|| StudyError::Missing {
+            model: "plant",
+            what: "column",
+            name: name.into(),
+        })
 }
 
 /// A passive damper at `c`.
@@ -384,7 +392,7 @@ pub fn passive(
     settings: &LoopSettings,
     strategy: Strategy,
     c: f64,
-) -> Result<StrategyRun, String> {
+) -> Result<StrategyRun, StudyError> {
     let mut model = plant.open()?;
     let opts = plant.options(0.0, plant.t_end(), settings.dt_out_s);
     let trajectory =
@@ -416,7 +424,7 @@ pub struct PassivePoint {
 pub fn best_passive(
     plant: &dyn Plant,
     settings: &LoopSettings,
-) -> Result<(StrategyRun, Vec<PassivePoint>), String> {
+) -> Result<(StrategyRun, Vec<PassivePoint>), StudyError> {
     let mut runs = Vec::new();
     for &c in &settings.c_candidates {
         runs.push(passive(plant, settings, Strategy::PassiveBest, c)?);
@@ -453,7 +461,7 @@ pub fn best_passive(
 
 /// The rigid mount: the isolator springs replaced by `rigid_stiffness` with damping
 /// ratio `rigid_damping_ratio` on the payload mass.
-pub fn rigid(plant: &dyn Plant, settings: &LoopSettings) -> Result<StrategyRun, String> {
+pub fn rigid(plant: &dyn Plant, settings: &LoopSettings) -> Result<StrategyRun, StudyError> {
     let mut model = plant.open()?;
     for name in names::STIFFNESS {
         platform::set(model.as_mut(), name, settings.rigid_stiffness)?;
@@ -476,7 +484,7 @@ pub fn rigid(plant: &dyn Plant, settings: &LoopSettings) -> Result<StrategyRun, 
 /// Clipped skyhook at `skyhook_rate_hz`: on each axis the maximum damping while the
 /// base's absolute velocity and the isolator's relative speed have the same sign (the
 /// damper then pushes against the absolute motion), the minimum otherwise.
-pub fn skyhook(plant: &dyn Plant, settings: &LoopSettings) -> Result<StrategyRun, String> {
+pub fn skyhook(plant: &dyn Plant, settings: &LoopSettings) -> Result<StrategyRun, StudyError> {
     let mut model = plant.open()?;
     let t_end = plant.t_end();
     let opts = plant.options(0.0, t_end, settings.dt_out_s);

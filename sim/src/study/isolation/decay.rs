@@ -7,6 +7,7 @@
 use serde::Serialize;
 
 use crate::model::Model;
+use crate::study::StudyError;
 
 use super::metrics::{JITTER_WINDOW_S, span, std_about_trend};
 use super::scenarios::MountRecord;
@@ -31,7 +32,7 @@ pub struct ModeDecay {
 /// The platform's modes at damping `c` on both axes, linearised about its static
 /// equilibrium with the mount at rest: one per complex pair or real eigenvalue, slowest
 /// decay first.
-pub fn platform_modes(model: &dyn Model, c: f64) -> Result<Vec<ModeDecay>, String> {
+pub fn platform_modes(model: &dyn Model, c: f64) -> Result<Vec<ModeDecay>, StudyError> {
     let a = super::steady::state_matrix(model, c)?;
     let mut modes: Vec<ModeDecay> = a
         .complex_eigenvalues()

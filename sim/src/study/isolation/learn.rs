@@ -7,6 +7,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::anfis::{Anfis, MfKind, Order, RuleKind, Samples, Structure, TrainOptions, train};
+use crate::study::StudyError;
 
 use super::table::Table;
 
@@ -101,7 +102,7 @@ pub struct Learned {
 }
 
 /// The table's cells as samples `(f_y, f_z) -> C` (or `ln C`), row-major.
-pub fn samples(table: &Table, target: Target) -> Result<Samples, String> {
+pub fn samples(table: &Table, target: Target) -> Result<Samples, StudyError> {
     let best = table.complete_best_c()?;
     let mut x = Vec::new();
     let mut y = Vec::new();
@@ -114,11 +115,11 @@ pub fn samples(table: &Table, target: Target) -> Result<Samples, String> {
             });
         }
     }
-    Samples::new(2, x, y).map_err(|e| e.message())
+    Samples::new(2, x, y).map_err(|e| StudyError::Failed(e.message()))
 }
 
 /// Fits the paper's ANFIS and the alternatives on `table`.
-pub fn fit(table: &Table, settings: &FitSettings) -> Result<Learned, String> {
+pub fn fit(table: &Table, settings: &FitSettings) -> Result<Learned, StudyError> {
     let data = samples(table, Target::Damping)?;
     let (train_idx, check_idx) = data
         .split_indices(settings.train_fraction, settings.seed)
@@ -154,7 +155,7 @@ fn fit_anfis(
     train_idx: &[usize],
     check_idx: &[usize],
     settings: &FitSettings,
-) -> Result<(Anfis, FitReport), String> {
+) -> Result<(Anfis, FitReport), StudyError> {
     let data = samples(table, target)?;
     let (trn, chk) = (data.subset(train_idx), data.subset(check_idx));
     let structure = Structure {
@@ -213,7 +214,7 @@ fn neighbour_lookup(
     data: &Samples,
     train_idx: &[usize],
     check_idx: &[usize],
-) -> Result<FitReport, String> {
+) -> Result<FitReport, StudyError> {
     let (ny, nz) = (table.f_y_hz.len(), table.f_z_hz.len());
     let mut known = vec![false; ny * nz];
     for &c in train_idx {

@@ -31,6 +31,7 @@ mod tests;
 use std::path::{Path, PathBuf};
 
 use crate::plot::{ImageFormat, PictureDir};
+use crate::study::StudyError;
 use crate::study::configuration::Configuration;
 use crate::study::outputs::StudyFiles;
 use rayon::prelude::*;
@@ -195,7 +196,7 @@ fn compare_from_rest(
     source: &PlatformSource,
     table: &Table,
     (f_y, f_z): (f64, f64),
-) -> Result<Option<RestComparison>, String> {
+) -> Result<Option<RestComparison>, StudyError> {
     let settings = &table.provenance.settings;
     let at = |f: &[f64], v: f64| f.iter().position(|g| (g - v).abs() < 1e-9);
     let (Some(i), Some(j)) = (at(&table.f_y_hz, f_y), at(&table.f_z_hz, f_z)) else {
@@ -235,7 +236,7 @@ impl IsolationStudy {
 }
 
 /// Runs the whole study.
-pub fn run_study(config: &IsolationConfig) -> Result<IsolationStudy, String> {
+pub fn run_study(config: &IsolationConfig) -> Result<IsolationStudy, StudyError> {
     let table = load_table(config)?;
     let best_c = table.complete_best_c()?;
     let learned = learn::fit(&table, &config.fit)?;
@@ -246,7 +247,10 @@ pub fn run_study(config: &IsolationConfig) -> Result<IsolationStudy, String> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(config.threads.max(1))
         .build()
-        .map_err(|e| format!("cannot start {} worker threads: {e}", config.threads))?;
+        .map_err(|source| StudyError::Threads {
+            threads: config.threads,
+            source,
+        })?;
     let (f_lo, f_hi) = (table.f_y_hz[0], table.f_y_hz[table.f_y_hz.len() - 1]);
     let anfis = |fy: f64, fz: f64| {
         learned
@@ -275,7 +279,7 @@ pub fn run_study(config: &IsolationConfig) -> Result<IsolationStudy, String> {
     let scenarios = scenario_list
         .into_iter()
         .map(|scenario| run_scenario(scenario, config, &pool, &loop_settings, &controllers))
-        .collect::<Result<Vec<_>, String>>()?;
+        .collect::<Result<Vec<_>, StudyError>>()?;
     Ok(IsolationStudy {
         config: config.clone(),
         table,
@@ -288,7 +292,7 @@ pub fn run_study(config: &IsolationConfig) -> Result<IsolationStudy, String> {
 }
 
 /// The reference table: computed, or read from a file made for this platform model.
-fn load_table(config: &IsolationConfig) -> Result<Table, String> {
+fn load_table(config: &IsolationConfig) -> Result<Table, StudyError> {
     match &config.table {
         TableSource::Compute(settings) => table::compute(&TableJob {
             source: config.platform.clone(),
@@ -306,11 +310,11 @@ fn load_table(config: &IsolationConfig) -> Result<Table, String> {
                 model_registry::source_hash(&config.platform.text()?)
             );
             if table.provenance.model_hash != hash {
-                return Err(format!(
+                return Err(StudyError::Failed(format!(
                     "{}: the table was computed for another platform model (text hash {}, this one {hash})",
                     path.display(),
                     table.provenance.model_hash
-                ));
+                )));
             }
             Ok(table)
         }
@@ -318,7 +322,10 @@ fn load_table(config: &IsolationConfig) -> Result<Table, String> {
 }
 
 /// The platform's figures for the report, its modes at the nominal damping `c_nominal`.
-fn platform_figures(config: &IsolationConfig, c_nominal: f64) -> Result<PlatformFigures, String> {
+fn platform_figures(
+    config: &IsolationConfig,
+    c_nominal: f64,
+) -> Result<PlatformFigures, StudyError> {
     let probe = config.platform.open()?;
     let p = |name: &str| platform::param(probe.as_ref(), name);
     Ok(PlatformFigures {
@@ -353,7 +360,7 @@ fn run_scenario(
     pool: &rayon::ThreadPool,
     ls: &LoopSettings,
     controllers: &Controllers,
-) -> Result<ScenarioResult, String> {
+) -> Result<ScenarioResult, StudyError> {
     let plant: Box<dyn Plant> = match &scenario.drive {
         Drive::Recorded(m) => Box::new(RecordedPlant::new(config.platform.clone(), m)?),
         Drive::Coupled(p) => Box::new(p.clone()),
@@ -363,7 +370,7 @@ fn run_scenario(
         .into_iter()
         .filter(|&s| s != Strategy::AnfisLookAhead || matches!(scenario.drive, Drive::Recorded(_)))
         .collect();
-    let results: Vec<Result<(StrategyRun, Extra), String>> = pool.install(|| {
+    let results: Vec<Result<(StrategyRun, Extra), StudyError>> = pool.install(|| {
         strategies
             .par_iter()
             .map(|&s| run_strategy(s, plant, ls, &scenario.drive, controllers))
@@ -401,7 +408,7 @@ fn run_strategy(
     ls: &LoopSettings,
     drive: &Drive,
     c: &Controllers,
-) -> Result<(StrategyRun, Extra), String> {
+) -> Result<(StrategyRun, Extra), StudyError> {
     let run = match s {
         Strategy::Rigid => closed_loop::rigid(plant, ls)?,
         Strategy::PassiveNominal => closed_loop::passive(plant, ls, s, ls.c_nominal)?,
@@ -427,12 +434,12 @@ fn run_strategy(
 }
 
 /// The mount's motion in one strategy's run, about its drift line, from 0 at `t = 0`.
-fn mount_of(runs: &[StrategyRun], strategy: Strategy) -> Result<MountRecord, String> {
+fn mount_of(runs: &[StrategyRun], strategy: Strategy) -> Result<MountRecord, StudyError> {
     let run = runs
         .iter()
         .find(|r| r.strategy == strategy)
         .ok_or("no run to take the mount motion from")?;
-    let axis = |name: &str| -> Result<Vec<f64>, String> {
+    let axis = |name: &str| -> Result<Vec<f64>, StudyError> {
         let v = run
             .trajectory
             .series(name)
@@ -456,7 +463,7 @@ fn format_g(kg: f64) -> String {
 }
 
 /// The scenarios of the study (the helicopter hovering, as its configuration says).
-pub(crate) fn build_scenarios(config: &IsolationConfig) -> Result<Vec<Scenario>, String> {
+pub(crate) fn build_scenarios(config: &IsolationConfig) -> Result<Vec<Scenario>, StudyError> {
     let dt = 1e-3;
     let heli = crate::study::vibration::cases::open(&config.helicopter, &config.sets)?;
     let mb = crate::study::vibration::cases::param(heli.as_ref(), "Mb")?;
@@ -555,7 +562,7 @@ pub fn write_outputs(
     study: &IsolationStudy,
     out: &Path,
     plots: ImageFormat,
-) -> Result<PathBuf, String> {
+) -> Result<PathBuf, StudyError> {
     let files = output_files(out, plots);
     files.create_dir()?;
     files.write("table.json", study.table.to_json().as_bytes())?;
@@ -573,7 +580,7 @@ pub fn write_outputs(
         write_series(s, &files.path(&format!("{}.csv", s.scenario.name))?)?;
     }
     let json = summary::summary(study);
-    let text = serde_json::to_string_pretty(&json).map_err(|e| e.to_string())?;
+    let text = serde_json::to_string_pretty(&json).map_err(StudyError::from)?;
     files.write("summary.json", format!("{text}\n").as_bytes())?;
     files.write("report.md", report::report(study, &figures).as_bytes())?;
     if let Some(page) = view::page(study)? {
@@ -583,7 +590,7 @@ pub fn write_outputs(
 }
 
 /// The time series of a scenario: time, the mount, and each strategy's camera.
-fn write_series(s: &ScenarioResult, path: &Path) -> Result<(), String> {
+fn write_series(s: &ScenarioResult, path: &Path) -> Result<(), StudyError> {
     let mut header: Vec<String> = vec!["t".into(), "y_mount".into(), "z_mount".into()];
     let mut columns: Vec<Vec<f64>> = vec![s.mount.y.clone(), s.mount.z.clone()];
     for run in &s.runs {
@@ -604,5 +611,5 @@ fn write_series(s: &ScenarioResult, path: &Path) -> Result<(), String> {
         );
         row
     });
-    crate::io::write_csv(path, &header_refs, rows).map_err(|e| e.to_string())
+    crate::io::write_csv(path, &header_refs, rows).map_err(StudyError::from)
 }

@@ -10,6 +10,7 @@
 //! damping among its candidates.
 
 use crate::simulate::Trajectory;
+use crate::study::StudyError;
 
 use super::closed_loop::{Decision, LoopSettings, Plant, Strategy, StrategyRun, measure};
 use super::metrics::std_about_trend;
@@ -36,7 +37,7 @@ pub struct OracleRun {
 }
 
 /// Runs the oracle over the plant's scenario.
-pub fn oracle(plant: &dyn Plant, settings: &LoopSettings) -> Result<OracleRun, String> {
+pub fn oracle(plant: &dyn Plant, settings: &LoopSettings) -> Result<OracleRun, StudyError> {
     let mut model = plant.open()?;
     let n_state = model.n_states();
     let t_end = plant.t_end();
@@ -105,7 +106,7 @@ pub fn oracle(plant: &dyn Plant, settings: &LoopSettings) -> Result<OracleRun, S
 /// trend, over the samples
 /// the whole run's window figures use: the window's end belongs to the next window, except
 /// at the end of the run (see [`measure`]).
-fn window_criterion(traj: &Trajectory, last: bool) -> Result<f64, String> {
+fn window_criterion(traj: &Trajectory, last: bool) -> Result<f64, StudyError> {
     let keep = if last {
         traj.t.len()
     } else {

@@ -4,6 +4,7 @@
 
 use crate::model::{EngineChoice, Model, load_source};
 use crate::simulate::SimOptions;
+use crate::study::StudyError;
 
 use super::closed_loop::Plant;
 use super::platform::{self, PlatformSource, SineMotion};
@@ -22,7 +23,7 @@ pub struct SinePlant {
 }
 
 impl Plant for SinePlant {
-    fn open(&self) -> Result<Box<dyn Model>, String> {
+    fn open(&self) -> Result<Box<dyn Model>, StudyError> {
         let mut model = self.source.open()?;
         for (name, value) in &self.overrides {
             platform::set(model.as_mut(), name, *value)?;
@@ -44,7 +45,7 @@ impl Plant for SinePlant {
 pub const COUPLED_FILE: &str = "models/calibre3_camera.mdl";
 
 /// The coupled model's text (the platform riding on the Calibre 3), as compiled in.
-pub fn coupled_text() -> Result<String, String> {
+pub fn coupled_text() -> Result<String, StudyError> {
     crate::study::builtin::default_text(COUPLED_FILE)
 }
 
@@ -63,7 +64,7 @@ pub struct CoupledPlant {
 
 impl CoupledPlant {
     /// The plant with `overrides`, its initial state computed once.
-    pub fn new(overrides: Vec<(String, f64)>, t_end: f64) -> Result<Self, String> {
+    pub fn new(overrides: Vec<(String, f64)>, t_end: f64) -> Result<Self, StudyError> {
         let mut plant = CoupledPlant {
             overrides,
             initial: Vec::new(),
@@ -82,9 +83,9 @@ impl CoupledPlant {
         Ok(plant)
     }
 
-    fn configured(&self) -> Result<Box<dyn Model>, String> {
+    fn configured(&self) -> Result<Box<dyn Model>, StudyError> {
         let mut model = load_source(&coupled_text()?, COUPLED_FILE, EngineChoice::Auto)
-            .map_err(|e| e.to_string())?;
+            .map_err(StudyError::from)?;
         for (name, value) in &self.overrides {
             platform::set(model.as_mut(), name, *value)?;
         }
@@ -93,7 +94,7 @@ impl CoupledPlant {
 }
 
 impl Plant for CoupledPlant {
-    fn open(&self) -> Result<Box<dyn Model>, String> {
+    fn open(&self) -> Result<Box<dyn Model>, StudyError> {
         let mut model = self.configured()?;
         model.values_mut().initial = self.initial.clone();
         Ok(model)

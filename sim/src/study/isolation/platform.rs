@@ -5,13 +5,14 @@
 use crate::integrate::Options;
 use crate::model::{EngineChoice, Model, load, load_source};
 use crate::simulate::{SimOptions, Trajectory, simulate_with};
+use crate::study::StudyError;
 
 /// The platform model's file, as compiled into the binary.
 pub const MODEL_FILE: &str = "models/vision_platform.mdl";
 
 /// The platform model's text as compiled in, so that the study runs from any directory
 /// (and through the generated code: the text hashes to its registry entry).
-pub fn model_text() -> Result<String, String> {
+pub fn model_text() -> Result<String, StudyError> {
     crate::study::builtin::default_text(MODEL_FILE)
 }
 
@@ -62,32 +63,36 @@ pub enum PlatformSource {
 
 impl PlatformSource {
     /// Loads the model (generated engine when the text was compiled in).
-    pub fn open(&self) -> Result<Box<dyn Model>, String> {
+    pub fn open(&self) -> Result<Box<dyn Model>, StudyError> {
         match self {
             PlatformSource::Builtin => load_source(&model_text()?, MODEL_FILE, EngineChoice::Auto),
             PlatformSource::File(p) => load(p, EngineChoice::Auto),
         }
-        .map_err(|e| e.to_string())
+        .map_err(StudyError::from)
     }
 
     /// The text of the model, for hashing into the table's provenance.
-    pub fn text(&self) -> Result<String, String> {
+    pub fn text(&self) -> Result<String, StudyError> {
         match self {
             PlatformSource::Builtin => model_text(),
-            PlatformSource::File(p) => modeldsl::read_model_text(p)
-                .map_err(|e| format!("cannot read {}: {e}", p.display())),
+            PlatformSource::File(p) => {
+                modeldsl::read_model_text(p).map_err(|source| StudyError::Read {
+                    path: p.clone(),
+                    source,
+                })
+            }
         }
     }
 }
 
 /// Sets a parameter or input by name, with the model's name in the error.
-pub fn set(model: &mut dyn Model, name: &str, value: f64) -> Result<(), String> {
+pub fn set(model: &mut dyn Model, name: &str, value: f64) -> Result<(), StudyError> {
     let ir = model.ir().clone();
-    model.values_mut().set(&ir, name, value)
+    Ok(model.values_mut().set(&ir, name, value)?)
 }
 
 /// A parameter's current value by name.
-pub fn param(model: &dyn Model, name: &str) -> Result<f64, String> {
+pub fn param(model: &dyn Model, name: &str) -> Result<f64, StudyError> {
     let ir = model.ir();
     let i = ir.param_index(name).ok_or_else(|| {
         format!(
@@ -99,12 +104,12 @@ pub fn param(model: &dyn Model, name: &str) -> Result<f64, String> {
 }
 
 /// Index of an input by name.
-pub fn input_index(model: &dyn Model, name: &str) -> Result<usize, String> {
+pub fn input_index(model: &dyn Model, name: &str) -> Result<usize, StudyError> {
     model.ir().input_index(name).ok_or_else(|| {
-        format!(
+        StudyError::Failed(format!(
             "model `{}` has no input `{name}` (the isolation study needs it)",
             model.ir().name
-        )
+        ))
     })
 }
 
@@ -133,7 +138,7 @@ impl SineMotion {
     /// at rest in space: the mount `A sin(w t)` moves at `A w` from `t = 0` on, so the
     /// isolator's relative speeds start at `-A w` (the vibration sets in suddenly under a
     /// payload that was still).
-    pub fn apply(&self, model: &mut dyn Model) -> Result<(), String> {
+    pub fn apply(&self, model: &mut dyn Model) -> Result<(), StudyError> {
         for (axis, (a, f)) in [self.y, self.z].into_iter().enumerate() {
             let w = 2.0 * std::f64::consts::PI * f;
             set(model, names::AMPLITUDE[axis], a)?;
@@ -182,7 +187,7 @@ pub fn run_scheduled(
     initial: Damping,
     switch_times: &[f64],
     mut decide: impl FnMut(f64, &Trajectory) -> Option<Damping>,
-) -> Result<Trajectory, String> {
+) -> Result<Trajectory, StudyError> {
     let inputs = [
         input_index(model, names::DAMPING[0])?,
         input_index(model, names::DAMPING[1])?,
@@ -192,5 +197,5 @@ pub fn run_scheduled(
     simulate_with(model, opts, switch_times, |t, _, traj| {
         decide(t, traj).map(|d| vec![(inputs[0], d.y), (inputs[1], d.z)])
     })
-    .map_err(|e| format!("the platform simulation failed: {e}"))
+    .map_err(|e| StudyError::Failed(format!("the platform simulation failed: {e}")))
 }

@@ -4,6 +4,7 @@
 
 use crate::plot::heat::{ColourScale, HeatMap};
 use crate::plot::{PictureDir, PlotOptions, Series, SeriesStyle, Zoom};
+use crate::study::StudyError;
 
 use super::closed_loop::Strategy;
 use super::metrics::detrend;
@@ -36,7 +37,7 @@ const TRANSMISSIBILITY: &str = "transmissibility";
 pub const STEMS: [&str; 6] = [FIG9, FIG10, FIG11, TWO_TONE, TABLE_BEST_C, TRANSMISSIBILITY];
 
 /// Writes every picture; returns their names and captions.
-pub fn write_all(study: &IsolationStudy, out: &PictureDir) -> Result<Vec<Figure>, String> {
+pub fn write_all(study: &IsolationStudy, out: &PictureDir) -> Result<Vec<Figure>, StudyError> {
     let mut figures = Vec::new();
     if let Some(paper) = study.scenario("paper_free") {
         figures.push(camera_without_isolation(paper, out)?);
@@ -65,7 +66,7 @@ fn camera_z(s: &ScenarioResult, strategy: Strategy) -> Option<(Vec<f64>, Vec<f64
 
 /// Fig. 9: the camera's vertical displacement with the isolator replaced by a rigid mount,
 /// with the mount's own motion.
-fn camera_without_isolation(s: &ScenarioResult, out: &PictureDir) -> Result<Figure, String> {
+fn camera_without_isolation(s: &ScenarioResult, out: &PictureDir) -> Result<Figure, StudyError> {
     let file = &out.file(FIG9);
     let (t, z) = camera_z(s, Strategy::Rigid).ok_or("no rigid-mount run")?;
     let series = vec![
@@ -91,7 +92,7 @@ fn camera_without_isolation(s: &ScenarioResult, out: &PictureDir) -> Result<Figu
 }
 
 /// Fig. 10: the dominant frequencies the FFT found per window.
-fn dominant_frequencies(s: &ScenarioResult, out: &PictureDir) -> Result<Figure, String> {
+fn dominant_frequencies(s: &ScenarioResult, out: &PictureDir) -> Result<Figure, StudyError> {
     let file = &out.file(FIG10);
     let run = s.run(Strategy::Anfis).ok_or("no ANFIS run")?;
     let pick = |f: fn(&super::closed_loop::Decision) -> Option<f64>| {
@@ -140,7 +141,7 @@ fn anfis_against_passive(
     s: &ScenarioResult,
     out: &PictureDir,
     file: &str,
-) -> Result<Figure, String> {
+) -> Result<Figure, StudyError> {
     let mut series = Vec::new();
     for (strategy, label) in [
         (Strategy::PassiveNominal, "passive, nominal C"),
@@ -189,7 +190,7 @@ fn anfis_against_passive(
 /// Transmissibility of the isolator alone, vertical axis, for several dampings (closed
 /// form; the test `the_isolator_alone_has_the_closed_form_transmissibility` checks the
 /// simulated platform against it).
-fn transmissibility(study: &IsolationStudy, out: &PictureDir) -> Result<Figure, String> {
+fn transmissibility(study: &IsolationStudy, out: &PictureDir) -> Result<Figure, StudyError> {
     let file = &out.file(TRANSMISSIBILITY);
     let (m, k) = (study.platform.payload_kg, study.platform.stiffness[1]);
     let freqs: Vec<f64> = (0..=600).map(|i| 0.5 + i as f64 * 0.1).collect();
@@ -227,7 +228,7 @@ fn transmissibility(study: &IsolationStudy, out: &PictureDir) -> Result<Figure, 
 
 /// The reference table: best damping per cell, colour on a log scale over the range,
 /// ticks at the cells' frequencies.
-fn heat_map(study: &IsolationStudy, out: &PictureDir) -> Result<Figure, String> {
+fn heat_map(study: &IsolationStudy, out: &PictureDir) -> Result<Figure, StudyError> {
     let file = &out.file(TABLE_BEST_C);
     let t = &study.table;
     let best = t.complete_best_c()?;

@@ -21,6 +21,7 @@ use std::sync::Arc;
 use crate::model::Model;
 use crate::signal::{Interp, Series, SignalBinding};
 use crate::simulate::SimOptions;
+use crate::study::StudyError;
 use crate::study::vibration::cases::{Axis, Point, Quantity, RunSpec, SignalId, Start, run};
 
 use super::closed_loop::Plant;
@@ -82,7 +83,7 @@ pub fn calibre3_mount(
     mb2: f64,
     t_end: f64,
     dt: f64,
-) -> Result<MountRecord, String> {
+) -> Result<MountRecord, StudyError> {
     let own = [("Mb2".to_string(), mb2), ("Omega_t".to_string(), 0.0)];
     let spec = RunSpec {
         name: format!("Mb2 = {mb2} kg"),
@@ -105,7 +106,7 @@ pub fn calibre3_mount(
         r.angle(name)
             .map_or(0.0, |v| v.iter().fold(0.0f64, |m, a| m.max(a.abs())))
     };
-    let angle = |name: &str| -> Result<Vec<f64>, String> {
+    let angle = |name: &str| -> Result<Vec<f64>, StudyError> {
         let v = r
             .angle(name)
             .ok_or_else(|| format!("the helicopter run has no angle `{name}`"))?;
@@ -160,7 +161,7 @@ pub fn free_drive(
     reference: &MountRecord,
     t_end: f64,
     dt: f64,
-) -> Result<FreeDrive, String> {
+) -> Result<FreeDrive, StudyError> {
     let limit = MAX_ATTITUDE_DEG;
     let attitude = |m: &MountRecord| m.max_attitude_rad.unwrap_or(f64::NAN).to_degrees();
     let mut tries = vec![(reference_kg, attitude(reference))];
@@ -168,10 +169,10 @@ pub fn free_drive(
     let mut last = attitude(reference);
     for _ in 0..4 {
         if last.is_nan() || last <= 0.0 {
-            return Err(format!(
+            return Err(StudyError::Failed(format!(
                 "the hovering helicopter does not move in attitude at {} g: no imbalance to scale",
                 imbalance * 1e3
-            ));
+            )));
         }
         imbalance *= 0.95 * limit / last;
         let mount = calibre3_mount(helicopter, sets, mb + imbalance, t_end, dt)?;
@@ -186,10 +187,10 @@ pub fn free_drive(
             });
         }
     }
-    Err(format!(
+    Err(StudyError::Failed(format!(
         "no imbalance keeps pitch and roll below {limit} degrees after {} tries: {tries:?}",
         tries.len() - 1
-    ))
+    )))
 }
 
 /// A synthetic two-tone mount motion: lateral `f_y` then `f_y2`, vertical `f_z` then
@@ -244,7 +245,7 @@ pub struct RecordedPlant {
 
 impl RecordedPlant {
     /// The plant for `mount`, splined.
-    pub fn new(source: PlatformSource, mount: &MountRecord) -> Result<Self, String> {
+    pub fn new(source: PlatformSource, mount: &MountRecord) -> Result<Self, StudyError> {
         let model = source.open()?;
         let mut bindings = Vec::new();
         let mut records: Vec<(&str, &Vec<f64>)> = vec![
@@ -283,7 +284,7 @@ impl RecordedPlant {
 }
 
 impl Plant for RecordedPlant {
-    fn open(&self) -> Result<Box<dyn Model>, String> {
+    fn open(&self) -> Result<Box<dyn Model>, StudyError> {
         let mut model = self.source.open()?;
         for axis in 0..2 {
             platform::set(model.as_mut(), names::AMPLITUDE[axis], 0.0)?;

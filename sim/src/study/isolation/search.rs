@@ -1,5 +1,7 @@
 //! Golden-section refinement of a damping found by a scan of log-spaced candidates.
 
+use crate::study::StudyError;
+
 /// Refines the best of `candidates` (index `best`) by golden-section search on `ln C`
 /// between its neighbours: `eval(C)` is called for `evaluations` new points (at least two
 /// when it is not zero), each narrowing the bracket towards the smaller value. The caller
@@ -8,8 +10,8 @@ pub fn refine_log(
     candidates: &[f64],
     best: usize,
     evaluations: usize,
-    mut eval: impl FnMut(f64) -> Result<f64, String>,
-) -> Result<(), String> {
+    mut eval: impl FnMut(f64) -> Result<f64, StudyError>,
+) -> Result<(), StudyError> {
     if evaluations == 0 || candidates.is_empty() {
         return Ok(());
     }

@@ -17,6 +17,7 @@ use nalgebra::{DMatrix, DVector};
 
 use crate::model::Model;
 use crate::simulate::Trajectory;
+use crate::study::StudyError;
 
 use super::platform::{self, Damping, SineMotion, names};
 
@@ -34,24 +35,24 @@ pub const MAX_PERIOD_S: f64 = 5.0;
 /// The common period (s) of the frequencies `f` (Hz), which must be whole multiples of a
 /// millihertz: `1 / gcd`. Errors name the frequencies when the period exceeds
 /// [`MAX_PERIOD_S`].
-pub fn common_period(f: &[f64]) -> Result<f64, String> {
+pub fn common_period(f: &[f64]) -> Result<f64, StudyError> {
     let mut g: u64 = 0;
     for &v in f {
         let m = (v * 1e3).round();
         if !(m >= 1.0 && (v * 1e3 - m).abs() < 1e-6 && m < 1e12) {
-            return Err(format!(
+            return Err(StudyError::Failed(format!(
                 "the steady-state table needs frequencies in whole millihertz, got {v} Hz"
-            ));
+            )));
         }
         g = gcd(g, m as u64);
     }
     let period = 1e3 / g as f64;
     if g == 0 || period > MAX_PERIOD_S {
-        return Err(format!(
+        return Err(StudyError::Failed(format!(
             "the grid's frequencies have a common period of {period} s, more than {MAX_PERIOD_S} s: \
              choose --f-min and --f-step as multiples of {} Hz (or --response from-rest)",
             1.0 / MAX_PERIOD_S
-        ));
+        )));
     }
     Ok(period)
 }
@@ -62,7 +63,7 @@ fn gcd(a: u64, b: u64) -> u64 {
 
 /// The shortest span that is a whole number of both `period` and `window` (s), at most
 /// [`MAX_PERIOD_S`]: a steady run this long has every window alike.
-pub fn measured_span(period: f64, window: f64) -> Result<f64, String> {
+pub fn measured_span(period: f64, window: f64) -> Result<f64, StudyError> {
     for n in 1..=((MAX_PERIOD_S / period).floor() as usize).max(1) {
         let s = n as f64 * period;
         let k = (s / window).round();
@@ -70,12 +71,12 @@ pub fn measured_span(period: f64, window: f64) -> Result<f64, String> {
             return Ok(s);
         }
     }
-    Err(format!(
+    Err(StudyError::Failed(format!(
         "no span of at most {MAX_PERIOD_S} s is a whole number of the period {period} s and of \
          the {window} s window: choose --f-min and --f-step as multiples of {} Hz (or \
          --response from-rest)",
         1.0 / MAX_PERIOD_S
-    ))
+    )))
 }
 
 /// A steady periodic run.
@@ -109,7 +110,7 @@ pub fn steady_run(
     motion: &SineMotion,
     c: f64,
     grid: Grid,
-) -> Result<SteadyRun, String> {
+) -> Result<SteadyRun, StudyError> {
     let saved = model.values().initial.clone();
     let result = shoot(model, motion, c, grid);
     model.values_mut().initial = saved;
@@ -121,7 +122,7 @@ fn shoot(
     motion: &SineMotion,
     c: f64,
     Grid { period, span, dt }: Grid,
-) -> Result<SteadyRun, String> {
+) -> Result<SteadyRun, StudyError> {
     let x_e = equilibrium(model);
     let n = x_e.len();
     let phi = period_matrix(model, c, period)?;
@@ -139,9 +140,9 @@ fn shoot(
     );
     let per_period = (period / dt).round() as usize;
     if per_period == 0 || (per_period as f64 * dt - period).abs() > 1e-9 * period {
-        return Err(format!(
+        return Err(StudyError::Failed(format!(
             "the period {period} s is not a whole number of samples of {dt} s"
-        ));
+        )));
     }
     for steps in 1..=MAX_STEPS {
         let trajectory = run(model, &x0, Damping::both(c), span, dt)?;
@@ -160,14 +161,14 @@ fn shoot(
         }
         x0 = add(&x0, &step * DVector::from_vec(sub(&after, &x0)));
     }
-    Err(format!(
+    Err(StudyError::Failed(format!(
         "the platform's response to {} mm at {} Hz (y) and {} mm at {} Hz (z), C = {c} N s/m, does \
          not repeat within {REPEAT_TOLERANCE} after {MAX_STEPS} Newton steps",
         motion.y.0 * 1e3,
         motion.y.1,
         motion.z.0 * 1e3,
         motion.z.1
-    ))
+    )))
 }
 
 /// The static equilibrium: the model file's initial coordinates (not the state a previous
@@ -180,14 +181,14 @@ fn equilibrium(model: &dyn Model) -> Vec<f64> {
 }
 
 /// `exp(A T)` with `A` the platform's [`state_matrix`].
-fn period_matrix(model: &dyn Model, c: f64, period: f64) -> Result<DMatrix<f64>, String> {
+fn period_matrix(model: &dyn Model, c: f64, period: f64) -> Result<DMatrix<f64>, StudyError> {
     Ok((state_matrix(model, c)? * period).exp())
 }
 
 /// The exact Jacobian `A` of the platform's state equations at its static equilibrium,
 /// the mount at rest (sinusoid amplitudes 0, recorded signals unbound) and damping `c` on
 /// both axes.
-pub fn state_matrix(model: &dyn Model, c: f64) -> Result<DMatrix<f64>, String> {
+pub fn state_matrix(model: &dyn Model, c: f64) -> Result<DMatrix<f64>, StudyError> {
     let lin = crate::linear::linearizer_for(model.ir())?;
     let ir = model.ir().clone();
     let mut values = model.values().clone();
@@ -195,7 +196,7 @@ pub fn state_matrix(model: &dyn Model, c: f64) -> Result<DMatrix<f64>, String> {
         values.set(&ir, names::AMPLITUDE[axis], 0.0)?;
         values.set(&ir, names::DAMPING[axis], c)?;
     }
-    lin.a_matrix(0.0, &equilibrium(model), &values.params, &values.inputs)
+    Ok(lin.a_matrix(0.0, &equilibrium(model), &values.params, &values.inputs)?)
 }
 
 /// Runs the platform from `x0` over `[0, t_end]` at constant damping.
@@ -205,7 +206,7 @@ fn run(
     damping: Damping,
     t_end: f64,
     dt: f64,
-) -> Result<Trajectory, String> {
+) -> Result<Trajectory, StudyError> {
     model.values_mut().initial = x0.to_vec();
     let opts = platform::sim_options(0.0, t_end, dt);
     platform::run_scheduled(model, &opts, damping, &[], |_, _| None)

@@ -133,7 +133,7 @@ fn periods_and_spans_are_whole_multiples() {
     assert_eq!(common_period(&[2.0, 4.0, 60.0]).unwrap(), 0.5);
     assert_eq!(common_period(&[3.0, 5.0]).unwrap(), 1.0);
     assert!((common_period(&[0.25, 0.5]).unwrap() - 4.0).abs() < 1e-12);
-    let err = common_period(&[0.1, 0.15]).unwrap_err();
+    let err = common_period(&[0.1, 0.15]).unwrap_err().to_string();
     assert!(err.contains("--f-step"), "{err}");
     assert!(common_period(&[2.0005]).is_err());
     assert_eq!(measured_span(0.5, JITTER_WINDOW_S).unwrap(), 0.5);

@@ -17,6 +17,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::model::Model;
+use crate::study::StudyError;
 
 use super::metrics::{JITTER_DEFINITION, JITTER_WINDOW_S, LosMetrics, rms, steady_jitter};
 use super::platform::{self, Damping, PlatformSource, SineMotion, names};
@@ -98,7 +99,7 @@ impl TableSettings {
     }
 
     /// Checks the settings, naming the offending one.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), StudyError> {
         let positive = [
             ("f-min", self.f_min_hz),
             ("f-step", self.f_step_hz),
@@ -108,32 +109,34 @@ impl TableSettings {
         ];
         for (name, v) in positive {
             if !(v.is_finite() && v > 0.0) {
-                return Err(format!("--{name} must be a positive number, got {v}"));
+                return Err(StudyError::Failed(format!(
+                    "--{name} must be a positive number, got {v}"
+                )));
             }
         }
         if !(self.f_max_hz.is_finite() && self.f_max_hz >= self.f_min_hz) {
-            return Err(format!(
+            return Err(StudyError::Failed(format!(
                 "--f-max must be at least --f-min ({}), got {}",
                 self.f_min_hz, self.f_max_hz
-            ));
+            )));
         }
         if !(self.c_range[1].is_finite() && self.c_range[1] > self.c_range[0]) {
-            return Err(format!(
+            return Err(StudyError::Failed(format!(
                 "--c-max must exceed --c-min ({}), got {}",
                 self.c_range[0], self.c_range[1]
-            ));
+            )));
         }
         if self.n_candidates < 2 || self.n_candidates > 1000 {
-            return Err(format!(
+            return Err(StudyError::Failed(format!(
                 "--candidates must be from 2 to 1000, got {}",
                 self.n_candidates
-            ));
+            )));
         }
         let n = self.grid_len();
         if n.is_nan() || n > MAX_GRID {
-            return Err(format!(
+            return Err(StudyError::Failed(format!(
                 "the grid has {n} x {n} cells; at most {MAX_GRID} x {MAX_GRID} (raise --f-step)"
-            ));
+            )));
         }
         if self.duration_s / self.dt_out_s > 1e7 {
             return Err("--duration / --dt-out gives more than 1e7 samples per run".into());
@@ -147,7 +150,7 @@ impl TableSettings {
     /// The time grid of a steady cell: shot over the shortest span that is a whole number
     /// of the grid's common period and of the criterion's window (so a whole number of
     /// samples too), and measured over it.
-    pub fn steady_grid(&self) -> Result<steady::Grid, String> {
+    pub fn steady_grid(&self) -> Result<steady::Grid, StudyError> {
         let period = steady::common_period(&self.frequencies())?;
         let span = steady::measured_span(period, JITTER_WINDOW_S)?;
         Ok(steady::Grid {
@@ -243,7 +246,7 @@ pub fn respond(
     settings: &TableSettings,
     motion: &SineMotion,
     c: f64,
-) -> Result<Response, String> {
+) -> Result<Response, StudyError> {
     let traj = match settings.response {
         CellRun::Steady => {
             steady::steady_run(model, motion, c, settings.steady_grid()?)?.trajectory
@@ -284,7 +287,7 @@ pub fn best_damping(
     model: &mut dyn Model,
     settings: &TableSettings,
     motion: &SineMotion,
-) -> Result<Cell, String> {
+) -> Result<Cell, StudyError> {
     let candidates = settings.candidates();
     let mut evaluated: Vec<(f64, Response)> = Vec::new();
     for &c in &candidates {
@@ -401,7 +404,7 @@ impl Table {
     }
 
     /// The best damping of every cell, or an error naming the first missing one.
-    pub fn complete_best_c(&self) -> Result<Vec<Vec<f64>>, String> {
+    pub fn complete_best_c(&self) -> Result<Vec<Vec<f64>>, StudyError> {
         self.best_c
             .iter()
             .enumerate()
@@ -410,10 +413,10 @@ impl Table {
                     .enumerate()
                     .map(|(j, v)| {
                         v.ok_or_else(|| {
-                            format!(
+                            StudyError::Failed(format!(
                                 "the table has no value for f_y = {} Hz, f_z = {} Hz (a share?)",
                                 self.f_y_hz[i], self.f_z_hz[j]
-                            )
+                            ))
                         })
                     })
                     .collect()
@@ -429,7 +432,7 @@ impl Table {
     }
 
     /// Parses a table, naming `origin` in errors.
-    pub fn from_json(text: &str, origin: &str) -> Result<Table, String> {
+    pub fn from_json(text: &str, origin: &str) -> Result<Table, StudyError> {
         let table: Table = serde_json::from_str(text)
             .map_err(|e| format!("{origin}: not a reference table: {e}"))?;
         table
@@ -440,7 +443,7 @@ impl Table {
 
     /// Checks that the grids match the settings and each other in shape, and that the
     /// candidates are at least two, positive and increasing.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), StudyError> {
         let settings = &self.provenance.settings;
         settings.validate()?;
         let f = settings.frequencies();
@@ -463,7 +466,11 @@ impl Table {
             ("los_jitter_rad", &self.los_jitter_rad),
         ] {
             if grid.len() != f.len() || grid.iter().any(|row| row.len() != f.len()) {
-                return Err(format!("`{name}` is not {} x {}", f.len(), f.len()));
+                return Err(StudyError::Failed(format!(
+                    "`{name}` is not {} x {}",
+                    f.len(),
+                    f.len()
+                )));
             }
         }
         if self
@@ -495,7 +502,7 @@ pub struct TableJob {
 }
 
 /// Computes a table (or one share of it).
-pub fn compute(job: &TableJob) -> Result<Table, String> {
+pub fn compute(job: &TableJob) -> Result<Table, StudyError> {
     job.settings.validate()?;
     let text = job.source.text()?;
     let probe = job.source.open()?;
@@ -513,25 +520,30 @@ pub fn compute(job: &TableJob) -> Result<Table, String> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(job.threads.max(1))
         .build()
-        .map_err(|e| format!("cannot start {} worker threads: {e}", job.threads))?;
+        .map_err(|source| StudyError::Threads {
+            threads: job.threads,
+            source,
+        })?;
     let bar = progress_bar(job.progress, cells.len());
     let done = AtomicUsize::new(0);
     let freqs = job.settings.frequencies();
     let nz = freqs.len();
-    let results: Vec<Result<Cell, String>> = pool.install(|| {
+    let results: Vec<Result<Cell, StudyError>> = pool.install(|| {
         cells
             .par_iter()
             .map_init(
                 || job.source.open(),
                 |model, &c| {
-                    let model = model.as_mut().map_err(|e| e.clone())?;
+                    let model = model
+                        .as_mut()
+                        .map_err(|e| StudyError::Failed(e.to_string()))?;
                     let (fy, fz) = (freqs[c / nz], freqs[c % nz]);
                     let motion = SineMotion {
                         y: (job.settings.amplitude_m[0], fy),
                         z: (job.settings.amplitude_m[1], fz),
                     };
                     let cell = best_damping(model.as_mut(), &job.settings, &motion)
-                        .map_err(|e| format!("cell f_y = {fy} Hz, f_z = {fz} Hz: {e}"));
+                        .map_err(|e| e.within(format!("cell f_y = {fy} Hz, f_z = {fz} Hz")));
                     if let Some(bar) = &bar {
                         bar.set_position(done.fetch_add(1, Ordering::Relaxed) as u64 + 1);
                     }

@@ -4,6 +4,7 @@
 //! and the line-of-sight jitter, finite), and no cell it does not own.
 
 use super::{Cell, Response, Table};
+use crate::study::StudyError;
 use crate::study::shares::{DeclaredShare, check_shares};
 
 /// Puts shares back together: every part must declare its share, the shares must be
@@ -11,7 +12,7 @@ use crate::study::shares::{DeclaredShare, check_shares};
 /// settings as the first, and hold every cell of its share complete and no other. The
 /// result is the whole table, byte for byte what an unsharded run writes. Errors name
 /// the part (`part b.json declares share 2/2 but a.json declares 1/3`).
-pub fn merge(parts: &[(String, Table)]) -> Result<Table, String> {
+pub fn merge(parts: &[(String, Table)]) -> Result<Table, StudyError> {
     let declared: Vec<DeclaredShare<'_>> = parts
         .iter()
         .map(|(name, t)| DeclaredShare {
@@ -26,7 +27,7 @@ pub fn merge(parts: &[(String, Table)]) -> Result<Table, String> {
         same_origin(name, part, first_name, first)?;
         matches_its_settings(name, part, &whole)?;
         let Some(shard) = part.shard else {
-            return Err(format!("part {name} declares no share"));
+            return Err(StudyError::Failed(format!("part {name} declares no share")));
         };
         let owned = shard.cells(whole.n_cells());
         for c in 0..whole.n_cells() {
@@ -44,10 +45,10 @@ pub fn merge(parts: &[(String, Table)]) -> Result<Table, String> {
                 })?;
                 whole.put(c, &cell);
             } else if has_any_value(part, i, j) {
-                return Err(format!(
+                return Err(StudyError::Failed(format!(
                     "part {name} has a value for {at}, which its share {}/{} does not own",
                     shard.index, shard.count
-                ));
+                )));
             }
         }
     }
@@ -57,14 +58,19 @@ pub fn merge(parts: &[(String, Table)]) -> Result<Table, String> {
 
 /// The same model and every setting the same as the first part's; the error names the
 /// first setting that differs.
-fn same_origin(name: &str, part: &Table, first_name: &str, first: &Table) -> Result<(), String> {
+fn same_origin(
+    name: &str,
+    part: &Table,
+    first_name: &str,
+    first: &Table,
+) -> Result<(), StudyError> {
     let (p, f) = (&part.provenance, &first.provenance);
     if p.model != f.model || p.model_hash != f.model_hash {
-        return Err(format!(
+        return Err(StudyError::Failed(format!(
             "part {name} was computed from another platform model than {first_name} \
              (`{}`, text hash {}, not `{}`, {})",
             p.model, p.model_hash, f.model, f.model_hash
-        ));
+        )));
     }
     if p.settings == f.settings {
         return Ok(());
@@ -82,13 +88,13 @@ fn same_origin(name: &str, part: &Table, first_name: &str, first: &Table) -> Res
             format!("{k} = {here}, but {first_name} has {k} = {v}")
         })
         .unwrap_or_else(|| format!("other settings than {first_name}"));
-    Err(format!(
+    Err(StudyError::Failed(format!(
         "part {name} has {differing}: the parts of a table must be computed with the same settings"
-    ))
+    )))
 }
 
 /// The grids, candidates and criterion text are the ones its settings give.
-fn matches_its_settings(name: &str, part: &Table, whole: &Table) -> Result<(), String> {
+fn matches_its_settings(name: &str, part: &Table, whole: &Table) -> Result<(), StudyError> {
     let what = if part.f_y_hz != whole.f_y_hz || part.f_z_hz != whole.f_z_hz {
         "its frequency grid"
     } else if part.c_candidates != whole.c_candidates {
@@ -98,14 +104,14 @@ fn matches_its_settings(name: &str, part: &Table, whole: &Table) -> Result<(), S
     } else {
         return Ok(());
     };
-    Err(format!(
+    Err(StudyError::Failed(format!(
         "part {name}: {what} does not match its settings (`provenance.settings`)"
-    ))
+    )))
 }
 
 /// The cell `[i][j]` with every field a complete result needs, finite (the damping
 /// positive, the others at least zero); otherwise what is wrong with it.
-fn complete_cell(part: &Table, i: usize, j: usize) -> Result<Cell, String> {
+fn complete_cell(part: &Table, i: usize, j: usize) -> Result<Cell, StudyError> {
     let field = |name: &str, grid: &[Vec<Option<f64>>], positive: bool| {
         let v = grid[i][j].ok_or_else(|| format!("has no `{name}`"))?;
         let ok = v.is_finite() && if positive { v > 0.0 } else { v >= 0.0 };
@@ -113,7 +119,9 @@ fn complete_cell(part: &Table, i: usize, j: usize) -> Result<Cell, String> {
             Ok(v)
         } else {
             let bound = if positive { "> 0" } else { ">= 0" };
-            Err(format!("has `{name}` = {v}, not a finite number {bound}"))
+            Err(StudyError::Failed(format!(
+                "has `{name}` = {v}, not a finite number {bound}"
+            )))
         }
     };
     Ok(Cell {

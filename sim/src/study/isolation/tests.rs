@@ -185,10 +185,15 @@ fn shards_merged_and_thread_counts_change_no_byte() {
     let merged = table::merge(&parts).unwrap();
     assert_eq!(merged.to_json(), whole.to_json());
     // A part missing, or given twice, is refused by name.
-    let err = table::merge(&parts[..2]).unwrap_err();
+    let err = table::merge(&parts[..2]).unwrap_err().to_string();
     assert!(err.contains("no value"), "{err}");
     let twice = vec![parts[0].clone(), parts[0].clone()];
-    assert!(table::merge(&twice).unwrap_err().contains("part1"));
+    assert!(
+        table::merge(&twice)
+            .unwrap_err()
+            .to_string()
+            .contains("part1")
+    );
     // A table read back is validated: a cut row, a reversed grid or no candidates are refused.
     let text = whole.to_json();
     assert_eq!(
@@ -200,6 +205,7 @@ fn shards_merged_and_thread_counts_change_no_byte() {
     assert!(
         table::Table::from_json(&cut.to_json(), "t.json")
             .unwrap_err()
+            .to_string()
             .contains("best_c")
     );
     let mut reversed = whole.clone();
@@ -210,6 +216,7 @@ fn shards_merged_and_thread_counts_change_no_byte() {
     assert!(
         table::Table::from_json(&none.to_json(), "t.json")
             .unwrap_err()
+            .to_string()
             .contains("candidates")
     );
     // Settings that would overflow the grid are refused by name.
@@ -218,7 +225,10 @@ fn shards_merged_and_thread_counts_change_no_byte() {
             f_step_hz: step,
             ..TableSettings::default()
         };
-        assert!(s.validate().unwrap_err().contains("--f-step"), "{step}");
+        assert!(
+            s.validate().unwrap_err().to_string().contains("--f-step"),
+            "{step}"
+        );
     }
     // Every best damping is within the range, and a candidate or between candidates.
     for row in whole.complete_best_c().unwrap() {

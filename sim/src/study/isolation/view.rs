@@ -6,6 +6,7 @@ use super::IsolationStudy;
 use super::closed_loop::{Plant, Strategy};
 use super::scenarios::Drive;
 use crate::animate::{MAX_FRAMES, Window};
+use crate::study::StudyError;
 
 /// The file's name.
 pub const FILE: &str = "view.html";
@@ -21,7 +22,7 @@ pub const STRATEGY: Strategy = Strategy::Anfis;
 pub const T_END: f64 = 1.0;
 
 /// The page of the main scenario's run; `None` when the scenario or the run is missing.
-pub fn page(study: &IsolationStudy) -> Result<Option<String>, String> {
+pub fn page(study: &IsolationStudy) -> Result<Option<String>, StudyError> {
     let Some(scenario) = study.scenario(SCENARIO) else {
         return Ok(None);
     };
@@ -35,5 +36,9 @@ pub fn page(study: &IsolationStudy) -> Result<Option<String>, String> {
         to: Some(T_END),
         max_frames: MAX_FRAMES,
     };
-    crate::animate::trajectory_page(model.as_ref(), &run.trajectory, &window).map(Some)
+    Ok(Some(crate::animate::trajectory_page(
+        model.as_ref(),
+        &run.trajectory,
+        &window,
+    )?))
 }

@@ -6,6 +6,7 @@
 //! needs a lag mode that hardly decays, whose line sits at Ω − ν_ζ instead.
 
 use crate::model::Model;
+use crate::study::StudyError;
 use crate::study::vibration::{cases, names, rotor};
 
 /// The regressive lag line of blade 1 at a model's parameters.
@@ -36,7 +37,7 @@ impl LagLine {
 }
 
 /// The regressive lag line of `model` (blade 1), set against `target_hz`.
-pub fn lag_line(model: &dyn Model, target_hz: f64) -> Result<LagLine, String> {
+pub fn lag_line(model: &dyn Model, target_hz: f64) -> Result<LagLine, StudyError> {
     let p = |n: &str| cases::param(model, n);
     let omega = p(names::OMEGA)?;
     let (m, l, c) = (p(names::MB)?, p(names::rotor::L)?, p(names::rotor::CHORD)?);

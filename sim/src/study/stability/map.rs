@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 
 use serde_json::{Value, json};
 
+use crate::study::StudyError;
 use crate::study::isolation::table::Shard;
 use crate::study::shares::{DeclaredShare, check_shares};
 use crate::study::vibration::analysis::AnalysisOptions;
@@ -153,13 +154,16 @@ pub fn evaluate(model_path: &Path, spec: &MapSpec, index: usize) -> PointResult 
             index,
             value: None,
             frequency_hz: None,
-            error: Some(e),
+            error: Some(e.to_string()),
         },
     }
 }
 
 /// The largest multiplier modulus of the orbit and its frequency.
-fn stability(model_path: &Path, overrides: &[(String, f64)]) -> Result<(f64, Option<f64>), String> {
+fn stability(
+    model_path: &Path,
+    overrides: &[(String, f64)],
+) -> Result<(f64, Option<f64>), StudyError> {
     let mut model = cases::open(model_path, overrides)?;
     let omega = cases::param(model.as_ref(), names::OMEGA)?;
     let period = 2.0 * std::f64::consts::PI / omega;
@@ -182,7 +186,7 @@ fn line(
     target_hz: f64,
     half_width_hz: f64,
     t_end: f64,
-) -> Result<(f64, Option<f64>), String> {
+) -> Result<(f64, Option<f64>), StudyError> {
     let spec = RunSpec {
         name: "map point".into(),
         overrides: overrides.to_vec(),
@@ -217,7 +221,7 @@ pub fn compute(
     shard: Option<Shard>,
     threads: usize,
     progress: bool,
-) -> Result<StabilityMap, String> {
+) -> Result<StabilityMap, StudyError> {
     let text = crate::study::builtin::model_text(model_path)?;
     let range = shard.map_or(0..spec.len(), |s| s.cells(spec.len()));
     let bar = progress.then(|| {
@@ -234,7 +238,7 @@ pub fn compute(
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads.max(1))
         .build()
-        .map_err(|e| e.to_string())?;
+        .map_err(|source| StudyError::Threads { threads, source })?;
     let points: Vec<PointResult> = pool.install(|| {
         use rayon::prelude::*;
         range
@@ -266,7 +270,7 @@ pub fn compute(
 /// complete (a finite value with its frequency, or the error saying why there is none),
 /// and no other point. Errors name the part (`part b.json declares share 2/2 but a.json
 /// declares 1/3`).
-pub fn merge(parts: &[(String, StabilityMap)]) -> Result<StabilityMap, String> {
+pub fn merge(parts: &[(String, StabilityMap)]) -> Result<StabilityMap, StudyError> {
     let declared: Vec<DeclaredShare<'_>> = parts
         .iter()
         .map(|(name, m)| DeclaredShare {
@@ -287,20 +291,22 @@ pub fn merge(parts: &[(String, StabilityMap)]) -> Result<StabilityMap, String> {
         for p in &part.points {
             let at = point_name(&first.spec, p.index);
             if !owned.contains(&p.index) {
-                return Err(format!("part {name} has {at}, which {share} does not own"));
+                return Err(StudyError::Failed(format!(
+                    "part {name} has {at}, which {share} does not own"
+                )));
             }
             if slots[p.index].is_some() {
-                return Err(format!("part {name} has {at} twice"));
+                return Err(StudyError::Failed(format!("part {name} has {at} twice")));
             }
             complete_point(p)
                 .map_err(|what| format!("part {name}: {at} {what}; the part is incomplete"))?;
             slots[p.index] = Some(p.clone());
         }
         if let Some(k) = owned.clone().find(|&k| slots[k].is_none()) {
-            return Err(format!(
+            return Err(StudyError::Failed(format!(
                 "part {name}: {} of {share} is missing; the part is incomplete",
                 point_name(&first.spec, k)
-            ));
+            )));
         }
     }
     let points = slots
@@ -336,7 +342,7 @@ fn same_map(
     part: &StabilityMap,
     first_name: &str,
     first: &StabilityMap,
-) -> Result<(), String> {
+) -> Result<(), StudyError> {
     let (p, f) = (&part.spec, &first.spec);
     let differs = if p.name != f.name {
         format!("is a share of map `{}`, not `{}`", p.name, f.name)
@@ -356,30 +362,32 @@ fn same_map(
     } else {
         return Ok(());
     };
-    Err(format!(
+    Err(StudyError::Failed(format!(
         "part {name} {differs} than {first_name}: the parts of a map must be computed with the same settings"
-    ))
+    )))
 }
 
 /// A complete point: a finite value (at least zero) with a finite frequency and no error,
 /// or no value and no frequency with the error saying why; otherwise what is wrong.
-fn complete_point(p: &PointResult) -> Result<(), String> {
+fn complete_point(p: &PointResult) -> Result<(), StudyError> {
     match (p.value, &p.error) {
         (Some(_), Some(_)) => Err("has both a value and an error".into()),
         (None, None) => Err("has neither a value nor an error".into()),
         (None, Some(e)) if e.trim().is_empty() => Err("has no value and an empty error".into()),
         (None, Some(_)) => match p.frequency_hz {
-            Some(f) => Err(format!("has no value but a frequency ({f} Hz)")),
+            Some(f) => Err(StudyError::Failed(format!(
+                "has no value but a frequency ({f} Hz)"
+            ))),
             None => Ok(()),
         },
-        (Some(v), None) if !(v.is_finite() && v >= 0.0) => {
-            Err(format!("has `value` = {v}, not a finite number >= 0"))
-        }
+        (Some(v), None) if !(v.is_finite() && v >= 0.0) => Err(StudyError::Failed(format!(
+            "has `value` = {v}, not a finite number >= 0"
+        ))),
         (Some(_), None) => match p.frequency_hz {
             Some(f) if f.is_finite() && f >= 0.0 => Ok(()),
-            Some(f) => Err(format!(
+            Some(f) => Err(StudyError::Failed(format!(
                 "has `frequency_hz` = {f}, not a finite number >= 0"
-            )),
+            ))),
             None => Err("has a value but no `frequency_hz`".into()),
         },
     }
@@ -428,19 +436,20 @@ impl StabilityMap {
     }
 
     /// Reads a map written by [`StabilityMap::to_json`]; `origin` names it in errors.
-    pub fn from_json(text: &str, origin: &str) -> Result<StabilityMap, String> {
+    pub fn from_json(text: &str, origin: &str) -> Result<StabilityMap, StudyError> {
         let v: Value =
             serde_json::from_str(text).map_err(|e| format!("{origin}: not a map: {e}"))?;
-        let bad = |what: &str| format!("{origin}: `{what}` is missing or malformed");
+        let bad =
+            |what: &str| StudyError::Failed(format!("{origin}: `{what}` is missing or malformed"));
         let str_of = |key: &str| v[key].as_str().map(str::to_string).ok_or_else(|| bad(key));
-        let axis = |key: &str| -> Result<GridAxis, String> {
+        let axis = |key: &str| -> Result<GridAxis, StudyError> {
             let a = &v[key];
             let values = a["values"].as_array().ok_or_else(|| bad(key))?;
             if values.is_empty() || values.len() > MAX_AXIS_POINTS {
-                return Err(format!(
+                return Err(StudyError::Failed(format!(
                     "{origin}: `{key}` has {} values; a map has 1 to {MAX_AXIS_POINTS} per axis",
                     values.len()
-                ));
+                )));
             }
             Ok(GridAxis {
                 parameter: a["parameter"].as_str().ok_or_else(|| bad(key))?.to_string(),
@@ -488,7 +497,9 @@ impl StabilityMap {
             .map(|p| {
                 let index = p["index"].as_u64().ok_or_else(|| bad("points"))? as usize;
                 if index >= spec.len() {
-                    return Err(format!("{origin}: point {index} is outside the grid"));
+                    return Err(StudyError::Failed(format!(
+                        "{origin}: point {index} is outside the grid"
+                    )));
                 }
                 let number = |key: &str| match p.get(key) {
                     Some(Value::Null) => Ok(None),

@@ -51,18 +51,18 @@ fn shares_merge_into_the_whole_map_byte_for_byte() {
     let merged = merge(&shares).unwrap();
     assert_eq!(merged.to_json(), whole.to_json());
     // A missing share, a repeated share, a foreign model are refused.
-    let err = merge(&shares[..3]).unwrap_err();
+    let err = merge(&shares[..3]).unwrap_err().to_string();
     assert!(err.contains("no part declares share 4/4"), "{err}");
     let mut twice = shares.clone();
     twice.push(shares[0].clone());
-    let err = merge(&twice).unwrap_err();
+    let err = merge(&twice).unwrap_err().to_string();
     assert!(
         err.contains("part p1 declares share 1/4, as p1 does"),
         "{err}"
     );
     let mut foreign = shares.clone();
     foreign[1].1.model_hash = "ffffffffffffffff".into();
-    let err = merge(&foreign).unwrap_err();
+    let err = merge(&foreign).unwrap_err().to_string();
     assert!(
         err.contains("part p2 was computed from another model text"),
         "{err}"
@@ -77,7 +77,7 @@ fn a_merge_refuses_incomplete_foreign_or_misdeclared_points_by_part() {
             .collect()
     };
     let refused = |parts: &[(String, StabilityMap)], needle: &str| {
-        let err = merge(parts).unwrap_err();
+        let err = merge(parts).unwrap_err().to_string();
         assert!(err.contains(needle), "`{needle}` not in: {err}");
     };
     let mut p = shares(2);
@@ -137,12 +137,16 @@ fn a_point_field_of_the_wrong_type_is_malformed_not_missing() {
     let text = part(None)
         .to_json()
         .replacen("\"error\": null", "\"error\": 3", 1);
-    let err = StabilityMap::from_json(&text, "m.json").unwrap_err();
+    let err = StabilityMap::from_json(&text, "m.json")
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("m.json: `points.error`"), "{err}");
     let text = part(None)
         .to_json()
         .replacen("\"frequency_hz\": 1.5", "\"frequency_hz\": \"x\"", 1);
-    let err = StabilityMap::from_json(&text, "m.json").unwrap_err();
+    let err = StabilityMap::from_json(&text, "m.json")
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("m.json: `points.frequency_hz`"), "{err}");
 }
 
@@ -197,6 +201,8 @@ fn an_axis_longer_than_a_map_can_have_is_refused_when_read() {
     let mut m = part(None);
     m.spec.x = GridAxis::linear("Ixx_f", 0.02, 0.04, MAX_AXIS_POINTS + 1);
     m.points.clear();
-    let err = StabilityMap::from_json(&m.to_json(), "m.json").unwrap_err();
+    let err = StabilityMap::from_json(&m.to_json(), "m.json")
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("m.json: `x` has 61 values"), "{err}");
 }

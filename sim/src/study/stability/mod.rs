@@ -15,6 +15,7 @@ use std::path::{Path, PathBuf};
 use serde_json::json;
 
 use crate::plot::{ImageFormat, PictureDir};
+use crate::study::StudyError;
 use crate::study::configuration::Configuration;
 use crate::study::outputs::StudyFiles;
 use crate::study::vibration::cases;
@@ -44,7 +45,10 @@ pub struct StabilityConfig {
 }
 
 /// The parameter values of `configuration` in the model, with the tail rotor stopped.
-fn configured(model: &Path, configuration: Configuration) -> Result<Vec<(String, f64)>, String> {
+fn configured(
+    model: &Path,
+    configuration: Configuration,
+) -> Result<Vec<(String, f64)>, StudyError> {
     let m = cases::open(model, &[])?;
     let mut o = configuration.overrides(m.as_ref());
     o.push((names::OMEGA_T.to_string(), 0.0));
@@ -62,8 +66,8 @@ pub fn default_maps(
     model: &Path,
     n: usize,
     sets: &[(String, f64)],
-) -> Result<Vec<MapSpec>, String> {
-    let with_sets = |configuration| -> Result<Vec<(String, f64)>, String> {
+) -> Result<Vec<MapSpec>, StudyError> {
+    let with_sets = |configuration| -> Result<Vec<(String, f64)>, StudyError> {
         Ok(sets
             .iter()
             .cloned()
@@ -159,14 +163,14 @@ pub fn default_map(
     name: &str,
     n: usize,
     sets: &[(String, f64)],
-) -> Result<MapSpec, String> {
+) -> Result<MapSpec, StudyError> {
     let maps = default_maps(model, n, sets)?;
     let names: Vec<String> = maps.iter().map(|m| m.name.clone()).collect();
     maps.into_iter().find(|m| m.name == name).ok_or_else(|| {
-        format!(
+        StudyError::Failed(format!(
             "unknown map `{name}` (expected one of {})",
             names.join(", ")
-        )
+        ))
     })
 }
 
@@ -185,7 +189,7 @@ pub struct Nutation {
 }
 
 /// The nutation at point `index` of `spec`.
-pub fn nutation(model: &Path, spec: &MapSpec, index: usize) -> Result<Nutation, String> {
+pub fn nutation(model: &Path, spec: &MapSpec, index: usize) -> Result<Nutation, StudyError> {
     let mut m = cases::open(model, &spec.overrides(index))?;
     cases::balance_rotor(m.as_mut())?;
     let omega = cases::param(m.as_ref(), names::OMEGA)?;
@@ -204,7 +208,7 @@ pub fn nutation(model: &Path, spec: &MapSpec, index: usize) -> Result<Nutation, 
 }
 
 /// The nutation at every point of a line map whose line is comparable to 1P.
-fn comparable_nutation(model: &Path, map: &StabilityMap) -> Result<Vec<Nutation>, String> {
+fn comparable_nutation(model: &Path, map: &StabilityMap) -> Result<Vec<Nutation>, StudyError> {
     map.points
         .iter()
         .filter(|p| p.value.is_some_and(|v| v >= report::COMPARABLE))
@@ -228,7 +232,7 @@ pub struct MapResult {
 }
 
 /// Computes every default map.
-pub fn run_study(config: &StabilityConfig) -> Result<Vec<MapResult>, String> {
+pub fn run_study(config: &StabilityConfig) -> Result<Vec<MapResult>, StudyError> {
     let model = cases::open(&config.model, &config.sets)?;
     let one_p_hz = cases::param(model.as_ref(), names::OMEGA)? / (2.0 * std::f64::consts::PI);
     let mut out = Vec::new();
@@ -261,7 +265,7 @@ pub fn output_files(
     config: &StabilityConfig,
     out: &Path,
     plots: ImageFormat,
-) -> Result<StudyFiles, String> {
+) -> Result<StudyFiles, StudyError> {
     let maps = default_maps(&config.model, config.points, &config.sets)?;
     let names: Vec<&str> = maps.iter().map(|m| m.name.as_str()).collect();
     Ok(files_of(&names, out, plots))
@@ -285,7 +289,7 @@ pub fn write_outputs(
     maps: &[MapResult],
     out: &Path,
     plots: ImageFormat,
-) -> Result<PathBuf, String> {
+) -> Result<PathBuf, StudyError> {
     let names: Vec<&str> = maps.iter().map(|m| m.map.spec.name.as_str()).collect();
     let files = files_of(&names, out, plots);
     let pictures = PictureDir {
@@ -303,7 +307,7 @@ pub fn write_outputs(
     let summary = json!({
         "maps": maps.iter().map(report::summary).collect::<Vec<_>>(),
     });
-    let text = serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?;
+    let text = serde_json::to_string_pretty(&summary).map_err(StudyError::from)?;
     files.write("summary.json", format!("{text}\n").as_bytes())?;
     files.write("report.md", report::report(maps, &figures).as_bytes())?;
     files.path("report.md")

@@ -7,6 +7,7 @@ use super::map::{Measure, StabilityMap};
 use crate::plot::PictureDir;
 use crate::plot::heat::{ColourScale, HeatMap};
 use crate::plot::units::{si_unit, with_unit};
+use crate::study::StudyError;
 use crate::study::isolation::plots::Figure;
 
 /// The colour scale of a map's values, and what a grey cell means.
@@ -47,7 +48,7 @@ fn axis_label(map: &StabilityMap, name: &str) -> String {
 }
 
 /// Draws the heat map of `map` into `out/<name>.svg` (or `.png`).
-pub fn heat_map(map: &StabilityMap, out: &PictureDir) -> Result<Figure, String> {
+pub fn heat_map(map: &StabilityMap, out: &PictureDir) -> Result<Figure, StudyError> {
     let file = out.file(&map.spec.name);
     let (scale, missing) = scale(map);
     let value = |i: usize, j: usize| map.at(i, j).and_then(|p| p.value);

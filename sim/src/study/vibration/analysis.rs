@@ -9,6 +9,7 @@ use super::evidence::{self, Evidence, Support};
 use super::leakage::{DecayingLine, Leakage, decay_rate, leakage_of};
 use super::rotor::Line;
 use crate::spectrum::{Peak, PeakOptions, Spectrum, SpectrumOptions, peak_near, peaks, spectrum};
+use crate::study::StudyError;
 
 /// How the spectra are taken.
 #[derive(Clone, Debug, PartialEq)]
@@ -230,7 +231,7 @@ pub fn analyse_signal(
     id: SignalId,
     lines: &[Line],
     opts: &AnalysisOptions,
-) -> Result<SignalSpectrum, String> {
+) -> Result<SignalSpectrum, StudyError> {
     let dt = run.spec.dt_out;
     let spec: Spectrum = spectrum(run.signal(id), dt, &opts.spectrum)
         .map_err(|e| format!("{}: {} spectrum: {e}", run.spec.name, id.column()))?;
@@ -280,7 +281,7 @@ pub fn analyse(
     run: &Run,
     lines: &[Line],
     opts: &AnalysisOptions,
-) -> Result<Vec<SignalSpectrum>, String> {
+) -> Result<Vec<SignalSpectrum>, StudyError> {
     SignalId::all()
         .into_iter()
         .map(|id| analyse_signal(run, id, lines, opts))

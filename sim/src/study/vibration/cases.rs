@@ -7,6 +7,7 @@ use std::path::Path;
 use crate::integrate::{Options, Stats};
 use crate::model::Model;
 use crate::simulate::{SimOptions, simulate};
+use crate::study::StudyError;
 
 use super::names;
 use super::steady::{period, remove_drift_of, steady_orbit};
@@ -364,7 +365,7 @@ pub fn integrator() -> Options {
 }
 
 /// Loads the model and applies the run's overrides.
-pub fn open(model_path: &Path, overrides: &[(String, f64)]) -> Result<Box<dyn Model>, String> {
+pub fn open(model_path: &Path, overrides: &[(String, f64)]) -> Result<Box<dyn Model>, StudyError> {
     let mut model = crate::study::builtin::open_model(model_path)?;
     let ir = model.ir().clone();
     for (name, value) in overrides {
@@ -376,15 +377,15 @@ pub fn open(model_path: &Path, overrides: &[(String, f64)]) -> Result<Box<dyn Mo
 /// Balances the main rotor without changing its mass: both blades at the mean of `Mb`
 /// and `Mb2` (the rotor's inertia about the shaft stays nearly what it was, so its modes
 /// are those of the imbalanced rotor without the 1P forcing).
-pub fn balance_rotor(model: &mut dyn Model) -> Result<(), String> {
+pub fn balance_rotor(model: &mut dyn Model) -> Result<(), StudyError> {
     let mean = (param(model, names::MB)? + param(model, names::MB2)?) / 2.0;
     let ir = model.ir().clone();
     model.values_mut().set(&ir, names::MB, mean)?;
-    model.values_mut().set(&ir, names::MB2, mean)
+    Ok(model.values_mut().set(&ir, names::MB2, mean)?)
 }
 
 /// A parameter's current value by name.
-pub fn param(model: &dyn Model, name: &str) -> Result<f64, String> {
+pub fn param(model: &dyn Model, name: &str) -> Result<f64, StudyError> {
     let i = model.ir().param_index(name).ok_or_else(|| {
         format!(
             "model `{}` has no parameter `{name}` (the vibration study needs it)",
@@ -395,22 +396,22 @@ pub fn param(model: &dyn Model, name: &str) -> Result<f64, String> {
 }
 
 /// Index of a state column (coordinate or speed) by name.
-pub(super) fn state_index(model: &dyn Model, name: &str) -> Result<usize, String> {
+pub(super) fn state_index(model: &dyn Model, name: &str) -> Result<usize, StudyError> {
     model
         .coordinate_names()
         .into_iter()
         .chain(model.speed_names())
         .position(|c| c == name)
         .ok_or_else(|| {
-            format!(
+            StudyError::Failed(format!(
                 "model `{}` has no coordinate or speed `{name}`",
                 model.ir().name
-            )
+            ))
         })
 }
 
 /// Runs one simulation and extracts the fuselage signals.
-pub fn run(model_path: &Path, spec: &RunSpec, skip: f64) -> Result<Run, String> {
+pub fn run(model_path: &Path, spec: &RunSpec, skip: f64) -> Result<Run, StudyError> {
     let mut model = open(model_path, &spec.overrides)?;
     let omega = param(model.as_ref(), names::OMEGA)?;
     let omega_t = param(model.as_ref(), names::OMEGA_T)?;
@@ -434,7 +435,7 @@ pub fn run(model_path: &Path, spec: &RunSpec, skip: f64) -> Result<Run, String> 
         Start::Rest if spec.find_orbit => {
             match period(omega, omega_t).and_then(|t| steady_orbit(model.as_mut(), &x0, t)) {
                 Ok(found) => orbit = Some(found),
-                Err(e) => orbit_error = Some(e),
+                Err(e) => orbit_error = Some(e.to_string()),
             }
         }
         Start::Rest => {}
@@ -507,7 +508,7 @@ pub fn run(model_path: &Path, spec: &RunSpec, skip: f64) -> Result<Run, String> 
 }
 
 /// The camera mount point in the fuselage frame, relative to the mass centre.
-fn camera_offset(model: &dyn Model) -> Result<[f64; 3], String> {
+fn camera_offset(model: &dyn Model) -> Result<[f64; 3], StudyError> {
     let ir = model.ir();
     let body = ir
         .bodies

@@ -2,6 +2,8 @@
 //! candidates need (the sizing rule of [`super::evidence`]); and the evidence attached to
 //! every candidate of every peak.
 
+use crate::study::StudyError;
+
 use super::analysis::{SignalSpectrum, analyse};
 use super::cases::Run;
 use super::evidence::{self, Change, PerturbedPeaks, Rules, recomputed};
@@ -29,7 +31,7 @@ impl EvidenceRun {
         spec: PerturbedSpec,
         run: &Run,
         base_wobble_hz: Option<f64>,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, StudyError> {
         let hint = base_wobble_hz.map(|near_hz| WobbleHint {
             near_hz,
             fraction: window_fraction_of(&spec),

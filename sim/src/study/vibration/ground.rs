@@ -9,6 +9,8 @@
 //! revolution and the steady state is no longer smooth; the paper's imbalance on the
 //! ground shows what happens there.)
 
+use crate::study::StudyError;
+
 use super::cases::{self, Contacts, RunSpec, Start};
 use super::{VibrationConfig, VibrationStudy, names};
 
@@ -66,7 +68,7 @@ pub fn predicted_imbalance(reference_kg: f64, contacts: &Contacts) -> Option<(f6
 
 /// The lift-off imbalance of the study's ground case, checked by two runs; an error says
 /// why it could not be computed.
-pub fn lift_off(config: &VibrationConfig, study: &VibrationStudy) -> Result<LiftOff, String> {
+pub fn lift_off(config: &VibrationConfig, study: &VibrationStudy) -> Result<LiftOff, StudyError> {
     let case = study
         .case(REFERENCE_CASE)
         .ok_or_else(|| format!("no `{REFERENCE_CASE}` case"))?;

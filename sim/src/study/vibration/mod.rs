@@ -29,6 +29,7 @@ pub mod view;
 use std::path::{Path, PathBuf};
 
 use crate::plot::{ImageFormat, PictureDir};
+use crate::study::StudyError;
 use crate::study::configuration::Configuration;
 use crate::study::outputs::StudyFiles;
 use analysis::{AnalysisOptions, SignalSpectrum, analyse};
@@ -214,7 +215,7 @@ fn parallel<T: Sync, R: Send>(
 }
 
 /// Runs the whole study.
-pub fn run_study(config: &VibrationConfig) -> Result<VibrationStudy, String> {
+pub fn run_study(config: &VibrationConfig) -> Result<VibrationStudy, StudyError> {
     let model = cases::open(&config.model, &config.sets)?;
     let defaults = Defaults {
         mb: cases::param(model.as_ref(), names::MB)?,
@@ -272,7 +273,7 @@ pub fn run_study(config: &VibrationConfig) -> Result<VibrationStudy, String> {
             Err(error) => failed.push(FailedCase {
                 name: spec.name,
                 title: spec.title,
-                error,
+                error: error.to_string(),
             }),
         }
     }
@@ -306,12 +307,12 @@ pub fn run_study(config: &VibrationConfig) -> Result<VibrationStudy, String> {
         sweeps: sweeps_out,
         lift_off: Err("not computed".into()),
     };
-    study.lift_off = ground::lift_off(config, &study);
+    study.lift_off = ground::lift_off(config, &study).map_err(|e| e.to_string());
     Ok(study)
 }
 
 /// Runs `jobs` on the configured threads with a progress bar; results in job order.
-fn run_all(config: &VibrationConfig, jobs: Vec<RunSpec>) -> Vec<Result<Run, String>> {
+fn run_all(config: &VibrationConfig, jobs: Vec<RunSpec>) -> Vec<Result<Run, StudyError>> {
     let bar = config.progress.then(|| {
         let bar = indicatif::ProgressBar::new(jobs.len() as u64);
         bar.set_style(
@@ -334,7 +335,11 @@ fn run_all(config: &VibrationConfig, jobs: Vec<RunSpec>) -> Vec<Result<Run, Stri
 }
 
 /// A case's run with its spectra and the candidate lines of its own parameters.
-fn analysed_case(config: &VibrationConfig, spec: CaseSpec, run: Run) -> Result<CaseResult, String> {
+fn analysed_case(
+    config: &VibrationConfig,
+    spec: CaseSpec,
+    run: Run,
+) -> Result<CaseResult, StudyError> {
     let lines = case_lines(config, &run, None)?;
     let spectra = analyse(&run, &lines, &config.analysis)?;
     Ok(CaseResult {
@@ -356,7 +361,7 @@ pub(crate) fn case_lines(
     config: &VibrationConfig,
     run: &Run,
     wobble_hint: Option<sidebands::WobbleHint>,
-) -> Result<Vec<rotor::Line>, String> {
+) -> Result<Vec<rotor::Line>, StudyError> {
     let mut lines = rotor_lines(config, run)?;
     match &run.orbit {
         Some(o) => lines.extend(rotor::floquet_lines(o)),
@@ -375,7 +380,10 @@ pub(crate) fn case_lines(
 /// state is not the steady state (the helicopter sags onto its skids), so there are none;
 /// nor are there when the variational equations cannot be integrated (the candidates are
 /// then only the others).
-fn balanced_mode_lines(config: &VibrationConfig, run: &Run) -> Result<Vec<rotor::Line>, String> {
+fn balanced_mode_lines(
+    config: &VibrationConfig,
+    run: &Run,
+) -> Result<Vec<rotor::Line>, StudyError> {
     let mut model = cases::open(&config.model, &run.spec.overrides)?;
     if steady::supported(model.as_ref()) {
         return Ok(Vec::new());
@@ -425,17 +433,17 @@ fn case_wobble(cases_out: &[CaseResult], name: &str) -> Option<f64> {
 fn collect_evidence_run(
     config: &VibrationConfig,
     spec: PerturbedSpec,
-    outcome: Result<Run, String>,
+    outcome: Result<Run, StudyError>,
     wobble_hz: Option<f64>,
     runs: &mut Vec<EvidenceRun>,
     failed: &mut Vec<FailedCase>,
-) -> Result<(), String> {
+) -> Result<(), StudyError> {
     match outcome {
         Ok(run) => runs.push(EvidenceRun::new(config, spec, &run, wobble_hz)?),
         Err(error) => failed.push(FailedCase {
             name: spec.run.name,
             title: "a perturbed run of the evidence".into(),
-            error,
+            error: error.to_string(),
         }),
     }
     Ok(())
@@ -449,7 +457,7 @@ fn enlarge_and_attach(
     cases_out: &mut [CaseResult],
     mut evidence: Vec<(String, Vec<EvidenceRun>)>,
     failed: &mut Vec<FailedCase>,
-) -> Result<(), String> {
+) -> Result<(), StudyError> {
     let mut second: Vec<(usize, PerturbedSpec)> = Vec::new();
     for (k, (name, runs)) in evidence.iter().enumerate() {
         if let Some(case) = cases_out.iter().find(|c| &c.name == name) {
@@ -470,7 +478,10 @@ fn enlarge_and_attach(
 }
 
 /// The candidate lines of a run's own parameter values.
-pub(crate) fn rotor_lines(config: &VibrationConfig, run: &Run) -> Result<Vec<rotor::Line>, String> {
+pub(crate) fn rotor_lines(
+    config: &VibrationConfig,
+    run: &Run,
+) -> Result<Vec<rotor::Line>, StudyError> {
     let model = cases::open(&config.model, &run.spec.overrides)?;
     Ok(rotor::frequencies(model.as_ref())?.lines())
 }
@@ -495,7 +506,7 @@ pub fn write_outputs(
     study: &VibrationStudy,
     out: &Path,
     plots: ImageFormat,
-) -> Result<PathBuf, String> {
+) -> Result<PathBuf, StudyError> {
     let files = output_files(&study.config, out, plots);
     files.create_dir()?;
     let figures = plots::write_all(
@@ -512,7 +523,7 @@ pub fn write_outputs(
         write_series(case, &files.path(&format!("{}.csv", case.name))?)?;
     }
     let json = summary::summary(study);
-    let text = serde_json::to_string_pretty(&json).map_err(|e| e.to_string())?;
+    let text = serde_json::to_string_pretty(&json).map_err(StudyError::from)?;
     files.write("summary.json", format!("{text}\n").as_bytes())?;
     files.write("report.md", report::report(study, &figures).as_bytes())?;
     if let Some(page) = view::page(study)? {
@@ -522,7 +533,7 @@ pub fn write_outputs(
 }
 
 /// The time series of a case: time, every fuselage signal, the angles.
-fn write_series(case: &CaseResult, path: &Path) -> Result<(), String> {
+fn write_series(case: &CaseResult, path: &Path) -> Result<(), StudyError> {
     let run = &case.run;
     let mut header: Vec<String> = vec!["t".into()];
     header.extend(cases::SignalId::all().iter().map(|s| s.column()));
@@ -534,7 +545,7 @@ fn write_series(case: &CaseResult, path: &Path) -> Result<(), String> {
         row.extend(run.angles.iter().map(|(_, v)| v[k]));
         row
     });
-    crate::io::write_csv(path, &header_refs, rows).map_err(|e| e.to_string())
+    crate::io::write_csv(path, &header_refs, rows).map_err(StudyError::from)
 }
 
 /// A few lines for the terminal: the main case's dominant X and Z lines and the checks.

@@ -6,6 +6,7 @@ use super::cases::{Axis, SignalId};
 use super::sweeps::SweepKind;
 use crate::plot::{Floor, PictureDir, PlotOptions, Series, SeriesStyle, Zoom};
 use crate::spectrum::{SpectrumOptions, spectrum as fft};
+use crate::study::StudyError;
 
 /// A written picture: file name (relative to the output folder) and caption.
 pub type Figure = (String, String);
@@ -46,7 +47,7 @@ pub fn stems(config: &super::VibrationConfig) -> Vec<String> {
 }
 
 /// Writes every picture; returns their names and captions.
-pub fn write_all(study: &VibrationStudy, out: &PictureDir) -> Result<Vec<Figure>, String> {
+pub fn write_all(study: &VibrationStudy, out: &PictureDir) -> Result<Vec<Figure>, StudyError> {
     let mut figures = Vec::new();
     for axis in [Axis::X, Axis::Z] {
         figures.push(time_history(study, out, axis)?);
@@ -63,7 +64,11 @@ pub fn write_all(study: &VibrationStudy, out: &PictureDir) -> Result<Vec<Figure>
 }
 
 /// Fuselage mass-centre displacement along one axis, mean removed, in millimetres.
-fn time_history(study: &VibrationStudy, out: &PictureDir, axis: Axis) -> Result<Figure, String> {
+fn time_history(
+    study: &VibrationStudy,
+    out: &PictureDir,
+    axis: Axis,
+) -> Result<Figure, StudyError> {
     let id = SignalId::cm_position(axis);
     let mut series = Vec::new();
     for name in DRAWN {
@@ -109,7 +114,7 @@ fn time_history(study: &VibrationStudy, out: &PictureDir, axis: Axis) -> Result<
 /// them, and drawn it is a band of ripples between interpolation nulls), every value as
 /// computed, with the integrator's absolute tolerance drawn as the level below which a
 /// line is numerical noise.
-fn spectrum(study: &VibrationStudy, out: &PictureDir, axis: Axis) -> Result<Figure, String> {
+fn spectrum(study: &VibrationStudy, out: &PictureDir, axis: Axis) -> Result<Figure, StudyError> {
     let id = SignalId::cm_position(axis);
     let unpadded = SpectrumOptions {
         pad_factor: 1,
@@ -165,7 +170,7 @@ fn spectrum(study: &VibrationStudy, out: &PictureDir, axis: Axis) -> Result<Figu
     ))
 }
 
-fn imbalance(study: &VibrationStudy, out: &PictureDir) -> Result<Figure, String> {
+fn imbalance(study: &VibrationStudy, out: &PictureDir) -> Result<Figure, StudyError> {
     let sweep = study
         .sweeps
         .iter()
@@ -207,7 +212,7 @@ fn imbalance(study: &VibrationStudy, out: &PictureDir) -> Result<Figure, String>
     Ok((file, "The 1P amplitude of the fuselage's x motion against the blade mass difference, with its least-squares line.".into()))
 }
 
-fn rotor_speed(study: &VibrationStudy, out: &PictureDir) -> Result<Figure, String> {
+fn rotor_speed(study: &VibrationStudy, out: &PictureDir) -> Result<Figure, StudyError> {
     let sweep = study
         .sweeps
         .iter()

@@ -22,6 +22,7 @@ use std::f64::consts::PI;
 use super::cases::param;
 use super::names;
 use crate::model::Model;
+use crate::study::StudyError;
 
 /// The rotating-frame natural frequencies of one blade (rad/s).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -119,7 +120,7 @@ pub fn feather_frequency(omega: f64, m: f64, c: f64, i_grip: f64, k_pitch: f64) 
 }
 
 /// The closed-form frequencies at the model's current parameter values.
-pub fn frequencies(model: &dyn Model) -> Result<RotorFrequencies, String> {
+pub fn frequencies(model: &dyn Model) -> Result<RotorFrequencies, StudyError> {
     let p = |n: &str| param(model, n);
     let omega = p(names::OMEGA)?;
     let omega_t = p(names::OMEGA_T)?;

@@ -3,6 +3,7 @@
 
 use super::cases::{self, RunSpec, Start};
 use super::{VibrationConfig, evidence, names};
+use crate::study::StudyError;
 use crate::study::configuration::Configuration;
 
 /// The default perturbations, each the first size of a step the evidence enlarges when a
@@ -352,7 +353,7 @@ fn perturbed_spec(
 pub(super) fn perturbed_specs(
     config: &VibrationConfig,
     case: &CaseSpec,
-) -> Result<Vec<PerturbedSpec>, String> {
+) -> Result<Vec<PerturbedSpec>, StudyError> {
     let model = cases::open(&config.model, &case.run.overrides)?;
     let omega_t = cases::param(model.as_ref(), names::OMEGA_T).unwrap_or(0.0);
     // The skids' stiffnesses act only on the ground: hovering they move nothing.

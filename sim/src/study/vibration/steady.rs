@@ -4,6 +4,7 @@
 
 use crate::integrate::Options;
 use crate::model::Model;
+use crate::study::StudyError;
 
 use super::cases::{integrator, state_index};
 use super::names;
@@ -11,7 +12,7 @@ use crate::linear::periodic::{OrbitSets, PeriodicOrbit, find_periodic, sample_pe
 
 /// The rotor period: one main-rotor revolution, or a whole number of them when the tail
 /// rotor turns at a rational multiple (up to 1/8 revolution steps) of the main rotor.
-pub fn period(omega: f64, omega_t: f64) -> Result<f64, String> {
+pub fn period(omega: f64, omega_t: f64) -> Result<f64, StudyError> {
     let base = 2.0 * std::f64::consts::PI / omega;
     if omega_t == 0.0 {
         return Ok(base);
@@ -23,9 +24,9 @@ pub fn period(omega: f64, omega_t: f64) -> Result<f64, String> {
             return Ok(base * f64::from(q));
         }
     }
-    Err(format!(
+    Err(StudyError::Failed(format!(
         "the tail to main rotor speed ratio {ratio} is not a simple fraction: the model is not periodic, use --start rest"
-    ))
+    )))
 }
 
 /// Whether the switch parameter `name` of the model is on (present and not zero).
@@ -54,7 +55,11 @@ pub fn attitude_held(model: &dyn Model) -> bool {
 /// Removes the drift of a model with the Calibre 3 fuselage from the initial state `x0`
 /// (see [`remove_drift`]), `period` being one rotor revolution; the study's integrator.
 /// A supported fuselage ([`supported`]) does not drift: `x0` is left alone.
-pub fn remove_drift_of(model: &mut dyn Model, x0: &mut [f64], period: f64) -> Result<(), String> {
+pub fn remove_drift_of(
+    model: &mut dyn Model,
+    x0: &mut [f64],
+    period: f64,
+) -> Result<(), StudyError> {
     if supported(model) {
         return Ok(());
     }
@@ -76,7 +81,7 @@ fn remove_drift(
     vel: &[usize; 3],
     period: f64,
     opts: &Options,
-) -> Result<(), String> {
+) -> Result<(), StudyError> {
     let samples = sample_period(model, x0, period, 64, opts)?;
     // The mean of equally spaced samples of a periodic function, end point left out.
     let kept = &samples[..samples.len() - 1];
@@ -94,9 +99,9 @@ pub fn steady_orbit(
     model: &mut dyn Model,
     x0: &[f64],
     period: f64,
-) -> Result<PeriodicOrbit, String> {
+) -> Result<PeriodicOrbit, StudyError> {
     let sets = orbit_sets(model)?;
-    find_periodic(
+    Ok(find_periodic(
         model,
         x0,
         &sets.repeat,
@@ -105,11 +110,11 @@ pub fn steady_orbit(
         &integrator(),
         1e-9,
         14,
-    )
+    )?)
 }
 
 /// The sets of [`steady_orbit`] for a model with the Calibre 3 fuselage.
-fn orbit_sets(model: &dyn Model) -> Result<OrbitSets, String> {
+fn orbit_sets(model: &dyn Model) -> Result<OrbitSets, StudyError> {
     let n_states = 2 * model.n_speeds();
     if supported(model) {
         let all: Vec<usize> = (0..n_states).collect();

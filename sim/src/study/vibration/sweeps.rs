@@ -8,6 +8,7 @@ use super::analysis::{analyse_signal, linear_fit};
 use super::cases::{Axis, Motion, Run, RunSpec, SignalId, Start};
 use super::{VibrationConfig, names, rotor_lines};
 use crate::spectrum::{Peak, peak_near, spectrum};
+use crate::study::StudyError;
 
 /// Which parameter a sweep varies.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -131,9 +132,9 @@ pub fn plan(config: &VibrationConfig, _omega: f64) -> Vec<(SweepKind, Vec<(f64, 
 /// Analyses the runs of one sweep.
 pub fn evaluate(
     kind: SweepKind,
-    runs: Vec<(f64, Result<Run, String>)>,
+    runs: Vec<(f64, Result<Run, StudyError>)>,
     config: &VibrationConfig,
-) -> Result<Sweep, String> {
+) -> Result<Sweep, StudyError> {
     let x_id = SignalId::cm_position(Axis::X);
     let z_id = SignalId::cm_position(Axis::Z);
     let mut points = Vec::new();
@@ -150,7 +151,7 @@ pub fn evaluate(
                     predicted_hz: Vec::new(),
                     tracked: Vec::new(),
                     motion: Motion::default(),
-                    failure: Some(e),
+                    failure: Some(e.to_string()),
                 });
                 continue;
             }

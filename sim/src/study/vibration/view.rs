@@ -1,6 +1,8 @@
 //! `view.html` of the vibration study: the main case's motion in 3D, the page of
 //! `kanesim animate` ([`crate::animate`]).
 
+use crate::study::StudyError;
+
 use super::{VibrationStudy, cases};
 
 /// The file's name.
@@ -18,7 +20,7 @@ pub const DT: f64 = 2e-4;
 
 /// The page of the main case's motion, rerun from its start (the same model, values and
 /// integrator) over [`T_END`]; `None` when the case did not run.
-pub fn page(study: &VibrationStudy) -> Result<Option<String>, String> {
+pub fn page(study: &VibrationStudy) -> Result<Option<String>, StudyError> {
     let Some(case) = study.case(CASE) else {
         return Ok(None);
     };
@@ -33,5 +35,5 @@ pub fn page(study: &VibrationStudy) -> Result<Option<String>, String> {
         signals: Vec::new(),
         input_series: Vec::new(),
     };
-    crate::animate::simulated_page(model.as_mut(), &opts).map(Some)
+    Ok(Some(crate::animate::simulated_page(model.as_mut(), &opts)?))
 }
