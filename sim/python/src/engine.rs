@@ -63,7 +63,7 @@ impl Engine {
             _ => {
                 let eq =
                     codegen::derive(&ir).map_err(|e| OpenError::Other(format!("{file}: {e}")))?;
-                let m = InterpretedModel::new(eq).map_err(OpenError::Other)?;
+                let m = InterpretedModel::new(eq).map_err(|e| OpenError::Other(e.to_string()))?;
                 Ok(Engine::Interpreted(Box::new(m)))
             }
         }

@@ -27,13 +27,9 @@ pub struct EquilibriumRequest {
     pub max_iter: usize,
 }
 
-/// An error message of `sim::linear` without its `error: ` prefix, as an `EvaluationError`.
-fn numeric(message: String) -> PyErr {
-    let m = message
-        .strip_prefix("error: ")
-        .unwrap_or(&message)
-        .to_string();
-    EvaluationError::new_err(m)
+/// An error of `sim::linear` as an `EvaluationError` (its message).
+fn numeric(e: sim::linear::LinearError) -> PyErr {
+    EvaluationError::new_err(e.to_string())
 }
 
 /// The state indices of the coordinates named in `free`.

@@ -157,7 +157,7 @@ pub fn run_train(args: &TrainArgs) -> Result<(), CliError> {
         "train in several runs",
     )?;
     if args.epochs == 0 {
-        return Err("--epochs must be at least 1, got 0".into());
+        return Err(CliError::out_of_range("--epochs", "at least 1", 0));
     }
     let summary = train_inner(args, &out)?;
     print_stdout(&format!("{summary}\n"))

@@ -51,10 +51,11 @@ fn window(args: &AnimateArgs) -> Result<Window, CliError> {
         )));
     }
     if !(2..=MAX_FRAMES_LIMIT).contains(&args.max_frames) {
-        return Err(CliError::Failed(format!(
-            "--max-frames must be from 2 to {MAX_FRAMES_LIMIT}, got {}",
-            args.max_frames
-        )));
+        return Err(CliError::out_of_range(
+            "--max-frames",
+            format!("from 2 to {MAX_FRAMES_LIMIT}"),
+            args.max_frames,
+        ));
     }
     Ok(Window {
         from,

@@ -133,6 +133,20 @@ pub enum CliError {
 }
 
 impl CliError {
+    /// `option` given `value`, which is not what it accepts (`expected`: `at least 1`,
+    /// `from 2 to 60 per axis`).
+    pub fn out_of_range(
+        option: impl Into<String>,
+        expected: impl Into<String>,
+        value: impl std::fmt::Display,
+    ) -> CliError {
+        CliError::OutOfRange {
+            option: option.into(),
+            expected: expected.into(),
+            value: value.to_string(),
+        }
+    }
+
     /// The text `main` prints on stderr: `error: ` and the message, or a model's rendered
     /// diagnostics as they are (each already starts with its `error:` heading).
     pub fn report(&self) -> String {

@@ -38,8 +38,10 @@ pub fn run(args: &FmuArgs) -> Result<(), CliError> {
     let out = check_out(Some(&args.out), &[&args.model])?;
     let platform = Platform::host()?;
     let runtime = Runtime::of_source_tree()?;
-    let text = modeldsl::read_model_text(&args.model)
-        .map_err(|e| format!("cannot read {}: {e}", args.model.display()))?;
+    let text = modeldsl::read_model_text(&args.model).map_err(|source| CliError::Read {
+        path: args.model.clone(),
+        source,
+    })?;
     let shown = args.model.display().to_string();
     let generated = codegen::generate(&text, &shown)?;
     let starts = start_values(args, &generated.equations.model)?;

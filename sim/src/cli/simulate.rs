@@ -122,7 +122,7 @@ fn sim_options(args: &SimulateArgs) -> Result<SimOptions, CliError> {
         return Err("--method rk4 needs a fixed step: --dt H".into());
     }
     if args.max_steps == 0 {
-        return Err("--max-steps must be at least 1, got 0".into());
+        return Err(CliError::out_of_range("--max-steps", "at least 1", 0));
     }
     within_cap(
         "the number of samples (--t-end / --dt-out + 1)",

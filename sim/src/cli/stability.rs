@@ -65,10 +65,11 @@ pub fn run(cmd: &StabilityCommand) -> Result<(), CliError> {
     match cmd {
         StabilityCommand::Map(a) => {
             if !(2..=60).contains(&a.points) {
-                return Err(CliError::Failed(format!(
-                    "--points must be from 2 to 60 per axis, got {}",
-                    a.points
-                )));
+                return Err(CliError::out_of_range(
+                    "--points",
+                    "from 2 to 60 per axis",
+                    a.points,
+                ));
             }
             let out = super::check_out(Some(&a.out), &[a.model.as_path()])?;
             let sets = study_sets(&a.model, &a.set)?;

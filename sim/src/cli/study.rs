@@ -233,10 +233,11 @@ fn prepare_vibration(a: &VibrationArgs) -> Result<Prepared<VibrationConfig>, Cli
         }
     }
     if !a.pad.is_power_of_two() {
-        return Err(CliError::Failed(format!(
-            "--pad must be a power of two (1, 2, 4, 8, …), got {}",
-            a.pad
-        )));
+        return Err(CliError::out_of_range(
+            "--pad",
+            "a power of two (1, 2, 4, 8, …)",
+            a.pad,
+        ));
     }
     if a.pad > MAX_PAD {
         return Err(CliError::Failed(format!(
@@ -246,10 +247,11 @@ fn prepare_vibration(a: &VibrationArgs) -> Result<Prepared<VibrationConfig>, Cli
     }
     super::common::check_out_dir(&a.out)?;
     if !(a.skip.is_finite() && a.skip >= 0.0 && a.skip < a.t_end.min(a.sweep_t_end)) {
-        return Err(CliError::Failed(format!(
-            "--skip must be at least 0 and shorter than the runs, got {}",
-            a.skip
-        )));
+        return Err(CliError::out_of_range(
+            "--skip",
+            "at least 0 and shorter than the runs",
+            a.skip,
+        ));
     }
     let mut config = VibrationConfig::new(&a.model);
     config.sets = study_sets(&a.model, &a.set)?;
@@ -328,7 +330,7 @@ pub const MAX_THREADS: usize = 256;
 /// [`MAX_THREADS`].
 pub(crate) fn threads_of(option: Option<usize>) -> Result<usize, CliError> {
     match option {
-        Some(0) => Err("--threads must be at least 1, got 0".into()),
+        Some(0) => Err(CliError::out_of_range("--threads", "at least 1", 0)),
         Some(n) if n > MAX_THREADS => Err(CliError::Failed(format!(
             "--threads must be at most {MAX_THREADS} (more threads than cores add \
              only the cost of starting them), got {n}"
@@ -341,10 +343,11 @@ pub(crate) fn threads_of(option: Option<usize>) -> Result<usize, CliError> {
 /// Checks the stability study's options and every file it writes.
 fn prepare_stability(a: &StabilityArgs) -> Result<Prepared<stability::StabilityConfig>, CliError> {
     if !(2..=60).contains(&a.points) {
-        return Err(CliError::Failed(format!(
-            "--points must be from 2 to 60 per axis, got {}",
-            a.points
-        )));
+        return Err(CliError::out_of_range(
+            "--points",
+            "from 2 to 60 per axis",
+            a.points,
+        ));
     }
     super::common::check_out_dir(&a.out)?;
     let config = stability::StabilityConfig {
@@ -379,10 +382,11 @@ fn run_stability(p: &Prepared<stability::StabilityConfig>) -> Result<(), CliErro
 /// Checks the isolation study's options and every file it writes.
 fn prepare_isolation(a: &IsolationArgs) -> Result<Prepared<IsolationConfig>, CliError> {
     if !(a.t_end.is_finite() && (1.0..=60.0).contains(&a.t_end)) {
-        return Err(CliError::Failed(format!(
-            "--t-end must be from 1 s (two scheduling windows) to 60 s, got {}",
-            a.t_end
-        )));
+        return Err(CliError::out_of_range(
+            "--t-end",
+            "from 1 s (two scheduling windows) to 60 s",
+            a.t_end,
+        ));
     }
     super::common::check_out_dir(&a.out)?;
     let mut config = IsolationConfig::new(&a.helicopter);

@@ -64,6 +64,15 @@ pub enum SweepPoint {
     Equilibrium(EquilibriumOptions),
 }
 
+/// The index of the swept parameter `param` of `ir`.
+fn param_index(ir: &modeldsl::Model, param: &str) -> Result<usize, LinearError> {
+    ir.param_index(param)
+        .ok_or_else(|| LinearError::NotAParameter {
+            name: param.into(),
+            model: ir.name.clone(),
+        })
+}
+
 /// Sweeps parameter `param` over `steps` evenly spaced values from `from` to `to`
 /// (inclusive), linearizing `model` at time `t` about the operating point `point` at each,
 /// and tracks the modes. The model's values are restored afterwards.
@@ -82,12 +91,7 @@ pub fn campbell(
         return Err(LinearError::NonFiniteBounds);
     }
     let ir = model.ir().clone();
-    let k = ir
-        .param_index(param)
-        .ok_or_else(|| LinearError::NotAParameter {
-            name: param.into(),
-            model: ir.name.clone(),
-        })?;
+    let k = param_index(&ir, param)?;
     let saved = model.values().clone();
     let values: Vec<f64> = (0..steps)
         .map(|i| from + (to - from) * i as f64 / (steps - 1) as f64)

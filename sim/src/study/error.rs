@@ -108,6 +108,11 @@ pub enum StudyError {
 }
 
 impl StudyError {
+    /// The error for a pool of `threads` worker threads that could not start.
+    pub fn threads(threads: usize) -> impl FnOnce(rayon::ThreadPoolBuildError) -> StudyError {
+        move |source| StudyError::Threads { threads, source }
+    }
+
     /// `self` as the failure of the part of a study named `context`.
     pub fn within(self, context: impl Into<String>) -> StudyError {
         StudyError::In {

@@ -337,9 +337,10 @@ pub fn write_headline(out: &Path) -> Result<std::path::PathBuf, StudyError> {
         &read("isolation")?,
     );
     let path = out.join(HEADLINE_FILE);
-    crate::io::write_atomic(&path, text.as_bytes())
-        .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-    Ok(path)
+    match crate::io::write_atomic(&path, text.as_bytes()) {
+        Ok(()) => Ok(path),
+        Err(source) => Err(StudyError::Write { path, source }),
+    }
 }
 
 /// The README's copy of the headline: the lines between [`BEGIN`] and [`END`]; `None` when

@@ -247,10 +247,7 @@ pub fn run_study(config: &IsolationConfig) -> Result<IsolationStudy, StudyError>
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(config.threads.max(1))
         .build()
-        .map_err(|source| StudyError::Threads {
-            threads: config.threads,
-            source,
-        })?;
+        .map_err(StudyError::threads(config.threads))?;
     let (f_lo, f_hi) = (table.f_y_hz[0], table.f_y_hz[table.f_y_hz.len() - 1]);
     let anfis = |fy: f64, fz: f64| {
         learned

@@ -520,10 +520,7 @@ pub fn compute(job: &TableJob) -> Result<Table, StudyError> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(job.threads.max(1))
         .build()
-        .map_err(|source| StudyError::Threads {
-            threads: job.threads,
-            source,
-        })?;
+        .map_err(StudyError::threads(job.threads))?;
     let bar = progress_bar(job.progress, cells.len());
     let done = AtomicUsize::new(0);
     let freqs = job.settings.frequencies();

@@ -238,7 +238,7 @@ pub fn compute(
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads.max(1))
         .build()
-        .map_err(|source| StudyError::Threads { threads, source })?;
+        .map_err(StudyError::threads(threads))?;
     let points: Vec<PointResult> = pool.install(|| {
         use rayon::prelude::*;
         range
