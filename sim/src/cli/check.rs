@@ -2,8 +2,9 @@
 
 use std::path::PathBuf;
 
-use crate::cli::CliError;
 use clap::Args;
+
+use crate::cli::CliError;
 
 /// Arguments of `kanesim check`.
 #[derive(Debug, Args)]

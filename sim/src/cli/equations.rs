@@ -2,8 +2,9 @@
 
 use std::path::PathBuf;
 
-use crate::cli::CliError;
 use clap::{Args, ValueEnum};
+
+use crate::cli::CliError;
 
 /// Output formats of `kanesim equations`.
 #[derive(Debug, Clone, Copy, ValueEnum)]

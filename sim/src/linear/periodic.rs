@@ -14,9 +14,9 @@ use nalgebra::{DMatrix, DVector, SVD};
 
 use crate::integrate::{Options, integrate};
 use crate::model::Model;
+use crate::simulate::ModelOde;
 
 use super::LinearError;
-use crate::simulate::ModelOde;
 
 /// A periodic orbit of the driven model.
 #[derive(Clone, Debug)]

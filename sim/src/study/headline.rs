@@ -6,8 +6,9 @@
 use std::fmt::Write;
 use std::path::Path;
 
-use crate::study::StudyError;
 use serde_json::Value;
+
+use crate::study::StudyError;
 
 /// The line that opens the README's copy of the headline.
 pub const BEGIN: &str = "<!-- headline:begin -->";

@@ -114,11 +114,13 @@ fn window_criterion(traj: &Trajectory, last: bool) -> Result<f64, StudyError> {
     };
     let t = &traj.t[..keep];
     let col = |name: &str| {
-        let mut v = traj
-            .series(name)
-            .ok_or_else(|| format!("the plant model has no output `{name}`"))?;
+        let mut v = traj.series(name).ok_or_else(|| StudyError::Missing {
+            model: "plant",
+            what: "output",
+            name: name.to_string(),
+        })?;
         v.truncate(keep);
-        Ok::<_, String>(v)
+        Ok::<_, StudyError>(v)
     };
     Ok(std_about_trend(t, &col(names::CAMERA[0])?)
         .hypot(std_about_trend(t, &col(names::CAMERA[1])?)))

@@ -268,7 +268,11 @@ impl RecordedPlant {
                 .signals
                 .iter()
                 .position(|s| s.name == name)
-                .ok_or_else(|| format!("the platform model has no signal `{name}`"))?;
+                .ok_or_else(|| StudyError::Missing {
+                    model: "platform",
+                    what: "signal",
+                    name: name.to_string(),
+                })?;
             bindings.push(SignalBinding {
                 signal,
                 series: Arc::new(series),

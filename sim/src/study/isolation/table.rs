@@ -258,8 +258,11 @@ pub fn respond(
         }
     };
     let col = |name: &str| {
-        traj.series(name)
-            .ok_or_else(|| format!("the platform model has no output `{name}`"))
+        traj.series(name).ok_or_else(|| StudyError::Missing {
+            model: "platform",
+            what: "output",
+            name: name.to_string(),
+        })
     };
     let (y, z) = (col(names::CAMERA[0])?, col(names::CAMERA[1])?);
     let (ay, az) = (col(names::CAMERA_ACC[0])?, col(names::CAMERA_ACC[1])?);
