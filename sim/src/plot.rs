@@ -128,7 +128,7 @@ fn line_chart<'a>(
     };
     let y = match opts.y_range {
         Some(r) => checked_range(r, "y")?,
-        None => chart::y_range_within(&data, x, opts.log_y).ok_or_else(|| PlotError::NoPoints)?,
+        None => chart::y_range_within(&data, x, opts.log_y).ok_or(PlotError::NoPoints)?,
     };
     let y = match (&opts.floor, opts.y_range) {
         // Show the floor with a decade of room under it.
@@ -298,7 +298,7 @@ fn bounds(values: impl Iterator<Item = f64>) -> Result<(f64, f64), PlotError> {
         .fold(None, |acc: Option<(f64, f64)>, v| {
             Some(acc.map_or((v, v), |(lo, hi)| (lo.min(v), hi.max(v))))
         })
-        .ok_or_else(|| PlotError::NoPoints)
+        .ok_or(PlotError::NoPoints)
 }
 
 /// Adds a relative margin; a degenerate range becomes one unit (or 10 %) wide.

@@ -73,7 +73,7 @@ pub fn run(args: &AnimateArgs) -> Result<(), CliError> {
     let shown = args.result.display();
     let table = crate::io::read_csv(&args.result).map_err(|e| match e {
         crate::io::CsvError::Io { source, .. } => format!("{shown}: cannot read: {source}"),
-        e @ crate::io::CsvError::TooLarge { .. } => format!("{e}"),
+        e @ crate::io::CsvError::TooLarge { .. } => e.to_string(),
         e => format!("{shown}: {e}"),
     })?;
     let motion = Motion::from_csv(model.as_ref(), &table, &args.result, &window)?;

@@ -66,7 +66,7 @@ pub fn run(args: &PlotArgs) -> Result<(), CliError> {
     let table = read_csv(&args.csv).map_err(|e| {
         let text = e.to_string();
         if text.contains(&args.csv.display().to_string()) {
-            format!("{text}")
+            text
         } else {
             format!("{}: {text}", args.csv.display())
         }

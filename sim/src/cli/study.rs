@@ -368,8 +368,8 @@ fn prepare_stability(a: &StabilityArgs) -> Result<Prepared<stability::StabilityC
 /// Runs a prepared stability study and writes its files.
 fn run_stability(p: &Prepared<stability::StabilityConfig>) -> Result<(), CliError> {
     let started = std::time::Instant::now();
-    let maps = stability::run_study(&p.config).map_err(|e| format!("{e}"))?;
-    let report = stability::write_outputs(&maps, &p.out, p.plots).map_err(|e| format!("{e}"))?;
+    let maps = stability::run_study(&p.config)?;
+    let report = stability::write_outputs(&maps, &p.out, p.plots)?;
     crate::note!(
         "kanesim: stability study done in {:.1} s",
         started.elapsed().as_secs_f64()

@@ -98,7 +98,7 @@ pub fn set_value(data: &[u8]) {
                     overrides.push((name.trim().to_string(), value));
                 }
             }
-            Err(e) => assert!(!e.is_empty()),
+            Err(e) => assert!(!e.to_string().is_empty()),
         }
     }
     assert!(values.params.iter().all(|v| v.is_finite()), "{values:?}");
