@@ -12,7 +12,7 @@ use crate::errors::{SimulationError, bad_arg, catch, internal};
 use crate::model::PyModel;
 use sim::integrate::{IntegrationError, Method, Options, Stats};
 use sim::signal::{Binding, Interp, Series, Target};
-use sim::simulate::{SampleSink, SimOptions, sample_columns, simulate_streaming};
+use sim::simulate::{SampleError, SampleSink, SimOptions, sample_columns, simulate_streaming};
 
 /// The largest number of samples of a run unless `max_samples` says otherwise (the
 /// command line's `--max-samples` default).
@@ -153,7 +153,7 @@ struct Columns {
 }
 
 impl SampleSink for Columns {
-    fn sample(&mut self, t: f64, row: &[f64]) -> Result<(), String> {
+    fn sample(&mut self, t: f64, row: &[f64]) -> Result<(), SampleError> {
         self.t.push(t);
         self.rows.extend_from_slice(row);
         Ok(())
