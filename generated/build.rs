@@ -62,13 +62,15 @@ fn run(models_dir: &Path, out_dir: &Path) -> Result<(), String> {
                     hash: g.source_hash,
                 });
             }
-            Err(e) => failures.push(e.to_string()),
+            // Diagnostics carry their own `error:` headings; the rest are rendered here.
+            Err(codegen::GenerateError::Model(d)) => failures.push(d.to_string()),
+            Err(e) => failures.push(format!("error: {e}")),
         }
     }
     if !failures.is_empty() {
         return Err(failures.join("\n"));
     }
-    let registry = codegen::emit::emit_registry(&entries)?;
+    let registry = codegen::emit::emit_registry(&entries).map_err(|e| e.to_string())?;
     write_if_changed(&out_dir.join("registry.rs"), &registry)
 }
 

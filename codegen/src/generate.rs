@@ -24,7 +24,7 @@ pub enum GenerateError {
     #[error("{0}")]
     Model(modeldsl::Diagnostics),
     /// The equations of the model in `file` could not be derived.
-    #[error("error: {file}: {error}")]
+    #[error("{file}: {error}")]
     Derive {
         /// The model file's name as given.
         file: String,
@@ -32,7 +32,7 @@ pub enum GenerateError {
         error: DeriveError,
     },
     /// The derived equations could not be emitted.
-    #[error("error: {0}")]
+    #[error(transparent)]
     Emit(EmitError),
 }
 

@@ -68,11 +68,3 @@ pub enum EmitError {
         args: usize,
     },
 }
-
-/// For callers whose errors are still strings (`?` in a function returning
-/// `Result<_, String>`, as `generated/build.rs`): the message.
-impl From<EmitError> for String {
-    fn from(e: EmitError) -> String {
-        e.to_string()
-    }
-}

@@ -115,13 +115,6 @@ pub enum JacobianError {
     CoordinateCycle,
 }
 
-/// For callers whose errors are still strings: the message.
-impl From<JacobianError> for String {
-    fn from(e: JacobianError) -> String {
-        e.to_string()
-    }
-}
-
 /// Replaces the driven and dependent coordinates in `roots` by their values until none is
 /// left (a value may itself use another dependent coordinate).
 fn substitute_coords(

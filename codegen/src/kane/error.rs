@@ -102,11 +102,3 @@ pub struct DrivenSignal {
     /// The signal's acceleration slot.
     pub signal_ddot: String,
 }
-
-/// For callers whose errors are still strings (`?` in a function returning
-/// `Result<_, String>`): the message.
-impl From<DeriveError> for String {
-    fn from(e: DeriveError) -> String {
-        e.to_string()
-    }
-}

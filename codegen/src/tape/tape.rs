@@ -61,13 +61,6 @@ pub enum TapeError {
     },
 }
 
-/// For callers whose errors are still strings: the message.
-impl From<TapeError> for String {
-    fn from(e: TapeError) -> String {
-        e.to_string()
-    }
-}
-
 /// Compiled, allocation-free evaluator of a list of root expressions.
 #[derive(Clone, Debug)]
 pub struct Tape {

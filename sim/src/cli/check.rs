@@ -4,6 +4,8 @@ use std::path::PathBuf;
 
 use clap::Args;
 
+use crate::cli::CliError;
+
 /// Arguments of `kanesim check`.
 #[derive(Debug, Args)]
 pub struct CheckArgs {
@@ -19,10 +21,10 @@ pub struct CheckArgs {
 }
 
 /// Runs `kanesim check`.
-pub fn run(args: &CheckArgs) -> Result<(), String> {
+pub fn run(args: &CheckArgs) -> Result<(), CliError> {
     let (_, model) = super::common::model_with_sets(&args.model, &args.set)?;
     let text = if args.json {
-        let mut s = serde_json::to_string_pretty(&model).map_err(super::user_error)?;
+        let mut s = serde_json::to_string_pretty(&model)?;
         s.push('\n');
         s
     } else {

@@ -27,6 +27,7 @@ use nalgebra::DMatrix;
 use crate::integrate::{Method, Options};
 use crate::model::Model;
 
+use super::LinearError;
 use super::eigen::eigen;
 use super::periodic::{Differences, ignorable_coordinates, monodromy};
 
@@ -84,7 +85,10 @@ pub fn floquet_options() -> Options {
 
 /// The multipliers of a monodromy matrix over `period` with their exponents, largest
 /// modulus first (equal moduli: larger imaginary part first).
-pub fn exponents(monodromy: &DMatrix<f64>, period: f64) -> Result<Vec<FloquetExponent>, String> {
+pub fn exponents(
+    monodromy: &DMatrix<f64>,
+    period: f64,
+) -> Result<Vec<FloquetExponent>, LinearError> {
     let e = eigen(monodromy)?;
     let mut multipliers: Vec<FloquetExponent> = e
         .values
@@ -116,11 +120,9 @@ pub fn exponents(monodromy: &DMatrix<f64>, period: f64) -> Result<Vec<FloquetExp
 
 /// The Floquet multipliers of `model` over `period`, about the trajectory from its
 /// initial state (see the [module docs](self)).
-pub fn floquet(model: &mut dyn Model, period: f64) -> Result<FloquetResult, String> {
+pub fn floquet(model: &mut dyn Model, period: f64) -> Result<FloquetResult, LinearError> {
     if !(period.is_finite() && period > 0.0) {
-        return Err(format!(
-            "error: the period must be positive and finite, got {period}"
-        ));
+        return Err(LinearError::BadPeriod(period));
     }
     let x0 = model.values().initial.clone();
     let n = model.n_states();
@@ -129,8 +131,13 @@ pub fn floquet(model: &mut dyn Model, period: f64) -> Result<FloquetResult, Stri
     let ignorable = ignorable_coordinates(model, 0.0)?;
     let moving: Vec<usize> = (0..n).filter(|j| !ignorable.contains(j)).collect();
     let opts = floquet_options();
-    let phi = monodromy(model, &x0, &moving, period, Differences::Central, &opts)
-        .map_err(|e| format!("error: Floquet integration: {e}"))?;
+    let phi =
+        monodromy(model, &x0, &moving, period, Differences::Central, &opts).map_err(
+            |e| match e {
+                LinearError::Integration(e) => LinearError::FloquetIntegration(e),
+                other => other,
+            },
+        )?;
     let mut matrix = DMatrix::identity(n, n);
     for (c, &j) in moving.iter().enumerate() {
         matrix.set_column(j, &phi.matrix.column(c));
@@ -150,15 +157,16 @@ pub fn floquet(model: &mut dyn Model, period: f64) -> Result<FloquetResult, Stri
 /// The period of one revolution of a driven coordinate `name` whose prescribed motion has
 /// a constant rate (`psi driven Omega*t` gives `2π/Omega`), with the model's current
 /// parameter values.
-pub fn period_of(model: &dyn Model, name: &str) -> Result<f64, String> {
+pub fn period_of(model: &dyn Model, name: &str) -> Result<f64, LinearError> {
     let ir = model.ir();
     let j = ir
         .coord_index(name)
-        .ok_or_else(|| format!("error: `{name}` is not a coordinate of model `{}`", ir.name))?;
+        .ok_or_else(|| LinearError::NotACoordinate {
+            name: name.into(),
+            model: ir.name.clone(),
+        })?;
     let modeldsl::CoordKind::Driven(expr) = &ir.coords[j].kind else {
-        return Err(format!(
-            "error: `{name}` is not a driven coordinate; give the period with --period"
-        ));
+        return Err(LinearError::NotDriven(name.into()));
     };
     let mut p = codegen::Pool::new();
     let e = codegen::kane::lower_plain(&mut p, expr);
@@ -169,9 +177,7 @@ pub fn period_of(model: &dyn Model, name: &str) -> Result<f64, String> {
         .iter()
         .all(|s| matches!(s, codegen::Sym::Param(_)));
     if !p.is_zero(accel) || !only_params {
-        return Err(format!(
-            "error: `{name}` does not turn at a constant rate; give the period with --period"
-        ));
+        return Err(LinearError::NotConstantRate(name.into()));
     }
     let params = &model.values().params;
     let w = p.eval(rate, &|s| match s {
@@ -179,7 +185,10 @@ pub fn period_of(model: &dyn Model, name: &str) -> Result<f64, String> {
         _ => 0.0,
     });
     if !(w.is_finite() && w != 0.0) {
-        return Err(format!("error: `{name}` turns at rate {w}; no period"));
+        return Err(LinearError::NoPeriod {
+            name: name.into(),
+            rate: w,
+        });
     }
     Ok(2.0 * std::f64::consts::PI / w.abs())
 }

@@ -20,7 +20,7 @@ pub struct InterpretedModel {
 
 impl InterpretedModel {
     /// Compiles the tapes for `equations`.
-    pub fn new(equations: Equations) -> Result<InterpretedModel, String> {
+    pub fn new(equations: Equations) -> Result<InterpretedModel, super::LoadError> {
         let program = Program::compile(&equations)?;
         let ws = program.workspace();
         let n = equations.model.speeds.len();

@@ -10,6 +10,7 @@
 //! damping among its candidates.
 
 use crate::simulate::Trajectory;
+use crate::study::StudyError;
 
 use super::closed_loop::{Decision, LoopSettings, Plant, Strategy, StrategyRun, measure};
 use super::metrics::std_about_trend;
@@ -36,7 +37,7 @@ pub struct OracleRun {
 }
 
 /// Runs the oracle over the plant's scenario.
-pub fn oracle(plant: &dyn Plant, settings: &LoopSettings) -> Result<OracleRun, String> {
+pub fn oracle(plant: &dyn Plant, settings: &LoopSettings) -> Result<OracleRun, StudyError> {
     let mut model = plant.open()?;
     let n_state = model.n_states();
     let t_end = plant.t_end();
@@ -105,7 +106,7 @@ pub fn oracle(plant: &dyn Plant, settings: &LoopSettings) -> Result<OracleRun, S
 /// trend, over the samples
 /// the whole run's window figures use: the window's end belongs to the next window, except
 /// at the end of the run (see [`measure`]).
-fn window_criterion(traj: &Trajectory, last: bool) -> Result<f64, String> {
+fn window_criterion(traj: &Trajectory, last: bool) -> Result<f64, StudyError> {
     let keep = if last {
         traj.t.len()
     } else {
@@ -113,11 +114,13 @@ fn window_criterion(traj: &Trajectory, last: bool) -> Result<f64, String> {
     };
     let t = &traj.t[..keep];
     let col = |name: &str| {
-        let mut v = traj
-            .series(name)
-            .ok_or_else(|| format!("the plant model has no output `{name}`"))?;
+        let mut v = traj.series(name).ok_or_else(|| StudyError::Missing {
+            model: "plant",
+            what: "output",
+            name: name.to_string(),
+        })?;
         v.truncate(keep);
-        Ok::<_, String>(v)
+        Ok::<_, StudyError>(v)
     };
     Ok(std_about_trend(t, &col(names::CAMERA[0])?)
         .hypot(std_about_trend(t, &col(names::CAMERA[1])?)))
