@@ -6,8 +6,13 @@
 //! speed, the outputs — then defines the intermediate variables they use (the same
 //! [`Intermediates`], with the same numbers, as the generated Rust), then lists the
 //! body-frame kinematics and the model's data. Every name is printed by
-//! [`super::names::tex_name`].
+//! [`super::names::tex_name`]. A mass-matrix or forcing entry whose expansion into the
+//! model's own symbols prints short is written that way (`physical`), and the
+//! intermediates only it used are not listed.
 
+mod physical;
+
+use std::collections::BTreeSet;
 use std::fmt::Write;
 
 use modeldsl::{CoordKind, Joint, Model};
@@ -19,6 +24,7 @@ use super::names::{tex_name, tex_sym};
 use crate::kane::Equations;
 use crate::sym::{Id, Sym};
 use crate::tape::op_count;
+use physical::{Printed, referenced};
 
 /// A displayed equation `lhs = rhs`.
 fn math(out: &mut String, lhs: &str, rhs: &str) {
@@ -38,6 +44,12 @@ fn count(n: usize, what: &str) -> String {
 struct Doc<'a> {
     eq: &'a Equations,
     z: Intermediates,
+    /// The mass-matrix and forcing entries as printed.
+    printed: Printed,
+    /// The body-frame kinematics, written with the dynamics' intermediates.
+    kinematics: Vec<KinRow>,
+    /// The shown numbers of the dynamics' intermediates the document uses.
+    listed: BTreeSet<u32>,
     out: String,
 }
 
@@ -72,8 +84,10 @@ impl Doc<'_> {
             "Derived by kanesim with Kane's method from {source_file}. Every quantity is in SI \
              units. The equations of motion are $\\dot q = W(q)\\,u$ (the kinematical equations) and \
              $M(q, t)\\,\\dot u = f(q, u, t)$; row and column $r$ of $M$ and entry $r$ of $f$ belong \
-             to speed $r$ of the table below. The symbols $z_{{k}}$ are intermediate variables, \
-             defined after the equations (the generated Rust names $z_{{k}}$ `z<k>`).\n"
+             to speed $r$ of the table below. Entries of $M$ and $f$ are written in the model's \
+             own symbols where that is short; the symbols $z_{{k}}$ are intermediate \
+             variables, defined after the equations (the generated Rust names $z_{{k}}$ \
+             `z<k>`).\n"
         );
     }
 
@@ -147,7 +161,7 @@ impl Doc<'_> {
             let speed = &self.eq.model.speeds[r].name;
             let _ = writeln!(self.out, "### Row {}: `{speed}`\n", r + 1);
             for s in r..n {
-                let e = self.z.mass(r, s);
+                let e = self.printed.mass(r, s);
                 if self.z.pool.is_zero(e) {
                     continue;
                 }
@@ -160,7 +174,7 @@ impl Doc<'_> {
         for r in 0..n {
             let speed = &self.eq.model.speeds[r].name;
             let _ = writeln!(self.out, "Speed {}, `{speed}`:\n", r + 1);
-            let rhs = self.tex(self.z.forcing()[r]);
+            let rhs = self.tex(self.printed.forcing(r));
             math(&mut self.out, &format!("f_{{{}}}", r + 1), &rhs);
         }
     }
@@ -197,11 +211,25 @@ The right-hand side changes branch only where one of \
     }
 
     fn intermediates(&mut self) {
-        let (dynamics, outputs) = (self.z.dynamics_defs(), self.z.output_defs());
+        let (all, outputs) = (self.z.dynamics_defs(), self.z.output_defs());
+        let dynamics: Vec<_> = all
+            .iter()
+            .filter(|d| self.listed.contains(&d.shown))
+            .copied()
+            .collect();
+        let omitted = if dynamics.len() < all.len() {
+            format!(
+                " (the generated Rust computes {} more, used only by entries written out \
+                 above in the model's symbols; their numbers are skipped)",
+                all.len() - dynamics.len()
+            )
+        } else {
+            String::new()
+        };
         let _ = writeln!(
             self.out,
             "## Intermediate variables\n\n{} of the kinematical equations, mass matrix and \
-             forcing{}, in the order they are computed.\n",
+             forcing{omitted}{}, in the order they are computed.\n",
             count(dynamics.len(), "intermediate variable"),
             if outputs.is_empty() {
                 String::new()
@@ -230,16 +258,14 @@ The right-hand side changes branch only where one of \
              with respect to speed $r$ (only non-zero ones are listed), written with the \
              intermediate variables above.\n\n<details>\n<summary>Every body's kinematics</summary>\n"
         );
-        let rows = kinematics_rows(self.eq, &mut self.z.pool);
         let mut current = usize::MAX;
-        for row in rows {
+        for row in &self.kinematics {
             if row.body != current {
                 current = row.body;
                 let body = &self.eq.model.bodies[row.body].name;
                 let _ = writeln!(self.out, "### Body `{body}`\n");
             }
-            let e = self.z.rewrite(row.expr);
-            let rhs = self.tex(e);
+            let rhs = self.tex(row.expr);
             math(&mut self.out, &row.label, &rhs);
         }
         let _ = writeln!(self.out, "</details>\n");
@@ -298,9 +324,21 @@ fn joint_text(m: &Model, j: &Joint) -> String {
 /// Emits the Markdown equations document of `eq`, whose intermediates are `z`;
 /// `source_file` is named in the header.
 pub fn emit_markdown(eq: &Equations, z: &Intermediates, source_file: &str) -> String {
+    let mut z = z.clone();
+    // The kinematics first: their rewritten nodes are built as they always were.
+    let mut kinematics = kinematics_rows(eq, &mut z.pool);
+    for row in &mut kinematics {
+        row.expr = z.rewrite(row.expr);
+    }
+    let printed = Printed::of(&mut z, &eq.model);
+    let roots = z.qdot().iter().copied().chain(printed.all());
+    let listed = referenced(&z, roots.chain(kinematics.iter().map(|k| k.expr)));
     let mut doc = Doc {
         eq,
-        z: z.clone(),
+        z,
+        printed,
+        kinematics,
+        listed,
         out: String::new(),
     };
     doc.header(source_file);
