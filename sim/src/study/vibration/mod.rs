@@ -171,7 +171,7 @@ pub struct VibrationStudy {
     pub sweeps: Vec<Sweep>,
     /// On the ground: the imbalance at which a contact first lifts, or why it could not be
     /// computed.
-    pub lift_off: Result<ground::LiftOff, String>,
+    pub lift_off: Result<ground::LiftOff, std::sync::Arc<StudyError>>,
 }
 
 impl VibrationStudy {
@@ -305,9 +305,9 @@ pub fn run_study(config: &VibrationConfig) -> Result<VibrationStudy, StudyError>
         cases: cases_out,
         failed,
         sweeps: sweeps_out,
-        lift_off: Err("not computed".into()),
+        lift_off: Err(std::sync::Arc::new(StudyError::from("not computed"))),
     };
-    study.lift_off = ground::lift_off(config, &study).map_err(|e| e.to_string());
+    study.lift_off = ground::lift_off(config, &study).map_err(std::sync::Arc::new);
     Ok(study)
 }
 

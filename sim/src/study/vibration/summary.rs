@@ -281,7 +281,7 @@ fn lift_off(study: &VibrationStudy) -> Value {
             "check_margin": l.check_margin(),
             "confirmed": l.confirmed(),
         }),
-        Err(e) => json!({ "error": e }),
+        Err(e) => json!({ "error": e.to_string() }),
     }
 }
 
