@@ -9,10 +9,10 @@ use crate::cli::CliError;
 use crate::model::SetError;
 use crate::plot::ImageFormat;
 use crate::spectrum::Window;
+use crate::study::helicopter::runs::Start;
 use crate::study::isolation::platform::PlatformSource;
 use crate::study::isolation::{self, IsolationConfig, TableSource};
 use crate::study::stability;
-use crate::study::vibration::cases::Start;
 use crate::study::vibration::{self, VibrationConfig, run_study, write_outputs};
 
 /// The `kanesim study` subcommands.

@@ -6,7 +6,7 @@
 
 use crate::model::Model;
 
-use super::vibration::names;
+use super::helicopter::names;
 
 /// A configuration of the helicopter.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -121,7 +121,7 @@ mod tests {
 mod rotor_tests {
     use crate::linear::{linearize, modes};
     use crate::model::Model;
-    use crate::study::vibration::cases;
+    use crate::study::helicopter::runs;
 
     /// calibre3 with its fuselage made immovable (mass and inertias 10^9 times larger):
     /// the blades then move on a hub turning at constant speed, and the lag motion of each
@@ -134,7 +134,7 @@ mod rotor_tests {
             .map(|n| (n.to_string(), 1e9))
             .chain([("Omega_t".to_string(), 0.0), ("ctrl".to_string(), 0.0)])
             .collect();
-        cases::open(&path, &sets).unwrap()
+        runs::open(&path, &sets).unwrap()
     }
 
     /// The articulated lag hinge (no spring): I λ² + c λ + e_h S Ω² = 0 with the blade's
@@ -144,7 +144,7 @@ mod rotor_tests {
     #[test]
     fn the_articulated_lag_mode_matches_its_closed_form() {
         let model = on_a_fixed_hub();
-        let p = |n: &str| cases::param(model.as_ref(), n).unwrap();
+        let p = |n: &str| runs::param(model.as_ref(), n).unwrap();
         assert_eq!(p("k_lag"), 0.0, "the lag hinge is articulated");
         let lin = linearize(model.as_ref(), 0.0).unwrap();
         let found = modes(&lin);
@@ -179,7 +179,7 @@ mod rotor_tests {
     #[test]
     fn the_flap_mode_matches_its_closed_form_and_a_real_rotors_range() {
         let model = on_a_fixed_hub();
-        let p = |n: &str| cases::param(model.as_ref(), n).unwrap();
+        let p = |n: &str| runs::param(model.as_ref(), n).unwrap();
         let lin = linearize(model.as_ref(), 0.0).unwrap();
         let found = modes(&lin);
         let mass = p("Mb");
@@ -215,8 +215,8 @@ mod rotor_tests {
     fn the_attitude_loop_crosses_over_below_one_hertz() {
         let path =
             std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../models/calibre3.mdl");
-        let model = cases::open(&path, &[]).unwrap();
-        let p = |n: &str| cases::param(model.as_ref(), n).unwrap();
+        let model = runs::open(&path, &[]).unwrap();
+        let p = |n: &str| runs::param(model.as_ref(), n).unwrap();
         for axis in ["roll", "pitch", "yaw"] {
             let (kp, kd, i) = (
                 p(&format!("Kp_{axis}")),

@@ -5,6 +5,7 @@ pub mod builtin;
 pub mod configuration;
 mod error;
 pub mod headline;
+pub mod helicopter;
 pub mod isolation;
 pub mod outputs;
 pub mod shares;

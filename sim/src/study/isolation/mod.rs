@@ -462,8 +462,8 @@ fn format_g(kg: f64) -> String {
 /// The scenarios of the study (the helicopter hovering, as its configuration says).
 pub(crate) fn build_scenarios(config: &IsolationConfig) -> Result<Vec<Scenario>, StudyError> {
     let dt = 1e-3;
-    let heli = crate::study::vibration::cases::open(&config.helicopter, &config.sets)?;
-    let mb = crate::study::vibration::cases::param(heli.as_ref(), "Mb")?;
+    let heli = crate::study::helicopter::runs::open(&config.helicopter, &config.sets)?;
+    let mb = crate::study::helicopter::runs::param(heli.as_ref(), "Mb")?;
     // Hovering, whatever `--set` says of the configuration's switches.
     let sets: Vec<(String, f64)> = config
         .sets

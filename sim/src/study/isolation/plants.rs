@@ -73,7 +73,7 @@ impl CoupledPlant {
         let mut model = plant.configured()?;
         let omega = platform::param(model.as_ref(), "Omega")?;
         let mut x0 = model.values().initial.clone();
-        crate::study::vibration::steady::remove_drift_of(
+        crate::study::helicopter::steady::remove_drift_of(
             model.as_mut(),
             &mut x0,
             2.0 * std::f64::consts::PI / omega,

@@ -22,7 +22,7 @@ use crate::model::Model;
 use crate::signal::{Interp, Series, SignalBinding};
 use crate::simulate::SimOptions;
 use crate::study::StudyError;
-use crate::study::vibration::cases::{Axis, Point, Quantity, RunSpec, SignalId, Start, run};
+use crate::study::helicopter::runs::{Axis, Point, Quantity, RunSpec, SignalId, Start, run};
 
 use super::closed_loop::Plant;
 use super::metrics::detrend;

@@ -7,7 +7,7 @@
 
 use crate::model::Model;
 use crate::study::StudyError;
-use crate::study::vibration::{cases, names, rotor};
+use crate::study::helicopter::{names, rotor, runs};
 
 /// The regressive lag line of blade 1 at a model's parameters.
 #[derive(Clone, Debug, PartialEq)]
@@ -38,7 +38,7 @@ impl LagLine {
 
 /// The regressive lag line of `model` (blade 1), set against `target_hz`.
 pub fn lag_line(model: &dyn Model, target_hz: f64) -> Result<LagLine, StudyError> {
-    let p = |n: &str| cases::param(model, n);
+    let p = |n: &str| runs::param(model, n);
     let omega = p(names::OMEGA)?;
     let (m, l, c) = (p(names::MB)?, p(names::rotor::L)?, p(names::rotor::CHORD)?);
     let hinge = p(names::rotor::D)? + p(names::rotor::E)?;
@@ -73,13 +73,13 @@ mod tests {
     fn the_articulated_rotors_regressive_lag_line_and_the_damping_it_would_need() {
         let path =
             std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../models/calibre3.mdl");
-        let model = cases::open(&path, &[]).unwrap();
+        let model = runs::open(&path, &[]).unwrap();
         let line = lag_line(model.as_ref(), 16.36).unwrap();
         // nu = sqrt(e_h (m l / 2) / (m (l^2/3 + c^2/12))) Omega = 0.4364 Omega = 77.65 rad/s.
         assert!((line.nu_rad_s - 77.65).abs() < 0.01, "{line:?}");
         assert!((line.undamped_hz - 15.96).abs() < 0.01, "{line:?}");
         // More damping lowers omega_d and so raises the regressive line.
-        let mut damped = cases::open(&path, &[("c_lag".into(), 1.0)]).unwrap();
+        let mut damped = runs::open(&path, &[("c_lag".into(), 1.0)]).unwrap();
         let more = lag_line(damped.as_mut(), 16.36).unwrap();
         assert!(more.damped_hz > line.damped_hz, "{more:?} vs {line:?}");
         // The rate that puts the line on 16.36 Hz: omega_d = Omega - 2 pi 16.36.

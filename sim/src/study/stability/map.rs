@@ -9,11 +9,11 @@ use std::path::{Path, PathBuf};
 use serde_json::{Value, json};
 
 use crate::study::StudyError;
+use crate::study::helicopter::names;
+use crate::study::helicopter::runs::{self, Axis, RunSpec, SignalId, Start};
 use crate::study::isolation::table::Shard;
 use crate::study::shares::{DeclaredShare, check_shares};
 use crate::study::vibration::analysis::AnalysisOptions;
-use crate::study::vibration::cases::{self, Axis, RunSpec, SignalId, Start};
-use crate::study::vibration::names;
 
 /// The most values an axis of a map read back may have (`--points` is at most 60), so
 /// that a part cannot make a merge allocate a grid of any size.
@@ -164,12 +164,12 @@ fn stability(
     model_path: &Path,
     overrides: &[(String, f64)],
 ) -> Result<(f64, Option<f64>), StudyError> {
-    let mut model = cases::open(model_path, overrides)?;
-    let omega = cases::param(model.as_ref(), names::OMEGA)?;
+    let mut model = runs::open(model_path, overrides)?;
+    let omega = runs::param(model.as_ref(), names::OMEGA)?;
     let period = 2.0 * std::f64::consts::PI / omega;
     let mut x0 = model.values().initial.clone();
-    crate::study::vibration::steady::remove_drift_of(model.as_mut(), &mut x0, period)?;
-    let orbit = crate::study::vibration::steady::steady_orbit(model.as_mut(), &x0, period)?;
+    crate::study::helicopter::steady::remove_drift_of(model.as_mut(), &mut x0, period)?;
+    let orbit = crate::study::helicopter::steady::steady_orbit(model.as_mut(), &x0, period)?;
     let top = orbit
         .multipliers
         .first()
@@ -196,7 +196,7 @@ fn line(
         find_orbit: false,
     };
     let opts = AnalysisOptions::default();
-    let run = cases::run(model_path, &spec, opts.spectrum.skip)?;
+    let run = runs::run(model_path, &spec, opts.spectrum.skip)?;
     let z = crate::study::vibration::analysis::analyse_signal(
         &run,
         SignalId::cm_position(Axis::Z),

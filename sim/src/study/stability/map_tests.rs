@@ -1,7 +1,7 @@
 //! Shares and their merge; the JSON round trip.
 
 use super::*;
-use crate::study::vibration::cases;
+use crate::study::helicopter::runs;
 
 fn spec() -> MapSpec {
     MapSpec {
@@ -181,12 +181,12 @@ fn a_map_point_agrees_with_a_floquet_run_of_its_parameters() {
     };
     let point = evaluate(&model, &spec, 0);
     let from_map = point.value.unwrap_or_else(|| panic!("{point:?}"));
-    let mut m = cases::open(&model, &spec.overrides(0)).unwrap();
+    let mut m = runs::open(&model, &spec.overrides(0)).unwrap();
     let period = crate::linear::period_of(m.as_ref(), "psi").unwrap();
     // With gravity on, the helicopter settles on its skids: the Floquet analysis is taken
     // about the same orbit the map found.
     let x0 = m.values().initial.clone();
-    let orbit = crate::study::vibration::steady::steady_orbit(m.as_mut(), &x0, period).unwrap();
+    let orbit = crate::study::helicopter::steady::steady_orbit(m.as_mut(), &x0, period).unwrap();
     m.values_mut().initial = orbit.x0;
     let f = crate::linear::floquet(m.as_mut(), period).unwrap();
     let top = f.multipliers[0].modulus;

@@ -17,9 +17,9 @@ use serde_json::json;
 use crate::plot::{ImageFormat, PictureDir};
 use crate::study::StudyError;
 use crate::study::configuration::Configuration;
+use crate::study::helicopter::names;
+use crate::study::helicopter::runs;
 use crate::study::outputs::StudyFiles;
-use crate::study::vibration::cases;
-use crate::study::vibration::names;
 use map::{GridAxis, MapSpec, Measure, StabilityMap};
 
 /// The paper's Z line (Hz) the line maps look for.
@@ -49,7 +49,7 @@ fn configured(
     model: &Path,
     configuration: Configuration,
 ) -> Result<Vec<(String, f64)>, StudyError> {
-    let m = cases::open(model, &[])?;
+    let m = runs::open(model, &[])?;
     let mut o = configuration.overrides(m.as_ref());
     o.push((names::OMEGA_T.to_string(), 0.0));
     Ok(o)
@@ -190,9 +190,9 @@ pub struct Nutation {
 
 /// The nutation at point `index` of `spec`.
 pub fn nutation(model: &Path, spec: &MapSpec, index: usize) -> Result<Nutation, StudyError> {
-    let mut m = cases::open(model, &spec.overrides(index))?;
-    cases::balance_rotor(m.as_mut())?;
-    let omega = cases::param(m.as_ref(), names::OMEGA)?;
+    let mut m = runs::open(model, &spec.overrides(index))?;
+    runs::balance_rotor(m.as_mut())?;
+    let omega = runs::param(m.as_ref(), names::OMEGA)?;
     let f = crate::linear::floquet(m.as_mut(), 2.0 * std::f64::consts::PI / omega)?;
     let mode = f
         .multipliers
@@ -233,14 +233,14 @@ pub struct MapResult {
 
 /// Computes every default map.
 pub fn run_study(config: &StabilityConfig) -> Result<Vec<MapResult>, StudyError> {
-    let model = cases::open(&config.model, &config.sets)?;
-    let one_p_hz = cases::param(model.as_ref(), names::OMEGA)? / (2.0 * std::f64::consts::PI);
+    let model = runs::open(&config.model, &config.sets)?;
+    let one_p_hz = runs::param(model.as_ref(), names::OMEGA)? / (2.0 * std::f64::consts::PI);
     let mut out = Vec::new();
     for spec in default_maps(&config.model, config.points, &config.sets)? {
         let map = map::compute(&config.model, &spec, None, config.threads, config.progress)?;
         let (nutation, lag) = match spec.measure {
             Measure::Line { target_hz, .. } => {
-                let fixed = cases::open(&config.model, &spec.fixed)?;
+                let fixed = runs::open(&config.model, &spec.fixed)?;
                 (
                     comparable_nutation(&config.model, &map)?,
                     Some(lag_line::lag_line(fixed.as_ref(), target_hz)?),

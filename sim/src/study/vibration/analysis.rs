@@ -4,10 +4,10 @@
 
 use std::f64::consts::PI;
 
-use super::cases::{Run, SignalId};
 use super::evidence::{self, Evidence, Support};
 use super::leakage::{DecayingLine, Leakage, decay_rate, leakage_of};
 use super::rotor::Line;
+use super::runs::{Run, SignalId};
 use crate::spectrum::{Peak, PeakOptions, Spectrum, SpectrumOptions, peak_near, peaks, spectrum};
 use crate::study::StudyError;
 

@@ -10,7 +10,7 @@
 
 use std::f64::consts::PI;
 
-use super::cases::{Axis, Point, Quantity, Run, SignalId};
+use super::runs::{Axis, Point, Quantity, Run, SignalId};
 use super::{CaseResult, VibrationStudy};
 
 /// The case the controller is compared in.

@@ -5,9 +5,9 @@
 use crate::study::StudyError;
 
 use super::analysis::{SignalSpectrum, analyse};
-use super::cases::Run;
 use super::evidence::{self, Change, PerturbedPeaks, Rules, recomputed};
 use super::rotor::Line;
+use super::runs::Run;
 use super::sidebands::WobbleHint;
 use super::specs::PerturbedSpec;
 use super::{CaseResult, VibrationConfig, case_lines};

@@ -341,7 +341,7 @@ fn a_predicted_shift_under_three_bins_is_untested() {
 fn perturbations_are_enlarged_to_three_bins_within_their_bound() {
     // The flap line of a blade: ν_β² = Ω² (1 + e S / I) + k / I.
     let (w, e_h, m, l) = (177.93, 0.07, 0.121, 0.55);
-    let f = |k: f64| super::super::rotor::flap_frequency(w, e_h, m, l, k) / (2.0 * PI);
+    let f = |k: f64| crate::study::helicopter::rotor::flap_frequency(w, e_h, m, l, k) / (2.0 * PI);
     let target = Rules::new(1.0 / 4.5).min_shift_hz();
     // A stiff flap spring (2000 N m/rad) stepped by 1 %: 0.28 Hz, under three bins.
     let (k0, step) = (2000.0, Perturbation::new("k_flap", 0.01));
@@ -447,7 +447,7 @@ fn a_tail_line_on_5p_is_told_apart_by_stopping_the_tail() {
     let omega = 2.0 * PI * 28.32;
     let omega_t = 5.0 * omega;
     let f1 = omega / (2.0 * PI);
-    let lines_at = |w: f64, wt: f64| super::super::rotor::harmonic_lines(w, wt);
+    let lines_at = |w: f64, wt: f64| crate::study::helicopter::rotor::harmonic_lines(w, wt);
     for tail_is_the_line in [false, true] {
         let signal = |w: f64, wt: f64| {
             let f = w / (2.0 * PI);

@@ -11,7 +11,7 @@
 
 use crate::study::StudyError;
 
-use super::cases::{self, Contacts, RunSpec, Start};
+use super::runs::{self, Contacts, RunSpec, Start};
 use super::{VibrationConfig, VibrationStudy, names};
 
 /// The reference case: the model's own imbalance on the ground.
@@ -95,7 +95,7 @@ pub fn lift_off(config: &VibrationConfig, study: &VibrationStudy) -> Result<Lift
         dt_out: config.dt_out,
         find_orbit: true,
     };
-    let below = cases::run(&config.model, &spec, config.analysis.spectrum.skip)?
+    let below = runs::run(&config.model, &spec, config.analysis.spectrum.skip)?
         .contacts
         .ok_or_else(|| "the check run has no contact outputs".to_string())?;
     Ok(LiftOff {

@@ -6,8 +6,8 @@ use std::f64::consts::PI;
 use std::fmt::Write;
 
 use super::analysis::{ExplainedPeak, Verdict};
-use super::cases::{Axis, SignalId};
 use super::report::{cell, num};
+use super::runs::{Axis, SignalId};
 use super::summary::{PAPER_Z_HZ, two_p_scaling};
 use super::{CaseResult, VibrationStudy};
 

@@ -8,20 +8,16 @@
 //! `summary.json`, the CSV series and the SVG plots, each atomically.
 
 pub mod analysis;
-pub mod cases;
 pub mod controller;
 pub mod evidence;
 mod evidence_runs;
 pub mod ground;
 mod headline;
 pub mod leakage;
-pub mod names;
 mod plots;
 mod report;
-pub mod rotor;
 pub mod sidebands;
 pub mod specs;
-pub mod steady;
 mod summary;
 pub mod sweeps;
 pub mod view;
@@ -31,11 +27,12 @@ use std::path::{Path, PathBuf};
 use crate::plot::{ImageFormat, PictureDir};
 use crate::study::StudyError;
 use crate::study::configuration::Configuration;
+use crate::study::helicopter::{names, rotor, runs, steady};
 use crate::study::outputs::StudyFiles;
 use analysis::{AnalysisOptions, SignalSpectrum, analyse};
-use cases::{Run, RunSpec, Start};
 use evidence_runs::{EvidenceRun, attach_evidence, enlargements};
 use rotor::RotorFrequencies;
+use runs::{Run, RunSpec, Start};
 pub use specs::{CaseSpec, PAPER_MB2, default_perturbations};
 use specs::{Defaults, PerturbedSpec, case_specs, perturbed_specs};
 use sweeps::Sweep;
@@ -123,7 +120,7 @@ pub struct CaseResult {
 
 impl CaseResult {
     /// The spectrum of one signal.
-    pub fn spectrum(&self, id: cases::SignalId) -> Option<&SignalSpectrum> {
+    pub fn spectrum(&self, id: runs::SignalId) -> Option<&SignalSpectrum> {
         self.spectra.iter().find(|s| s.id == id)
     }
 }
@@ -216,18 +213,18 @@ fn parallel<T: Sync, R: Send>(
 
 /// Runs the whole study.
 pub fn run_study(config: &VibrationConfig) -> Result<VibrationStudy, StudyError> {
-    let model = cases::open(&config.model, &config.sets)?;
+    let model = runs::open(&config.model, &config.sets)?;
     let defaults = Defaults {
-        mb: cases::param(model.as_ref(), names::MB)?,
-        mb2: cases::param(model.as_ref(), names::MB2)?,
-        omega_t: cases::param(model.as_ref(), names::OMEGA_T)?,
-        w_ctrl: cases::param(model.as_ref(), names::W_CTRL).unwrap_or(0.0),
+        mb: runs::param(model.as_ref(), names::MB)?,
+        mb2: runs::param(model.as_ref(), names::MB2)?,
+        omega_t: runs::param(model.as_ref(), names::OMEGA_T)?,
+        w_ctrl: runs::param(model.as_ref(), names::W_CTRL).unwrap_or(0.0),
         switches: Configuration::ALL
             .into_iter()
             .map(|c| (c, c.overrides(model.as_ref())))
             .collect(),
     };
-    let omega = cases::param(model.as_ref(), names::OMEGA)?;
+    let omega = runs::param(model.as_ref(), names::OMEGA)?;
     let parameters = model
         .ir()
         .params
@@ -241,7 +238,7 @@ pub fn run_study(config: &VibrationConfig) -> Result<VibrationStudy, StudyError>
         .collect();
     let mut no_tail = config.sets.clone();
     no_tail.push((names::OMEGA_T.into(), 0.0));
-    let mut main = cases::open(&config.model, &no_tail)?;
+    let mut main = runs::open(&config.model, &no_tail)?;
     let rotor = rotor::frequencies(main.as_mut())?;
     let specs = case_specs(config, &defaults);
     let mut perturbed = Vec::new();
@@ -326,7 +323,7 @@ fn run_all(config: &VibrationConfig, jobs: Vec<RunSpec>) -> Vec<Result<Run, Stud
     let skip = config.analysis.spectrum.skip;
     let model_path: &Path = &config.model;
     let outcomes = parallel(jobs, config.threads, bar.as_ref(), |spec| {
-        cases::run(model_path, spec, skip)
+        runs::run(model_path, spec, skip)
     });
     if let Some(bar) = bar {
         bar.finish_and_clear();
@@ -384,11 +381,11 @@ fn balanced_mode_lines(
     config: &VibrationConfig,
     run: &Run,
 ) -> Result<Vec<rotor::Line>, StudyError> {
-    let mut model = cases::open(&config.model, &run.spec.overrides)?;
+    let mut model = runs::open(&config.model, &run.spec.overrides)?;
     if steady::supported(model.as_ref()) {
         return Ok(Vec::new());
     }
-    cases::balance_rotor(model.as_mut())?;
+    runs::balance_rotor(model.as_mut())?;
     let period = 2.0 * std::f64::consts::PI / run.omega;
     let Ok(f) = crate::linear::floquet(model.as_mut(), period) else {
         return Ok(Vec::new());
@@ -482,7 +479,7 @@ pub(crate) fn rotor_lines(
     config: &VibrationConfig,
     run: &Run,
 ) -> Result<Vec<rotor::Line>, StudyError> {
-    let model = cases::open(&config.model, &run.spec.overrides)?;
+    let model = runs::open(&config.model, &run.spec.overrides)?;
     Ok(rotor::frequencies(model.as_ref())?.lines())
 }
 
@@ -536,7 +533,7 @@ pub fn write_outputs(
 fn write_series(case: &CaseResult, path: &Path) -> Result<(), StudyError> {
     let run = &case.run;
     let mut header: Vec<String> = vec!["t".into()];
-    header.extend(cases::SignalId::all().iter().map(|s| s.column()));
+    header.extend(runs::SignalId::all().iter().map(|s| s.column()));
     header.extend(run.angles.iter().map(|(n, _)| n.clone()));
     let header_refs: Vec<&str> = header.iter().map(String::as_str).collect();
     let rows = (0..run.t.len()).map(|k| {
@@ -552,8 +549,8 @@ fn write_series(case: &CaseResult, path: &Path) -> Result<(), StudyError> {
 pub fn checks_line(study: &VibrationStudy) -> String {
     let mut s = String::new();
     if let Some(case) = study.case("main_rotor_only") {
-        for axis in [cases::Axis::X, cases::Axis::Z] {
-            if let Some(spec) = case.spectrum(cases::SignalId::cm_position(axis)) {
+        for axis in [runs::Axis::X, runs::Axis::Z] {
+            if let Some(spec) = case.spectrum(runs::SignalId::cm_position(axis)) {
                 let peaks: Vec<String> = spec
                     .peaks
                     .iter()

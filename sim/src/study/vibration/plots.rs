@@ -2,7 +2,7 @@
 //! its Figures 3–4, and the sweeps.
 
 use super::VibrationStudy;
-use super::cases::{Axis, SignalId};
+use super::runs::{Axis, SignalId};
 use super::sweeps::SweepKind;
 use crate::plot::{Floor, PictureDir, PlotOptions, Series, SeriesStyle, Zoom};
 use crate::spectrum::{SpectrumOptions, spectrum as fft};
@@ -137,7 +137,7 @@ fn spectrum(study: &VibrationStudy, out: &PictureDir, axis: Axis) -> Result<Figu
             ));
         }
     }
-    let atol_mm = 1e3 * super::cases::integrator().atol;
+    let atol_mm = 1e3 * super::runs::integrator().atol;
     let a = id.axis_name();
     let file = out.file(&spectrum_stem(axis));
     let opts = PlotOptions {

@@ -5,10 +5,10 @@ use std::f64::consts::PI;
 use std::fmt::Write;
 
 use super::analysis::{Attribution, ExplainedPeak, SignalSpectrum, match_tolerance};
-use super::cases::{Axis, Point, Quantity, SignalId};
 use super::evidence::Outcome;
 use super::plots::Figure;
 use super::rotor::{hinge_offset_for, lag_spring_for};
+use super::runs::{Axis, Point, Quantity, SignalId};
 use super::summary::{PAPER_X_HZ, PAPER_Z_HZ};
 use super::sweeps::{Sweep, SweepKind};
 use super::{CaseResult, VibrationStudy, names};

@@ -12,10 +12,10 @@
 use std::f64::consts::PI;
 
 use super::analysis::{AnalysisOptions, TRACKING_PEAKS};
-use super::cases::{Axis, Run, SignalId};
 use super::evidence::MIN_SHIFT_BINS;
 use super::names;
 use super::rotor::Line;
+use super::runs::{Axis, Run, SignalId};
 use crate::spectrum::{Peak, peak_near, peaks, spectrum};
 
 /// The wobble is sought below this fraction of the 1P frequency.

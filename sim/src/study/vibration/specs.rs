@@ -1,7 +1,7 @@
 //! The study's cases before they run: the model's own values they start from, the case
 //! list, the perturbations that test each peak's explanation, and the perturbed runs.
 
-use super::cases::{self, RunSpec, Start};
+use super::runs::{self, RunSpec, Start};
 use super::{VibrationConfig, evidence, names};
 use crate::study::StudyError;
 use crate::study::configuration::Configuration;
@@ -354,8 +354,8 @@ pub(super) fn perturbed_specs(
     config: &VibrationConfig,
     case: &CaseSpec,
 ) -> Result<Vec<PerturbedSpec>, StudyError> {
-    let model = cases::open(&config.model, &case.run.overrides)?;
-    let omega_t = cases::param(model.as_ref(), names::OMEGA_T).unwrap_or(0.0);
+    let model = runs::open(&config.model, &case.run.overrides)?;
+    let omega_t = runs::param(model.as_ref(), names::OMEGA_T).unwrap_or(0.0);
     // The skids' stiffnesses act only on the ground: hovering they move nothing.
     let inert: &[&str] = if super::steady::supported(model.as_ref()) {
         &[]
@@ -367,7 +367,7 @@ pub(super) fn perturbed_specs(
         if inert.contains(&p.parameter.as_str()) {
             continue;
         }
-        let Ok(base) = cases::param(model.as_ref(), &p.parameter) else {
+        let Ok(base) = runs::param(model.as_ref(), &p.parameter) else {
             continue;
         };
         let Some(delta) = p.first_delta(base) else {

@@ -4,9 +4,9 @@
 use serde_json::{Map, Value, json};
 
 use super::analysis::{Attribution, ExplainedPeak, SignalSpectrum};
-use super::cases::{Axis, Contacts, Motion, Point, Quantity, SignalId};
 use super::evidence::{self, Evidence};
 use super::rotor::{self, RotorFrequencies};
+use super::runs::{Axis, Contacts, Motion, Point, Quantity, SignalId};
 use super::sweeps::Sweep;
 use super::{CaseResult, VibrationStudy, names};
 use super::{leakage, sidebands};

@@ -5,7 +5,7 @@
 use std::f64::consts::PI;
 
 use super::analysis::{analyse_signal, linear_fit};
-use super::cases::{Axis, Motion, Run, RunSpec, SignalId, Start};
+use super::runs::{Axis, Motion, Run, RunSpec, SignalId, Start};
 use super::{VibrationConfig, names, rotor_lines};
 use crate::spectrum::{Peak, peak_near, spectrum};
 use crate::study::StudyError;
@@ -161,7 +161,7 @@ pub fn evaluate(
         let z = analyse_signal(&run, z_id, &lines, &config.analysis)?;
         let (mut predicted_hz, mut tracked) = (Vec::new(), Vec::new());
         if kind == SweepKind::LagSpring {
-            let model = super::cases::open(&config.model, &run.spec.overrides)?;
+            let model = super::runs::open(&config.model, &run.spec.overrides)?;
             let f = super::rotor::frequencies(model.as_ref())?;
             let spec = spectrum(run.signal(x_id), run.spec.dt_out, &config.analysis.spectrum)
                 .map_err(|e| e.to_string())?;
@@ -184,8 +184,8 @@ pub fn evaluate(
         });
     }
     let fit = if kind == SweepKind::Imbalance {
-        let model = super::cases::open(&config.model, &config.sets)?;
-        let mb = super::cases::param(model.as_ref(), names::MB)?;
+        let model = super::runs::open(&config.model, &config.sets)?;
+        let mb = super::runs::param(model.as_ref(), names::MB)?;
         let ok: Vec<&SweepPoint> = points.iter().filter(|p| p.failure.is_none()).collect();
         let dm: Vec<f64> = ok.iter().map(|p| p.value - mb).collect();
         let amp: Vec<f64> = ok

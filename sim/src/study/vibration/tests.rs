@@ -5,7 +5,7 @@
 use std::f64::consts::PI;
 use std::path::PathBuf;
 
-use super::cases::{Axis, SignalId};
+use super::runs::{Axis, SignalId};
 use super::*;
 
 fn model_path() -> PathBuf {

@@ -3,7 +3,7 @@
 
 use crate::study::StudyError;
 
-use super::{VibrationStudy, cases};
+use super::{VibrationStudy, runs};
 
 /// The file's name.
 pub const FILE: &str = "view.html";
@@ -24,13 +24,13 @@ pub fn page(study: &VibrationStudy) -> Result<Option<String>, StudyError> {
     let Some(case) = study.case(CASE) else {
         return Ok(None);
     };
-    let mut model = cases::open(&study.config.model, &case.run.spec.overrides)?;
+    let mut model = runs::open(&study.config.model, &case.run.spec.overrides)?;
     model.values_mut().initial = case.run.x0.clone();
     let opts = crate::simulate::SimOptions {
         t0: 0.0,
         t_end: T_END,
         dt_out: DT,
-        integrator: cases::integrator(),
+        integrator: runs::integrator(),
         progress: false,
         signals: Vec::new(),
         input_series: Vec::new(),

@@ -1,6 +1,7 @@
-//! One simulation of the study: a named set of parameter values, the starting state (at
-//! rest, as in the paper, or on the periodic orbit), the run itself, and the fuselage
-//! signals taken from it.
+//! One simulation of a helicopter study: a named set of parameter values, the starting
+//! state (at rest, as in the paper, or on the periodic orbit), the run itself, and the
+//! fuselage signals taken from it (the mass centre's and the camera mount's position and
+//! acceleration, all model outputs).
 
 use std::path::Path;
 

@@ -19,8 +19,8 @@
 
 use std::f64::consts::PI;
 
-use super::cases::param;
 use super::names;
+use super::runs::param;
 use crate::model::Model;
 use crate::study::StudyError;
 

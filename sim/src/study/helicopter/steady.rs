@@ -6,8 +6,8 @@ use crate::integrate::Options;
 use crate::model::Model;
 use crate::study::StudyError;
 
-use super::cases::{integrator, state_index};
 use super::names;
+use super::runs::{integrator, state_index};
 use crate::linear::periodic::{OrbitSets, PeriodicOrbit, find_periodic, sample_period};
 
 /// The rotor period: one main-rotor revolution, or a whole number of them when the tail

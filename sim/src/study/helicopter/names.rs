@@ -1,4 +1,4 @@
-//! The names the vibration study expects in its model (those of `models/calibre3.mdl`):
+//! The names the helicopter studies expect in their model (those of `models/calibre3.mdl`):
 //! parameters, coordinates, speeds and outputs. A model that lacks one is reported by
 //! name instead of being analysed.
 
