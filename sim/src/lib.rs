@@ -4,6 +4,7 @@
 
 pub mod anfis;
 pub mod animate;
+pub mod choice;
 pub mod cli;
 /// Time integration (DOPRI5, DOP853, RK4): the `kanesim-integrate` crate, kept apart so
 /// that the FMUs `kanesim fmu` builds step with the same integrator.

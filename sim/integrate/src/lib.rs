@@ -174,19 +174,33 @@ impl Method {
 }
 
 impl std::str::FromStr for Method {
-    type Err = String;
+    type Err = UnknownMethod;
 
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         match s.to_ascii_lowercase().as_str() {
             "dopri5" => Ok(Method::Dopri5),
             "dop853" => Ok(Method::Dop853),
             "rk4" => Ok(Method::Rk4),
-            other => Err(format!(
-                "unknown integration method `{other}` (expected dopri5, dop853 or rk4)"
-            )),
+            other => Err(UnknownMethod(other.into())),
         }
     }
 }
+
+/// A method name that is none of `dopri5`, `dop853` and `rk4` (the name given).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct UnknownMethod(pub String);
+
+impl fmt::Display for UnknownMethod {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "unknown integration method `{}` (expected dopri5, dop853 or rk4)",
+            self.0
+        )
+    }
+}
+
+impl std::error::Error for UnknownMethod {}
 
 impl fmt::Display for Method {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {

@@ -25,13 +25,17 @@ pub enum At {
 }
 
 impl std::str::FromStr for At {
-    type Err = String;
+    type Err = crate::choice::BadOptionValue;
 
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         match s {
             "initial" => Ok(At::Initial),
             "equilibrium" => Ok(At::Equilibrium),
-            "" => Err("expected initial, equilibrium or FILE.json".into()),
+            "" => Err(crate::choice::BadOptionValue {
+                option: "--at",
+                expects: "initial, equilibrium or FILE.json",
+                given: String::new(),
+            }),
             file => Ok(At::File(PathBuf::from(file))),
         }
     }

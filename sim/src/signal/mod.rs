@@ -46,15 +46,17 @@ impl Interp {
 }
 
 impl std::str::FromStr for Interp {
-    type Err = String;
+    type Err = crate::choice::UnknownChoice;
 
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         match s.to_ascii_lowercase().as_str() {
             "cubic" => Ok(Interp::Cubic),
             "linear" => Ok(Interp::Linear),
-            other => Err(format!(
-                "unknown interpolation `{other}` (expected cubic or linear)"
-            )),
+            other => Err(crate::choice::UnknownChoice {
+                what: "interpolation",
+                given: other.into(),
+                expected: "cubic or linear",
+            }),
         }
     }
 }

@@ -79,16 +79,18 @@ impl Window {
 }
 
 impl std::str::FromStr for Window {
-    type Err = String;
+    type Err = crate::choice::UnknownChoice;
 
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         match s.to_ascii_lowercase().as_str() {
             "hann" | "hanning" => Ok(Window::Hann),
             "hamming" => Ok(Window::Hamming),
             "rectangular" | "rect" | "none" => Ok(Window::Rectangular),
-            other => Err(format!(
-                "unknown window `{other}` (expected hann, hamming or rectangular)"
-            )),
+            other => Err(crate::choice::UnknownChoice {
+                what: "window",
+                given: other.into(),
+                expected: "hann, hamming or rectangular",
+            }),
         }
     }
 }

@@ -71,14 +71,16 @@ impl std::fmt::Display for Configuration {
 }
 
 impl std::str::FromStr for Configuration {
-    type Err = String;
+    type Err = crate::choice::UnknownChoice;
 
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         Configuration::ALL
             .into_iter()
             .find(|c| c.name() == s)
-            .ok_or_else(|| {
-                format!("unknown configuration `{s}` (expected hover, ground or paper_literal)")
+            .ok_or_else(|| crate::choice::UnknownChoice {
+                what: "configuration",
+                given: s.into(),
+                expected: "hover, ground or paper_literal",
             })
     }
 }
@@ -108,7 +110,7 @@ mod tests {
         for c in Configuration::ALL {
             assert_eq!(c.name().parse::<Configuration>().unwrap(), c);
         }
-        let e = "floating".parse::<Configuration>().unwrap_err();
+        let e = "floating".parse::<Configuration>().unwrap_err().to_string();
         assert!(
             e.contains("`floating`") && e.contains("paper_literal"),
             "{e}"

@@ -35,15 +35,17 @@ impl Start {
 }
 
 impl std::str::FromStr for Start {
-    type Err = String;
+    type Err = crate::choice::UnknownChoice;
 
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         match s {
             "rest" => Ok(Start::Rest),
             "periodic" => Ok(Start::Periodic),
-            other => Err(format!(
-                "unknown start `{other}` (expected rest or periodic)"
-            )),
+            other => Err(crate::choice::UnknownChoice {
+                what: "start",
+                given: other.into(),
+                expected: "rest or periodic",
+            }),
         }
     }
 }

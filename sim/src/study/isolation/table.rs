@@ -180,13 +180,17 @@ impl CellRun {
 }
 
 impl std::str::FromStr for CellRun {
-    type Err = String;
+    type Err = crate::choice::BadOptionValue;
 
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         match s {
             "steady" => Ok(CellRun::Steady),
             "from-rest" => Ok(CellRun::FromRest),
-            _ => Err(format!("--response expects steady or from-rest, got `{s}`")),
+            _ => Err(crate::choice::BadOptionValue {
+                option: "--response",
+                expects: "steady or from-rest",
+                given: s.into(),
+            }),
         }
     }
 }
@@ -204,10 +208,14 @@ pub struct Shard {
 }
 
 impl std::str::FromStr for Shard {
-    type Err = String;
+    type Err = crate::choice::BadOptionValue;
 
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        let bad = || format!("--shard expects K/N with 1 <= K <= N, got `{s}`");
+        let bad = || crate::choice::BadOptionValue {
+            option: "--shard",
+            expects: "K/N with 1 <= K <= N",
+            given: s.into(),
+        };
         let (k, n) = s.split_once('/').ok_or_else(bad)?;
         let (index, count) = (
             k.trim().parse::<usize>().map_err(|_| bad())?,
