@@ -54,7 +54,9 @@ fn options(r: &Request<'_>) -> PyResult<SimOptions> {
     let method: Method = r
         .method
         .parse()
-        .map_err(|e: String| bad_arg(format!("method={:?}: {e}", r.method)))?;
+        .map_err(|e: sim::integrate::UnknownMethod| {
+            bad_arg(format!("method={:?}: {e}", r.method))
+        })?;
     if method == Method::Rk4 && dt.is_none() {
         return Err(bad_arg("method='rk4' needs a fixed step: dt=H"));
     }
@@ -171,7 +173,9 @@ pub fn run(
     let interp: Interp = request
         .interp
         .parse()
-        .map_err(|e: String| bad_arg(format!("interp={:?}: {e}", request.interp)))?;
+        .map_err(|e: sim::choice::UnknownChoice| {
+            bad_arg(format!("interp={:?}: {e}", request.interp))
+        })?;
     bind(m.model().ir(), inputs, interp, &mut opts)?;
     let columns = sample_columns(m.model());
     let engine = &mut m.engine;
