@@ -84,3 +84,48 @@ fn mass_matrix_is_symmetric_positive_definite() {
         }
     }
 }
+
+#[test]
+fn calibre3_translational_mass_block_is_the_total_mass_times_identity() {
+    // The free fuselage's translational speeds are inertial velocity components, so their
+    // block of M is m I, m the mass of every body: the same number at every state (the
+    // generated code computes it from the parameters alone) and exact zeros off the
+    // diagonal, which the sparse solve plan therefore skips.
+    let mut m = open("calibre3", EngineChoice::Generated);
+    let total: f64 = m
+        .ir()
+        .bodies
+        .iter()
+        .map(|b| match b.mass {
+            modeldsl::Expr::Param(i) => m.values().params[i],
+            modeldsl::Expr::Num(x) => x,
+            ref other => panic!("body `{}` has mass {other:?}, not a parameter", b.name),
+        })
+        .sum();
+    let names = m.speed_names();
+    assert_eq!(names[..3], ["fuselage_vx", "fuselage_vy", "fuselage_vz"]);
+    let n = m.n_speeds();
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let (mut qd, mut mm, mut f) = (vec![0.0; n], vec![0.0; n * n], vec![0.0; n]);
+    let mut diagonal = None;
+    for _ in 0..30 {
+        let x = random_state(&mut rng, n);
+        let t = rng.random_range(0.0..1.0);
+        m.terms(t, &x, &mut qd, &mut mm, &mut f).unwrap();
+        for i in 0..3 {
+            for j in 0..3 {
+                let e = mm[i * n + j];
+                if i != j {
+                    assert_eq!(e.to_bits(), 0.0f64.to_bits(), "M[{i}][{j}] = {e:e}");
+                    continue;
+                }
+                let d = *diagonal.get_or_insert(e);
+                assert_eq!(e.to_bits(), d.to_bits(), "M[{i}][{i}] moves with the state");
+                assert!(
+                    (e - total).abs() <= 1e-14 * total,
+                    "M[{i}][{i}] = {e}, mass {total}"
+                );
+            }
+        }
+    }
+}

@@ -36,7 +36,11 @@ pub fn inertia_forces(
         };
         let cm = kin.point(p, model, &cm_pt);
         let k = &kin.bodies[b];
-        // Translational part.
+        // Translational part. The mass terms take the translational partials in their
+        // joints' frames (see `split`), so that a rotation's orthonormality is built in;
+        // the forcing is one dot product per speed with the net force, whose components
+        // all speeds share (splitting gravity off as well costs calibre3 57 operations
+        // after CSE and the pendulum on a cart 7 at n = 8, measured).
         if !no_mass {
             let g_b = k.to_n.tr_mul_vec(p, gravity);
             let grav = g_b.scale(p, mass);
@@ -47,9 +51,11 @@ pub fn inertia_forces(
                     continue;
                 };
                 f_terms[r].push(vr.dot(p, &net));
-                for (s, vs) in cm.vel_partials.iter().enumerate().skip(r) {
-                    let Some(vs) = vs else { continue };
-                    let d = vr.dot(p, vs);
+                for s in r..n {
+                    if !cm.split.moves(s) {
+                        continue;
+                    }
+                    let d = cm.split.dot(p, kin, r, s);
                     m_terms[r][s].push(p.mul(mass, d));
                 }
             }

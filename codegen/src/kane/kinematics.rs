@@ -12,6 +12,7 @@ use super::DeriveError;
 use super::joint::JointMotion;
 use super::lower::{cos_sin, lower_plain};
 use super::rates::Rates;
+use super::split::{FramedDirection, SplitPartials, add_opt};
 use super::vec3::{M3, V3, rotation};
 use crate::sym::Pool;
 
@@ -40,6 +41,17 @@ pub struct BodyKin {
     pub vel_partials: Partials,
     /// Acceleration of the joint origin with speed derivatives set to zero, body components.
     pub acc_rem: V3,
+    /// The parent body (`None`: `N`).
+    pub parent: Option<usize>,
+    /// The fixed `orient` rotation: components in the joint's frame `O` to parent
+    /// components.
+    pub orient: M3,
+    /// The rotation across the joint: body components to `O` components.
+    pub joint_rotation: M3,
+    /// Rotation taking `O` components to `N` components.
+    pub joint_to_n: M3,
+    /// The joint origin's partial velocities split into translation and rotation.
+    pub split: SplitPartials,
 }
 
 /// The kinematics of every body of a model.
@@ -64,6 +76,8 @@ pub struct PointKin {
     pub vel_partials: Partials,
     /// Remainder acceleration (speed derivatives zero), body components.
     pub acc_rem: V3,
+    /// The partial velocities split into translation and rotation.
+    pub split: SplitPartials,
 }
 
 fn vec3_of(p: &mut Pool, v: &modeldsl::Vec3) -> V3 {
@@ -79,6 +93,7 @@ fn map_partials(
     parts.iter().map(|o| o.as_ref().map(|v| f(p, v))).collect()
 }
 
+/// Adds `v` to the partial of speed `i`.
 fn add_partial(p: &mut Pool, parts: &mut Partials, i: usize, v: V3) {
     parts[i] = Some(match parts[i] {
         Some(old) => old.add(p, &v),
@@ -101,6 +116,11 @@ impl BodyKin {
             vel: zero,
             vel_partials: vec![None; ns],
             acc_rem: zero,
+            parent: None,
+            orient: id,
+            joint_rotation: id,
+            joint_to_n: id,
+            split: SplitPartials::none(ns),
         }
     }
 }
@@ -118,30 +138,42 @@ fn fixed_orientation(p: &mut Pool, body: &Body) -> Result<M3, DeriveError> {
     Ok(r_o)
 }
 
-/// `Σ` of the partials present, per speed.
-fn sum_partials(p: &mut Pool, a: Option<V3>, b: Option<V3>) -> Option<V3> {
-    match (a, b) {
-        (Some(a), Some(b)) => Some(a.add(p, &b)),
-        (a, None) => a,
-        (None, b) => b,
-    }
-}
-
 impl Kinematics {
     /// Builds the kinematics of every body of `model`.
     pub fn build(p: &mut Pool, model: &Model, rates: &Rates) -> Result<Kinematics, DeriveError> {
         let ns = model.speeds.len();
         let mut bodies: Vec<BodyKin> = Vec::with_capacity(model.bodies.len());
-        for body in &model.bodies {
-            let parent = match body.parent {
-                Frame::N => BodyKin::ground(p, ns),
-                Frame::Body(i) => bodies[i].clone(),
+        for (b, body) in model.bodies.iter().enumerate() {
+            let (parent, parent_index) = match body.parent {
+                Frame::N => (BodyKin::ground(p, ns), None),
+                Frame::Body(i) => (bodies[i].clone(), Some(i)),
             };
             let r_o = fixed_orientation(p, body)?;
             let joint = JointMotion::of(p, model, body, rates)?;
-            bodies.push(child(p, body, &parent, &r_o, &joint));
+            let place = Placement {
+                index: b,
+                parent: parent_index,
+                r_o,
+            };
+            bodies.push(child(p, body, &parent, &place, &joint));
         }
         Ok(Kinematics { bodies })
+    }
+
+    /// The rotation taking components in joint `b`'s frame `O` to components in joint
+    /// `a`'s frame, where `a` is `b` or one of its ancestors (`None` otherwise).
+    pub fn joint_to_joint(&self, p: &mut Pool, a: usize, b: usize) -> Option<M3> {
+        if a == b {
+            return Some(M3::identity(p));
+        }
+        // parent(b) ← O_b, then up the chain to a's body, then across a's joint.
+        let mut r = self.bodies[b].orient;
+        let mut k = self.bodies[b].parent?;
+        while k != a {
+            r = self.bodies[k].to_parent.mul(p, &r);
+            k = self.bodies[k].parent?;
+        }
+        Some(self.bodies[a].joint_rotation.mul(p, &r))
     }
 
     /// The rotation taking components in `f` to `N` components.
@@ -164,6 +196,7 @@ impl Kinematics {
                 vel: z,
                 vel_partials: vec![None; ns],
                 acc_rem: z,
+                split: SplitPartials::none(ns),
             };
         };
         let body = &model.bodies[b];
@@ -197,6 +230,13 @@ impl Kinematics {
         let t1 = k.alpha_rem.cross(p, &offset);
         let t2 = k.omega.cross(p, &wxr);
         let acc_rem = k.acc_rem.add(p, &t1).add(p, &t2);
+        let mut split = k.split.clone();
+        for (i, rot) in split.rotation.iter_mut().enumerate() {
+            if let Some(wi) = &k.omega_partials[i] {
+                let t = wi.cross(p, &offset);
+                *rot = add_opt(p, *rot, Some(t));
+            }
+        }
         PointKin {
             body: Some(b),
             offset,
@@ -204,14 +244,29 @@ impl Kinematics {
             vel,
             vel_partials,
             acc_rem,
+            split,
         }
     }
 }
 
-/// The kinematics of `body` from its parent's, its fixed orientation `r_o` and the
-/// motion of its joint.
-fn child(p: &mut Pool, body: &Body, parent: &BodyKin, r_o: &M3, joint: &JointMotion) -> BodyKin {
+/// Where a body sits in the tree: its index, its parent's and its fixed orientation
+/// (parent ← `O`).
+struct Placement {
+    index: usize,
+    parent: Option<usize>,
+    r_o: M3,
+}
+
+/// The kinematics of `body` from its parent's, its placement and the motion of its joint.
+fn child(
+    p: &mut Pool,
+    body: &Body,
+    parent: &BodyKin,
+    place: &Placement,
+    joint: &JointMotion,
+) -> BodyKin {
     let ns = parent.omega_partials.len();
+    let r_o = &place.r_o;
     let to_parent = r_o.mul(p, &joint.rotation);
     let to_n = parent.to_n.mul(p, &to_parent);
     let at = vec3_of(p, &body.at);
@@ -242,12 +297,25 @@ fn child(p: &mut Pool, body: &Body, parent: &BodyKin, r_o: &M3, joint: &JointMot
     let vel_p = parent.vel.add(p, &wxr).add(p, &od_rate);
     let vel = to_parent.tr_mul_vec(p, &vel_p);
     let mut vel_partials = Vec::with_capacity(ns);
+    let mut split = SplitPartials::none(ns);
     for i in 0..ns {
         let from_rotation = parent.omega_partials[i].map(|wi| wi.cross(p, &r));
-        let mut acc = sum_partials(p, parent.vel_partials[i], from_rotation);
+        let mut acc = add_opt(p, parent.vel_partials[i], from_rotation);
         let from_joint = joint.translation_rate_partials[i].map(|di| r_o.mul_vec(p, &di));
-        acc = sum_partials(p, acc, from_joint);
+        acc = add_opt(p, acc, from_joint);
         vel_partials.push(acc.map(|a| to_parent.tr_mul_vec(p, &a)));
+        // The same sum, its translational and rotational parts kept apart.
+        let translation = add_opt(p, parent.split.translation[i], from_joint);
+        let rotation = add_opt(p, parent.split.rotation[i], from_rotation);
+        split.translation[i] = translation.map(|a| to_parent.tr_mul_vec(p, &a));
+        split.rotation[i] = rotation.map(|a| to_parent.tr_mul_vec(p, &a));
+        split.framed[i] = parent.split.framed[i].clone();
+        if let Some(local) = joint.translation_rate_partials[i] {
+            split.framed[i].push(FramedDirection {
+                joint: place.index,
+                local,
+            });
+        }
     }
     // a_B = Cᵀ (a_P + α_P × r + ω_P × (ω_P × r) + 2 ω_P × R_o ḋ + R_o d̈)
     let t1 = parent.alpha_rem.cross(p, &r);
@@ -273,6 +341,11 @@ fn child(p: &mut Pool, body: &Body, parent: &BodyKin, r_o: &M3, joint: &JointMot
         vel,
         vel_partials,
         acc_rem,
+        parent: place.parent,
+        orient: *r_o,
+        joint_rotation: joint.rotation,
+        joint_to_n: parent.to_n.mul(p, r_o),
+        split,
     }
 }
 

@@ -15,6 +15,7 @@ mod kinematics;
 mod lower;
 pub mod poses;
 mod rates;
+mod split;
 mod vec3;
 
 pub use error::{DeriveError, DrivenSignal};
@@ -22,6 +23,7 @@ pub use joint::JointMotion;
 pub use kinematics::{BodyKin, Kinematics, Partials, PointKin};
 pub use lower::{KinResolver, NoKin, lower, lower_plain};
 pub use rates::Rates;
+pub use split::{FramedDirection, SplitPartials};
 pub use vec3::{M3, V3, rotation};
 
 use modeldsl::{CoordKind, Frame, Model, PointRef, Quantity};

@@ -382,9 +382,8 @@ mod tests {
 
     #[test]
     fn the_document_defines_every_intermediate_it_uses_and_no_other() {
-        // How many intermediates only written-out entries use (calibre3's are all used by
-        // other entries or the kinematics too).
-        for (src, unlisted) in [(DOUBLE_PENDULUM, 1), (VISION_PLATFORM, 5), (CALIBRE3, 0)] {
+        // How many intermediates only written-out entries use.
+        for (src, unlisted) in [(DOUBLE_PENDULUM, 1), (VISION_PLATFORM, 5), (CALIBRE3, 1)] {
             let eq = equations(src);
             let z = Intermediates::of(&eq);
             let doc = super::super::emit_markdown(&eq, &z, "test.mdl");
