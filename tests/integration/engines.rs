@@ -129,3 +129,33 @@ fn calibre3_translational_mass_block_is_the_total_mass_times_identity() {
         }
     }
 }
+
+#[test]
+fn generated_and_interpreted_switching_functions_agree_on_every_model() {
+    // The generated `switches` names its common subexpressions; the interpreter's tape
+    // evaluates the same functions from the expression graph.
+    for name in all_models() {
+        let mut g = open(&name, EngineChoice::Generated);
+        let mut i = open(&name, EngineChoice::Interpreted);
+        let k = g.switch_count();
+        assert_eq!(k, i.switch_count(), "{name}");
+        let n = g.n_speeds();
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let (mut sg, mut si) = (vec![0.0; k], vec![0.0; k]);
+        for _ in 0..50 {
+            let x = random_state(&mut rng, n);
+            let t = rng.random_range(0.0..1.0);
+            g.switches(t, &x, &mut sg).unwrap();
+            i.switches(t, &x, &mut si).unwrap();
+            for j in 0..k {
+                let scale = sg[j].abs().max(1.0);
+                assert!(
+                    (sg[j] - si[j]).abs() <= 1e-12 * scale,
+                    "{name}: switching function {j}: {} vs {}",
+                    sg[j],
+                    si[j]
+                );
+            }
+        }
+    }
+}

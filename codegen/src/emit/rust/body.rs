@@ -11,7 +11,7 @@ use super::super::expr::{rust_tokens, sign_fn_item, text, uses_sign};
 use super::super::names::intermediate;
 use super::{Module, index};
 use crate::sym::walk::postorder;
-use crate::sym::{Id, Node, Pool, Sym};
+use crate::sym::{Id, Node, Pool, Sym, cse};
 
 impl Module<'_> {
     /// Rust tokens for a dynamics expression of the intermediates' pool.
@@ -225,8 +225,10 @@ pub(super) fn outputs(module: &mut Module) -> Result<TokenStream, EmitError> {
     })
 }
 
-/// The `switches` function: the switching functions of the right-hand side, each
-/// documented in the language's notation.
+/// The `switches` function: the switching functions of the right-hand side, their
+/// common subexpressions named once (numbered after the outputs' intermediates, so that
+/// a number means one thing in the whole module), each documented in the language's
+/// notation.
 pub(super) fn switches(module: &Module) -> TokenStream {
     let eq = module.eq;
     if eq.switches.is_empty() {
@@ -238,32 +240,64 @@ pub(super) fn switches(module: &Module) -> TokenStream {
             }
         };
     }
-    let used = Used::of(module, &eq.pool, &eq.switches, &|s| s);
+    let first = (module.z.dynamics_defs().len() + module.z.output_defs().len()) as u32 + 1;
+    let mut pool = eq.pool.clone();
+    let named = cse(&mut pool, &eq.switches, first);
+    let used = Used::of(module, &pool, &named.exprs(), &|s| s);
     let [t, x, p, inputs] = used.args();
     let unpack = unpack(module, &used);
     let name = |s| module.names.sym(s);
-    let values: Vec<TokenStream> = eq
-        .switches
+    let lets = named.defs.iter().map(|&(k, e)| {
+        let (z, rhs) = (intermediate(k), rust_tokens(&pool, e, &name));
+        quote!(let #z = #rhs;)
+    });
+    let values: Vec<TokenStream> = named
+        .roots
         .iter()
-        .map(|&g| rust_tokens(&eq.pool, g, &name))
+        .map(|&g| rust_tokens(&pool, g, &name))
         .collect();
     let mut doc = vec![
         " The switching functions at one state: the right-hand side changes branch only"
             .to_string(),
-        " where one of them changes sign (see `N_SWITCHES`).".to_string(),
+        " where one of them changes sign (see `N_SWITCHES`). A long one is written with"
+            .to_string(),
+        " the intermediates defined in the body.".to_string(),
     ];
     doc.push(String::new());
-    for (k, &g) in eq.switches.iter().enumerate() {
-        let shown = text(&eq.pool, g, &|s| name(s).to_string());
+    for (k, (&g, &short)) in eq.switches.iter().zip(&named.roots).enumerate() {
+        let e = if tree_size_within(&eq.pool, g, MAX_DOC_NODES) {
+            (&eq.pool, g)
+        } else {
+            (&pool, short)
+        };
+        let shown = text(e.0, e.1, &|s| name(s).to_string());
         doc.push(format!(" {k}. `{shown}`"));
     }
     quote! {
         #(#[doc = #doc])*
         pub fn switches(#t: f64, #x: &[f64; N_STATES], #p: &[f64; N_PARAMS], #inputs: &[f64; N_INPUTS]) -> [f64; N_SWITCHES] {
             #unpack
+            #(#lets)*
             [#(#values),*]
         }
     }
+}
+
+/// The most nodes (counted as a tree) of a switching function documented written out.
+const MAX_DOC_NODES: usize = 40;
+
+/// True if `e`, counted as a tree (a shared node once per use), has at most `cap` nodes.
+fn tree_size_within(pool: &Pool, e: Id, cap: usize) -> bool {
+    let mut size: std::collections::HashMap<Id, usize> = std::collections::HashMap::new();
+    for n in postorder(pool, &[e]) {
+        let kids = pool.node(n).children();
+        let total = kids
+            .iter()
+            .fold(1usize, |acc, c| acc.saturating_add(size[c]))
+            .min(cap + 1);
+        size.insert(n, total);
+    }
+    size[&e] <= cap
 }
 
 /// The module's `sign` (0 at 0, unlike `f64::signum`), if its expressions use `sign`.
