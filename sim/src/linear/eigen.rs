@@ -85,8 +85,9 @@ pub fn eigen(a: &DMatrix<f64>) -> Result<Eigen, super::LinearError> {
     let d = balance(&mut bal);
     // nalgebra's QR iteration can stall at a subdiagonal a few ulps above its threshold
     // (matrices with many equal eigenvalues, like a monodromy matrix full of 1s); retry
-    // with a looser one, which still locates the eigenvalues to far better than 1e-9.
-    let schur = [f64::EPSILON, 1e-14, 1e-12]
+    // with a looser one, which still locates the eigenvalues to far better than 1e-8
+    // (1e-10 relative: a central-difference monodromy of a free vehicle needs it).
+    let schur = [f64::EPSILON, 1e-14, 1e-12, 1e-10]
         .iter()
         .find_map(|&eps| Schur::try_new(bal.clone(), eps, 20_000))
         .ok_or(super::LinearError::NoSchur)?;

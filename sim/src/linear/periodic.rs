@@ -2,7 +2,8 @@
 //! forward differences, [`monodromy`]: the project's one computation of it, also behind
 //! [`crate::linear::floquet`]); periodic orbits, the initial state that the model repeats
 //! after one period (shooting with Newton's method on the period map); and the Floquet
-//! multipliers of that orbit (the eigenvalues of the same matrix).
+//! multipliers of that orbit (the eigenvalues of its monodromy matrix by central
+//! differences, see [`STABLE_MODULUS`] for why not the shooting's Jacobian).
 //!
 //! A model's neutral directions (a free vehicle's translations and rotations, a uniform
 //! velocity added to it) make the period map's Jacobian singular: the Newton steps take
@@ -18,7 +19,17 @@ use crate::model::Model;
 use crate::simulate::ModelOde;
 
 use super::LinearError;
-use super::floquet::{FloquetExponent, exponents};
+use super::floquet::{FloquetExponent, exponents, floquet_options};
+
+/// Largest multiplier modulus of an orbit still called stable. The neutral directions of a
+/// free vehicle sit at 1, but in pairs (a tilt and the rate that drifts it, a Jordan
+/// block), whose computed eigenvalues move by the square root of the monodromy matrix's
+/// error: some 1e-11 at [`floquet_options`], so about 3e-6. Ten times `√1e-11` keeps a
+/// margin over that (in one run of the default stability maps, the neutral points lay at
+/// most 5.1e-6 above 1 and the least unstable point 2.75e-4 above). At 1e-5, with the
+/// shooting's forward-difference multipliers, the verdicts of neutral points followed
+/// round-off.
+pub const STABLE_MODULUS: f64 = 1.0 + 3.2e-5;
 
 /// A periodic orbit of the driven model.
 #[derive(Clone, Debug)]
@@ -145,6 +156,32 @@ pub fn monodromy(
     Ok(Monodromy { matrix, end_state })
 }
 
+/// The Floquet multipliers of the orbit through `x0` on the components `repeat`, from
+/// the monodromy matrix by central differences at [`floquet_options`], as
+/// [`crate::linear::floquet`] computes them. Not the shooting's forward-difference
+/// Jacobian: a free vehicle's neutral directions pair up (a tilt and the rate that drifts
+/// it) into Jordan blocks at 1, whose computed eigenvalues move by the square root of the
+/// matrix's error, some 3e-5 for the forward differences, which is more than
+/// the stability threshold and made the verdict of such an orbit follow round-off.
+/// Empty if the eigenvalue iteration failed.
+fn orbit_multipliers(
+    model: &mut dyn Model,
+    x0: &[f64],
+    repeat: &[usize],
+    period: f64,
+) -> Result<Vec<FloquetExponent>, LinearError> {
+    let phi = monodromy(
+        model,
+        x0,
+        repeat,
+        period,
+        Differences::Central,
+        &floquet_options(),
+    )?;
+    let phi = phi.matrix.select_rows(repeat);
+    Ok(exponents(&phi, period).unwrap_or_default())
+}
+
 /// The Jacobian `∂x_r(T)/∂x_c(0)` of the period map for rows `rows` and columns `cols`
 /// (part of the monodromy matrix), and the map's value at `x0`.
 fn jacobian(
@@ -188,13 +225,12 @@ pub fn find_periodic(
             return Err(LinearError::OrbitDiverged);
         }
         if residual < tol {
-            let phi = jacobian(model, &x, repeat, repeat, period, opts)?.0;
             return Ok(PeriodicOrbit {
+                multipliers: orbit_multipliers(model, &x, repeat, period)?,
                 x0: x,
                 period,
                 residual,
                 iterations: iteration,
-                multipliers: exponents(&phi, period).unwrap_or_default(),
             });
         }
         if iteration == max_iter {

@@ -163,9 +163,9 @@ fn points_follow_the_grid_row_major() {
 #[test]
 fn a_map_point_agrees_with_a_floquet_run_of_its_parameters() {
     // A balanced rotor on the ground: the orbit the map's shooting finds is the rest state,
-    // and its largest multiplier (forward differences at the shooting tolerances) must
-    // match the one of `kanesim floquet` (central differences, tighter tolerances) at the
-    // same parameters.
+    // and its largest multiplier (central differences at the Floquet tolerances, as
+    // `kanesim floquet` computes them) must match the one of `kanesim floquet` at the same
+    // parameters, about the orbit found by the vibration study's steady-state search.
     let model = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../models/calibre3.mdl");
     let spec = MapSpec {
         name: "check".into(),
@@ -206,4 +206,31 @@ fn an_axis_longer_than_a_map_can_have_is_refused_when_read() {
         .unwrap_err()
         .to_string();
     assert!(err.contains("m.json: `x` has 61 values"), "{err}");
+}
+
+#[test]
+fn verdicts_of_the_free_fuselage_do_not_follow_round_off() {
+    // In the paper's set-up (free in space) the orbits have neutral directions in pairs,
+    // whose computed multipliers sit a little above 1. Moving the fuselage mass by 3e-13
+    // of itself, a round-off change, must leave every verdict and move no modulus by more
+    // than a third of the threshold's margin.
+    let model = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../models/calibre3.mdl");
+    let literal = |sets: &[(String, f64)]| {
+        crate::study::stability::default_maps(&model, 7, sets)
+            .unwrap()
+            .into_iter()
+            .find(|m| m.name == "inertia_imbalance_paper_literal")
+            .unwrap()
+    };
+    let (base, moved) = (literal(&[]), literal(&[("Mf".into(), 2.428 * (1.0 + 3e-13))]));
+    use crate::linear::periodic::STABLE_MODULUS;
+    let margin = STABLE_MODULUS - 1.0;
+    // Points 0 and 21 (Ixx_f = 0.01) are neutral, point 6 (Ixx_f = 0.12) unstable.
+    for (index, stable) in [(0, true), (21, true), (6, false)] {
+        let a = evaluate(&model, &base, index).value.unwrap();
+        let b = evaluate(&model, &moved, index).value.unwrap();
+        assert_eq!(a <= STABLE_MODULUS, stable, "point {index}: {a}");
+        assert_eq!(b <= STABLE_MODULUS, stable, "point {index}: {b}");
+        assert!((a - b).abs() < margin / 3.0, "point {index}: {a} vs {b}");
+    }
 }

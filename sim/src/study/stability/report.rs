@@ -10,9 +10,7 @@ use super::map::{Measure, PointResult};
 use super::{MapResult, PAPER_LINE_HALF_WIDTH_HZ, PAPER_LINE_HZ};
 use crate::study::isolation::plots::Figure;
 
-/// Largest multiplier modulus still called stable: the neutral rigid-body directions of
-/// a free fuselage sit at 1 within round-off.
-pub const STABLE_MODULUS: f64 = 1.0 + 1e-5;
+pub use crate::linear::periodic::STABLE_MODULUS;
 
 /// A line at least this fraction of the 1P line is "comparable" (the paper: "similar
 /// amplitude").

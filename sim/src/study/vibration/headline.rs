@@ -30,7 +30,7 @@ fn steady_state(case: &CaseResult) -> String {
             format!(
                 "periodic, max \\|μ\\| = {} ({})",
                 num(m),
-                if m <= 1.0 + 1e-5 {
+                if m <= crate::linear::periodic::STABLE_MODULUS {
                     "stable"
                 } else {
                     "unstable"

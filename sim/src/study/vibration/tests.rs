@@ -56,7 +56,7 @@ fn short_study_meets_the_issue_checks() {
     // The 2P line on Z is quadratic in the imbalance (5 g against 0.5 g: 100 times).
     let k = summary::two_p_scaling(&study).expect("2P on Z in both cases");
     assert!((k - 2.0).abs() < 0.2, "2P exponent {k}");
-    // The steady state on the skids is stable: no multiplier above 1 + 1e-5.
+    // The steady state on the skids is stable.
     let orbit = study
         .case("main_rotor_only")
         .unwrap()
@@ -64,7 +64,11 @@ fn short_study_meets_the_issue_checks() {
         .orbit
         .as_ref()
         .unwrap();
-    assert!(orbit.max_modulus() <= 1.0 + 1e-5, "{}", orbit.max_modulus());
+    assert!(
+        orbit.max_modulus() <= crate::linear::periodic::STABLE_MODULUS,
+        "{}",
+        orbit.max_modulus()
+    );
     let balanced = study
         .case("balanced")
         .and_then(|c| c.spectrum(x))
