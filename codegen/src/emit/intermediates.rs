@@ -13,7 +13,9 @@
 //! so this keeps the generated outputs' floating-point operations in the order they have
 //! always had. Print an output expression with [`Intermediates::output_namer`]. Further
 //! expressions (the document's kinematics) are written with the dynamics' names by
-//! [`Intermediates::rewrite`], which adds no new ones.
+//! [`Intermediates::rewrite_all`], then named by a third pass of their own,
+//! [`Intermediates::further`], shown after the outputs': printed without it, what the
+//! dynamics do not name would print as trees, exponentially long in a chain's length.
 
 use std::collections::HashMap;
 
@@ -64,12 +66,14 @@ struct Shown {
 
 impl Shown {
     /// Numbers the definitions of `cse` from `first`, skipping aliases (a definition whose
-    /// expression is a bare symbol prints as that symbol, itself resolved).
-    fn of(pool: &Pool, cse: &Cse, first: u32) -> Shown {
+    /// expression is a bare symbol prints as that symbol, itself resolved: by this pass,
+    /// else by `outer`).
+    fn of(pool: &Pool, cse: &Cse, first: u32, outer: &dyn Fn(Sym) -> Sym) -> Shown {
         let mut shown = Shown::default();
         let mut next = first;
         for &(k, e) in &cse.defs {
             let sym = match pool.node(e) {
+                Node::Sym(s @ Sym::Var(v)) if !shown.symbol.contains_key(v) => outer(*s),
                 Node::Sym(s) => shown.name(*s),
                 _ => {
                     shown.defs.push(Definition {
@@ -120,8 +124,9 @@ impl Intermediates {
             .zip(&dynamics.defs)
             .map(|(&node, &(v, _))| (node, pool.sym(Sym::Var(v))))
             .collect();
-        let dynamics_shown = Shown::of(&pool, &dynamics, 1);
-        let outputs_shown = Shown::of(&pool, &outputs, dynamics_shown.defs.len() as u32 + 1);
+        let dynamics_shown = Shown::of(&pool, &dynamics, 1, &|s| s);
+        let first_output = dynamics_shown.defs.len() as u32 + 1;
+        let outputs_shown = Shown::of(&pool, &outputs, first_output, &|s| s);
         Intermediates {
             pool,
             dynamics,
@@ -180,11 +185,21 @@ impl Intermediates {
         &self.outputs.roots
     }
 
+    /// True when `s` is one of the dynamics' intermediates (or an alias among them).
+    pub fn is_dynamics_var(&self, s: Sym) -> bool {
+        matches!(s, Sym::Var(k) if self.dynamics_shown.symbol.contains_key(&k))
+    }
+
     /// `e` written with the dynamics' intermediates wherever it contains a node they
     /// name; no new intermediate is introduced.
     pub fn rewrite(&mut self, e: Id) -> Id {
+        self.rewrite_all(&[e])[0]
+    }
+
+    /// [`Intermediates::rewrite`] of each of `roots`, in one walk of their graph.
+    pub fn rewrite_all(&mut self, roots: &[Id]) -> Vec<Id> {
         let mut new: HashMap<Id, Id> = HashMap::new();
-        for n in postorder(&self.pool, &[e]) {
+        for n in postorder(&self.pool, roots) {
             let out = match self.names.get(&n) {
                 Some(&v) => v,
                 None => {
@@ -198,7 +213,54 @@ impl Intermediates {
             };
             new.insert(n, out);
         }
-        new[&e]
+        roots.iter().map(|r| new[r]).collect()
+    }
+
+    /// Names the common subexpressions of `roots`, expressions written with the
+    /// dynamics' intermediates (by [`Intermediates::rewrite_all`]), in a pass of their
+    /// own whose intermediates are shown after the outputs'. Print them with
+    /// [`Intermediates::further_namer`].
+    pub fn further(&mut self, roots: &[Id]) -> Further {
+        // Pool numbers above every dynamics `Var`, so the two passes' symbols differ.
+        let first = self.dynamics.defs.len() as u32 + 1;
+        let cse = cse(&mut self.pool, roots, first);
+        let shown_first =
+            (self.dynamics_shown.defs.len() + self.outputs_shown.defs.len()) as u32 + 1;
+        let dynamics = &self.dynamics_shown;
+        let shown = Shown::of(&self.pool, &cse, shown_first, &|s| dynamics.name(s));
+        Further { cse, shown, first }
+    }
+
+    /// The symbol to print for `s` in an expression of `further`: its own intermediates
+    /// by their shown numbers, the dynamics' by theirs, every other symbol itself.
+    pub fn further_namer<'a>(&'a self, further: &'a Further) -> impl Fn(Sym) -> Sym + 'a {
+        move |s| match s {
+            Sym::Var(k) if k >= further.first => further.shown.name(s),
+            s => self.dynamics_shown.name(s),
+        }
+    }
+}
+
+/// Expressions beyond the equations, named by [`Intermediates::further`].
+#[derive(Clone, Debug)]
+pub struct Further {
+    /// The pass's definitions and rewritten roots.
+    cse: Cse,
+    /// How its `Var`s are shown.
+    shown: Shown,
+    /// The first pool `Var` number of the pass.
+    first: u32,
+}
+
+impl Further {
+    /// The shown definitions, in dependency order.
+    pub fn defs(&self) -> &[Definition] {
+        &self.shown.defs
+    }
+
+    /// The roots, in the order given, written with the intermediates.
+    pub fn roots(&self) -> &[Id] {
+        &self.cse.roots
     }
 }
 

@@ -17,10 +17,10 @@ use std::fmt::Write;
 
 use modeldsl::{CoordKind, Joint, Model};
 
-use super::Intermediates;
 use super::escape::{markdown_cell, markdown_code, markdown_text};
 use super::expr::latex;
 use super::names::{tex_name, tex_sym};
+use super::{Further, Intermediates};
 use crate::kane::Equations;
 use crate::sym::{Id, Sym};
 use crate::tape::op_count;
@@ -46,8 +46,10 @@ struct Doc<'a> {
     z: Intermediates,
     /// The mass-matrix and forcing entries as printed.
     printed: Printed,
-    /// The body-frame kinematics, written with the dynamics' intermediates.
+    /// The body-frame kinematics' rows, in the order of `further`'s roots.
     kinematics: Vec<KinRow>,
+    /// The kinematics, written with the dynamics' intermediates and their own.
+    further: Further,
     /// The shown numbers of the dynamics' intermediates the document uses.
     listed: BTreeSet<u32>,
     out: String,
@@ -62,6 +64,14 @@ impl Doc<'_> {
     fn tex(&self, e: Id) -> String {
         let m = &self.eq.model;
         let namer = self.z.dynamics_namer();
+        latex(&self.z.pool, e, &|s: Sym| tex_sym(m, namer(s)))
+    }
+
+    /// LaTeX of an expression of the kinematics (their own intermediates shown after the
+    /// outputs').
+    fn further_tex(&self, e: Id) -> String {
+        let m = &self.eq.model;
+        let namer = self.z.further_namer(&self.further);
         latex(&self.z.pool, e, &|s: Sym| tex_sym(m, namer(s)))
     }
 
@@ -251,21 +261,44 @@ The right-hand side changes branch only where one of \
     }
 
     fn kinematics(&mut self) {
+        let defs = self.further.defs();
+        let own = match (defs.first(), defs.last()) {
+            (Some(a), Some(b)) if a.shown == b.shown => format!(
+                " and one of their own, $z_{{{}}}$, defined first (the generated Rust does \
+                 not compute it)",
+                a.shown
+            ),
+            (Some(a), Some(b)) => format!(
+                " and {} of their own, $z_{{{}}}$ to $z_{{{}}}$, defined first (the generated \
+                 Rust does not compute them)",
+                defs.len(),
+                a.shown,
+                b.shown
+            ),
+            _ => String::new(),
+        };
         let _ = writeln!(
             self.out,
             "## Kinematics\n\nBody-frame components: $\\omega$ is the angular velocity, $v$ the \
              velocity of the mass centre, $\\omega_{{r,\\cdot}}$ and $v_{{r,\\cdot}}$ their partials \
              with respect to speed $r$ (only non-zero ones are listed), written with the \
-             intermediate variables above.\n\n<details>\n<summary>Every body's kinematics</summary>\n"
+             intermediate variables above{own}.\n\n<details>\n<summary>Every body's kinematics</summary>\n"
         );
+        if !defs.is_empty() {
+            let _ = writeln!(self.out, "### Intermediate variables of the kinematics\n");
+        }
+        for d in defs {
+            let rhs = self.further_tex(d.expr);
+            math(&mut self.out, &format!("z_{{{}}}", d.shown), &rhs);
+        }
         let mut current = usize::MAX;
-        for row in &self.kinematics {
+        for (row, &e) in self.kinematics.iter().zip(self.further.roots()) {
             if row.body != current {
                 current = row.body;
                 let body = &self.eq.model.bodies[row.body].name;
                 let _ = writeln!(self.out, "### Body `{body}`\n");
             }
-            let rhs = self.tex(row.expr);
+            let rhs = self.further_tex(e);
             math(&mut self.out, &row.label, &rhs);
         }
         let _ = writeln!(self.out, "</details>\n");
@@ -326,18 +359,25 @@ fn joint_text(m: &Model, j: &Joint) -> String {
 pub fn emit_markdown(eq: &Equations, z: &Intermediates, source_file: &str) -> String {
     let mut z = z.clone();
     // The kinematics first: their rewritten nodes are built as they always were.
-    let mut kinematics = kinematics_rows(eq, &mut z.pool);
-    for row in &mut kinematics {
-        row.expr = z.rewrite(row.expr);
-    }
+    let kinematics = kinematics_rows(eq, &mut z.pool);
+    let exprs: Vec<Id> = kinematics.iter().map(|k| k.expr).collect();
+    let rewritten = z.rewrite_all(&exprs);
+    let further = z.further(&rewritten);
     let printed = Printed::of(&mut z, &eq.model);
     let roots = z.qdot().iter().copied().chain(printed.all());
-    let listed = referenced(&z, roots.chain(kinematics.iter().map(|k| k.expr)));
+    let kin_exprs = further.defs().iter().map(|d| d.expr);
+    let listed = referenced(
+        &z,
+        roots
+            .chain(kin_exprs)
+            .chain(further.roots().iter().copied()),
+    );
     let mut doc = Doc {
         eq,
         z,
         printed,
         kinematics,
+        further,
         listed,
         out: String::new(),
     };
@@ -407,3 +447,7 @@ fn kinematics_rows(eq: &Equations, pool: &mut crate::sym::Pool) -> Vec<KinRow> {
     }
     rows
 }
+
+#[cfg(test)]
+#[path = "markdown_tests.rs"]
+mod tests;

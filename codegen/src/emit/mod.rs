@@ -24,7 +24,7 @@ pub mod rust;
 pub use error::EmitError;
 pub use expr::{latex, rust_tokens, text};
 pub use fmu::{FmuFiles, FmuStarts, emit_fmu};
-pub use intermediates::{Definition, Intermediates};
+pub use intermediates::{Definition, Further, Intermediates};
 pub use linear_model::{Defaults, emit_linear_markdown, emit_matlab};
 pub use markdown::emit_markdown;
 /// The hash that selects a model's compiled code (defined beside the registry it keys).

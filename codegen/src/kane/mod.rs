@@ -219,4 +219,4 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
 
 #[cfg(test)]
 #[path = "ops_tests.rs"]
-mod ops_tests;
+pub(crate) mod ops_tests;

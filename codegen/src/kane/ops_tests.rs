@@ -5,7 +5,7 @@ use std::fmt::Write;
 use crate::sym::{Id, Sym, cse};
 
 /// The n-link pendulum (point masses) on a cart, as the derivation benchmark builds it.
-fn pendulum_cart_source(n: usize) -> String {
+pub(crate) fn pendulum_cart_source(n: usize) -> String {
     let mut s = format!("model pendulum_cart_{n} \"{n}-link pendulum on a cart\"\n\n");
     s.push_str("param M = 2.0 kg \"cart mass\"\n");
     for k in 1..=n {

@@ -87,14 +87,15 @@ fn printed_len(z: &Intermediates, model: &Model, e: Id) -> usize {
         .count()
 }
 
-/// The shown numbers of the dynamics' intermediates `e` uses directly.
+/// The shown numbers of the dynamics' intermediates `e` uses directly (`e` may use
+/// other intermediates too, those of [`Intermediates::further`]).
 fn shown_vars(z: &Intermediates, e: Id) -> Vec<u32> {
     let namer = z.dynamics_namer();
     z.pool
         .free_syms(e)
         .into_iter()
         .filter_map(|s| match namer(s) {
-            Sym::Var(k) if matches!(s, Sym::Var(_)) => Some(k),
+            Sym::Var(k) if z.is_dynamics_var(s) => Some(k),
             _ => None,
         })
         .collect()
@@ -398,8 +399,12 @@ mod tests {
                 .filter_map(|t| t.split_once('}')?.0.parse().ok())
                 .collect();
             assert_eq!(used, defined, "{}", eq.model.name);
+            // The kinematics' own intermediates are numbered after these, all listed.
             let all = z.dynamics_defs().len() + z.output_defs().len();
-            assert_eq!(all - defined.len(), unlisted, "{}", eq.model.name);
+            let listed = defined.iter().filter(|&&k| k as usize <= all).count();
+            assert_eq!(all - listed, unlisted, "{}", eq.model.name);
+            let own = defined.iter().filter(|&&k| k as usize > all);
+            assert!(own.copied().eq(all as u32 + 1..=*defined.last().unwrap()));
         }
     }
 }
