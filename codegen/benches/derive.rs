@@ -7,19 +7,23 @@
 //!   derive followed by the common-subexpression elimination the emitters run;
 //! * the operation counts of M (entries on and above the diagonal) and f: over the
 //!   shared expression graph, after CSE, and as trees (no sharing);
-//! * the fitted growth exponent of the operation count in n.
+//! * the fitted growth exponent of the operation count in n;
+//! * the cost of each pass of `kanesim equations`: the derivation's stages
+//!   ([`codegen::derive_timed`]), the intermediates (CSE), the Rust and the Markdown
+//!   emitters (medians of a few runs).
 //!
-//! The counts and the exponent are printed before criterion's timings. The sympy figures
+//! The counts, the exponent and the passes' costs are printed before criterion's timings
+//! (`-- --test` prints them alone, then checks each benchmark runs once). The sympy figures
 //! for the same systems come from `bench/run_sympy.sh`; see `BENCHMARKS.md`.
 
 use std::fmt::Write as _;
 use std::hint::black_box;
 use std::time::Duration;
 
-use codegen::emit::text;
+use codegen::emit::{Intermediates, RustOptions, emit_markdown, emit_rust, text};
 use codegen::sym::{Id, Sym, cse};
 use codegen::tape::{OpCount, op_count, op_count_tree};
-use codegen::{Equations, derive};
+use codegen::{DeriveStages, Equations, derive, derive_timed};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 
 /// The link counts measured.
@@ -233,8 +237,107 @@ fn print_counts() {
     );
 }
 
+/// The passes of `kanesim equations` on one model, each timed.
+#[derive(Clone, Copy, Default)]
+struct Passes {
+    derive: DeriveStages,
+    intermediates: Duration,
+    rust: Duration,
+    markdown: Duration,
+}
+
+/// Runs every pass of `kanesim equations` on `model` once, timing each.
+fn passes(model: &modeldsl::Model) -> Passes {
+    let timed = derive_timed(model).expect("derives");
+    let eq = timed.equations;
+    let clock = std::time::Instant::now();
+    let z = Intermediates::of(&eq);
+    let intermediates = clock.elapsed();
+    let options = RustOptions {
+        source_file: "bench.mdl".into(),
+        source_hash: 0,
+    };
+    let clock = std::time::Instant::now();
+    black_box(emit_rust(&eq, &z, &options).expect("emits"));
+    let rust = clock.elapsed();
+    let clock = std::time::Instant::now();
+    black_box(emit_markdown(&eq, &z, "bench.mdl"));
+    let markdown = clock.elapsed();
+    Passes {
+        derive: timed.stages,
+        intermediates,
+        rust,
+        markdown,
+    }
+}
+
+/// The median of `runs` runs of each pass, taken pass by pass.
+fn median_passes(model: &modeldsl::Model, runs: usize) -> Passes {
+    let all: Vec<Passes> = (0..runs).map(|_| passes(model)).collect();
+    let median = |f: &dyn Fn(&Passes) -> Duration| {
+        let mut v: Vec<Duration> = all.iter().map(f).collect();
+        v.sort();
+        v[v.len() / 2]
+    };
+    Passes {
+        derive: DeriveStages {
+            kinematics: median(&|p| p.derive.kinematics),
+            inertia: median(&|p| p.derive.inertia),
+            active: median(&|p| p.derive.active),
+            cancel: median(&|p| p.derive.cancel),
+            rest: median(&|p| p.derive.rest),
+        },
+        intermediates: median(&|p| p.intermediates),
+        rust: median(&|p| p.rust),
+        markdown: median(&|p| p.markdown),
+    }
+}
+
+/// Prints the cost of each pass (milliseconds, medians of a few runs).
+fn print_passes() {
+    println!("\ncost of each pass of `kanesim equations`, ms (median of 5 runs; 3 at n = 32)");
+    println!(
+        "{:<16} {:>10} {:>8} {:>8} {:>8} {:>6} {:>8} {:>8} {:>8} {:>8}",
+        "model",
+        "kinematics",
+        "inertia",
+        "active",
+        "cancel",
+        "rest",
+        "derive",
+        "cse",
+        "rust",
+        "markdown"
+    );
+    let ms = |d: Duration| d.as_secs_f64() * 1e3;
+    let row = |name: &str, p: Passes| {
+        let d = p.derive;
+        println!(
+            "{:<16} {:>10.2} {:>8.2} {:>8.2} {:>8.2} {:>6.2} {:>8.2} {:>8.2} {:>8.2} {:>8.2}",
+            name,
+            ms(d.kinematics),
+            ms(d.inertia),
+            ms(d.active),
+            ms(d.cancel),
+            ms(d.rest),
+            ms(d.total()),
+            ms(p.intermediates),
+            ms(p.rust),
+            ms(p.markdown)
+        );
+    };
+    for n in [8, 16, 32] {
+        let model = compile(&pendulum_cart_source(n), "pendulum_cart_n.mdl");
+        let runs = if n >= 32 { 3 } else { 5 };
+        row(&format!("pendulum_cart {n}"), median_passes(&model, runs));
+    }
+    let model = compile(&calibre3_source(), "calibre3.mdl");
+    row("calibre3", median_passes(&model, 5));
+}
+
 fn bench_derive(c: &mut Criterion) {
     print_counts();
+    print_passes();
     let mut g = c.benchmark_group("derive");
     for n in LINKS {
         let model = compile(&pendulum_cart_source(n), "pendulum_cart_n.mdl");

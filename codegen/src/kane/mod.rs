@@ -26,6 +26,8 @@ pub use rates::Rates;
 pub use split::{FramedDirection, SplitPartials};
 pub use vec3::{M3, V3, rotation};
 
+use std::time::{Duration, Instant};
+
 use modeldsl::{CoordKind, Frame, Model, PointRef, Quantity};
 
 use crate::sym::{Id, Pool, Sym};
@@ -139,12 +141,56 @@ fn within_budget(p: &Pool, stage: &'static str) -> Result<(), DeriveError> {
     })
 }
 
+/// How long each stage of [`derive_timed`] took.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct DeriveStages {
+    /// The coordinate rates and the kinematics ([`Rates`], [`Kinematics`]).
+    pub kinematics: Duration,
+    /// The generalized inertia forces.
+    pub inertia: Duration,
+    /// The generalized active forces.
+    pub active: Duration,
+    /// Summing the terms and the cancellation pass ([`Pool::cancel`]).
+    pub cancel: Duration,
+    /// The switching functions and the outputs.
+    pub rest: Duration,
+}
+
+impl DeriveStages {
+    /// The whole derivation.
+    pub fn total(&self) -> Duration {
+        self.kinematics + self.inertia + self.active + self.cancel + self.rest
+    }
+}
+
+/// The equations of a model and how long deriving them took.
+#[derive(Clone, Debug)]
+pub struct TimedEquations {
+    /// The equations, as [`derive`] returns them.
+    pub equations: Equations,
+    /// The time of each stage.
+    pub stages: DeriveStages,
+}
+
 /// Derives the equations of motion of `model` with Kane's method.
 pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
+    derive_timed(model).map(|t| t.equations)
+}
+
+/// [`derive`], timing each stage.
+pub fn derive_timed(model: &Model) -> Result<TimedEquations, DeriveError> {
+    let mut stages = DeriveStages::default();
+    let mut clock = Instant::now();
+    let mut lap = |stage: &mut Duration| {
+        let now = Instant::now();
+        *stage = now - clock;
+        clock = now;
+    };
     let mut p = Pool::new();
     let rates = Rates::build(&mut p, model)?;
     let kin = Kinematics::build(&mut p, model, &rates)?;
     within_budget(&p, "the kinematics")?;
+    lap(&mut stages.kinematics);
     let n = model.speeds.len();
     // Gravity in N: symbolic when the model writes it with parameters (so `--set g=…` acts).
     let gravity = match &model.gravity_expr {
@@ -157,8 +203,10 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
     let mut f_terms: Vec<Vec<Id>> = vec![Vec::new(); n];
     inertia::inertia_forces(&mut p, model, &kin, &gravity, &mut m_terms, &mut f_terms);
     within_budget(&p, "the generalized inertia forces")?;
+    lap(&mut stages.inertia);
     forces::active_forces(&mut p, model, &rates, &kin, &mut f_terms);
     within_budget(&p, "the generalized active forces")?;
+    lap(&mut stages.active);
 
     let zero = p.zero();
     let mut mass = vec![vec![zero; n]; n];
@@ -173,6 +221,7 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
     upper.extend(summed);
     let cancelled = p.cancel(&upper);
     within_budget(&p, "the simplification")?;
+    lap(&mut stages.cancel);
     let (upper, forcing) = cancelled.split_at(positions.len());
     for (&(r, s), &e) in positions.iter().zip(upper) {
         mass[r][s] = e;
@@ -203,7 +252,8 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
         .iter()
         .map(|o| lower(&mut p, &o.expr, &mut ctx))
         .collect();
-    Ok(Equations {
+    lap(&mut stages.rest);
+    let equations = Equations {
         model: model.clone(),
         pool: p,
         coord_values,
@@ -214,7 +264,8 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
         switches,
         kinematics: kin,
         rates,
-    })
+    };
+    Ok(TimedEquations { equations, stages })
 }
 
 #[cfg(test)]
