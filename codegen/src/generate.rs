@@ -51,20 +51,8 @@ pub fn generate_model(
     hash: u64,
     file_name: &str,
 ) -> Result<Generated, GenerateError> {
-    let equations = derive(model).map_err(|error| GenerateError::Derive {
-        file: file_name.to_string(),
-        error,
-    })?;
-    let intermediates = Intermediates::of(&equations);
-    let rust = emit_rust(
-        &equations,
-        &intermediates,
-        &RustOptions {
-            source_file: file_name.to_string(),
-            source_hash: hash,
-        },
-    )
-    .map_err(GenerateError::Emit)?;
+    let (equations, intermediates) = derived(model, file_name)?;
+    let rust = rust(&equations, &intermediates, hash, file_name)?;
     let markdown = emit_markdown(&equations, &intermediates, file_name);
     Ok(Generated {
         equations,
@@ -72,4 +60,70 @@ pub fn generate_model(
         markdown,
         source_hash: hash,
     })
+}
+
+/// One of the documents [`generate_model`] makes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Document {
+    /// The stand-alone Rust module.
+    Rust,
+    /// The Markdown equations document.
+    Markdown,
+}
+
+/// The one document `which` of an already checked model, as [`generate_model`] makes it
+/// (without the cost of the other).
+pub fn generate_document(
+    model: &modeldsl::Model,
+    hash: u64,
+    file_name: &str,
+    which: Document,
+) -> Result<String, GenerateError> {
+    let (equations, intermediates) = derived(model, file_name)?;
+    match which {
+        Document::Rust => rust(&equations, &intermediates, hash, file_name),
+        Document::Markdown => Ok(emit_markdown(&equations, &intermediates, file_name)),
+    }
+}
+
+/// The equations of `model` (from `file_name`) and their intermediates.
+fn derived(
+    model: &modeldsl::Model,
+    file_name: &str,
+) -> Result<(Equations, Intermediates), GenerateError> {
+    let equations = derive(model).map_err(|error| GenerateError::Derive {
+        file: file_name.to_string(),
+        error,
+    })?;
+    let intermediates = Intermediates::of(&equations);
+    Ok((equations, intermediates))
+}
+
+/// The Rust module of `equations`.
+fn rust(
+    equations: &Equations,
+    intermediates: &Intermediates,
+    hash: u64,
+    file_name: &str,
+) -> Result<String, GenerateError> {
+    let options = RustOptions {
+        source_file: file_name.to_string(),
+        source_hash: hash,
+    };
+    emit_rust(equations, intermediates, &options).map_err(GenerateError::Emit)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn one_document_is_the_one_of_both() {
+        let src = include_str!("../../models/double_pendulum.mdl");
+        let model = modeldsl::compile(src, "double_pendulum.mdl").unwrap();
+        let both = generate_model(&model, 7, "double_pendulum.mdl").unwrap();
+        let one = |which| generate_document(&model, 7, "double_pendulum.mdl", which).unwrap();
+        assert_eq!(one(Document::Rust), both.rust);
+        assert_eq!(one(Document::Markdown), both.markdown);
+    }
 }

@@ -16,7 +16,9 @@ pub mod tape;
 
 mod generate;
 
-pub use generate::{GenerateError, Generated, generate, generate_model};
+pub use generate::{
+    Document, GenerateError, Generated, generate, generate_document, generate_model,
+};
 pub use kane::{DeriveError, DeriveStages, Equations, TimedEquations, derive, derive_timed};
 pub use sym::{Id, Node, Pool, Sym};
 pub use tape::{Layout, Program, Workspace};

@@ -38,10 +38,10 @@ pub fn run(args: &EquationsArgs) -> Result<(), CliError> {
     let (text, model) = super::common::model_with_sets(&args.model, &args.set)?;
     let shown = args.model.display().to_string();
     let hash = model_registry::source_hash(&text);
-    let g = codegen::generate_model(&model, hash, &shown)?;
-    let body = match args.format {
-        Format::Markdown => g.markdown,
-        Format::Rust => g.rust,
+    let which = match args.format {
+        Format::Markdown => codegen::Document::Markdown,
+        Format::Rust => codegen::Document::Rust,
     };
+    let body = codegen::generate_document(&model, hash, &shown, which)?;
     super::write_output(&out, &body)
 }
