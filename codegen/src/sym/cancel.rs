@@ -12,12 +12,22 @@ use super::hash::{FxMap, FxSet};
 use super::num::Num;
 use super::pool::{Id, Node, Pool};
 use super::walk::postorder;
+use modeldsl::Func;
 
 /// How many levels below a sum the local cost looks.
 const DEPTH: usize = 4;
 
 /// Sums with more terms than this are not multiplied into their parent sum.
 const MAX_FACTOR_TERMS: usize = 16;
+
+/// What [`Pool::factor_key`] compares a factor by.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+enum Key {
+    /// A factor as itself.
+    Factor(Id),
+    /// `sin² a` or `cos² a`, by `a`.
+    SquaredTrig(Id),
+}
 
 impl Pool {
     /// `roots` with every sum rewritten by selective distribution (see the module
@@ -75,6 +85,7 @@ impl Pool {
             let Node::Add(terms) = self.node(cur).clone() else {
                 break;
             };
+            let keys: Vec<Vec<Key>> = terms.iter().map(|&t| self.term_key(t)).collect();
             for (i, &t) in terms.iter().enumerate() {
                 let Node::Mul(factors) = self.node(t).clone() else {
                     continue;
@@ -92,6 +103,9 @@ impl Pool {
                         .filter(|&(k, _)| k != j)
                         .map(|(_, &f)| f)
                         .collect();
+                    if !inner.iter().any(|&x| self.may_merge(&rest, x, &keys, i)) {
+                        continue;
+                    }
                     let other = self.product(&rest);
                     let mut out: Vec<Id> = terms
                         .iter()
@@ -117,6 +131,78 @@ impl Pool {
             break;
         }
         cur
+    }
+
+    /// False when the term `rest · x` (`rest` the other factors of a term of a sum, `x` a
+    /// term of the sum they multiply) can neither merge with another of the sum's terms
+    /// (whose keys are `keys`, `i` the term's own) nor simplify as a product: then
+    /// distributing over `x` leaves the sum at least as costly, and the candidate need not
+    /// be built. A cheap test that errs towards true.
+    fn may_merge(&self, rest: &[Id], x: Id, keys: &[Vec<Key>], i: usize) -> bool {
+        let own: Vec<Id> = rest
+            .iter()
+            .copied()
+            .filter(|&f| self.as_num(f).is_none())
+            .collect();
+        let xs = self.rest_factors(x);
+        if own.is_empty() || xs.is_empty() || matches!(self.node(x), Node::Add(_)) {
+            return true;
+        }
+        // A base on both sides may combine into one power, or cancel.
+        let base = |f: Id| match self.node(f) {
+            Node::Pow(b, _) => *b,
+            _ => f,
+        };
+        if own
+            .iter()
+            .chain(&xs)
+            .any(|&f| self.as_num(base(f)).is_some())
+            || own.iter().any(|&a| xs.iter().any(|&b| base(a) == base(b)))
+        {
+            return true;
+        }
+        let mut key: Vec<Key> = own.iter().chain(&xs).map(|&f| self.factor_key(f)).collect();
+        key.sort_unstable();
+        keys.iter()
+            .enumerate()
+            .any(|(k, other)| k != i && *other == key)
+    }
+
+    /// The non-numeric factors of `e` without its coefficient.
+    fn rest_factors(&self, e: Id) -> Vec<Id> {
+        let (_, r) = self.coef_rest(e);
+        match self.node(r) {
+            Node::Num(_) => Vec::new(),
+            Node::Mul(f) => f
+                .iter()
+                .copied()
+                .filter(|&f| self.as_num(f).is_none())
+                .collect(),
+            _ => vec![r],
+        }
+    }
+
+    /// The sorted keys of a term's factors: two terms that merge in a sum (same factors,
+    /// or the Pythagorean identity's `sin² a · R` and `cos² a · R`) have equal keys.
+    fn term_key(&self, t: Id) -> Vec<Key> {
+        let mut key: Vec<Key> = self
+            .rest_factors(t)
+            .into_iter()
+            .map(|f| self.factor_key(f))
+            .collect();
+        key.sort_unstable();
+        key
+    }
+
+    /// A factor's key: `sin² a` and `cos² a` share one, every other factor is itself.
+    fn factor_key(&self, f: Id) -> Key {
+        if let Node::Pow(b, e) = self.node(f)
+            && self.as_num(*e).and_then(Num::as_int) == Some(2)
+            && let Node::Call(Func::Sin | Func::Cos, a) = self.node(*b)
+        {
+            return Key::SquaredTrig(a[0]);
+        }
+        Key::Factor(f)
     }
 
     /// The operations of the nodes within [`DEPTH`] levels of `e` (each once); shared
