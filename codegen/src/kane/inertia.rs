@@ -51,12 +51,12 @@ pub fn inertia_forces(
                     continue;
                 };
                 f_terms[r].push(vr.dot(p, &net));
-                for s in r..n {
+                for (s, terms) in m_terms[r].iter_mut().enumerate().skip(r) {
                     if !cm.split.moves(s) {
                         continue;
                     }
                     let d = cm.split.dot(p, kin, r, s);
-                    m_terms[r][s].push(p.mul(mass, d));
+                    terms.push(p.mul(mass, d));
                 }
             }
         }
