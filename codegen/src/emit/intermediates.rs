@@ -4,18 +4,20 @@
 //! intermediate has the same number in both (`z12` in Rust, `z_{12}` in LaTeX, see
 //! [`super::names`]), so the two documents of one model can be read side by side.
 //!
-//! Two passes of common-subexpression elimination, because the generated module
-//! evaluates them in two functions: the dynamics (kinematical equations, the mass
+//! Three passes of common-subexpression elimination, because the generated module
+//! evaluates them in three functions: the dynamics (kinematical equations, the mass
 //! matrix's upper triangle row by row, the forcing) are `z_1 … z_K`; the outputs, which
-//! the module evaluates on their own, are shown as `z_{K+1}, …`. In the pool the
-//! outputs' pass numbers its variables from 1 again (reusing the `Var` symbols of the
-//! dynamics): the order of the terms of every printed sum follows the pool's node order,
-//! so this keeps the generated outputs' floating-point operations in the order they have
-//! always had. Print an output expression with [`Intermediates::output_namer`]. Further
-//! expressions (the document's kinematics) are written with the dynamics' names by
-//! [`Intermediates::rewrite_all`], then named by a third pass of their own,
-//! [`Intermediates::further`], shown after the outputs': printed without it, what the
-//! dynamics do not name would print as trees, exponentially long in a chain's length.
+//! the module evaluates on their own, are shown as `z_{K+1}, …`, and the switching
+//! functions after them. In the pool the outputs' and the switching functions' passes
+//! number their variables from 1 again (reusing the `Var` symbols of the dynamics): the
+//! order of the terms of every printed sum follows the pool's node order, so this keeps
+//! the generated outputs' floating-point operations in the order they have always had.
+//! Print an output expression with [`Intermediates::output_namer`], a switching
+//! function with [`Intermediates::switch_namer`]. Further expressions (the document's
+//! kinematics) are written with the dynamics' names by [`Intermediates::rewrite_all`],
+//! then named by a pass of their own, [`Intermediates::further`], shown after the
+//! switching functions': printed without it, what the dynamics do not name would print
+//! as trees, exponentially long in a chain's length.
 
 use std::collections::HashMap;
 
@@ -34,6 +36,9 @@ pub struct Intermediates {
     dynamics: Cse,
     /// The outputs' definitions (numbered after the dynamics') and rewritten outputs.
     outputs: Cse,
+    /// The switching functions' definitions (numbered after the outputs') and rewritten
+    /// switching functions.
+    switches: Cse,
     /// Number of speeds.
     n: usize,
     /// Each named node of the dynamics → its `Var` symbol.
@@ -42,6 +47,8 @@ pub struct Intermediates {
     dynamics_shown: Shown,
     /// The outputs' pool `Var` numbers → what they are shown as.
     outputs_shown: Shown,
+    /// The switching functions' pool `Var` numbers → what they are shown as.
+    switches_shown: Shown,
 }
 
 /// One shown intermediate: `z_k := expr` with `k` its shown number; print `expr` with the
@@ -118,6 +125,7 @@ impl Intermediates {
         let roots = pool.split_trig_sums(&roots);
         let dynamics = cse(&mut pool, &roots, 1);
         let outputs = cse(&mut pool, &eq.outputs, 1);
+        let switches = cse(&mut pool, &eq.switches, 1);
         let names = dynamics
             .named
             .iter()
@@ -127,14 +135,18 @@ impl Intermediates {
         let dynamics_shown = Shown::of(&pool, &dynamics, 1, &|s| s);
         let first_output = dynamics_shown.defs.len() as u32 + 1;
         let outputs_shown = Shown::of(&pool, &outputs, first_output, &|s| s);
+        let first_switch = first_output + outputs_shown.defs.len() as u32;
+        let switches_shown = Shown::of(&pool, &switches, first_switch, &|s| s);
         Intermediates {
             pool,
             dynamics,
             outputs,
+            switches,
             n,
             names,
             dynamics_shown,
             outputs_shown,
+            switches_shown,
         }
     }
 
@@ -148,6 +160,24 @@ impl Intermediates {
     /// (print them, and the outputs, with [`Intermediates::output_namer`]).
     pub fn output_defs(&self) -> &[Definition] {
         &self.outputs_shown.defs
+    }
+
+    /// The switching functions' shown definitions, numbered after the outputs', in
+    /// dependency order (print them, and the switching functions, with
+    /// [`Intermediates::switch_namer`]).
+    pub fn switch_defs(&self) -> &[Definition] {
+        &self.switches_shown.defs
+    }
+
+    /// The symbol to print for `s` in a switching function's expression: its own
+    /// intermediates by their shown numbers, after the outputs', every other symbol itself.
+    pub fn switch_namer(&self) -> impl Fn(Sym) -> Sym + '_ {
+        move |s| self.switches_shown.name(s)
+    }
+
+    /// The switching functions, in the equations' order.
+    pub fn switches(&self) -> &[Id] {
+        &self.switches.roots
     }
 
     /// The symbol to print for `s` in a dynamics expression: an intermediate by its shown
@@ -218,14 +248,16 @@ impl Intermediates {
 
     /// Names the common subexpressions of `roots`, expressions written with the
     /// dynamics' intermediates (by [`Intermediates::rewrite_all`]), in a pass of their
-    /// own whose intermediates are shown after the outputs'. Print them with
+    /// own whose intermediates are shown after the switching functions'. Print them with
     /// [`Intermediates::further_namer`].
     pub fn further(&mut self, roots: &[Id]) -> Further {
         // Pool numbers above every dynamics `Var`, so the two passes' symbols differ.
         let first = self.dynamics.defs.len() as u32 + 1;
         let cse = cse(&mut self.pool, roots, first);
-        let shown_first =
-            (self.dynamics_shown.defs.len() + self.outputs_shown.defs.len()) as u32 + 1;
+        let shown_first = (self.dynamics_shown.defs.len()
+            + self.outputs_shown.defs.len()
+            + self.switches_shown.defs.len()) as u32
+            + 1;
         let dynamics = &self.dynamics_shown;
         let shown = Shown::of(&self.pool, &cse, shown_first, &|s| dynamics.name(s));
         Further { cse, shown, first }

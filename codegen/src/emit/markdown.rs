@@ -214,9 +214,25 @@ The right-hand side changes branch only where one of \
              these changes sign (`switches` in the generated module, in this order):\n"
         );
         let m = &self.eq.model;
-        for (k, &g) in self.eq.switches.iter().enumerate() {
-            let rhs = latex(&self.eq.pool, g, &|s: Sym| tex_sym(m, s));
-            math(&mut self.out, &format!("g_{{{k}}}"), &rhs);
+        let namer = self.z.switch_namer();
+        let tex = |e: Id| latex(&self.z.pool, e, &|s: Sym| tex_sym(m, namer(s)));
+        let defs = self.z.switch_defs();
+        if !defs.is_empty() {
+            let _ = writeln!(
+                self.out,
+                "First their {}, as the generated `switches` computes them:\n",
+                count(defs.len(), "intermediate variable")
+            );
+        }
+        let mut lines = Vec::new();
+        for d in defs {
+            lines.push((format!("z_{{{}}}", d.shown), tex(d.expr)));
+        }
+        for (k, &g) in self.z.switches().iter().enumerate() {
+            lines.push((format!("g_{{{k}}}"), tex(g)));
+        }
+        for (lhs, rhs) in lines {
+            math(&mut self.out, &lhs, &rhs);
         }
     }
 

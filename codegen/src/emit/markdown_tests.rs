@@ -1,5 +1,6 @@
 //! The document's size stays polynomial in the model's: a chain's kinematics, printed
-//! as trees, once grew exponentially with its length.
+//! as trees, once grew exponentially with its length; and what it prints beyond the
+//! dynamics (the switching functions) is named as the generated Rust names it.
 
 use super::*;
 use crate::kane::ops_tests::pendulum_cart_source;
@@ -72,4 +73,39 @@ fn the_kinematics_define_their_own_intermediates_before_using_them() {
         own > 0,
         "the 4-link chain's kinematics name subexpressions of their own"
     );
+}
+
+#[test]
+fn the_switching_functions_share_their_intermediates_numbers_with_the_rust() {
+    // calibre3's skid contacts: the document defines the switching functions'
+    // intermediates with the numbers the generated `switches` computes, each once.
+    let src = include_str!("../../../models/calibre3.mdl");
+    let out = crate::generate(src, "calibre3.mdl").unwrap();
+    let section = {
+        let start = out.markdown.find("## Switching functions").unwrap();
+        let end = start + out.markdown[start..].find("\n## ").unwrap();
+        &out.markdown[start..end]
+    };
+    let in_doc: Vec<u32> = section
+        .lines()
+        .filter_map(|l| l.strip_prefix("z_{")?.split_once("} = "))
+        .map(|(k, _)| k.parse().unwrap())
+        .collect();
+    let body = &out.rust[out.rust.find("pub fn switches(").unwrap()..];
+    let body = &body[..body.find("\n}\n").unwrap()];
+    let in_rust: Vec<u32> = body
+        .lines()
+        .filter_map(|l| l.trim().strip_prefix("let z")?.split_once(" = "))
+        .filter_map(|(k, _)| k.parse().ok())
+        .collect();
+    assert!(in_doc.len() > 20, "{} intermediates", in_doc.len());
+    assert_eq!(in_doc, in_rust);
+    // Numbered after the dynamics' and the outputs', so no number means two things.
+    let z = Intermediates::of(&out.equations);
+    let first = (z.dynamics_defs().len() + z.output_defs().len()) as u32 + 1;
+    assert_eq!(in_doc[0], first);
+    assert!(in_doc.windows(2).all(|w| w[1] == w[0] + 1));
+    // Every switching function is printed with them, none as a tree.
+    assert_eq!(section.matches("g_{").count(), out.equations.switches.len());
+    assert!(section.lines().all(|l| l.len() < 400), "a long line");
 }

@@ -39,7 +39,9 @@ fn scaled(v: &Value, k: f64) -> String {
 /// The steady state of a case: its orbit's largest multiplier and what it says.
 fn steady(case: &Value) -> String {
     match case["periodic_orbit"]["max_multiplier_modulus"].as_f64() {
-        Some(m) if m <= crate::linear::periodic::STABLE_MODULUS => format!("stable, max \\|μ\\| = {m:.6}"),
+        Some(m) if m <= crate::linear::periodic::STABLE_MODULUS => {
+            format!("stable, max \\|μ\\| = {m:.6}")
+        }
         Some(m) => format!("unstable, max \\|μ\\| = {m:.6}"),
         None => "no periodic orbit found".into(),
     }

@@ -11,7 +11,7 @@ use super::super::expr::{rust_tokens, sign_fn_item, text, uses_sign};
 use super::super::names::intermediate;
 use super::{Module, index};
 use crate::sym::walk::postorder;
-use crate::sym::{Id, Node, Pool, Sym, cse};
+use crate::sym::{Id, Node, Pool, Sym};
 
 impl Module<'_> {
     /// Rust tokens for a dynamics expression of the intermediates' pool.
@@ -225,12 +225,11 @@ pub(super) fn outputs(module: &mut Module) -> Result<TokenStream, EmitError> {
     })
 }
 
-/// The `switches` function: the switching functions of the right-hand side, their
-/// common subexpressions named once (numbered after the outputs' intermediates, so that
-/// a number means one thing in the whole module), each documented in the language's
-/// notation.
+/// The `switches` function: the switching functions of the right-hand side, with their
+/// intermediates (numbered after the outputs'), each documented in the language's
+/// notation (a long one with the intermediates).
 pub(super) fn switches(module: &Module) -> TokenStream {
-    let eq = module.eq;
+    let (eq, z) = (module.eq, module.z);
     if eq.switches.is_empty() {
         return quote! {
             /// The switching functions at one state: none, the right-hand side is smooth
@@ -240,21 +239,21 @@ pub(super) fn switches(module: &Module) -> TokenStream {
             }
         };
     }
-    let first = (module.z.dynamics_defs().len() + module.z.output_defs().len()) as u32 + 1;
-    let mut pool = eq.pool.clone();
-    let named = cse(&mut pool, &eq.switches, first);
-    let used = Used::of(module, &pool, &named.exprs(), &|s| s);
+    let namer = z.switch_namer();
+    let mut roots: Vec<Id> = z.switch_defs().iter().map(|d| d.expr).collect();
+    roots.extend(z.switches());
+    let used = Used::of(module, &z.pool, &roots, &namer);
     let [t, x, p, inputs] = used.args();
     let unpack = unpack(module, &used);
-    let name = |s| module.names.sym(s);
-    let lets = named.defs.iter().map(|&(k, e)| {
-        let (z, rhs) = (intermediate(k), rust_tokens(&pool, e, &name));
-        quote!(let #z = #rhs;)
+    let name = |s| module.names.sym(namer(s));
+    let lets = z.switch_defs().iter().map(|d| {
+        let (v, rhs) = (intermediate(d.shown), rust_tokens(&z.pool, d.expr, &name));
+        quote!(let #v = #rhs;)
     });
-    let values: Vec<TokenStream> = named
-        .roots
+    let values: Vec<TokenStream> = z
+        .switches()
         .iter()
-        .map(|&g| rust_tokens(&pool, g, &name))
+        .map(|&g| rust_tokens(&z.pool, g, &name))
         .collect();
     let mut doc = vec![
         " The switching functions at one state: the right-hand side changes branch only"
@@ -264,13 +263,13 @@ pub(super) fn switches(module: &Module) -> TokenStream {
         " the intermediates defined in the body.".to_string(),
     ];
     doc.push(String::new());
-    for (k, (&g, &short)) in eq.switches.iter().zip(&named.roots).enumerate() {
-        let e = if tree_size_within(&eq.pool, g, MAX_DOC_NODES) {
-            (&eq.pool, g)
+    let plain = |s| module.names.sym(s);
+    for (k, (&g, &short)) in eq.switches.iter().zip(z.switches()).enumerate() {
+        let shown = if tree_size_within(&eq.pool, g, MAX_DOC_NODES) {
+            text(&eq.pool, g, &|s| plain(s).to_string())
         } else {
-            (&pool, short)
+            text(&z.pool, short, &|s| name(s).to_string())
         };
-        let shown = text(e.0, e.1, &|s| name(s).to_string());
         doc.push(format!(" {k}. `{shown}`"));
     }
     quote! {

@@ -222,7 +222,10 @@ fn verdicts_of_the_free_fuselage_do_not_follow_round_off() {
             .find(|m| m.name == "inertia_imbalance_paper_literal")
             .unwrap()
     };
-    let (base, moved) = (literal(&[]), literal(&[("Mf".into(), 2.428 * (1.0 + 3e-13))]));
+    let (base, moved) = (
+        literal(&[]),
+        literal(&[("Mf".into(), 2.428 * (1.0 + 3e-13))]),
+    );
     use crate::linear::periodic::STABLE_MODULUS;
     let margin = STABLE_MODULUS - 1.0;
     // Points 0 and 21 (Ixx_f = 0.01) are neutral, point 6 (Ixx_f = 0.12) unstable.
