@@ -48,8 +48,6 @@ pub struct BodyKin {
     pub orient: M3,
     /// The rotation across the joint: body components to `O` components.
     pub joint_rotation: M3,
-    /// Rotation taking `O` components to `N` components.
-    pub joint_to_n: M3,
     /// The joint origin's partial velocities split into translation and rotation.
     pub split: SplitPartials,
 }
@@ -119,7 +117,6 @@ impl BodyKin {
             parent: None,
             orient: id,
             joint_rotation: id,
-            joint_to_n: id,
             split: SplitPartials::none(ns),
         }
     }
@@ -174,6 +171,16 @@ impl Kinematics {
             k = self.bodies[k].parent?;
         }
         Some(self.bodies[a].joint_rotation.mul(p, &r))
+    }
+
+    /// The rotation taking components in joint `b`'s frame `O` to `N` components.
+    pub fn joint_to_n(&self, p: &mut Pool, b: usize) -> M3 {
+        let k = &self.bodies[b];
+        let parent = match k.parent {
+            Some(i) => self.bodies[i].to_n,
+            None => M3::identity(p),
+        };
+        parent.mul(p, &k.orient)
     }
 
     /// The rotation taking components in `f` to `N` components.
@@ -344,7 +351,6 @@ fn child(
         parent: place.parent,
         orient: *r_o,
         joint_rotation: joint.rotation,
-        joint_to_n: parent.to_n.mul(p, r_o),
         split,
     }
 }

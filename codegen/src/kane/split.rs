@@ -23,7 +23,7 @@ use crate::sym::{Id, Pool};
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct FramedDirection {
     /// The body whose joint this is (its `O` frame turns to `N` by
-    /// [`super::BodyKin::joint_to_n`]).
+    /// [`Kinematics::joint_to_n`]).
     pub joint: usize,
     /// The direction, `O` components.
     pub local: V3,
@@ -91,8 +91,8 @@ fn framed_dot(p: &mut Pool, kin: &Kinematics, a: &FramedDirection, b: &FramedDir
         let aa = r.mul_vec(p, &a.local);
         return aa.dot(p, &b.local);
     }
-    let an = kin.bodies[a.joint].joint_to_n.mul_vec(p, &a.local);
-    let bn = kin.bodies[b.joint].joint_to_n.mul_vec(p, &b.local);
+    let an = kin.joint_to_n(p, a.joint).mul_vec(p, &a.local);
+    let bn = kin.joint_to_n(p, b.joint).mul_vec(p, &b.local);
     an.dot(p, &bn)
 }
 
