@@ -53,7 +53,7 @@ pub enum ExprKind {
     If(Box<IfAst>),
     /// A kinematic term `pos(P).x in FRAME`.
     Kin {
-        /// `pos`, `vel`, `acc`, `angvel` or `angacc`.
+        /// `pos`, `vel`, `acc`, `angvel`, `angacc`, `joint_force` or `joint_moment`.
         func: Ident,
         /// The point (or body) argument.
         arg: PointAst,

@@ -333,6 +333,74 @@ pub enum Quantity {
     AngVel,
     /// Angular acceleration of a body in `N`.
     AngAcc,
+    /// The force a body's parent exerts on it through its joint (constraint force, joint
+    /// spring, damper and drive together), found by Newton's law for the body and all its
+    /// descendants: `Σ m (a − g)` less the applied forces on them from outside.
+    JointForce,
+    /// The moment a body's parent exerts on it through its joint, about the joint origin,
+    /// found likewise by Euler's law for the subtree about that point.
+    JointMoment,
+}
+
+impl Quantity {
+    /// Every quantity, in keyword order.
+    pub const ALL: [Quantity; 7] = [
+        Quantity::Pos,
+        Quantity::Vel,
+        Quantity::Acc,
+        Quantity::AngVel,
+        Quantity::AngAcc,
+        Quantity::JointForce,
+        Quantity::JointMoment,
+    ];
+
+    /// The keyword that writes the quantity: `pos`, `vel`, …, `joint_moment`.
+    pub fn keyword(self) -> &'static str {
+        match self {
+            Quantity::Pos => "pos",
+            Quantity::Vel => "vel",
+            Quantity::Acc => "acc",
+            Quantity::AngVel => "angvel",
+            Quantity::AngAcc => "angacc",
+            Quantity::JointForce => "joint_force",
+            Quantity::JointMoment => "joint_moment",
+        }
+    }
+
+    /// The quantity a keyword writes.
+    pub fn from_keyword(word: &str) -> Option<Quantity> {
+        Quantity::ALL.into_iter().find(|q| q.keyword() == word)
+    }
+
+    /// Whether the quantity belongs to a body (written `angvel(B)`) rather than a point.
+    pub fn of_body(self) -> bool {
+        matches!(
+            self,
+            Quantity::AngVel | Quantity::AngAcc | Quantity::JointForce | Quantity::JointMoment
+        )
+    }
+
+    /// Whether the quantity depends on the speeds' derivatives, so that only outputs may
+    /// use it (a force that did would make the equations implicit).
+    pub fn needs_accelerations(self) -> bool {
+        matches!(
+            self,
+            Quantity::Acc | Quantity::AngAcc | Quantity::JointForce | Quantity::JointMoment
+        )
+    }
+
+    /// Its SI unit.
+    pub fn unit(self) -> &'static str {
+        match self {
+            Quantity::Pos => "m",
+            Quantity::Vel => "m/s",
+            Quantity::Acc => "m/s^2",
+            Quantity::AngVel => "rad/s",
+            Quantity::AngAcc => "rad/s^2",
+            Quantity::JointForce => "N",
+            Quantity::JointMoment => "N*m",
+        }
+    }
 }
 
 /// A resolved expression tree.
@@ -372,8 +440,8 @@ pub enum Expr {
     Kin {
         /// Which quantity.
         quantity: Quantity,
-        /// The point (for `Pos`, `Vel`, `Acc`) or the body's origin (for `AngVel`, `AngAcc`,
-        /// where only `frame` of the point matters).
+        /// The point (for `Pos`, `Vel`, `Acc`) or the body's origin (for the quantities of a
+        /// body, [`Quantity::of_body`], where only `frame` of the point matters).
         point: PointRef,
         /// Component index: 0 = x, 1 = y, 2 = z.
         component: usize,

@@ -1,8 +1,6 @@
 //! Human-readable text for a model: the `kanesim check` summary and an expression printer.
 
-use crate::ir::{
-    CoordKind, Expr, ForceKind, Frame, Func, Joint, Model, PointKind, PointRef, Quantity,
-};
+use crate::ir::{CoordKind, Expr, ForceKind, Frame, Func, Joint, Model, PointKind, PointRef};
 use std::fmt::Write;
 
 /// Prints an IR expression with names (parameters, inputs, coordinates, speeds, points).
@@ -84,14 +82,8 @@ fn write_expr(m: &Model, e: &Expr, min: u8, out: &mut String) {
             component,
             frame,
         } => {
-            let q = match quantity {
-                Quantity::Pos => "pos",
-                Quantity::Vel => "vel",
-                Quantity::Acc => "acc",
-                Quantity::AngVel => "angvel",
-                Quantity::AngAcc => "angacc",
-            };
-            let pt = if matches!(quantity, Quantity::AngVel | Quantity::AngAcc) {
+            let q = quantity.keyword();
+            let pt = if quantity.of_body() {
                 m.frame_name(point.frame).to_string()
             } else {
                 point_name(m, point)

@@ -8,6 +8,7 @@ mod engines;
 mod hand;
 mod invariance;
 mod linear;
+mod reactions;
 mod reference;
 mod signals;
 mod snapshots;

@@ -10,18 +10,49 @@ use super::rates::Rates;
 use super::vec3::V3;
 use crate::sym::{Id, Pool, Sym};
 
-/// Adds every active force's contribution to `f_terms[r]`.
-pub fn active_forces(
-    p: &mut Pool,
-    model: &Model,
-    rates: &Rates,
-    kin: &Kinematics,
-    f_terms: &mut [Vec<Id>],
-) {
-    for body in &model.bodies {
-        joint_spring_damper(p, body, rates, f_terms);
-    }
-    for force in &model.forces {
+/// A load one force element applies to one body (or to `N`): a force at a point of it,
+/// or a moment.
+#[derive(Clone, Debug)]
+pub struct Load {
+    /// The force element, by index into [`Model::forces`].
+    pub element: usize,
+    /// What the load acts on.
+    pub on: Frame,
+    /// What acts on it.
+    pub kind: LoadKind,
+}
+
+/// The two kinds of [`Load`].
+#[derive(Clone, Debug)]
+pub enum LoadKind {
+    /// A force, `N` components, acting at a point fixed in the body.
+    Force {
+        /// Where it acts.
+        at: PointKin,
+        /// The force, `N` components.
+        force_n: V3,
+    },
+    /// A moment, `N` components.
+    Moment {
+        /// The moment, `N` components.
+        moment_n: V3,
+    },
+}
+
+/// The loads of every force element (line spring-dampers, point forces and moments with
+/// their reactions), in model order. Joint springs and dampers act through the joint
+/// coordinate instead (see [`active_forces`]); gravity acts with the inertia forces.
+pub fn applied_loads(p: &mut Pool, model: &Model, kin: &Kinematics, gravity: &V3) -> Vec<Load> {
+    let mut loads = Vec::new();
+    for (element, force) in model.forces.iter().enumerate() {
+        let mut push_force = |at: PointKin, force_n: V3| {
+            let on = at.body.map_or(Frame::N, Frame::Body);
+            loads.push(Load {
+                element,
+                on,
+                kind: LoadKind::Force { at, force_n },
+            });
+        };
         match &force.kind {
             ForceKind::Line { a, b, k, c, length } => {
                 let pa = kin.point(p, model, a);
@@ -43,8 +74,8 @@ pub fn active_forces(
                 // Force on b is −T e, on a is +T e.
                 let on_b = e.scale(p, tension).neg(p);
                 let on_a = e.scale(p, tension);
-                apply_point_force(p, kin, &pb, &on_b, f_terms);
-                apply_point_force(p, kin, &pa, &on_a, f_terms);
+                push_force(pb, on_b);
+                push_force(pa, on_a);
             }
             ForceKind::Point {
                 at,
@@ -52,9 +83,8 @@ pub fn active_forces(
                 frame,
                 react,
             } => {
-                let f_n = vector_in_n(p, model, kin, vector, *frame);
+                let f_n = vector_in_n(p, model, kin, gravity, vector, *frame);
                 let pk = kin.point(p, model, at);
-                apply_point_force(p, kin, &pk, &f_n, f_terms);
                 if let Some(Frame::Body(r)) = react {
                     // The reaction acts at the point of `r` that coincides with `at`.
                     let rk = &kin.bodies[*r];
@@ -62,7 +92,10 @@ pub fn active_forces(
                     let offset = rk.to_n.tr_mul_vec(p, &rel);
                     let coincident = kin.offset_point(p, *r, offset);
                     let back = f_n.neg(p);
-                    apply_point_force(p, kin, &coincident, &back, f_terms);
+                    push_force(pk, f_n);
+                    push_force(coincident, back);
+                } else {
+                    push_force(pk, f_n);
                 }
             }
             ForceKind::Moment {
@@ -71,13 +104,44 @@ pub fn active_forces(
                 frame,
                 react,
             } => {
-                let t_n = vector_in_n(p, model, kin, vector, *frame);
-                apply_moment(p, kin, *on, &t_n, f_terms);
+                let t_n = vector_in_n(p, model, kin, gravity, vector, *frame);
+                let mut push_moment = |on: Frame, moment_n: V3| {
+                    loads.push(Load {
+                        element,
+                        on,
+                        kind: LoadKind::Moment { moment_n },
+                    });
+                };
                 if let Some(r) = react {
                     let back = t_n.neg(p);
-                    apply_moment(p, kin, *r, &back, f_terms);
+                    push_moment(*on, t_n);
+                    push_moment(*r, back);
+                } else {
+                    push_moment(*on, t_n);
                 }
             }
+        }
+    }
+    loads
+}
+
+/// Adds every active force's contribution to `f_terms[r]`.
+pub fn active_forces(
+    p: &mut Pool,
+    model: &Model,
+    rates: &Rates,
+    kin: &Kinematics,
+    gravity: &V3,
+    f_terms: &mut [Vec<Id>],
+) {
+    for body in &model.bodies {
+        joint_spring_damper(p, body, rates, f_terms);
+    }
+    for load in applied_loads(p, model, kin, gravity) {
+        let Frame::Body(b) = load.on else { continue };
+        match &load.kind {
+            LoadKind::Force { at, force_n } => apply_point_force(p, kin, at, force_n, f_terms),
+            LoadKind::Moment { moment_n } => apply_moment(p, kin, b, moment_n, f_terms),
         }
     }
 }
@@ -119,8 +183,19 @@ fn vel_in_n(p: &mut Pool, kin: &Kinematics, pk: &PointKin) -> V3 {
     }
 }
 
-fn vector_in_n(p: &mut Pool, model: &Model, kin: &Kinematics, v: &modeldsl::Vec3, f: Frame) -> V3 {
-    let mut ctx = KinCtx { model, kin };
+fn vector_in_n(
+    p: &mut Pool,
+    model: &Model,
+    kin: &Kinematics,
+    gravity: &V3,
+    v: &modeldsl::Vec3,
+    f: Frame,
+) -> V3 {
+    let mut ctx = KinCtx {
+        model,
+        kin,
+        gravity: *gravity,
+    };
     let local = V3(std::array::from_fn(|i| lower(p, &v[i], &mut ctx)));
     let r = kin.to_n(p, f);
     r.mul_vec(p, &local)
@@ -143,9 +218,8 @@ fn apply_point_force(
     }
 }
 
-/// `T · ω_r` for a moment `T` (in `N` components) acting on the body of `on`.
-fn apply_moment(p: &mut Pool, kin: &Kinematics, on: Frame, t_n: &V3, f_terms: &mut [Vec<Id>]) {
-    let Frame::Body(b) = on else { return };
+/// `T · ω_r` for a moment `T` (in `N` components) acting on body `b`.
+fn apply_moment(p: &mut Pool, kin: &Kinematics, b: usize, t_n: &V3, f_terms: &mut [Vec<Id>]) {
     let k = &kin.bodies[b];
     let t_b = k.to_n.tr_mul_vec(p, t_n);
     for (r, wr) in k.omega_partials.iter().enumerate() {

@@ -15,6 +15,7 @@ mod kinematics;
 mod lower;
 pub mod poses;
 mod rates;
+mod reactions;
 mod split;
 mod vec3;
 
@@ -23,6 +24,7 @@ pub use joint::JointMotion;
 pub use kinematics::{BodyKin, Kinematics, Partials, PointKin};
 pub use lower::{KinResolver, NoKin, lower, lower_plain};
 pub use rates::Rates;
+use reactions::with_speed_dots;
 pub use split::{FramedDirection, SplitPartials};
 pub use vec3::{M3, V3, rotation};
 
@@ -30,7 +32,7 @@ use std::time::{Duration, Instant};
 
 use modeldsl::{CoordKind, Frame, Model, PointRef, Quantity};
 
-use crate::sym::{Id, Pool, Sym};
+use crate::sym::{Id, Pool};
 
 /// The equations of motion of a model, as expressions in one pool.
 ///
@@ -73,6 +75,8 @@ pub struct KinCtx<'a> {
     pub model: &'a Model,
     /// Its kinematics.
     pub kin: &'a Kinematics,
+    /// Gravity, `N` components (for joint loads).
+    pub gravity: V3,
 }
 
 impl KinResolver for KinCtx<'_> {
@@ -104,23 +108,21 @@ impl KinResolver for KinCtx<'_> {
                 };
                 k.to_n.mul_vec(p, &local)
             }
+            Quantity::JointForce | Quantity::JointMoment => {
+                let Frame::Body(b) = point.frame else {
+                    return p.zero();
+                };
+                let load = reactions::joint_load(p, self.model, self.kin, &self.gravity, b);
+                if q == Quantity::JointForce {
+                    load.force_n
+                } else {
+                    load.moment_n
+                }
+            }
         };
         let r = self.kin.to_n(p, frame);
         r.tr_mul_vec(p, &in_n).0[c]
     }
-}
-
-/// `rem + Σ partial_i u_i'`.
-fn with_speed_dots(p: &mut Pool, rem: V3, partials: &Partials, ns: usize) -> V3 {
-    let mut out = rem;
-    for (i, part) in partials.iter().enumerate().take(ns) {
-        if let Some(v) = part {
-            let ud = p.sym(Sym::SpeedDot(i as u32));
-            let t = v.scale(p, ud);
-            out = out.add(p, &t);
-        }
-    }
-    out
 }
 
 /// The most expression nodes a derivation may build (some 4 GB of memory with the
@@ -204,7 +206,7 @@ pub fn derive_timed(model: &Model) -> Result<TimedEquations, DeriveError> {
     inertia::inertia_forces(&mut p, model, &kin, &gravity, &mut m_terms, &mut f_terms);
     within_budget(&p, "the generalized inertia forces")?;
     lap(&mut stages.inertia);
-    forces::active_forces(&mut p, model, &rates, &kin, &mut f_terms);
+    forces::active_forces(&mut p, model, &rates, &kin, &gravity, &mut f_terms);
     within_budget(&p, "the generalized active forces")?;
     lap(&mut stages.active);
 
@@ -246,7 +248,11 @@ pub fn derive_timed(model: &Model) -> Result<TimedEquations, DeriveError> {
     rhs.extend_from_slice(&forcing);
     rhs.extend(coord_values.iter().map(|&(_, e)| e));
     let switches = p.switching_functions(&rhs);
-    let mut ctx = KinCtx { model, kin: &kin };
+    let mut ctx = KinCtx {
+        model,
+        kin: &kin,
+        gravity,
+    };
     let outputs: Vec<Id> = model
         .outputs
         .iter()

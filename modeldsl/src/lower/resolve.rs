@@ -395,14 +395,10 @@ impl Scope<'_> {
         ctx: Ctx,
         errs: &mut Vec<Diagnostic>,
     ) -> Expr {
-        let quantity = match func.name.as_str() {
-            "pos" => Quantity::Pos,
-            "vel" => Quantity::Vel,
-            "acc" => Quantity::Acc,
-            "angvel" => Quantity::AngVel,
-            _ => Quantity::AngAcc,
-        };
-        let is_acc = matches!(quantity, Quantity::Acc | Quantity::AngAcc);
+        let quantity = Quantity::from_keyword(&func.name)
+            .expect("the parser reads only kinematic keywords as kinematic terms");
+        let is_acc = quantity.needs_accelerations();
+        let joint_load = matches!(quantity, Quantity::JointForce | Quantity::JointMoment);
         if !ctx.kin || (is_acc && !ctx.acc) {
             errs.push(
                 Diagnostic::new(
@@ -410,16 +406,19 @@ impl Scope<'_> {
                     span,
                 )
                 .label("kinematic term not allowed here")
-                .help(if ctx.kin {
-                    "accelerations may appear only in outputs: forces that depend on them would make the equations implicit".to_string()
-                } else {
+                .help(if !ctx.kin {
                     format!("{} may use only {}", cap(ctx.what), ctx.allowed)
+                } else if joint_load {
+                    "joint loads depend on the accelerations, so only outputs may use them: forces that did would make the equations implicit".to_string()
+                } else {
+                    "accelerations may appear only in outputs: forces that depend on them would make the equations implicit".to_string()
                 }),
             );
             return Expr::zero();
         }
-        let angular = matches!(quantity, Quantity::AngVel | Quantity::AngAcc);
-        if angular && let Some(p) = &arg.point {
+        if quantity.of_body()
+            && let Some(p) = &arg.point
+        {
             errs.push(
                 Diagnostic::new(format!("`{}` takes a body, not a point", func.name), p.span)
                     .label("a point")
@@ -434,6 +433,14 @@ impl Scope<'_> {
                 return Expr::zero();
             }
         };
+        if joint_load && point.frame == Frame::N {
+            errs.push(
+                Diagnostic::new(format!("`{}` takes a body, not `N`", func.name), arg.span)
+                    .label("the ground has no joint")
+                    .help("name the body whose joint carries the load"),
+            );
+            return Expr::zero();
+        }
         let comp = match component.name.as_str() {
             "x" => 0,
             "y" => 1,

@@ -20,8 +20,6 @@ const MAX_DEPTH: usize = 256;
 const MAX_TREE_DEPTH: usize = 1024;
 
 /// Names of the kinematic functions usable in expressions.
-const KIN_FUNCS: [&str; 5] = ["pos", "vel", "acc", "angvel", "angacc"];
-
 impl Parser<'_> {
     /// A point: `body`, `body.cm`, `body.NAME` or `N`.
     pub(super) fn point(&mut self) -> PResult<PointAst> {
@@ -295,7 +293,7 @@ impl Parser<'_> {
                         1,
                     ));
                 }
-                if KIN_FUNCS.contains(&id.name.as_str()) {
+                if crate::ir::Quantity::from_keyword(&id.name).is_some() {
                     return self.kinematic(id);
                 }
                 if id.name == "if" {

@@ -2,7 +2,7 @@
 //! `g` or `mm`; kanesim stores and writes SI), and the unit of each column of a CSV file
 //! that `kanesim simulate` writes for a model (time, coordinates, speeds, outputs).
 
-use modeldsl::{Expr, Joint, Model, Quantity};
+use modeldsl::{Expr, Joint, Model};
 
 /// The SI unit of a unit as a model file writes it (`g` → `kg`, `N*m*s/rad` →
 /// `N m s/rad`, `rpm` → `rad/s`), in the notation axis labels use; `None` for a text
@@ -91,16 +91,7 @@ pub fn coordinate_unit(model: &Model, c: usize) -> Option<&'static str> {
 /// sums of one unit; products by plain numbers keep it. `None` otherwise.
 fn expr_unit(model: &Model, e: &Expr) -> Option<String> {
     match e {
-        Expr::Kin { quantity, .. } => Some(
-            match quantity {
-                Quantity::Pos => "m",
-                Quantity::Vel => "m/s",
-                Quantity::Acc => "m/s^2",
-                Quantity::AngVel => "rad/s",
-                Quantity::AngAcc => "rad/s^2",
-            }
-            .to_string(),
-        ),
+        Expr::Kin { quantity, .. } => Some(quantity.unit().to_string()),
         Expr::Coord(c) => coordinate_unit(model, *c).map(str::to_string),
         Expr::Speed(s) => speed_unit(model, *s),
         Expr::Time => Some("s".to_string()),
