@@ -299,6 +299,8 @@ pub enum Stmt {
     Body(BodyAst),
     /// `constraint Q = EXPR`
     Constraint(Ident, Expr),
+    /// `constraint speed EXPR = EXPR [dependent U]`
+    SpeedConstraint(Box<SpeedConstraintAst>),
     /// `init NAME = VALUE`
     Init(InitAst),
     /// `force ...` or `moment ...`
@@ -312,4 +314,17 @@ pub enum Stmt {
 pub struct File {
     /// Statements in source order.
     pub stmts: Vec<Stmt>,
+}
+
+/// A speed (nonholonomic) constraint, `constraint speed LHS = RHS [dependent U]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SpeedConstraintAst {
+    /// The left side.
+    pub lhs: Expr,
+    /// The right side.
+    pub rhs: Expr,
+    /// The speed the constraint eliminates, when named.
+    pub dependent: Option<Ident>,
+    /// The equation, from the left side to the right.
+    pub span: Span,
 }

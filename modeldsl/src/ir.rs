@@ -43,6 +43,22 @@ pub struct Model {
     pub forces: Vec<Force>,
     /// Named outputs.
     pub outputs: Vec<Output>,
+    /// Speed (nonholonomic) constraints, `constraint speed …`. Absent from the serialised
+    /// IR when there are none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub speed_constraints: Vec<SpeedConstraint>,
+}
+
+/// A speed constraint `expr = 0`, linear in the speeds, which makes one speed dependent:
+/// it stays a state, but its derivative follows from the constraint's, and its value from
+/// the constraint itself.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SpeedConstraint {
+    /// The constraint's left side less its right side; it may use parameters, inputs,
+    /// coordinates, speeds, `t` and pos/vel/angvel terms, and is linear in the speeds.
+    pub expr: Expr,
+    /// The speed it eliminates (index into [`Model::speeds`]).
+    pub dependent: usize,
 }
 
 /// A parameter: a constant that can be overridden at run time (`--set`).

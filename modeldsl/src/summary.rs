@@ -266,6 +266,18 @@ fn write_prescribed(model: &Model, s: &mut String) {
     for (c, e) in deps {
         let _ = writeln!(s, "  {} = {}", c.name, expr_to_string(model, e));
     }
+    // Listed only where there are some, so that a summary without them reads as before.
+    if !model.speed_constraints.is_empty() {
+        let _ = writeln!(s, "speed constraints ({}):", model.speed_constraints.len());
+        for c in &model.speed_constraints {
+            let _ = writeln!(
+                s,
+                "  {} = 0, eliminating {}",
+                expr_to_string(model, &c.expr),
+                model.speeds[c.dependent].name
+            );
+        }
+    }
 }
 
 /// The inputs declared with `input`, and the signals (if any) with their inputs.

@@ -3,6 +3,7 @@
 mod bicycle_benchmark;
 mod branches;
 mod build;
+mod constraints;
 mod dynamics;
 mod engines;
 mod hand;

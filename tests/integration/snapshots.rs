@@ -28,10 +28,12 @@ document_snapshots! {
     rotor_lag_markdown: "rotor_lag", markdown;
     vision_platform_markdown: "vision_platform", markdown;
     calibre3_markdown: "calibre3", markdown;
+    nonminimal_pendulum_markdown: "nonminimal_pendulum", markdown;
     pendulum_rust: "pendulum", rust;
     rotor_lag_rust: "rotor_lag", rust;
     vision_platform_rust: "vision_platform", rust;
     calibre3_rust: "calibre3", rust;
+    nonminimal_pendulum_rust: "nonminimal_pendulum", rust;
 }
 
 /// The FMU back end's files of `name` (with a fixed run-time path), after checking that

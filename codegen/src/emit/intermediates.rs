@@ -4,7 +4,7 @@
 //! intermediate has the same number in both (`z12` in Rust, `z_{12}` in LaTeX, see
 //! [`super::names`]), so the two documents of one model can be read side by side.
 //!
-//! Three passes of common-subexpression elimination, because the generated module
+//! Separate passes of common-subexpression elimination, because the generated module
 //! evaluates them in three functions: the dynamics (kinematical equations, the mass
 //! matrix's upper triangle row by row, the forcing) are `z_1 … z_K`; the outputs, which
 //! the module evaluates on their own, are shown as `z_{K+1}, …`, and the switching
@@ -13,10 +13,11 @@
 //! order of the terms of every printed sum follows the pool's node order, so this keeps
 //! the generated outputs' floating-point operations in the order they have always had.
 //! Print an output expression with [`Intermediates::output_namer`], a switching
-//! function with [`Intermediates::switch_namer`]. Further expressions (the document's
+//! function with [`Intermediates::switch_namer`]; the speed constraints' residuals, a
+//! fourth pass, are shown after the switching functions. Further expressions (the document's
 //! kinematics) are written with the dynamics' names by [`Intermediates::rewrite_all`],
 //! then named by a pass of their own, [`Intermediates::further`], shown after the
-//! switching functions': printed without it, what the dynamics do not name would print
+//! constraints': printed without it, what the dynamics do not name would print
 //! as trees, exponentially long in a chain's length.
 
 use std::collections::HashMap;
@@ -39,6 +40,9 @@ pub struct Intermediates {
     /// The switching functions' definitions (numbered after the outputs') and rewritten
     /// switching functions.
     switches: Cse,
+    /// The speed constraints' residuals' definitions (numbered after the switching
+    /// functions') and rewritten residuals.
+    constraints: Cse,
     /// Number of speeds.
     n: usize,
     /// Each named node of the dynamics → its `Var` symbol.
@@ -49,6 +53,8 @@ pub struct Intermediates {
     outputs_shown: Shown,
     /// The switching functions' pool `Var` numbers → what they are shown as.
     switches_shown: Shown,
+    /// The constraint residuals' pool `Var` numbers → what they are shown as.
+    constraints_shown: Shown,
 }
 
 /// One shown intermediate: `z_k := expr` with `k` its shown number; print `expr` with the
@@ -126,6 +132,8 @@ impl Intermediates {
         let dynamics = cse(&mut pool, &roots, 1);
         let outputs = cse(&mut pool, &eq.outputs, 1);
         let switches = cse(&mut pool, &eq.switches, 1);
+        let residuals: Vec<Id> = eq.speed_constraints.iter().map(|c| c.residual).collect();
+        let constraints = cse(&mut pool, &residuals, 1);
         let names = dynamics
             .named
             .iter()
@@ -137,16 +145,20 @@ impl Intermediates {
         let outputs_shown = Shown::of(&pool, &outputs, first_output, &|s| s);
         let first_switch = first_output + outputs_shown.defs.len() as u32;
         let switches_shown = Shown::of(&pool, &switches, first_switch, &|s| s);
+        let first_constraint = first_switch + switches_shown.defs.len() as u32;
+        let constraints_shown = Shown::of(&pool, &constraints, first_constraint, &|s| s);
         Intermediates {
             pool,
             dynamics,
             outputs,
             switches,
+            constraints,
             n,
             names,
             dynamics_shown,
             outputs_shown,
             switches_shown,
+            constraints_shown,
         }
     }
 
@@ -178,6 +190,24 @@ impl Intermediates {
     /// The switching functions, in the equations' order.
     pub fn switches(&self) -> &[Id] {
         &self.switches.roots
+    }
+
+    /// The speed constraints' residuals' shown definitions, numbered after the switching
+    /// functions', in dependency order (print them, and the residuals, with
+    /// [`Intermediates::constraint_namer`]).
+    pub fn constraint_defs(&self) -> &[Definition] {
+        &self.constraints_shown.defs
+    }
+
+    /// The symbol to print for `s` in a constraint residual: its own intermediates by
+    /// their shown numbers, after the switching functions', every other symbol itself.
+    pub fn constraint_namer(&self) -> impl Fn(Sym) -> Sym + '_ {
+        move |s| self.constraints_shown.name(s)
+    }
+
+    /// The speed constraints' residuals, in the model's order.
+    pub fn constraints(&self) -> &[Id] {
+        &self.constraints.roots
     }
 
     /// The symbol to print for `s` in a dynamics expression: an intermediate by its shown
@@ -248,7 +278,7 @@ impl Intermediates {
 
     /// Names the common subexpressions of `roots`, expressions written with the
     /// dynamics' intermediates (by [`Intermediates::rewrite_all`]), in a pass of their
-    /// own whose intermediates are shown after the switching functions'. Print them with
+    /// own whose intermediates are shown after the constraints'. Print them with
     /// [`Intermediates::further_namer`].
     pub fn further(&mut self, roots: &[Id]) -> Further {
         // Pool numbers above every dynamics `Var`, so the two passes' symbols differ.
@@ -256,7 +286,8 @@ impl Intermediates {
         let cse = cse(&mut self.pool, roots, first);
         let shown_first = (self.dynamics_shown.defs.len()
             + self.outputs_shown.defs.len()
-            + self.switches_shown.defs.len()) as u32
+            + self.switches_shown.defs.len()
+            + self.constraints_shown.defs.len()) as u32
             + 1;
         let dynamics = &self.dynamics_shown;
         let shown = Shown::of(&self.pool, &cse, shown_first, &|s| dynamics.name(s));

@@ -236,6 +236,48 @@ The right-hand side changes branch only where one of \
         }
     }
 
+    /// The speed constraints, when the model has some, and what they do to the
+    /// equations.
+    fn speed_constraints(&mut self) {
+        let constraints = &self.eq.speed_constraints;
+        if constraints.is_empty() {
+            return;
+        }
+        let m = &self.eq.model;
+        let dependent: Vec<String> = constraints
+            .iter()
+            .map(|c| format!("${}$", tex_sym(m, Sym::Speed(c.dependent as u32))))
+            .collect();
+        let _ = writeln!(
+            self.out,
+            "## Speed constraints\n\n\
+             Each constraint $g_k = 0$ below eliminates one speed: {}. The dependent speeds stay \
+             states, and their equations keep each $g_k$ constant along a motion (the \
+             generated `constraints` computes the residuals $g_k$, in this order). With \
+             $u_D = C u_I + c$ solving the constraints and $\\dot u_D = C \\dot u_I + d$ \
+             their derivative, Kane's equations of the independent speeds take the \
+             nonholonomic partial velocities $W = [I;\\ C]$: $\\tilde M \\dot u_I = \
+             \\tilde f$ with $\\tilde M = W^T M W$, $\\tilde f = W^T (f - M \\hat d)$. \
+             The mass matrix and forcing below are the symmetric form of both, \
+             $\\begin{{bmatrix}} \\tilde M + C^T C & -C^T \\\\ -C & I \\end{{bmatrix}} \
+             \\dot u = \\begin{{bmatrix}} \\tilde f - C^T d \\\\ d \\end{{bmatrix}}$ \
+             (rows and columns in speed order).\n",
+            dependent.join(", ")
+        );
+        let namer = self.z.constraint_namer();
+        let tex = |e: Id| latex(&self.z.pool, e, &|s: Sym| tex_sym(m, namer(s)));
+        let mut lines = Vec::new();
+        for d in self.z.constraint_defs() {
+            lines.push((format!("z_{{{}}}", d.shown), tex(d.expr)));
+        }
+        for (k, &g) in self.z.constraints().iter().enumerate() {
+            lines.push((format!("g_{{{k}}}"), tex(g)));
+        }
+        for (lhs, rhs) in lines {
+            math(&mut self.out, &lhs, &rhs);
+        }
+    }
+
     fn intermediates(&mut self) {
         let (all, outputs) = (self.z.dynamics_defs(), self.z.output_defs());
         let dynamics: Vec<_> = all
@@ -400,6 +442,7 @@ pub fn emit_markdown(eq: &Equations, z: &Intermediates, source_file: &str) -> St
     doc.header(source_file);
     doc.coordinates();
     doc.kinematical_equations();
+    doc.speed_constraints();
     doc.mass_and_forcing();
     doc.outputs();
     doc.switches();

@@ -45,6 +45,8 @@ pub const MODULE_ITEMS: &[&str] = &[
     "N_OUTPUTS",
     "N_COORDS",
     "N_SWITCHES",
+    "N_CONSTRAINTS",
+    "DEPENDENT_SPEEDS",
     "COORDINATES",
     "SPEEDS",
     "PARAMS",
@@ -60,6 +62,7 @@ pub const MODULE_ITEMS: &[&str] = &[
     "forcing",
     "outputs",
     "switches",
+    "constraints",
     "sign",
     "solve",
     "rhs",
@@ -68,6 +71,7 @@ pub const MODULE_ITEMS: &[&str] = &[
     "terms_dyn",
     "outputs_dyn",
     "switches_dyn",
+    "constraints_dyn",
 ];
 
 /// Names the generated function bodies use for themselves (arguments and locals), and

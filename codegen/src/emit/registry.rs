@@ -63,6 +63,7 @@ pub fn emit_registry(entries: &[RegistryEntry]) -> Result<String, EmitError> {
                 n_inputs: #m::N_INPUTS,
                 n_outputs: #m::N_OUTPUTS,
                 n_switches: #m::N_SWITCHES,
+                n_constraints: #m::N_CONSTRAINTS,
                 coordinates: &#m::COORDINATES,
                 speeds: &#m::SPEEDS,
                 params: &#m::PARAMS,
@@ -75,6 +76,7 @@ pub fn emit_registry(entries: &[RegistryEntry]) -> Result<String, EmitError> {
                 terms: #m::terms_dyn,
                 outputs_fn: #m::outputs_dyn,
                 switches: #m::switches_dyn,
+                constraints: #m::constraints_dyn,
                 markdown: include_str!(concat!(env!("OUT_DIR"), "/", #md)),
                 source: include_str!(concat!(env!("OUT_DIR"), "/", #src)),
             }

@@ -46,6 +46,16 @@ pub enum DeriveError {
         /// The coordinates left in the cycle.
         coords: Vec<String>,
     },
+    /// The speed constraints cannot be solved for their dependent speeds.
+    #[error(
+        "the speed constraints cannot be solved for their dependent speeds {}: their \
+         coefficients are identically singular; choose others with `dependent`",
+        speeds.join(", ")
+    )]
+    SpeedConstraintsSingular {
+        /// The dependent speeds.
+        speeds: Vec<String>,
+    },
     /// A time derivative that would need a signal's third derivative.
     #[error(
         "the time derivative would need the third time derivative of signal `{signal}`, \

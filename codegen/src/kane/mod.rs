@@ -13,6 +13,7 @@ mod inertia;
 mod joint;
 mod kinematics;
 mod lower;
+mod nonholonomic;
 pub mod poses;
 mod rates;
 mod reactions;
@@ -23,6 +24,7 @@ pub use error::{DeriveError, DrivenSignal};
 pub use joint::JointMotion;
 pub use kinematics::{BodyKin, Kinematics, Partials, PointKin};
 pub use lower::{KinResolver, NoKin, lower, lower_plain};
+pub use nonholonomic::SpeedConstraintEquation;
 pub use rates::Rates;
 use reactions::with_speed_dots;
 pub use split::{FramedDirection, SplitPartials};
@@ -63,6 +65,9 @@ pub struct Equations {
     /// the right-hand side changes branch only where one of them changes sign. Empty for
     /// a model without `abs`, `min`, `max`, `sign` or conditionals.
     pub switches: Vec<Id>,
+    /// The speed constraints, whose dependent speeds `mass` and `forcing` already
+    /// eliminate (see [`SpeedConstraintEquation`]); empty for a model without them.
+    pub speed_constraints: Vec<SpeedConstraintEquation>,
     /// Per-body kinematics (for documents and further analysis).
     pub kinematics: Kinematics,
     /// Coordinate rates (for documents and further analysis).
@@ -229,7 +234,18 @@ pub fn derive_timed(model: &Model) -> Result<TimedEquations, DeriveError> {
         mass[r][s] = e;
         mass[s][r] = e;
     }
-    let forcing = forcing.to_vec();
+    let mut forcing = forcing.to_vec();
+    let speed_constraints = nonholonomic::constrain(
+        &mut p,
+        model,
+        &rates,
+        &kin,
+        gravity,
+        nonholonomic::Dynamics {
+            mass: &mut mass,
+            forcing: &mut forcing,
+        },
+    )?;
     let qdot: Vec<Id> = model.speeds.iter().map(|s| rates.rate[s.coord]).collect();
     let coord_values: Vec<(usize, Id)> = model
         .coords
@@ -268,6 +284,7 @@ pub fn derive_timed(model: &Model) -> Result<TimedEquations, DeriveError> {
         forcing,
         outputs,
         switches,
+        speed_constraints,
         kinematics: kin,
         rates,
     };

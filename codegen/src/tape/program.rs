@@ -98,6 +98,8 @@ pub struct Program {
     outputs: Tape,
     /// The switching functions (see [`Equations::switches`]).
     switches: Tape,
+    /// The speed constraints' residuals (see [`Equations::speed_constraints`]).
+    constraints: Tape,
 }
 
 /// Reusable buffers for [`Program`] evaluation (allocated once).
@@ -146,23 +148,32 @@ impl Program {
         let outputs = Tape::compile(&pool, &outputs, &slot)?;
         let switches = pool.subs_many(&eq.switches, &values);
         let switches = Tape::compile(&pool, &switches, &slot)?;
+        let residuals: Vec<Id> = eq.speed_constraints.iter().map(|c| c.residual).collect();
+        let constraints = pool.subs_many(&residuals, &values);
+        let constraints = Tape::compile(&pool, &constraints, &slot)?;
         Ok(Program {
             free_coords: eq.model.speeds.iter().map(|s| s.coord).collect(),
             layout,
             dynamics,
             outputs,
             switches,
+            constraints,
         })
     }
 
     /// Buffers sized for this program.
     pub fn workspace(&self) -> Workspace {
         let n = self.layout.n_speeds;
-        let scratch = [&self.dynamics, &self.outputs, &self.switches]
-            .iter()
-            .map(|t| t.scratch_len())
-            .max()
-            .unwrap_or(0);
+        let scratch = [
+            &self.dynamics,
+            &self.outputs,
+            &self.switches,
+            &self.constraints,
+        ]
+        .iter()
+        .map(|t| t.scratch_len())
+        .max()
+        .unwrap_or(0);
         Workspace {
             slots: vec![0.0; self.layout.len()],
             scratch: vec![0.0; scratch],
@@ -208,6 +219,17 @@ impl Program {
     /// (`g.len() == n_switches()`).
     pub fn switches(&self, ws: &mut Workspace, g: &mut [f64]) {
         self.switches.eval(&ws.slots, &mut ws.scratch, g);
+    }
+
+    /// Number of speed constraints.
+    pub fn n_constraints(&self) -> usize {
+        self.constraints.outputs_len()
+    }
+
+    /// Evaluates the speed constraints' residuals at the loaded state into `g`
+    /// (`g.len() == n_constraints()`).
+    pub fn constraints(&self, ws: &mut Workspace, g: &mut [f64]) {
+        self.constraints.eval(&ws.slots, &mut ws.scratch, g);
     }
 
     /// Evaluates the outputs at the loaded state, given the speed derivatives.

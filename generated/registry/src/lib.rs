@@ -36,6 +36,9 @@ pub type OutputsFn = fn(f64, &[f64], &[f64], &[f64], &[f64], &mut [f64]) -> Resu
 /// Switching functions over slices: `(t, x, params, inputs, g)`.
 pub type SwitchesFn = fn(f64, &[f64], &[f64], &[f64], &mut [f64]) -> Result<(), EvalError>;
 
+/// Speed constraints' residuals over slices: `(t, x, params, inputs, g)`.
+pub type ConstraintsFn = fn(f64, &[f64], &[f64], &[f64], &mut [f64]) -> Result<(), EvalError>;
+
 /// A model compiled into this crate, described for the simulator.
 #[derive(Debug)]
 pub struct CompiledModel {
@@ -55,6 +58,8 @@ pub struct CompiledModel {
     pub n_outputs: usize,
     /// Number of switching functions (0 for a smooth right-hand side).
     pub n_switches: usize,
+    /// Number of speed constraints.
+    pub n_constraints: usize,
     /// Names of the free coordinates (state order).
     pub coordinates: &'static [&'static str],
     /// Names of the speeds (state order).
@@ -83,6 +88,9 @@ pub struct CompiledModel {
     /// right-hand side changes branch only where one changes sign. An error on a slice of
     /// the wrong length.
     pub switches: SwitchesFn,
+    /// The speed constraints' residuals: `(t, x, params, inputs, g)`, `g` of length
+    /// `n_constraints`, zero on the constraints. An error on a slice of the wrong length.
+    pub constraints: ConstraintsFn,
     /// The Markdown equations document.
     pub markdown: &'static str,
     /// The model file's text as compiled (its FNV-1a hash is `source_hash`): what a study

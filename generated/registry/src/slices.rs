@@ -1,5 +1,5 @@
 //! The slice interface of a generated model module: its fixed-size functions (`rhs`,
-//! `terms`, `outputs`, `switches`) called with slices whose lengths are checked, and the
+//! `terms`, `outputs`, `switches`, `constraints`) called with slices whose lengths are checked, and the
 //! one error type of that interface.
 
 use std::fmt;
@@ -73,8 +73,9 @@ pub fn fixed_mut<'a, const N: usize>(
 
 /// Defines the slice interface of the generated model module it is invoked in (the
 /// module's items `N_STATES`, `N_SPEEDS`, `N_PARAMS`, `N_INPUTS`, `N_OUTPUTS`,
-/// `N_SWITCHES`, `rhs`, `terms`, `outputs` and `switches` are in scope): `rhs_dyn`,
-/// `terms_dyn` (the mass matrix row-major), `outputs_dyn` and `switches_dyn`, each
+/// `N_SWITCHES`, `N_CONSTRAINTS`, `rhs`, `terms`, `outputs`, `switches` and `constraints`
+/// are in scope): `rhs_dyn`, `terms_dyn` (the mass matrix row-major), `outputs_dyn`,
+/// `switches_dyn` and `constraints_dyn`, each
 /// checking every slice's length and returning [`EvalError`].
 #[macro_export]
 macro_rules! slice_interface {
@@ -162,6 +163,24 @@ macro_rules! slice_interface {
         ) -> Result<(), $crate::EvalError> {
             let g = $crate::fixed_mut::<N_SWITCHES>(g, "g")?;
             *g = switches(
+                t,
+                $crate::fixed(x, "x")?,
+                $crate::fixed(p, "p")?,
+                $crate::fixed(inputs, "inputs")?,
+            );
+            Ok(())
+        }
+
+        /// `constraints` over slices.
+        pub fn constraints_dyn(
+            t: f64,
+            x: &[f64],
+            p: &[f64],
+            inputs: &[f64],
+            g: &mut [f64],
+        ) -> Result<(), $crate::EvalError> {
+            let g = $crate::fixed_mut::<N_CONSTRAINTS>(g, "g")?;
+            *g = constraints(
                 t,
                 $crate::fixed(x, "x")?,
                 $crate::fixed(p, "p")?,

@@ -27,6 +27,7 @@ pub fn inits(
     tree: &Tree,
     coords: &[CoordInfo],
     speeds: &mut [ir::Speed],
+    dependent: &[usize],
 ) -> Vec<CoordInit> {
     let mut all: Vec<&InitAst> = statements(file, |s| match s {
         Stmt::Init(i) => Some(i),
@@ -47,7 +48,7 @@ pub fn inits(
             continue;
         }
         seen.insert(n.name.clone(), n.span);
-        coord_inits.extend(init_one(lw, init, coords, speeds));
+        coord_inits.extend(init_one(lw, init, coords, speeds, dependent));
     }
     coord_inits
 }
@@ -59,6 +60,7 @@ fn init_one(
     init: &InitAst,
     coords: &[CoordInfo],
     speeds: &mut [ir::Speed],
+    dependent: &[usize],
 ) -> Option<CoordInit> {
     let n = &init.name;
     let target = lw.syms.get(&n.name).copied();
@@ -81,6 +83,11 @@ fn init_one(
                 .help("a driven or constrained coordinate follows from its expression; remove this `init`"),
             ),
         },
+        Some(Sym::Speed(i)) if dependent.contains(&i) => lw.errs.push(
+            Diagnostic::new(format!("`{}` is dependent and cannot take `init`", n.name), n.span)
+                .label("eliminated by a speed constraint")
+                .help("its initial value follows from the constraint at the initial state; remove this `init`"),
+        ),
         Some(Sym::Speed(i)) => speeds[i].init = v * f,
         Some(Sym::NoSpeed) => lw.errs.push(
             Diagnostic::new(format!("`{}` is the speed of a coordinate that is not free", n.name), n.span)

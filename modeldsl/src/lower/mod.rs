@@ -7,7 +7,8 @@
 //! This module holds the shared state of a run ([`Lowerer`]) and drives the passes, one
 //! per file: [`header`] (the `model` line and gravity), [`params`] (parameters and
 //! inputs), [`signals`], [`tree`] (the body tree), [`coords`] (joint coordinates and
-//! speeds), [`constraints`], [`bodies`], [`inits`], [`forces`] and [`outputs`];
+//! speeds), [`constraints`], [`bodies`], [`speed_constraints`], [`inits`], [`forces`] and
+//! [`outputs`];
 //! [`resolve`] resolves the names of an expression in its context, and [`suggest`] finds
 //! the "did you mean" of a misspelt name.
 
@@ -21,6 +22,7 @@ mod outputs;
 mod params;
 mod resolve;
 mod signals;
+mod speed_constraints;
 mod suggest;
 mod tree;
 
@@ -219,7 +221,9 @@ impl Lowerer {
         let gravity = header::gravity(self, file);
         let bodies = bodies::lower_bodies(self, &tree, &coords);
         let mut ir_coords = coords::lower_coords(self, &mut coords, &constraints);
-        for init in inits::inits(self, file, &tree, &coords, &mut speeds) {
+        let speed_constraints = speed_constraints::lower_speed_constraints(self, file, &speeds);
+        let dependent: Vec<usize> = speed_constraints.iter().map(|c| c.dependent).collect();
+        for init in inits::inits(self, file, &tree, &coords, &mut speeds, &dependent) {
             ir_coords[init.coord].init = init.value;
         }
         let forces = forces::lower_forces(self, file);
@@ -237,6 +241,7 @@ impl Lowerer {
             speeds,
             forces,
             outputs,
+            speed_constraints,
         })
     }
 }

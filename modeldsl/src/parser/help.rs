@@ -14,7 +14,9 @@ fn syntax_of(keyword: &str) -> Option<&'static str> {
         "input" => "the syntax is `input NAME = VALUE [UNIT] [\"description\"]`",
         "signal" => "the syntax is `signal NAME [\"description\"]`",
         "body" => "the syntax is `body NAME {`, one property per line, then `}`",
-        "constraint" => "the syntax is `constraint COORD = EXPR`",
+        "constraint" => {
+            "the syntax is `constraint COORD = EXPR` or `constraint speed EXPR = EXPR [dependent SPEED]`"
+        }
         "init" => "the syntax is `init NAME = VALUE [UNIT]`",
         "force" => {
             "the syntax is `force NAME between P1 P2 [spring K] [damper C] [length L]` or `force NAME on P vector (X, Y, Z) [in FRAME] [react BODY]`"

@@ -256,9 +256,16 @@ impl<'a> Parser<'a> {
             "signal" => Stmt::Signal(self.ident()?, self.string_opt()),
             "body" => return self.body().map(Stmt::Body),
             "constraint" => {
-                let name = self.ident()?;
-                self.expect(Tok::Eq, "`=`")?;
-                Stmt::Constraint(name, self.expr()?)
+                // `constraint speed = …` constrains a coordinate named `speed`.
+                let speed_form = matches!(&self.peek().tok, Tok::Ident(w) if w == "speed")
+                    && !matches!(self.peek_at(1).tok, Tok::Eq);
+                if speed_form {
+                    Stmt::SpeedConstraint(Box::new(self.speed_constraint()?))
+                } else {
+                    let name = self.ident()?;
+                    self.expect(Tok::Eq, "`=`")?;
+                    Stmt::Constraint(name, self.expr()?)
+                }
             }
             "init" => Stmt::Init(self.init()?),
             "force" => Stmt::Force(Box::new(self.force()?)),
@@ -282,6 +289,25 @@ impl<'a> Parser<'a> {
         };
         self.end_of_statement()?;
         Ok(stmt)
+    }
+
+    /// `speed LHS = RHS [dependent U]` after `constraint`.
+    fn speed_constraint(&mut self) -> PResult<SpeedConstraintAst> {
+        self.bump();
+        let lhs = self.expr()?;
+        self.expect(Tok::Eq, "`=`")?;
+        let rhs = self.expr()?;
+        let dependent = if self.eat_kw("dependent").is_some() {
+            Some(self.ident()?)
+        } else {
+            None
+        };
+        Ok(SpeedConstraintAst {
+            span: lhs.span.to(rhs.span),
+            lhs,
+            rhs,
+            dependent,
+        })
     }
 
     /// `NAME = VALUE` after `init`.

@@ -29,6 +29,14 @@ pub fn open_model(args: &ModelArgs) -> Result<Box<dyn Model>, CliError> {
         model.values_mut().set_str(&ir, s)?;
     }
     check_overrides(args, &ir)?;
+    if !args.set.is_empty() {
+        crate::model::project_initial(model.as_mut()).map_err(|source| {
+            crate::model::LoadError::Constraints {
+                file: args.model.display().to_string(),
+                source,
+            }
+        })?;
+    }
     crate::note!(
         "kanesim: {} engine for {}",
         model.engine(),

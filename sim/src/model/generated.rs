@@ -97,4 +97,9 @@ impl Model for GeneratedModel {
         (self.code.switches)(t, x, &self.values.params, &self.values.inputs, g)
             .map_err(EvalError::from)
     }
+
+    fn constraints(&mut self, t: f64, x: &[f64], g: &mut [f64]) -> Result<(), EvalError> {
+        (self.code.constraints)(t, x, &self.values.params, &self.values.inputs, g)
+            .map_err(EvalError::from)
+    }
 }

@@ -147,4 +147,14 @@ impl Model for InterpretedModel {
         self.program.switches(&mut self.ws, g);
         Ok(())
     }
+
+    fn constraints(&mut self, t: f64, x: &[f64], g: &mut [f64]) -> Result<(), EvalError> {
+        self.check(x)?;
+        if g.len() != self.program.n_constraints() {
+            return Err(EvalError::Size);
+        }
+        self.load(t, x);
+        self.program.constraints(&mut self.ws, g);
+        Ok(())
+    }
 }

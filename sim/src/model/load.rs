@@ -53,6 +53,15 @@ pub enum LoadError {
     /// The interpreter's tapes could not be compiled.
     #[error(transparent)]
     Tapes(#[from] codegen::tape::TapeError),
+    /// The initial state could not be put on the speed constraints.
+    #[error("{file}: {source}")]
+    Constraints {
+        /// The model file, as shown.
+        file: String,
+        /// Why.
+        #[source]
+        source: super::ProjectError,
+    },
 }
 
 /// From this many bodies on, deriving a model's equations at run time is announced on
@@ -68,8 +77,23 @@ pub fn load(path: &Path, choice: EngineChoice) -> Result<Box<dyn Model>, LoadErr
     load_source(&text, &path.display().to_string(), choice)
 }
 
-/// Loads a model from its text; `file_name` is used in diagnostics.
+/// Loads a model from its text; `file_name` is used in diagnostics. The initial state is
+/// put on the speed constraints (see [`super::project_initial`]).
 pub fn load_source(
+    text: &str,
+    file_name: &str,
+    choice: EngineChoice,
+) -> Result<Box<dyn Model>, LoadError> {
+    let mut model = load_engine(text, file_name, choice)?;
+    super::project_initial(model.as_mut()).map_err(|source| LoadError::Constraints {
+        file: file_name.to_string(),
+        source,
+    })?;
+    Ok(model)
+}
+
+/// The model of `text` in the chosen engine, its initial state as the file gives it.
+fn load_engine(
     text: &str,
     file_name: &str,
     choice: EngineChoice,

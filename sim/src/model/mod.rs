@@ -6,6 +6,7 @@
 //! by name) and give the same numbers.
 
 mod compiled;
+mod constrain;
 mod generated;
 mod interpreted;
 mod load;
@@ -13,6 +14,9 @@ mod values;
 
 pub use codegen::tape::{solve_planned, solve_spd};
 pub use compiled::{compiled_models, compiled_source, find_compiled, install_compiled};
+pub use constrain::{
+    ProjectError, constraint_residual, dependent_speeds, project_initial, project_speeds,
+};
 pub use generated::GeneratedModel;
 pub use interpreted::InterpretedModel;
 pub use load::{EngineChoice, LoadError, load, load_source};
@@ -105,6 +109,11 @@ pub trait Model {
     /// `if(l OP r, ..)`, with the current parameters and inputs. The right-hand side
     /// changes branch only where one of them changes sign.
     fn switches(&mut self, t: f64, x: &[f64], g: &mut [f64]) -> Result<(), EvalError>;
+
+    /// The speed constraints' residuals at `(t, x)` (`g.len()` is the number of the
+    /// model's speed constraints), zero on the constraints, with the current parameters
+    /// and inputs.
+    fn constraints(&mut self, t: f64, x: &[f64], g: &mut [f64]) -> Result<(), EvalError>;
 
     /// Number of generalized speeds.
     fn n_speeds(&self) -> usize {

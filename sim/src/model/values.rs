@@ -66,6 +66,9 @@ impl Values {
         }
         let n = m.speeds.len();
         if let Some(i) = m.speed_index(name) {
+            if m.speed_constraints.iter().any(|c| c.dependent == i) {
+                return Err(SetError::DependentSpeed { name: name.into() });
+            }
             self.initial[n + i] = value;
             return Ok(());
         }
@@ -127,6 +130,12 @@ pub enum SetError {
     #[error("`{name}` is a driven or dependent coordinate; it has no initial value to set")]
     NotFree {
         /// The coordinate.
+        name: String,
+    },
+    /// The speed is dependent: a speed constraint gives its value.
+    #[error("`{name}` is a dependent speed: its initial value follows from its speed constraint")]
+    DependentSpeed {
+        /// The speed.
         name: String,
     },
     /// The model has nothing of that name.

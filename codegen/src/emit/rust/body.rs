@@ -6,6 +6,7 @@ use std::collections::HashSet;
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::quote;
 
+use super::super::Definition;
 use super::super::EmitError;
 use super::super::expr::{rust_tokens, sign_fn_item, text, uses_sign};
 use super::super::names::intermediate;
@@ -225,46 +226,109 @@ pub(super) fn outputs(module: &mut Module) -> Result<TokenStream, EmitError> {
     })
 }
 
+/// A function of the state that the module exports beside `rhs`: its name, the constant
+/// counting its values, what it says of them, and its expressions with their
+/// intermediates.
+struct StateFunction<'a, N: Fn(Sym) -> Sym> {
+    /// The function's name.
+    name: &'static str,
+    /// The constant holding the number of values.
+    count: &'static str,
+    /// The doc comment's paragraph (lines without the leading space).
+    about: &'a [&'a str],
+    /// What the doc comment says when there are no values.
+    none: &'a str,
+    /// The values in the equations' pool, for the doc comment.
+    values: &'a [Id],
+    /// The same, written with their intermediates.
+    short: &'a [Id],
+    /// The intermediates' definitions.
+    defs: &'a [Definition],
+    /// The symbol printed for each symbol.
+    namer: N,
+}
+
 /// The `switches` function: the switching functions of the right-hand side, with their
 /// intermediates (numbered after the outputs'), each documented in the language's
 /// notation (a long one with the intermediates).
 pub(super) fn switches(module: &Module) -> TokenStream {
     let (eq, z) = (module.eq, module.z);
-    if eq.switches.is_empty() {
+    state_function(
+        module,
+        StateFunction {
+            name: "switches",
+            count: "N_SWITCHES",
+            about: &[
+                "The switching functions at one state: the right-hand side changes branch only",
+                "where one of them changes sign (see `N_SWITCHES`). A long one is written with",
+                "the intermediates defined in the body.",
+            ],
+            none: "The switching functions at one state: none, the right-hand side is smooth\n(`N_SWITCHES` is 0).",
+            values: &eq.switches,
+            short: z.switches(),
+            defs: z.switch_defs(),
+            namer: z.switch_namer(),
+        },
+    )
+}
+
+/// The `constraints` function: the residuals of the speed constraints, zero on them.
+pub(super) fn constraints(module: &Module) -> TokenStream {
+    let (eq, z) = (module.eq, module.z);
+    let residuals: Vec<Id> = eq.speed_constraints.iter().map(|c| c.residual).collect();
+    state_function(
+        module,
+        StateFunction {
+            name: "constraints",
+            count: "N_CONSTRAINTS",
+            about: &[
+                "The residuals of the speed constraints at one state, zero on them (see",
+                "`N_CONSTRAINTS` and `DEPENDENT_SPEEDS`). A long one is written with the",
+                "intermediates defined in the body.",
+            ],
+            none: "The residuals of the speed constraints at one state: none, the model has no\nspeed constraints (`N_CONSTRAINTS` is 0).",
+            values: &residuals,
+            short: z.constraints(),
+            defs: z.constraint_defs(),
+            namer: z.constraint_namer(),
+        },
+    )
+}
+
+fn state_function<N: Fn(Sym) -> Sym>(module: &Module, f: StateFunction<N>) -> TokenStream {
+    let z = module.z;
+    let fn_name = Ident::new(f.name, Span::call_site());
+    let count = Ident::new(f.count, Span::call_site());
+    if f.values.is_empty() {
+        let doc: Vec<String> = f.none.split('\n').map(|l| format!(" {l}")).collect();
         return quote! {
-            /// The switching functions at one state: none, the right-hand side is smooth
-            /// (`N_SWITCHES` is 0).
-            pub fn switches(_t: f64, _x: &[f64; N_STATES], _p: &[f64; N_PARAMS], _inputs: &[f64; N_INPUTS]) -> [f64; N_SWITCHES] {
+            #(#[doc = #doc])*
+            pub fn #fn_name(_t: f64, _x: &[f64; N_STATES], _p: &[f64; N_PARAMS], _inputs: &[f64; N_INPUTS]) -> [f64; #count] {
                 []
             }
         };
     }
-    let namer = z.switch_namer();
-    let mut roots: Vec<Id> = z.switch_defs().iter().map(|d| d.expr).collect();
-    roots.extend(z.switches());
-    let used = Used::of(module, &z.pool, &roots, &namer);
+    let namer = &f.namer;
+    let mut roots: Vec<Id> = f.defs.iter().map(|d| d.expr).collect();
+    roots.extend(f.short);
+    let used = Used::of(module, &z.pool, &roots, namer);
     let [t, x, p, inputs] = used.args();
     let unpack = unpack(module, &used);
     let name = |s| module.names.sym(namer(s));
-    let lets = z.switch_defs().iter().map(|d| {
+    let lets = f.defs.iter().map(|d| {
         let (v, rhs) = (intermediate(d.shown), rust_tokens(&z.pool, d.expr, &name));
         quote!(let #v = #rhs;)
     });
-    let values: Vec<TokenStream> = z
-        .switches()
+    let values: Vec<TokenStream> = f
+        .short
         .iter()
         .map(|&g| rust_tokens(&z.pool, g, &name))
         .collect();
-    let mut doc = vec![
-        " The switching functions at one state: the right-hand side changes branch only"
-            .to_string(),
-        " where one of them changes sign (see `N_SWITCHES`). A long one is written with"
-            .to_string(),
-        " the intermediates defined in the body.".to_string(),
-    ];
+    let mut doc: Vec<String> = f.about.iter().map(|l| format!(" {l}")).collect();
     doc.push(String::new());
     let plain = |s| module.names.sym(s);
-    for (k, (&g, &short)) in eq.switches.iter().zip(z.switches()).enumerate() {
+    let eq = module.eq;
+    for (k, (&g, &short)) in f.values.iter().zip(f.short).enumerate() {
         let shown = if tree_size_within(&eq.pool, g, MAX_DOC_NODES) {
             text(&eq.pool, g, &|s| plain(s).to_string())
         } else {
@@ -274,7 +338,7 @@ pub(super) fn switches(module: &Module) -> TokenStream {
     }
     quote! {
         #(#[doc = #doc])*
-        pub fn switches(#t: f64, #x: &[f64; N_STATES], #p: &[f64; N_PARAMS], #inputs: &[f64; N_INPUTS]) -> [f64; N_SWITCHES] {
+        pub fn #fn_name(#t: f64, #x: &[f64; N_STATES], #p: &[f64; N_PARAMS], #inputs: &[f64; N_INPUTS]) -> [f64; #count] {
             #unpack
             #(#lets)*
             [#(#values),*]

@@ -78,6 +78,13 @@ pub(super) fn constants(module: &Module) -> Result<TokenStream, EmitError> {
     let n_outputs = index(m.outputs.len());
     let n_coords = index(m.coords.len());
     let n_switches = index(module.eq.switches.len());
+    let n_constraints = index(module.eq.speed_constraints.len());
+    let dependent: Vec<Literal> = module
+        .eq
+        .speed_constraints
+        .iter()
+        .map(|c| index(c.dependent))
+        .collect();
     let name = &m.name;
     let file = &module.opts.source_file;
     let hash: Literal = format!("{:#018x}", module.opts.source_hash)
@@ -122,6 +129,11 @@ pub(super) fn constants(module: &Module) -> Result<TokenStream, EmitError> {
         pub const N_COORDS: usize = #n_coords;
         /// Number of switching functions (see `switches`); 0 for a smooth right-hand side.
         pub const N_SWITCHES: usize = #n_switches;
+        /// Number of speed constraints (see `constraints`); 0 for a model without them.
+        pub const N_CONSTRAINTS: usize = #n_constraints;
+        /// The speed each constraint eliminates (indices into `SPEEDS`): it stays a state,
+        /// its derivative follows from the constraint's.
+        pub const DEPENDENT_SPEEDS: [usize; N_CONSTRAINTS] = [#(#dependent),*];
         /// Names of the free coordinates, in state order.
         pub const COORDINATES: [&str; N_SPEEDS] = [#(#free_names),*];
         /// Names of the generalized speeds, in state order.

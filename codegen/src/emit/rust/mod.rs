@@ -80,6 +80,7 @@ pub fn emit_rust(
     let terms = terms::terms(&mut module)?;
     let outputs = body::outputs(&mut module)?;
     let switches = body::switches(&module);
+    let constraints = body::constraints(&module);
     let sign = body::sign_fn(&module);
     let singular_mass = adapters::singular_mass();
     let solve = solve::emit_solve(&SolvePlan::of(eq), &speed_names);
@@ -89,6 +90,7 @@ pub fn emit_rust(
         #terms
         #outputs
         #switches
+        #constraints
         #sign
         #singular_mass
         #solve
