@@ -1,7 +1,8 @@
-//! Speed (nonholonomic) constraints against closed forms, on the Cartesian pendulum of
-//! `models/nonminimal_pendulum.mdl`: the accelerations of a particle held on a circle by
-//! a rod, the rod's constraint and the energy kept along a run, and the initial state put
-//! on the constraint.
+//! Speed (nonholonomic) constraints against closed forms and sympy: the Cartesian
+//! pendulum of `models/nonminimal_pendulum.mdl` (the accelerations of a particle held on
+//! a circle by a rod, the rod and the energy kept along a run, the initial state put on
+//! the constraint, sympy's `KanesMethod` with a dependent speed) and the Chaplygin sleigh
+//! of `models/chaplygin_sleigh.mdl` (a knife edge written with `vel`).
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -17,6 +18,23 @@ fn on_a_circle(g: f64, r: [f64; 2], v: [f64; 2]) -> [f64; 2] {
     let r2 = r[0] * r[0] + r[1] * r[1];
     let pull = (v[0] * v[0] + v[1] * v[1] + g * r[0]) / r2;
     [g - pull * r[0], -pull * r[1]]
+}
+
+/// A run from the initial state to `t_end` at tight tolerances.
+fn tight(t_end: f64) -> SimOptions {
+    SimOptions {
+        t0: 0.0,
+        t_end,
+        dt_out: 0.05,
+        integrator: Options {
+            rtol: 1e-10,
+            atol: 1e-12,
+            ..Options::default()
+        },
+        progress: false,
+        signals: Vec::new(),
+        input_series: Vec::new(),
+    }
 }
 
 #[test]
@@ -47,23 +65,79 @@ fn the_cartesian_pendulum_accelerates_as_a_particle_held_on_a_circle_in_both_eng
     }
 }
 
+/// The Python with sympy; fails the test, saying why, when there is none (the test is
+/// ignored when the build script found none outside CI).
+fn sympy_python() -> std::path::PathBuf {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    if let Some(why) = kanesim_test_tools::missing(kanesim_test_tools::Tool::Sympy, &root) {
+        panic!("the sympy check cannot run: {why}");
+    }
+    kanesim_test_tools::sympy_python(&root)
+}
+
+#[test]
+#[cfg_attr(
+    kanesim_missing_sympy,
+    ignore = "needs Python with sympy (set KANESIM_SYMPY_PYTHON or run .ci/run)"
+)]
+fn the_cartesian_pendulum_agrees_with_sympys_kanes_method_with_a_dependent_speed() {
+    let python = sympy_python();
+    let mut rng = ChaCha8Rng::seed_from_u64(2412);
+    let states: Vec<[f64; 4]> = (0..20)
+        .map(|_| {
+            let (radius, angle) = (rng.random_range(0.2..2.0), rng.random_range(-1.4..1.4));
+            let r = [radius * f64::cos(angle), radius * f64::sin(angle)];
+            let s = rng.random_range(-5.0..5.0);
+            [r[0], r[1], -s * r[1], s * r[0]]
+        })
+        .collect();
+    let model = open("nonminimal_pendulum", EngineChoice::Interpreted);
+    let [m, g] = params(model.as_ref(), ["m", "g"]);
+    let request = serde_json::json!({ "m": m, "g": g, "states": states });
+    let script = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("integration/sympy/nonminimal_pendulum.py");
+    let mut child = std::process::Command::new(&python)
+        .arg(&script)
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("python runs");
+    use std::io::Write;
+    child
+        .stdin
+        .take()
+        .expect("stdin")
+        .write_all(request.to_string().as_bytes())
+        .expect("the request is written");
+    let out = child.wait_with_output().expect("python finishes");
+    assert!(
+        out.status.success(),
+        "sympy failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let want: Vec<[f64; 2]> = serde_json::from_slice(&out.stdout).expect("JSON from sympy");
+    for engine in [EngineChoice::Interpreted, EngineChoice::Generated] {
+        let mut model = open("nonminimal_pendulum", engine);
+        let mut dx = [0.0; 4];
+        for (x, w) in states.iter().zip(&want) {
+            model.rhs(0.0, x, &mut dx).unwrap();
+            let scale = dx[2..].iter().chain(w).fold(1.0f64, |a, v| a.max(v.abs()));
+            for k in 0..2 {
+                assert!(
+                    (dx[2 + k] - w[k]).abs() <= 1e-12 * scale,
+                    "{engine:?}: udot {:?} vs sympy {w:?} at x = {x:?}",
+                    &dx[2..]
+                );
+            }
+        }
+    }
+}
+
 #[test]
 fn a_run_stays_on_the_rod_and_keeps_its_energy() {
     let mut model = open("nonminimal_pendulum", EngineChoice::Generated);
-    let opts = SimOptions {
-        t0: 0.0,
-        t_end: 10.0,
-        dt_out: 0.05,
-        integrator: Options {
-            rtol: 1e-10,
-            atol: 1e-12,
-            ..Options::default()
-        },
-        progress: false,
-        signals: Vec::new(),
-        input_series: Vec::new(),
-    };
-    let traj = simulate(model.as_mut(), &opts).unwrap();
+    let traj = simulate(model.as_mut(), &tight(10.0)).unwrap();
     let [l] = params(model.as_ref(), ["L"]);
     let energy = traj.series("energy").unwrap();
     let length = traj.series("rod_length").unwrap();
@@ -111,5 +185,72 @@ fn the_initial_state_is_put_on_the_constraint_and_the_dependent_speed_cannot_be_
         err.to_string()
             .contains("cannot be solved for the dependent speeds u1"),
         "{err}"
+    );
+}
+
+/// The Chaplygin sleigh's accelerations: `v' = a ω²`, `ω' = −m a v ω / (I + m a²)` for
+/// the blade's forward speed `v` and the turn rate `ω`, the blade moving along heading ψ.
+fn sleigh(m: f64, a: f64, inertia: f64, psi: f64, v: f64, w: f64) -> [f64; 3] {
+    let v_dot = a * w * w;
+    let w_dot = -m * a * v * w / (inertia + m * a * a);
+    [
+        v_dot * psi.cos() - v * w * psi.sin(),
+        v_dot * psi.sin() + v * w * psi.cos(),
+        w_dot,
+    ]
+}
+
+#[test]
+fn the_chaplygin_sleigh_follows_its_closed_form_with_the_knife_edge_written_as_a_velocity() {
+    for engine in [EngineChoice::Interpreted, EngineChoice::Generated] {
+        let mut model = open("chaplygin_sleigh", engine);
+        let [m, a, inertia] = params(model.as_ref(), ["m", "a", "I"]);
+        let mut rng = ChaCha8Rng::seed_from_u64(2411);
+        let mut dx = [0.0; 6];
+        for _ in 0..50 {
+            let psi: f64 = rng.random_range(-1.4..1.4);
+            let (v, w) = (rng.random_range(-3.0..3.0), rng.random_range(-3.0..3.0));
+            let (x, y) = (rng.random_range(-5.0..5.0), rng.random_range(-5.0..5.0));
+            let state = [x, y, psi, v * psi.cos(), v * psi.sin(), w];
+            model.rhs(0.0, &state, &mut dx).unwrap();
+            let want = sleigh(m, a, inertia, psi, v, w);
+            let scale = 1.0 + a * w * w + v.abs() * w.abs();
+            for k in 0..3 {
+                assert!(
+                    (dx[3 + k] - want[k]).abs() <= 1e-12 * scale,
+                    "{engine:?}: udot {:?} vs {want:?} at {state:?}",
+                    &dx[3..]
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn the_sleigh_keeps_its_energy_and_straightens_out() {
+    let mut model = open("chaplygin_sleigh", EngineChoice::Generated);
+    let traj = simulate(model.as_mut(), &tight(20.0)).unwrap();
+    let energy = traj.series("energy").unwrap();
+    let w = traj.series("w").unwrap();
+    let e0 = energy[0];
+    let drift = energy
+        .iter()
+        .fold(0.0f64, |d, e| d.max((e - e0).abs() / e0));
+    assert!(drift <= 1e-8, "relative energy drift {drift:e}");
+    for (k, row) in traj.rows.iter().enumerate() {
+        let residual = constraint_residual(model.as_mut(), traj.t[k], &row[..6]).unwrap();
+        assert!(
+            residual <= 1e-9,
+            "sideways slip {residual:e} at t = {}",
+            traj.t[k]
+        );
+    }
+    // The turn rate decays (w' = -m a v w / (I + m a^2) with v > 0) and its energy goes
+    // into the forward speed.
+    let last = w.len() - 1;
+    assert!(
+        w[last].abs() < 1e-3 * w[0].abs(),
+        "turn rate {} at the end",
+        w[last]
     );
 }

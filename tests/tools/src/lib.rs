@@ -1,13 +1,13 @@
 //! Which outside programs the tests need are on this machine, for the build scripts of
-//! the packages whose tests run them (`kanesim-tests`: Octave; `kanesim`: FMPy, Slurm,
-//! Python, Chromium).
+//! the packages whose tests run them (`kanesim-tests`: Octave, sympy; `kanesim`: FMPy,
+//! Slurm, Python, Chromium).
 //!
 //! A test that needs a program carries `#[cfg_attr(kanesim_missing_<tool>, ignore =
 //! "needs …")]`. The build script sets `kanesim_missing_<tool>` when the program is not
 //! there, so `cargo test` reports the test as ignored, never as passed. Under `CI=true`
 //! it is never set: the test runs, and fails saying what is missing (`.ci/run` installs
-//! every program first). The probe runs again when `CI`, `PATH`, `KANESIM_FMPY_PYTHON`
-//! or `KANESIM_BROWSER_PYTHON` change; after installing a program by hand, `touch` the
+//! every program first). The probe runs again when `CI`, `PATH`, `KANESIM_FMPY_PYTHON`,
+//! `KANESIM_BROWSER_PYTHON` or `KANESIM_SYMPY_PYTHON` change; after installing a program by hand, `touch` the
 //! package's `build.rs` (or `cargo clean -p` it) to probe again.
 
 use std::path::{Path, PathBuf};
@@ -20,6 +20,9 @@ pub enum Tool {
     Octave,
     /// Python with FMPy, which imports the exported FMUs (PyPI's `fmpy`).
     Fmpy,
+    /// Python with sympy, whose `sympy.physics.mechanics` is the independent reference
+    /// of the constrained models (PyPI's `sympy`).
+    Sympy,
     /// A local Slurm cluster: `sbatch`, `slurmctld`, `slurmd` and `munged` (Debian's
     /// `slurm-wlm`), run as root.
     Slurm,
@@ -38,6 +41,7 @@ impl Tool {
         match self {
             Tool::Octave => "kanesim_missing_octave",
             Tool::Fmpy => "kanesim_missing_fmpy",
+            Tool::Sympy => "kanesim_missing_sympy",
             Tool::Slurm => "kanesim_missing_slurm",
             Tool::Python => "kanesim_missing_python",
             Tool::Chromium => "kanesim_missing_chromium",
@@ -63,6 +67,14 @@ pub fn fmpy_python(workspace: &Path) -> PathBuf {
         .unwrap_or_else(|| workspace.join("target/fmpy-venv/bin/python"))
 }
 
+/// The Python the sympy checks run: `KANESIM_SYMPY_PYTHON`, else the venv `.ci/run`
+/// makes under the workspace's `target/`.
+pub fn sympy_python(workspace: &Path) -> PathBuf {
+    std::env::var_os("KANESIM_SYMPY_PYTHON")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| workspace.join("target/sympy-venv/bin/python"))
+}
+
 /// The Python the browser tests run Selenium from: `KANESIM_BROWSER_PYTHON`, else the
 /// venv `.ci/run` makes under the workspace's `target/`.
 pub fn browser_python(workspace: &Path) -> PathBuf {
@@ -85,6 +97,19 @@ pub fn missing(tool: Tool, workspace: &Path) -> Option<String> {
             (!works).then(|| {
                 format!(
                     "no Python with FMPy at {} (set KANESIM_FMPY_PYTHON or run .ci/run)",
+                    python.display()
+                )
+            })
+        }
+        Tool::Sympy => {
+            let python = sympy_python(workspace);
+            let works = Command::new(&python)
+                .args(["-c", "import sympy.physics.mechanics"])
+                .output()
+                .is_ok_and(|o| o.status.success());
+            (!works).then(|| {
+                format!(
+                    "no Python with sympy at {} (set KANESIM_SYMPY_PYTHON or run .ci/run)",
                     python.display()
                 )
             })
@@ -156,6 +181,7 @@ pub fn declare(tools: &[Tool], workspace: &Path) {
     println!("cargo::rerun-if-env-changed=PATH");
     println!("cargo::rerun-if-env-changed=KANESIM_FMPY_PYTHON");
     println!("cargo::rerun-if-env-changed=KANESIM_BROWSER_PYTHON");
+    println!("cargo::rerun-if-env-changed=KANESIM_SYMPY_PYTHON");
     println!("cargo::rerun-if-changed=build.rs");
     for &tool in tools {
         println!("cargo::rustc-check-cfg=cfg({})", tool.cfg());
