@@ -2,7 +2,9 @@
 //! pendulum of `models/nonminimal_pendulum.mdl` (the accelerations of a particle held on
 //! a circle by a rod, the rod and the energy kept along a run, the initial state put on
 //! the constraint, sympy's `KanesMethod` with a dependent speed) and the Chaplygin sleigh
-//! of `models/chaplygin_sleigh.mdl` (a knife edge written with `vel`).
+//! of `models/chaplygin_sleigh.mdl` (a knife edge written with `vel`), and the rolling
+//! disc of `models/rolling_disc.mdl` (straight rolling's stability about a steady motion,
+//! energy).
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -253,4 +255,72 @@ fn the_sleigh_keeps_its_energy_and_straightens_out() {
         "turn rate {} at the end",
         w[last]
     );
+}
+
+/// The lean equation of a disc rolling upright at spin `omega` (thin uniform disc,
+/// `I1 = m r²/4`, `I3 = m r²/2`): `(I1 + m r²) θ'' + [I3 (I3 + m r²) Ω² / I1 − m g r] θ = 0`.
+/// The eigenvalues' square, `λ² = −k / (I1 + m r²)`.
+fn rolling_lean_eigenvalue_squared(m: f64, r: f64, g: f64, omega: f64) -> f64 {
+    let (i1, i3) = (m * r * r / 4.0, m * r * r / 2.0);
+    let k = i3 * (i3 + m * r * r) * omega * omega / i1 - m * g * r;
+    -k / (i1 + m * r * r)
+}
+
+#[test]
+fn straight_rolling_is_stable_above_the_closed_form_spin_and_leans_over_below_it() {
+    for engine in [EngineChoice::Interpreted, EngineChoice::Generated] {
+        let mut model = open("rolling_disc", engine);
+        let [m, r, g] = params(model.as_ref(), ["m", "r", "g"]);
+        let ir = model.ir().clone();
+        // g / (3 r) = 10.9 rad²/s² is the threshold: spins well above it, near it and below.
+        for omega in [12.0, 6.0, 3.4, 2.0] {
+            model
+                .values_mut()
+                .set_str(&ir, &format!("u_phi={omega}"))
+                .unwrap();
+            sim::model::project_initial(model.as_mut()).unwrap();
+            let lin = sim::linear::linearize(model.as_ref(), 0.0).unwrap();
+            let eig = sim::linear::eigen(&lin.a).unwrap();
+            let lambda2 = rolling_lean_eigenvalue_squared(m, r, g, omega);
+            // Every other eigenvalue is zero: the contact point, heading, spin angle and
+            // spin rate are neutral, and each constraint's residual is kept.
+            let largest = eig
+                .values
+                .iter()
+                .max_by(|a, b| a.norm().total_cmp(&b.norm()))
+                .unwrap();
+            let got = largest * largest;
+            assert!(
+                (got.re - lambda2).abs() <= 1e-8 * lambda2.abs() && got.im.abs() <= 1e-8,
+                "{engine:?}, Ω = {omega}: λ² = {got} vs {lambda2}"
+            );
+            let others = eig.values.iter().filter(|v| v.norm() > 1e-6).count();
+            assert_eq!(others, 2, "{engine:?}, Ω = {omega}: {:?}", eig.values);
+        }
+    }
+}
+
+#[test]
+fn a_wobbling_disc_keeps_its_energy_and_stays_on_its_contact_constraints() {
+    let mut model = open("rolling_disc", EngineChoice::Generated);
+    let ir = model.ir().clone();
+    for set in ["theta=0.2", "u_theta=0.5", "u_psi=1.5"] {
+        model.values_mut().set_str(&ir, set).unwrap();
+    }
+    sim::model::project_initial(model.as_mut()).unwrap();
+    let traj = simulate(model.as_mut(), &tight(10.0)).unwrap();
+    let energy = traj.series("energy").unwrap();
+    let theta = traj.series("theta").unwrap();
+    let e0 = energy[0];
+    let drift = energy
+        .iter()
+        .fold(0.0f64, |d, e| d.max((e - e0).abs() / e0));
+    assert!(drift <= 1e-8, "relative energy drift {drift:e}");
+    for (k, row) in traj.rows.iter().enumerate() {
+        let residual = constraint_residual(model.as_mut(), traj.t[k], &row[..10]).unwrap();
+        assert!(residual <= 1e-9, "slip {residual:e} at t = {}", traj.t[k]);
+    }
+    // Spinning fast (12 rad/s, above the threshold) it wobbles and does not fall.
+    let most = theta.iter().fold(0.0f64, |a, t| a.max(t.abs()));
+    assert!(most < 0.6, "the lean reached {most}");
 }
