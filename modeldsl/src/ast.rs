@@ -300,7 +300,9 @@ pub enum Stmt {
     /// `constraint Q = EXPR`
     Constraint(Ident, Expr),
     /// `constraint speed EXPR = EXPR [dependent U]`
-    SpeedConstraint(Box<SpeedConstraintAst>),
+    SpeedConstraint(Box<ImplicitConstraintAst>),
+    /// `constraint EXPR = EXPR [dependent Q]` (a configuration constraint)
+    ConfigurationConstraint(Box<ImplicitConstraintAst>),
     /// `init NAME = VALUE`
     Init(InitAst),
     /// `force ...` or `moment ...`
@@ -316,14 +318,16 @@ pub struct File {
     pub stmts: Vec<Stmt>,
 }
 
-/// A speed (nonholonomic) constraint, `constraint speed LHS = RHS [dependent U]`.
+/// A constraint written as an equation: a speed (nonholonomic) constraint,
+/// `constraint speed LHS = RHS [dependent U]`, or a configuration one,
+/// `constraint LHS = RHS [dependent Q]`.
 #[derive(Clone, Debug, PartialEq)]
-pub struct SpeedConstraintAst {
+pub struct ImplicitConstraintAst {
     /// The left side.
     pub lhs: Expr,
     /// The right side.
     pub rhs: Expr,
-    /// The speed the constraint eliminates, when named.
+    /// The speed (or coordinate) the constraint makes dependent, when named.
     pub dependent: Option<Ident>,
     /// The equation, from the left side to the right.
     pub span: Span,

@@ -47,6 +47,25 @@ pub struct Model {
     /// IR when there are none.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub speed_constraints: Vec<SpeedConstraint>,
+    /// Configuration (holonomic) constraints written as equations, `constraint EXPR =
+    /// EXPR`: loop closures. Absent from the serialised IR when there are none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub configuration_constraints: Vec<ConfigurationConstraint>,
+}
+
+/// A configuration constraint `expr(q, t) = 0`, which makes one free coordinate and its
+/// speed dependent: the coordinate stays a state (its `init` the guess the initial state
+/// is solved from), its speed follows from the constraint's time derivative, a speed
+/// constraint the equations keep.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ConfigurationConstraint {
+    /// The constraint's left side less its right side; it may use parameters, inputs,
+    /// coordinates, `t` and `pos` terms.
+    pub expr: Expr,
+    /// The coordinate it makes dependent (index into [`Model::coords`]).
+    pub coordinate: usize,
+    /// That coordinate's speed (index into [`Model::speeds`]).
+    pub dependent: usize,
 }
 
 /// A speed constraint `expr = 0`, linear in the speeds, which makes one speed dependent:

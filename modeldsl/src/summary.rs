@@ -267,6 +267,18 @@ fn write_prescribed(model: &Model, s: &mut String) {
         let _ = writeln!(s, "  {} = {}", c.name, expr_to_string(model, e));
     }
     // Listed only where there are some, so that a summary without them reads as before.
+    if !model.configuration_constraints.is_empty() {
+        let n = model.configuration_constraints.len();
+        let _ = writeln!(s, "configuration constraints ({n}):");
+        for c in &model.configuration_constraints {
+            let _ = writeln!(
+                s,
+                "  {} = 0, determining {}",
+                expr_to_string(model, &c.expr),
+                model.coords[c.coordinate].name
+            );
+        }
+    }
     if !model.speed_constraints.is_empty() {
         let _ = writeln!(s, "speed constraints ({}):", model.speed_constraints.len());
         for c in &model.speed_constraints {

@@ -311,7 +311,17 @@ fn run<K: SampleSink>(
     })?;
     // The integrator restarts at every sample time of a bound series, where the
     // interpolant changes polynomial, besides the caller's switch times.
-    let breaks = drive.breakpoints(opts.t0, opts.t_end, switch_times);
+    let mut breaks = drive.breakpoints(opts.t0, opts.t_end, switch_times);
+    // A constrained model's state is put back on its constraints at every sample time
+    // (the integrator restarting there), which bounds the drift the integrator's error
+    // would otherwise accumulate; the largest residual met is reported.
+    let constrained = !crate::model::dependent_speeds(&*model).is_empty();
+    if constrained {
+        breaks.extend(sample_grid(opts));
+        breaks.sort_by(f64::total_cmp);
+        breaks.dedup();
+    }
+    let drift = std::cell::Cell::new(0.0f64);
     let saved_inputs = model.values().inputs.clone();
     let bar = progress_bar(opts);
     let mut sys = ModelOde { model, drive };
@@ -338,10 +348,18 @@ fn run<K: SampleSink>(
                 .sample(t, values)
                 .map_err(|e| e.to_string())
         },
-        |t, s: &mut ModelOde<'_>, _x| {
-            // Only the caller's switch times are decisions; a series' sample times are not.
-            let switch =
-                s.drive.is_empty() || switch_times.binary_search_by(|b| b.total_cmp(&t)).is_ok();
+        |t, s: &mut ModelOde<'_>, x| {
+            if constrained {
+                if let Ok(r) = crate::model::constraint_residual(s.model, t, x) {
+                    drift.set(drift.get().max(r));
+                }
+                // A state that cannot be projected runs on as it is: its residual, kept
+                // constant by the equations, is what the report shows.
+                let _ = crate::model::project_state(s.model, t, x);
+            }
+            // Only the caller's switch times are decisions; a series' sample times and
+            // the projections' are not.
+            let switch = switch_times.binary_search_by(|b| b.total_cmp(&t)).is_ok();
             if let Some(changes) = switch
                 .then(|| decide(t, &*s.model, &sink.borrow()))
                 .flatten()
@@ -355,11 +373,28 @@ fn run<K: SampleSink>(
     if let Some(bar) = bar {
         bar.finish_and_clear();
     }
+    if constrained {
+        crate::note!(
+            "kanesim: the state was put back on the constraints at every sample; the largest \
+             residual met there was {:.2e}",
+            drift.get()
+        );
+    }
     // The series' last values must not outlive the run (an unbound run after it would
     // see a frozen base acceleration).
     sys.drive
         .restore(&saved_inputs, &mut sys.model.values_mut().inputs);
     result
+}
+
+/// The sample times after `t0` and before `t_end`.
+fn sample_grid(opts: &SimOptions) -> Vec<f64> {
+    let span = opts.t_end - opts.t0;
+    let count = (span / opts.dt_out).floor() as usize;
+    (1..=count)
+        .map(|k| opts.t0 + k as f64 * opts.dt_out)
+        .filter(|&t| t < opts.t_end)
+        .collect()
 }
 
 /// Work vectors for one sample row: the state derivative, the outputs, and the row.

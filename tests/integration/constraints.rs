@@ -4,7 +4,8 @@
 //! the constraint, sympy's `KanesMethod` with a dependent speed) and the Chaplygin sleigh
 //! of `models/chaplygin_sleigh.mdl` (a knife edge written with `vel`), and the rolling
 //! disc of `models/rolling_disc.mdl` (straight rolling's stability about a steady motion,
-//! energy).
+//! energy); configuration constraints on the four-bar linkage of `models/four_bar.mdl`
+//! (assembly, closure and energy along a run, an impossible loop refused).
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -323,4 +324,59 @@ fn a_wobbling_disc_keeps_its_energy_and_stays_on_its_contact_constraints() {
     // Spinning fast (12 rad/s, above the threshold) it wobbles and does not fall.
     let most = theta.iter().fold(0.0f64, |a, t| a.max(t.abs()));
     assert!(most < 0.6, "the lean reached {most}");
+}
+
+#[test]
+fn the_four_bar_assembles_from_its_guesses_and_stays_closed_with_its_energy() {
+    for engine in [EngineChoice::Interpreted, EngineChoice::Generated] {
+        let mut model = open("four_bar", engine);
+        let [a, b, c, d] = params(model.as_ref(), ["a", "b", "c", "d"]);
+        // The assembly solved from the guesses: the coupler's tip on the rocker's, the
+        // lengths those of the links (an independent check of the two constraints).
+        let x = model.values().initial.clone();
+        let tip = [a * x[0].cos(), -a * x[0].sin()];
+        let coupler = x[0] + x[1];
+        let end = [tip[0] + b * coupler.cos(), tip[1] - b * coupler.sin()];
+        let rocker = [d + c * x[2].cos(), -c * x[2].sin()];
+        assert!(
+            (end[0] - rocker[0]).abs() < 1e-12 && (end[1] - rocker[1]).abs() < 1e-12,
+            "{engine:?}: coupler end {end:?} vs rocker end {rocker:?}"
+        );
+        assert!(
+            rocker[1] > 0.0,
+            "{engine:?}: the upper assembly, as guessed"
+        );
+        let traj = simulate(model.as_mut(), &tight(10.0)).unwrap();
+        let [cx, cz, energy] =
+            ["closure_x", "closure_z", "energy"].map(|n| traj.series(n).unwrap());
+        let worst = cx.iter().chain(&cz).fold(0.0f64, |m, v| m.max(v.abs()));
+        assert!(worst <= 1e-10, "{engine:?}: closure residual {worst:e}");
+        let e0 = energy[0];
+        let drift = energy
+            .iter()
+            .fold(0.0f64, |m, e| m.max((e - e0).abs() / e0.abs()));
+        assert!(drift <= 1e-8, "{engine:?}: relative energy drift {drift:e}");
+        // The crank of a Grashof crank-rocker turns all the way round.
+        let q1 = traj.series("q1").unwrap();
+        let turned = q1.iter().fold(0.0f64, |m, q| m.max((q - q1[0]).abs()));
+        assert!(
+            turned > std::f64::consts::TAU,
+            "{engine:?}: the crank turned {turned}"
+        );
+    }
+}
+
+#[test]
+fn a_linkage_that_cannot_be_assembled_is_refused_naming_its_coordinates() {
+    let text = std::fs::read_to_string(model_path("four_bar")).unwrap();
+    // A ground link longer than the other three together: no assembly exists.
+    let apart = text.replace("param d  = 0.7 m", "param d  = 1.5 m");
+    let err = load_source(&apart, "apart.mdl", EngineChoice::Interpreted)
+        .err()
+        .expect("an open loop is refused");
+    assert!(
+        err.to_string()
+            .contains("configuration constraints cannot be solved for q2, q3"),
+        "{err}"
+    );
 }

@@ -29,6 +29,7 @@ document_snapshots! {
     vision_platform_markdown: "vision_platform", markdown;
     calibre3_markdown: "calibre3", markdown;
     nonminimal_pendulum_markdown: "nonminimal_pendulum", markdown;
+    four_bar_markdown: "four_bar", markdown;
     pendulum_rust: "pendulum", rust;
     rotor_lag_rust: "rotor_lag", rust;
     vision_platform_rust: "vision_platform", rust;

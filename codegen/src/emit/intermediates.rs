@@ -132,7 +132,7 @@ impl Intermediates {
         let dynamics = cse(&mut pool, &roots, 1);
         let outputs = cse(&mut pool, &eq.outputs, 1);
         let switches = cse(&mut pool, &eq.switches, 1);
-        let residuals: Vec<Id> = eq.speed_constraints.iter().map(|c| c.residual).collect();
+        let residuals = eq.constraint_residuals();
         let constraints = cse(&mut pool, &residuals, 1);
         let names = dynamics
             .named

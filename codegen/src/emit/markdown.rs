@@ -264,14 +264,35 @@ The right-hand side changes branch only where one of \
              (rows and columns in speed order).\n",
             dependent.join(", ")
         );
+        let configuration = &self.eq.configuration_constraints;
+        if !configuration.is_empty() {
+            let determined: Vec<String> = configuration
+                .iter()
+                .map(|c| format!("${}$", tex_sym(m, Sym::Coord(c.coordinate as u32))))
+                .collect();
+            let _ = writeln!(
+                self.out,
+                "The configuration constraints $h_k = 0$ (listed last) determine {}: each \
+                 enters as its time derivative, the last {} of the $g_k$, and the initial \
+                 state is solved from it.\n",
+                determined.join(", "),
+                configuration.len()
+            );
+        }
         let namer = self.z.constraint_namer();
         let tex = |e: Id| latex(&self.z.pool, e, &|s: Sym| tex_sym(m, namer(s)));
         let mut lines = Vec::new();
         for d in self.z.constraint_defs() {
             lines.push((format!("z_{{{}}}", d.shown), tex(d.expr)));
         }
+        let n_speed = constraints.len();
         for (k, &g) in self.z.constraints().iter().enumerate() {
-            lines.push((format!("g_{{{k}}}"), tex(g)));
+            let lhs = if k < n_speed {
+                format!("g_{{{k}}}")
+            } else {
+                format!("h_{{{}}}", k - n_speed)
+            };
+            lines.push((lhs, tex(g)));
         }
         for (lhs, rhs) in lines {
             math(&mut self.out, &lhs, &rhs);

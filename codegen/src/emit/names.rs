@@ -47,6 +47,7 @@ pub const MODULE_ITEMS: &[&str] = &[
     "N_SWITCHES",
     "N_CONSTRAINTS",
     "DEPENDENT_SPEEDS",
+    "DEPENDENT_COORDINATES",
     "COORDINATES",
     "SPEEDS",
     "PARAMS",

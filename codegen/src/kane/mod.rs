@@ -24,7 +24,7 @@ pub use error::{DeriveError, DrivenSignal};
 pub use joint::JointMotion;
 pub use kinematics::{BodyKin, Kinematics, Partials, PointKin};
 pub use lower::{KinResolver, NoKin, lower, lower_plain};
-pub use nonholonomic::SpeedConstraintEquation;
+pub use nonholonomic::{ConfigurationConstraintEquation, SpeedConstraintEquation};
 pub use rates::Rates;
 use reactions::with_speed_dots;
 pub use split::{FramedDirection, SplitPartials};
@@ -68,10 +68,26 @@ pub struct Equations {
     /// The speed constraints, whose dependent speeds `mass` and `forcing` already
     /// eliminate (see [`SpeedConstraintEquation`]); empty for a model without them.
     pub speed_constraints: Vec<SpeedConstraintEquation>,
+    /// The configuration constraints, whose time derivatives are the last of
+    /// `speed_constraints`; empty for a model without them.
+    pub configuration_constraints: Vec<ConfigurationConstraintEquation>,
     /// Per-body kinematics (for documents and further analysis).
     pub kinematics: Kinematics,
     /// Coordinate rates (for documents and further analysis).
     pub rates: Rates,
+}
+
+impl Equations {
+    /// Every constraint residual, in the order of the generated `constraints`: the speed
+    /// constraints (the model's own, then the configuration constraints' time
+    /// derivatives), then the configuration constraints themselves.
+    pub fn constraint_residuals(&self) -> Vec<Id> {
+        self.speed_constraints
+            .iter()
+            .map(|c| c.residual)
+            .chain(self.configuration_constraints.iter().map(|c| c.residual))
+            .collect()
+    }
 }
 
 /// Resolves kinematic terms of outputs and forces from the derived kinematics.
@@ -235,7 +251,7 @@ pub fn derive_timed(model: &Model) -> Result<TimedEquations, DeriveError> {
         mass[s][r] = e;
     }
     let mut forcing = forcing.to_vec();
-    let speed_constraints = nonholonomic::constrain(
+    let constraints = nonholonomic::constrain(
         &mut p,
         model,
         &rates,
@@ -284,7 +300,8 @@ pub fn derive_timed(model: &Model) -> Result<TimedEquations, DeriveError> {
         forcing,
         outputs,
         switches,
-        speed_constraints,
+        speed_constraints: constraints.speed,
+        configuration_constraints: constraints.configuration,
         kinematics: kin,
         rates,
     };

@@ -19,6 +19,10 @@
 //!
 //! symmetric and positive definite as `M` is, so the same LDLᵀ solves it; its solution is
 //! `M̃ u̇_I = f̃` and `u̇_D = C u̇_I + d` exactly, which keeps `g` constant along a motion.
+//!
+//! A configuration constraint `f(q, t) = 0` (a loop closure) enters as the speed
+//! constraint `ḟ = 0`, with the speed of the coordinate it determines dependent: `f` then
+//! stays at its initial value, zero, up to the integrator's error.
 
 use modeldsl::Model;
 
@@ -39,6 +43,16 @@ pub struct SpeedConstraintEquation {
     pub dependent: usize,
 }
 
+/// One configuration constraint of the derived equations: its time derivative is a speed
+/// constraint among [`SpeedConstraintEquation`]s.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ConfigurationConstraintEquation {
+    /// `f(q, t)`: zero on the constraint.
+    pub residual: Id,
+    /// The coordinate it determines (index into the model's coordinates).
+    pub coordinate: usize,
+}
+
 /// The mass matrix and forcing of the full speed set, to be replaced by those of the
 /// constrained system.
 pub struct Dynamics<'a> {
@@ -48,8 +62,19 @@ pub struct Dynamics<'a> {
     pub forcing: &'a mut [Id],
 }
 
+/// The constraints of a derived model.
+#[derive(Clone, Debug, Default)]
+pub struct Constraints {
+    /// The speed constraints, the model's own and then the time derivatives of its
+    /// configuration constraints.
+    pub speed: Vec<SpeedConstraintEquation>,
+    /// The configuration constraints.
+    pub configuration: Vec<ConfigurationConstraintEquation>,
+}
+
 /// Replaces `dynamics` by the constrained system's (see the module documentation) and
-/// returns the constraints' residuals. Does nothing for a model without speed constraints.
+/// returns the constraints' residuals. A configuration constraint `f = 0` enters as the
+/// speed constraint `ḟ = 0`. Does nothing for a model without constraints.
 pub fn constrain(
     p: &mut Pool,
     model: &Model,
@@ -57,9 +82,9 @@ pub fn constrain(
     kin: &Kinematics,
     gravity: V3,
     dynamics: Dynamics,
-) -> Result<Vec<SpeedConstraintEquation>, DeriveError> {
-    if model.speed_constraints.is_empty() {
-        return Ok(Vec::new());
+) -> Result<Constraints, DeriveError> {
+    if model.speed_constraints.is_empty() && model.configuration_constraints.is_empty() {
+        return Ok(Constraints::default());
     }
     let n = model.speeds.len();
     let mut ctx = KinCtx {
@@ -67,15 +92,25 @@ pub fn constrain(
         kin,
         gravity,
     };
-    let residuals: Vec<Id> = model
+    let mut residuals: Vec<Id> = model
         .speed_constraints
         .iter()
         .map(|c| lower(p, &c.expr, &mut ctx))
         .collect();
+    let mut configuration = Vec::new();
+    for c in &model.configuration_constraints {
+        let residual = lower(p, &c.expr, &mut ctx);
+        residuals.push(rates.dt(p, model, residual, false)?);
+        configuration.push(ConfigurationConstraintEquation {
+            residual,
+            coordinate: c.coordinate,
+        });
+    }
     let dependent: Vec<usize> = model
         .speed_constraints
         .iter()
         .map(|c| c.dependent)
+        .chain(model.configuration_constraints.iter().map(|c| c.dependent))
         .collect();
     let independent: Vec<usize> = (0..n).filter(|s| !dependent.contains(s)).collect();
     // Each row: the coefficients of the dependent speeds, then the right sides −A_I and
@@ -111,14 +146,18 @@ pub fn constrain(
         d: solved.iter().map(|row| row[independent.len()]).collect(),
     };
     reduced.fold(p, dynamics);
-    Ok(residuals
+    let speed = residuals
         .into_iter()
         .zip(dependent.iter())
         .map(|(residual, &dependent)| SpeedConstraintEquation {
             residual,
             dependent,
         })
-        .collect())
+        .collect();
+    Ok(Constraints {
+        speed,
+        configuration,
+    })
 }
 
 /// Solves `rows[k][..m] · x = rows[k][m..]` for the `m` unknowns by Gauss–Jordan

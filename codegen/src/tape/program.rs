@@ -148,7 +148,7 @@ impl Program {
         let outputs = Tape::compile(&pool, &outputs, &slot)?;
         let switches = pool.subs_many(&eq.switches, &values);
         let switches = Tape::compile(&pool, &switches, &slot)?;
-        let residuals: Vec<Id> = eq.speed_constraints.iter().map(|c| c.residual).collect();
+        let residuals = eq.constraint_residuals();
         let constraints = pool.subs_many(&residuals, &values);
         let constraints = Tape::compile(&pool, &constraints, &slot)?;
         Ok(Program {

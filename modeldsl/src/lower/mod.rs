@@ -7,12 +7,14 @@
 //! This module holds the shared state of a run ([`Lowerer`]) and drives the passes, one
 //! per file: [`header`] (the `model` line and gravity), [`params`] (parameters and
 //! inputs), [`signals`], [`tree`] (the body tree), [`coords`] (joint coordinates and
-//! speeds), [`constraints`], [`bodies`], [`speed_constraints`], [`inits`], [`forces`] and
+//! speeds), [`constraints`], [`bodies`], [`configuration_constraints`], [`speed_constraints`],
+//! [`inits`], [`forces`] and
 //! [`outputs`];
 //! [`resolve`] resolves the names of an expression in its context, and [`suggest`] finds
 //! the "did you mean" of a misspelt name.
 
 mod bodies;
+mod configuration_constraints;
 mod constraints;
 mod coords;
 mod forces;
@@ -221,8 +223,15 @@ impl Lowerer {
         let gravity = header::gravity(self, file);
         let bodies = bodies::lower_bodies(self, &tree, &coords);
         let mut ir_coords = coords::lower_coords(self, &mut coords, &constraints);
-        let speed_constraints = speed_constraints::lower_speed_constraints(self, file, &speeds);
-        let dependent: Vec<usize> = speed_constraints.iter().map(|c| c.dependent).collect();
+        let configuration_constraints =
+            configuration_constraints::lower_configuration_constraints(self, file, &speeds);
+        let mut dependent: Vec<usize> = configuration_constraints
+            .iter()
+            .map(|c| c.dependent)
+            .collect();
+        let speed_constraints =
+            speed_constraints::lower_speed_constraints(self, file, &speeds, &dependent);
+        dependent.extend(speed_constraints.iter().map(|c| c.dependent));
         for init in inits::inits(self, file, &tree, &coords, &mut speeds, &dependent) {
             ir_coords[init.coord].init = init.value;
         }
@@ -242,6 +251,7 @@ impl Lowerer {
             forces,
             outputs,
             speed_constraints,
+            configuration_constraints,
         })
     }
 }

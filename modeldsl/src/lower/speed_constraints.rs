@@ -4,7 +4,7 @@
 
 use super::Lowerer;
 use super::resolve::{Ctx, Sym};
-use crate::ast::{File, SpeedConstraintAst, Stmt};
+use crate::ast::{File, ImplicitConstraintAst, Stmt};
 use crate::diag::Diagnostic;
 use crate::ir::{self, Expr, Func, Quantity};
 
@@ -17,7 +17,7 @@ const SPEED_CONSTRAINT: Ctx = Ctx {
 
 /// How an expression depends on the speeds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Degree {
+pub(super) enum Degree {
     /// Not at all.
     Free,
     /// Linearly: a sum of terms, each a speed (or a velocity) times a factor free of them.
@@ -45,7 +45,7 @@ impl Degree {
 
 /// How `e` depends on the speeds, read from its form (velocities and angular velocities
 /// are linear in them).
-fn degree(e: &Expr) -> Degree {
+pub(super) fn degree(e: &Expr) -> Degree {
     match e {
         Expr::Speed(_) => Degree::Linear,
         Expr::Kin { quantity, .. } => match quantity {
@@ -98,19 +98,22 @@ fn speeds_named(e: &Expr, out: &mut Vec<usize>) {
     }
 }
 
-/// The IR speed constraints of `file`, in file order.
+/// The IR speed constraints of `file`, in file order; `taken` are the speeds other
+/// constraints made dependent already.
 pub fn lower_speed_constraints(
     lw: &mut Lowerer,
     file: &File,
     speeds: &[ir::Speed],
+    taken: &[usize],
 ) -> Vec<ir::SpeedConstraint> {
     let mut out: Vec<ir::SpeedConstraint> = Vec::new();
     for s in &file.stmts {
         let Stmt::SpeedConstraint(c) = s else {
             continue;
         };
-        let taken: Vec<usize> = out.iter().map(|c| c.dependent).collect();
-        if let Some(lowered) = lower_one(lw, c, speeds, &taken) {
+        let mut all: Vec<usize> = taken.to_vec();
+        all.extend(out.iter().map(|c| c.dependent));
+        if let Some(lowered) = lower_one(lw, c, speeds, &all) {
             out.push(lowered);
         }
     }
@@ -119,7 +122,7 @@ pub fn lower_speed_constraints(
 
 fn lower_one(
     lw: &mut Lowerer,
-    c: &SpeedConstraintAst,
+    c: &ImplicitConstraintAst,
     speeds: &[ir::Speed],
     taken: &[usize],
 ) -> Option<ir::SpeedConstraint> {
@@ -154,8 +157,8 @@ fn lower_one(
             Some(Sym::Speed(i)) if taken.contains(i) => {
                 lw.errs.push(
                     Diagnostic::new(format!("`{}` is already dependent", u.name), u.span)
-                        .label("an earlier speed constraint eliminates it")
-                        .help("each speed constraint eliminates a speed of its own"),
+                        .label("another constraint eliminates it")
+                        .help("each constraint eliminates a speed of its own"),
                 );
                 return None;
             }

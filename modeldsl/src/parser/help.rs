@@ -15,7 +15,7 @@ fn syntax_of(keyword: &str) -> Option<&'static str> {
         "signal" => "the syntax is `signal NAME [\"description\"]`",
         "body" => "the syntax is `body NAME {`, one property per line, then `}`",
         "constraint" => {
-            "the syntax is `constraint COORD = EXPR` or `constraint speed EXPR = EXPR [dependent SPEED]`"
+            "the syntax is `constraint COORD = EXPR`, `constraint EXPR = EXPR [dependent COORD]` or `constraint speed EXPR = EXPR [dependent SPEED]`"
         }
         "init" => "the syntax is `init NAME = VALUE [UNIT]`",
         "force" => {

@@ -259,8 +259,13 @@ impl<'a> Parser<'a> {
                 // `constraint speed = …` constrains a coordinate named `speed`.
                 let speed_form = matches!(&self.peek().tok, Tok::Ident(w) if w == "speed")
                     && !matches!(self.peek_at(1).tok, Tok::Eq);
+                let explicit = matches!(self.peek().tok, Tok::Ident(_))
+                    && matches!(self.peek_at(1).tok, Tok::Eq);
                 if speed_form {
-                    Stmt::SpeedConstraint(Box::new(self.speed_constraint()?))
+                    self.bump();
+                    Stmt::SpeedConstraint(Box::new(self.implicit_constraint()?))
+                } else if !explicit {
+                    Stmt::ConfigurationConstraint(Box::new(self.implicit_constraint()?))
                 } else {
                     let name = self.ident()?;
                     self.expect(Tok::Eq, "`=`")?;
@@ -291,9 +296,8 @@ impl<'a> Parser<'a> {
         Ok(stmt)
     }
 
-    /// `speed LHS = RHS [dependent U]` after `constraint`.
-    fn speed_constraint(&mut self) -> PResult<SpeedConstraintAst> {
-        self.bump();
+    /// `LHS = RHS [dependent NAME]` after `constraint` (and `speed`).
+    fn implicit_constraint(&mut self) -> PResult<ImplicitConstraintAst> {
         let lhs = self.expr()?;
         self.expect(Tok::Eq, "`=`")?;
         let rhs = self.expr()?;
@@ -302,7 +306,7 @@ impl<'a> Parser<'a> {
         } else {
             None
         };
-        Ok(SpeedConstraintAst {
+        Ok(ImplicitConstraintAst {
             span: lhs.span.to(rhs.span),
             lhs,
             rhs,

@@ -1,10 +1,11 @@
-//! Keeping a state on the model's speed constraints.
+//! Keeping a state on the model's constraints.
 //!
-//! A speed constraint `g(q, u, t) = 0` is linear in the speeds, so the dependent speeds
-//! that put a state on it are one linear solve away: [`project_speeds`] takes the
-//! residuals' Jacobian with respect to the dependent speeds (exact by differences, the
-//! residual being linear in them) and solves, repeating once more only if rounding left a
-//! residual. The equations of motion keep `g` constant along a motion (see
+//! A configuration constraint `f(q, t) = 0` determines a coordinate: [`project_state`]
+//! solves for it by Newton's method from its value in the state (which picks the branch,
+//! the assembly of a linkage). A speed constraint `g(q, u, t) = 0` (the model's own, or a
+//! configuration constraint's time derivative) is linear in the speeds, so the dependent
+//! speeds are one linear solve away, the Jacobian by differences; a second step mops up
+//! rounding. The equations of motion keep every `g` constant along a motion (see
 //! `codegen::kane::nonholonomic`), so a run that starts on the constraints stays on them
 //! up to the integrator's error, which [`constraint_residual`] measures.
 
@@ -29,22 +30,52 @@ pub enum ProjectError {
         /// The dependent speeds' names.
         speeds: Vec<String>,
     },
+    /// Newton's method found no configuration on the configuration constraints.
+    #[error(
+        "the configuration constraints cannot be solved for {} from their initial values: \
+         no configuration closes them nearby (the linkage cannot be assembled there); \
+         give other `init` values, or check the geometry",
+        coordinates.join(", ")
+    )]
+    NotClosed {
+        /// The coordinates they determine.
+        coordinates: Vec<String>,
+    },
 }
 
-/// The dependent speeds of `model` (indices into its speeds), one per speed constraint.
+/// The dependent speeds of `model` (indices into its speeds), one per speed-level
+/// constraint, in the order of its constraint residuals: the speed constraints', then the
+/// configuration constraints'.
 pub fn dependent_speeds(model: &dyn Model) -> Vec<usize> {
+    let ir = model.ir();
+    ir.speed_constraints
+        .iter()
+        .map(|c| c.dependent)
+        .chain(ir.configuration_constraints.iter().map(|c| c.dependent))
+        .collect()
+}
+
+/// The coordinates the configuration constraints determine, as indices into the state
+/// (a free coordinate's index is its speed's).
+pub fn dependent_coordinates(model: &dyn Model) -> Vec<usize> {
     model
         .ir()
-        .speed_constraints
+        .configuration_constraints
         .iter()
         .map(|c| c.dependent)
         .collect()
 }
 
-/// The largest absolute residual of the speed constraints at `(t, x)`; 0 for a model
-/// without them.
+/// The number of constraint residuals: speed-level ones, then configuration ones.
+fn residual_count(model: &dyn Model) -> usize {
+    let ir = model.ir();
+    ir.speed_constraints.len() + 2 * ir.configuration_constraints.len()
+}
+
+/// The largest absolute constraint residual at `(t, x)` (speed and configuration
+/// constraints alike); 0 for a model without constraints.
 pub fn constraint_residual(model: &mut dyn Model, t: f64, x: &[f64]) -> Result<f64, EvalError> {
-    let m = model.ir().speed_constraints.len();
+    let m = residual_count(model);
     if m == 0 {
         return Ok(0.0);
     }
@@ -53,62 +84,101 @@ pub fn constraint_residual(model: &mut dyn Model, t: f64, x: &[f64]) -> Result<f
     Ok(g.iter().fold(0.0f64, |a, v| a.max(v.abs())))
 }
 
-/// Sets the dependent speeds of the state `x` so that it satisfies the speed constraints
-/// at time `t`; the other entries of `x` are kept. A model without speed constraints is
-/// left as it is.
-pub fn project_speeds(model: &mut dyn Model, t: f64, x: &mut [f64]) -> Result<(), ProjectError> {
-    let dependent = dependent_speeds(model);
-    let m = dependent.len();
-    if m == 0 {
-        return Ok(());
-    }
-    let n = model.n_speeds();
-    let mut g = vec![0.0; m];
-    let mut shifted = vec![0.0; m];
-    for _ in 0..3 {
+/// Newton's method on the entries `unknowns` of `x` for the residuals `rows` of the
+/// model's constraint residuals, the Jacobian by forward differences of step `step(x_i)`.
+/// Stops when every residual is within `tolerance(x)`; `None` when the Jacobian is
+/// singular or `iterations` did not suffice.
+fn newton(
+    model: &mut dyn Model,
+    t: f64,
+    x: &mut [f64],
+    unknowns: &[usize],
+    rows: std::ops::Range<usize>,
+    iterations: usize,
+) -> Result<bool, EvalError> {
+    let total = residual_count(model);
+    let m = unknowns.len();
+    let mut g = vec![0.0; total];
+    let mut shifted = vec![0.0; total];
+    for _ in 0..iterations {
         model.constraints(t, x, &mut g)?;
+        let scale = x.iter().fold(1.0f64, |a, v| a.max(v.abs()));
+        if g[rows.clone()].iter().all(|v| v.abs() <= 1e-14 * scale) {
+            return Ok(true);
+        }
         let mut jacobian = DMatrix::zeros(m, m);
-        for (col, &d) in dependent.iter().enumerate() {
-            let at = n + d;
+        for (col, &at) in unknowns.iter().enumerate() {
             let saved = x[at];
-            let step = 1.0 + saved.abs();
+            let step = 1e-7 * (1.0 + saved.abs());
             x[at] = saved + step;
             model.constraints(t, x, &mut shifted)?;
             x[at] = saved;
-            for row in 0..m {
-                jacobian[(row, col)] = (shifted[row] - g[row]) / step;
+            for (row, r) in rows.clone().enumerate() {
+                jacobian[(row, col)] = (shifted[r] - g[r]) / step;
             }
         }
-        let singular = || ProjectError::Singular {
-            speeds: dependent
-                .iter()
-                .map(|&d| model.ir().speeds[d].name.clone())
-                .collect(),
-        };
         let lu = jacobian.full_piv_lu();
+        let Some(delta) = lu.solve(&DVector::from_column_slice(&g[rows.clone()])) else {
+            return Ok(false);
+        };
         if !lu.is_invertible() {
-            return Err(singular());
+            return Ok(false);
         }
-        let delta = lu
-            .solve(&DVector::from_column_slice(&g))
-            .ok_or_else(singular)?;
-        for (k, &d) in dependent.iter().enumerate() {
-            x[n + d] -= delta[k];
+        for (k, &at) in unknowns.iter().enumerate() {
+            x[at] -= delta[k];
         }
-        model.constraints(t, x, &mut g)?;
-        let scale = x[n..].iter().fold(1.0f64, |a, v| a.max(v.abs()));
-        if g.iter().all(|v| v.abs() <= 1e-14 * scale) {
-            break;
+    }
+    model.constraints(t, x, &mut g)?;
+    let scale = x.iter().fold(1.0f64, |a, v| a.max(v.abs()));
+    Ok(g[rows].iter().all(|v| v.abs() <= 1e-12 * scale))
+}
+
+/// Sets the coordinates the configuration constraints determine so that `x` satisfies
+/// them at time `t` (Newton's method from their values in `x`, so those choose the
+/// branch: the assembly of a linkage), then the dependent speeds so that it satisfies the
+/// speed constraints, the configuration constraints' time derivatives among them. The
+/// other entries of `x` are kept. A model without constraints is left as it is.
+pub fn project_state(model: &mut dyn Model, t: f64, x: &mut [f64]) -> Result<(), ProjectError> {
+    let n = model.n_speeds();
+    let speeds = dependent_speeds(model);
+    let coordinates = dependent_coordinates(model);
+    let names = |model: &dyn Model, idx: &[usize], coordinates: bool| -> Vec<String> {
+        let ir = model.ir();
+        idx.iter()
+            .map(|&i| {
+                if coordinates {
+                    ir.coords[ir.speeds[i].coord].name.clone()
+                } else {
+                    ir.speeds[i].name.clone()
+                }
+            })
+            .collect()
+    };
+    if !coordinates.is_empty() {
+        let rows = speeds.len()..speeds.len() + coordinates.len();
+        if !newton(model, t, x, &coordinates, rows, 50)? {
+            return Err(ProjectError::NotClosed {
+                coordinates: names(model, &coordinates, true),
+            });
         }
+    }
+    if speeds.is_empty() {
+        return Ok(());
+    }
+    let unknowns: Vec<usize> = speeds.iter().map(|&d| n + d).collect();
+    // Linear in the speeds: one step solves, a second mops up rounding.
+    if !newton(model, t, x, &unknowns, 0..speeds.len(), 3)? {
+        return Err(ProjectError::Singular {
+            speeds: names(model, &speeds, false),
+        });
     }
     Ok(())
 }
 
-/// Puts `model`'s initial state on its speed constraints (see [`project_speeds`]), at
-/// time 0.
+/// Puts `model`'s initial state on its constraints (see [`project_state`]), at time 0.
 pub fn project_initial(model: &mut dyn Model) -> Result<(), ProjectError> {
     let mut x = model.values().initial.clone();
-    project_speeds(model, 0.0, &mut x)?;
+    project_state(model, 0.0, &mut x)?;
     model.values_mut().initial = x;
     Ok(())
 }

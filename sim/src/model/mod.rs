@@ -15,7 +15,8 @@ mod values;
 pub use codegen::tape::{solve_planned, solve_spd};
 pub use compiled::{compiled_models, compiled_source, find_compiled, install_compiled};
 pub use constrain::{
-    ProjectError, constraint_residual, dependent_speeds, project_initial, project_speeds,
+    ProjectError, constraint_residual, dependent_coordinates, dependent_speeds, project_initial,
+    project_state,
 };
 pub use generated::GeneratedModel;
 pub use interpreted::InterpretedModel;

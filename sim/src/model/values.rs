@@ -66,7 +66,9 @@ impl Values {
         }
         let n = m.speeds.len();
         if let Some(i) = m.speed_index(name) {
-            if m.speed_constraints.iter().any(|c| c.dependent == i) {
+            let dependent = m.speed_constraints.iter().map(|c| c.dependent);
+            let determined = m.configuration_constraints.iter().map(|c| c.dependent);
+            if dependent.chain(determined).any(|d| d == i) {
                 return Err(SetError::DependentSpeed { name: name.into() });
             }
             self.initial[n + i] = value;
@@ -132,8 +134,8 @@ pub enum SetError {
         /// The coordinate.
         name: String,
     },
-    /// The speed is dependent: a speed constraint gives its value.
-    #[error("`{name}` is a dependent speed: its initial value follows from its speed constraint")]
+    /// The speed is dependent: a constraint gives its value.
+    #[error("`{name}` is a dependent speed: its initial value follows from its constraint")]
     DependentSpeed {
         /// The speed.
         name: String,

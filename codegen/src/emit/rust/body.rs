@@ -275,16 +275,17 @@ pub(super) fn switches(module: &Module) -> TokenStream {
 /// The `constraints` function: the residuals of the speed constraints, zero on them.
 pub(super) fn constraints(module: &Module) -> TokenStream {
     let (eq, z) = (module.eq, module.z);
-    let residuals: Vec<Id> = eq.speed_constraints.iter().map(|c| c.residual).collect();
+    let residuals = eq.constraint_residuals();
     state_function(
         module,
         StateFunction {
             name: "constraints",
             count: "N_CONSTRAINTS",
             about: &[
-                "The residuals of the speed constraints at one state, zero on them (see",
-                "`N_CONSTRAINTS` and `DEPENDENT_SPEEDS`). A long one is written with the",
-                "intermediates defined in the body.",
+                "The residuals of the constraints at one state, zero on them: the speed",
+                "constraints', then the configuration constraints' (see `N_CONSTRAINTS`,",
+                "`DEPENDENT_SPEEDS` and `DEPENDENT_COORDINATES`). A long one is written with",
+                "the intermediates defined in the body.",
             ],
             none: "The residuals of the speed constraints at one state: none, the model has no\nspeed constraints (`N_CONSTRAINTS` is 0).",
             values: &residuals,

@@ -78,12 +78,22 @@ pub(super) fn constants(module: &Module) -> Result<TokenStream, EmitError> {
     let n_outputs = index(m.outputs.len());
     let n_coords = index(m.coords.len());
     let n_switches = index(module.eq.switches.len());
-    let n_constraints = index(module.eq.speed_constraints.len());
-    let dependent: Vec<Literal> = module
-        .eq
+    let eq = module.eq;
+    let n_constraints = index(eq.speed_constraints.len() + eq.configuration_constraints.len());
+    let n_dependent = index(eq.speed_constraints.len());
+    let dependent: Vec<Literal> = eq
         .speed_constraints
         .iter()
         .map(|c| index(c.dependent))
+        .collect();
+    let n_determined = index(eq.configuration_constraints.len());
+    let determined: Vec<Literal> = eq
+        .configuration_constraints
+        .iter()
+        .map(|c| match m.coords[c.coordinate].kind {
+            modeldsl::CoordKind::Free { speed } => index(speed),
+            _ => unreachable!("a configuration constraint determines a free coordinate"),
+        })
         .collect();
     let name = &m.name;
     let file = &module.opts.source_file;
@@ -129,11 +139,16 @@ pub(super) fn constants(module: &Module) -> Result<TokenStream, EmitError> {
         pub const N_COORDS: usize = #n_coords;
         /// Number of switching functions (see `switches`); 0 for a smooth right-hand side.
         pub const N_SWITCHES: usize = #n_switches;
-        /// Number of speed constraints (see `constraints`); 0 for a model without them.
+        /// Number of constraint residuals (see `constraints`): one per speed constraint (the
+        /// model's own, then the configuration constraints' time derivatives), then one per
+        /// configuration constraint; 0 for a model without constraints.
         pub const N_CONSTRAINTS: usize = #n_constraints;
-        /// The speed each constraint eliminates (indices into `SPEEDS`): it stays a state,
-        /// its derivative follows from the constraint's.
-        pub const DEPENDENT_SPEEDS: [usize; N_CONSTRAINTS] = [#(#dependent),*];
+        /// The speed each speed constraint eliminates (indices into `SPEEDS`): it stays a
+        /// state, its derivative follows from the constraint's.
+        pub const DEPENDENT_SPEEDS: [usize; #n_dependent] = [#(#dependent),*];
+        /// The coordinate each configuration constraint determines (indices into
+        /// `COORDINATES`): it stays a state, solved from the constraint initially.
+        pub const DEPENDENT_COORDINATES: [usize; #n_determined] = [#(#determined),*];
         /// Names of the free coordinates, in state order.
         pub const COORDINATES: [&str; N_SPEEDS] = [#(#free_names),*];
         /// Names of the generalized speeds, in state order.
