@@ -23,6 +23,25 @@ fn on_a_circle(g: f64, r: [f64; 2], v: [f64; 2]) -> [f64; 2] {
     [g - pull * r[0], -pull * r[1]]
 }
 
+/// A random state of the Cartesian pendulum on its constraint: a radius, an angle within
+/// 80 degrees of the vertical, a velocity across the rod.
+fn circle_state(rng: &mut ChaCha8Rng) -> [f64; 4] {
+    let (radius, angle) = (rng.random_range(0.2..2.0), rng.random_range(-1.4..1.4));
+    let r = [radius * f64::cos(angle), radius * f64::sin(angle)];
+    let s = rng.random_range(-5.0..5.0);
+    [r[0], r[1], -s * r[1], s * r[0]]
+}
+
+/// Asserts that the speed derivatives `got` are `want` to 1e-12 of `scale`.
+fn assert_speed_dots(what: &str, got: &[f64], want: &[f64], scale: f64, x: &[f64]) {
+    for (g, w) in got.iter().zip(want) {
+        assert!(
+            (g - w).abs() <= 1e-12 * scale,
+            "{what}: udot {got:?} vs {want:?} at x = {x:?}"
+        );
+    }
+}
+
 /// A run from the initial state to `t_end` at tight tolerances.
 fn tight(t_end: f64) -> SimOptions {
     SimOptions {
@@ -48,21 +67,12 @@ fn the_cartesian_pendulum_accelerates_as_a_particle_held_on_a_circle_in_both_eng
         let mut rng = ChaCha8Rng::seed_from_u64(2410);
         let mut dx = [0.0; 4];
         for _ in 0..50 {
-            let (radius, angle) = (rng.random_range(0.2..2.0), rng.random_range(-1.4..1.4));
-            let r = [radius * f64::cos(angle), radius * f64::sin(angle)];
-            let s = rng.random_range(-5.0..5.0);
-            let v = [-s * r[1], s * r[0]];
-            let x = [r[0], r[1], v[0], v[1]];
+            let x = circle_state(&mut rng);
             model.rhs(0.0, &x, &mut dx).unwrap();
+            let (r, v) = ([x[0], x[1]], [x[2], x[3]]);
             let want = on_a_circle(g, r, v);
-            let scale = g + s * s * radius;
-            for k in 0..2 {
-                assert!(
-                    (dx[2 + k] - want[k]).abs() <= 1e-12 * scale,
-                    "{engine:?}: udot {:?} vs {want:?} at x = {x:?}",
-                    &dx[2..]
-                );
-            }
+            let scale = g + (v[0] * v[0] + v[1] * v[1]) / f64::hypot(r[0], r[1]);
+            assert_speed_dots(&format!("{engine:?}"), &dx[2..], &want, scale, &x);
             assert!(constraint_residual(model.as_mut(), 0.0, &x).unwrap() <= 1e-15 * scale);
         }
     }
@@ -86,14 +96,7 @@ fn sympy_python() -> std::path::PathBuf {
 fn the_cartesian_pendulum_agrees_with_sympys_kanes_method_with_a_dependent_speed() {
     let python = sympy_python();
     let mut rng = ChaCha8Rng::seed_from_u64(2412);
-    let states: Vec<[f64; 4]> = (0..20)
-        .map(|_| {
-            let (radius, angle) = (rng.random_range(0.2..2.0), rng.random_range(-1.4..1.4));
-            let r = [radius * f64::cos(angle), radius * f64::sin(angle)];
-            let s = rng.random_range(-5.0..5.0);
-            [r[0], r[1], -s * r[1], s * r[0]]
-        })
-        .collect();
+    let states: Vec<[f64; 4]> = (0..20).map(|_| circle_state(&mut rng)).collect();
     let model = open("nonminimal_pendulum", EngineChoice::Interpreted);
     let [m, g] = params(model.as_ref(), ["m", "g"]);
     let request = serde_json::json!({ "m": m, "g": g, "states": states });
@@ -126,13 +129,7 @@ fn the_cartesian_pendulum_agrees_with_sympys_kanes_method_with_a_dependent_speed
         for (x, w) in states.iter().zip(&want) {
             model.rhs(0.0, x, &mut dx).unwrap();
             let scale = dx[2..].iter().chain(w).fold(1.0f64, |a, v| a.max(v.abs()));
-            for k in 0..2 {
-                assert!(
-                    (dx[2 + k] - w[k]).abs() <= 1e-12 * scale,
-                    "{engine:?}: udot {:?} vs sympy {w:?} at x = {x:?}",
-                    &dx[2..]
-                );
-            }
+            assert_speed_dots(&format!("{engine:?} against sympy"), &dx[2..], w, scale, x);
         }
     }
 }
@@ -218,13 +215,7 @@ fn the_chaplygin_sleigh_follows_its_closed_form_with_the_knife_edge_written_as_a
             model.rhs(0.0, &state, &mut dx).unwrap();
             let want = sleigh(m, a, inertia, psi, v, w);
             let scale = 1.0 + a * w * w + v.abs() * w.abs();
-            for k in 0..3 {
-                assert!(
-                    (dx[3 + k] - want[k]).abs() <= 1e-12 * scale,
-                    "{engine:?}: udot {:?} vs {want:?} at {state:?}",
-                    &dx[3..]
-                );
-            }
+            assert_speed_dots(&format!("{engine:?}"), &dx[3..], &want, scale, &state);
         }
     }
 }

@@ -164,6 +164,29 @@ fn within_budget(p: &Pool, stage: &'static str) -> Result<(), DeriveError> {
     })
 }
 
+/// The mass matrix and forcing from their terms (`m_terms[r][s]` for `s ≥ r`): each entry
+/// summed, then like terms across bodies and forces cancelled where a product of sums is
+/// multiplied out ([`Pool::cancel`]).
+fn summed(p: &mut Pool, m_terms: &[Vec<Vec<Id>>], f_terms: &[Vec<Id>]) -> (Vec<Vec<Id>>, Vec<Id>) {
+    let n = f_terms.len();
+    let zero = p.zero();
+    let mut mass = vec![vec![zero; n]; n];
+    // The upper triangle's positions, row by row, and their summed terms.
+    let positions: Vec<(usize, usize)> = (0..n).flat_map(|r| (r..n).map(move |s| (r, s))).collect();
+    let mut upper: Vec<Id> = positions
+        .iter()
+        .map(|&(r, s)| p.sum(&m_terms[r][s]))
+        .collect();
+    upper.extend(f_terms.iter().map(|t| p.sum(t)).collect::<Vec<Id>>());
+    let cancelled = p.cancel(&upper);
+    let (upper, forcing) = cancelled.split_at(positions.len());
+    for (&(r, s), &e) in positions.iter().zip(upper) {
+        mass[r][s] = e;
+        mass[s][r] = e;
+    }
+    (mass, forcing.to_vec())
+}
+
 /// How long each stage of [`derive_timed`] took.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct DeriveStages {
@@ -231,26 +254,9 @@ pub fn derive_timed(model: &Model) -> Result<TimedEquations, DeriveError> {
     within_budget(&p, "the generalized active forces")?;
     lap(&mut stages.active);
 
-    let zero = p.zero();
-    let mut mass = vec![vec![zero; n]; n];
-    // The upper triangle's positions, row by row, and their summed terms.
-    let positions: Vec<(usize, usize)> = (0..n).flat_map(|r| (r..n).map(move |s| (r, s))).collect();
-    let mut upper: Vec<Id> = positions
-        .iter()
-        .map(|&(r, s)| p.sum(&m_terms[r][s]))
-        .collect();
-    let summed: Vec<Id> = f_terms.iter().map(|t| p.sum(t)).collect();
-    // Like terms across bodies and forces cancel where a product of sums is multiplied out.
-    upper.extend(summed);
-    let cancelled = p.cancel(&upper);
+    let (mut mass, mut forcing) = summed(&mut p, &m_terms, &f_terms);
     within_budget(&p, "the simplification")?;
     lap(&mut stages.cancel);
-    let (upper, forcing) = cancelled.split_at(positions.len());
-    for (&(r, s), &e) in positions.iter().zip(upper) {
-        mass[r][s] = e;
-        mass[s][r] = e;
-    }
-    let mut forcing = forcing.to_vec();
     let constraints = nonholonomic::constrain(
         &mut p,
         model,
@@ -276,7 +282,9 @@ pub fn derive_timed(model: &Model) -> Result<TimedEquations, DeriveError> {
         })
         .collect();
     let mut rhs: Vec<Id> = qdot.clone();
-    rhs.extend(positions.iter().map(|&(r, s)| mass[r][s]));
+    for r in 0..n {
+        rhs.extend_from_slice(&mass[r][r..]);
+    }
     rhs.extend_from_slice(&forcing);
     rhs.extend(coord_values.iter().map(|&(_, e)| e));
     let switches = p.switching_functions(&rhs);
