@@ -85,9 +85,10 @@ pub fn constraint_residual(model: &mut dyn Model, t: f64, x: &[f64]) -> Result<f
 }
 
 /// Newton's method on the entries `unknowns` of `x` for the residuals `rows` of the
-/// model's constraint residuals, the Jacobian by forward differences of step `step(x_i)`.
-/// Stops when every residual is within `tolerance(x)`; `None` when the Jacobian is
-/// singular or `iterations` did not suffice.
+/// model's constraint residuals, the Jacobian by forward differences of step
+/// `1e-7 (1 + |x_i|)`. True once every residual is within `1e-14` of the state's largest
+/// entry (at least 1); false when the Jacobian is singular or `iterations` left a
+/// residual above `1e-12` of it.
 fn newton(
     model: &mut dyn Model,
     t: f64,
