@@ -303,6 +303,8 @@ pub enum Stmt {
     SpeedConstraint(Box<ImplicitConstraintAst>),
     /// `constraint EXPR = EXPR [dependent Q]` (a configuration constraint)
     ConfigurationConstraint(Box<ImplicitConstraintAst>),
+    /// `rolling WHEEL radius R axle AXIS dependent U1, U2 [height Q]`
+    Rolling(Box<RollingAst>),
     /// `init NAME = VALUE`
     Init(InitAst),
     /// `force ...` or `moment ...`
@@ -330,5 +332,23 @@ pub struct ImplicitConstraintAst {
     /// The speed (or coordinate) the constraint makes dependent, when named.
     pub dependent: Option<Ident>,
     /// The equation, from the left side to the right.
+    pub span: Span,
+}
+
+/// `rolling WHEEL radius R axle AXIS dependent U1, U2 [height Q]`: a wheel (a thin disc of
+/// radius `R` about the body axis `AXIS`) rolling without slipping on the ground plane.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RollingAst {
+    /// The wheel body.
+    pub wheel: Ident,
+    /// The wheel's radius.
+    pub radius: Quantity,
+    /// The wheel's axle, an axis of the body frame.
+    pub axle: Axis,
+    /// The two speeds the no-slip constraints eliminate.
+    pub dependent: [Ident; 2],
+    /// The coordinate that keeps the contact on the ground, when the body chain does not.
+    pub height: Option<Ident>,
+    /// The whole statement.
     pub span: Span,
 }

@@ -51,6 +51,29 @@ pub struct Model {
     /// EXPR`: loop closures. Absent from the serialised IR when there are none.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub configuration_constraints: Vec<ConfigurationConstraint>,
+    /// Wheels rolling on the ground, `rolling …`: each names a contact point,
+    /// `WHEEL.contact`, and its no-slip (and, with `height`, contact) constraints are
+    /// among the constraints above. Absent from the serialised IR when there are none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub wheels: Vec<Wheel>,
+}
+
+/// A wheel rolling on the ground: a thin disc of `radius` centred on the origin of body
+/// `body`, in the plane normal to its `axle`. The ground is the plane through the origin
+/// of `N` normal to gravity; the contact point is the rim's lowest point, along gravity.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Wheel {
+    /// The wheel body (index into [`Model::bodies`]).
+    pub body: usize,
+    /// The rim's radius (m): parameters only.
+    pub radius: Expr,
+    /// The axle: a unit vector in the body frame.
+    pub axle: [f64; 3],
+    /// Down: the unit vector along gravity in `N`, normal to the ground.
+    pub down: [f64; 3],
+    /// Whether a configuration constraint (`height Q`) holds the contact on the ground;
+    /// otherwise the body chain does, for every configuration.
+    pub height: bool,
 }
 
 /// A configuration constraint `expr(q, t) = 0`, which makes one free coordinate and its
@@ -246,6 +269,10 @@ pub struct Coord {
     pub kind: CoordKind,
     /// Initial value (SI) for a free coordinate; ignored otherwise.
     pub init: f64,
+    /// The `init` expression when it uses parameters, so that the initial value follows
+    /// them when they are set at run time; `None` for a number.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub init_expr: Option<Expr>,
 }
 
 /// Whether a coordinate is a degree of freedom.
@@ -272,6 +299,10 @@ pub struct Speed {
     pub coord: usize,
     /// Initial value (SI).
     pub init: f64,
+    /// The `init` expression when it uses parameters, so that the initial value follows
+    /// them when they are set at run time; `None` for a number.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub init_expr: Option<Expr>,
 }
 
 /// A point of the model: a body's joint origin, mass centre, or named point, or the
@@ -293,6 +324,11 @@ pub enum PointKind {
     Cm,
     /// A named point, by index into [`Body::points`], written `body.NAME`.
     Named(usize),
+    /// A rolling wheel's contact point, by index into [`Model::wheels`], written
+    /// `body.contact`: the material point of the wheel that touches the ground now, so
+    /// that its `vel` is the slip velocity (zero when rolling) while its `pos` moves
+    /// along the ground.
+    Contact(usize),
 }
 
 /// An applied force, moment, or line spring-damper.

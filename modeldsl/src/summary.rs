@@ -100,7 +100,7 @@ fn write_expr(m: &Model, e: &Expr, min: u8, out: &mut String) {
     }
 }
 
-/// `body`, `body.cm`, `body.NAME` or `N`.
+/// `body`, `body.cm`, `body.NAME`, `body.contact` or `N`.
 pub fn point_name(m: &Model, p: &PointRef) -> String {
     let f = m.frame_name(p.frame);
     match (&p.which, p.frame) {
@@ -111,6 +111,7 @@ pub fn point_name(m: &Model, p: &PointRef) -> String {
             format!("{f}.{n}")
         }
         (PointKind::Named(_), Frame::N) => format!("{f}.?"),
+        (PointKind::Contact(_), _) => format!("{f}.contact"),
     }
 }
 
@@ -267,6 +268,23 @@ fn write_prescribed(model: &Model, s: &mut String) {
         let _ = writeln!(s, "  {} = {}", c.name, expr_to_string(model, e));
     }
     // Listed only where there are some, so that a summary without them reads as before.
+    if !model.wheels.is_empty() {
+        let _ = writeln!(s, "rolling wheels ({}):", model.wheels.len());
+        for w in &model.wheels {
+            let held = if w.height {
+                "its contact height a configuration constraint"
+            } else {
+                "held on the ground by its body chain"
+            };
+            let _ = writeln!(
+                s,
+                "  {:<12} radius {}, axle {}, {held}",
+                model.bodies[w.body].name,
+                expr_to_string(model, &w.radius),
+                axis_name(w.axle)
+            );
+        }
+    }
     if !model.configuration_constraints.is_empty() {
         let n = model.configuration_constraints.len();
         let _ = writeln!(s, "configuration constraints ({n}):");

@@ -11,7 +11,7 @@ use nalgebra::{Matrix2, Matrix4};
 
 /// The benchmark's parameters (Table 1), SI units, the paper's axes (z down).
 #[derive(Clone, Copy, Debug)]
-struct Bicycle {
+pub struct Bicycle {
     w: f64,
     c: f64,
     lam: f64,
@@ -49,7 +49,7 @@ struct Bicycle {
 }
 
 /// Table 1 of the paper.
-const BENCHMARK: Bicycle = Bicycle {
+pub const BENCHMARK: Bicycle = Bicycle {
     w: 1.02,
     c: 0.08,
     lam: std::f64::consts::PI / 10.0,
@@ -80,7 +80,7 @@ const BENCHMARK: Bicycle = Bicycle {
 
 /// The four coefficient matrices of the linear model.
 #[derive(Clone, Copy, Debug)]
-struct LeanSteer {
+pub struct LeanSteer {
     m: Matrix2<f64>,
     c1: Matrix2<f64>,
     k0: Matrix2<f64>,
@@ -90,7 +90,7 @@ struct LeanSteer {
 
 impl Bicycle {
     /// The matrices of Appendix A (equations A 1–A 24).
-    fn lean_steer(&self) -> LeanSteer {
+    pub fn lean_steer(&self) -> LeanSteer {
         let b = self;
         let (sl, cl) = b.lam.sin_cos();
         // The whole bicycle (A 1–A 7); the wheels' z inertia equals their x inertia.
@@ -185,7 +185,7 @@ impl LeanSteer {
     }
 
     /// The eigenvalues at forward speed `v`, as (real, imaginary) parts.
-    fn eigenvalues(&self, v: f64) -> Vec<(f64, f64)> {
+    pub fn eigenvalues(&self, v: f64) -> Vec<(f64, f64)> {
         self.state_matrix(v)
             .complex_eigenvalues()
             .iter()

@@ -1,5 +1,6 @@
 //! kanesim workspace integration tests: one binary, one module per subject.
 
+mod bicycle;
 mod bicycle_benchmark;
 mod branches;
 mod build;
@@ -11,6 +12,7 @@ mod invariance;
 mod linear;
 mod reactions;
 mod reference;
+mod rolling;
 mod signals;
 mod snapshots;
 mod support;

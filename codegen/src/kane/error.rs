@@ -56,6 +56,16 @@ pub enum DeriveError {
         /// The dependent speeds.
         speeds: Vec<String>,
     },
+    /// A wheel without `height` whose body chain does not hold it on the ground.
+    #[error(
+        "wheel `{wheel}` does not stay on the ground: its contact point leaves the ground \
+         plane in some configurations; start the body chain at the contact point, or \
+         add `height COORD` to its `rolling` line so a constraint holds it there"
+    )]
+    WheelOffGround {
+        /// The wheel body.
+        wheel: String,
+    },
     /// A time derivative that would need a signal's third derivative.
     #[error(
         "the time derivative would need the third time derivative of signal `{signal}`, \

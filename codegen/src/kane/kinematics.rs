@@ -12,6 +12,7 @@ use super::DeriveError;
 use super::joint::JointMotion;
 use super::lower::{cos_sin, lower_plain};
 use super::rates::Rates;
+use super::rolling::contact_offset;
 use super::split::{FramedDirection, SplitPartials, add_opt};
 use super::vec3::{M3, V3, rotation};
 use crate::sym::Pool;
@@ -191,7 +192,8 @@ impl Kinematics {
         }
     }
 
-    /// Kinematics of a point fixed in a body (or in `N`).
+    /// Kinematics of a point fixed in a body (or in `N`); a wheel's contact point is the
+    /// material point of the wheel that touches the ground now.
     pub fn point(&self, p: &mut Pool, model: &Model, pt: &PointRef) -> PointKin {
         let ns = model.speeds.len();
         let Frame::Body(b) = pt.frame else {
@@ -211,6 +213,7 @@ impl Kinematics {
             PointKind::Origin => V3::zero(p),
             PointKind::Cm => vec3_of(p, &body.cm),
             PointKind::Named(k) => vec3_of(p, &body.points[k].pos),
+            PointKind::Contact(w) => contact_offset(p, self, &model.wheels[w]),
         };
         self.offset_point(p, b, offset)
     }

@@ -17,6 +17,7 @@ mod nonholonomic;
 pub mod poses;
 mod rates;
 mod reactions;
+mod rolling;
 mod split;
 mod vec3;
 
@@ -235,6 +236,7 @@ pub fn derive_timed(model: &Model) -> Result<TimedEquations, DeriveError> {
     let mut p = Pool::new();
     let rates = Rates::build(&mut p, model)?;
     let kin = Kinematics::build(&mut p, model, &rates)?;
+    rolling::check_on_ground(&mut p, model, &kin)?;
     within_budget(&p, "the kinematics")?;
     lap(&mut stages.kinematics);
     let n = model.speeds.len();

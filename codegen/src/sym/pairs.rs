@@ -11,7 +11,7 @@
 //! the number of names times the size of the expressions.
 
 use std::cmp::Reverse;
-use std::collections::{BinaryHeap, HashMap};
+use std::collections::{BinaryHeap, HashMap, HashSet};
 
 use super::cse::Cse;
 use super::hash::FxMap;
@@ -127,21 +127,47 @@ pub(crate) fn name_shared_products(pool: &mut Pool, mut c: Cse, first_var: u32) 
         .zip(&c.named)
         .map(|(d, &n)| (Sym::Var(d.0), n))
         .collect();
-    for pair in &named {
-        // An operand is an original node (rebuilt) or an earlier pair's name.
-        let mapped = |x: Id| new.get(&x).copied().unwrap_or(x);
-        let (a, b) = (mapped(pair.pair.low), mapped(pair.pair.high));
-        let ab = combine(pool, pair.pair.kind, a, b);
-        // The definition goes right after the last definition it uses.
-        let uses = pool.free_syms(ab);
-        let at = c
-            .defs
-            .iter()
-            .rposition(|d| uses.contains(&Sym::Var(d.0)))
-            .map_or(0, |i| i + 1);
-        c.defs.insert(at, (pair.var, ab));
-        let original = pool.subs(ab, &originals);
-        originals.insert(Sym::Var(pair.var), original);
+    // An operand is an original node (rebuilt) or an earlier pair's name; once rebuilt,
+    // an operand may also hold pairs named after its own, so the definitions go in in
+    // the order of their dependencies, each right after the last definition it uses.
+    let mapped = |x: Id| new.get(&x).copied().unwrap_or(x);
+    let mut pending: Vec<(u32, Id)> = named
+        .iter()
+        .map(|pair| {
+            let (a, b) = (mapped(pair.pair.low), mapped(pair.pair.high));
+            (pair.var, combine(pool, pair.pair.kind, a, b))
+        })
+        .collect();
+    let pair_vars: HashSet<Sym> = named.iter().map(|n| Sym::Var(n.var)).collect();
+    let mut placed: HashSet<Sym> = HashSet::new();
+    while !pending.is_empty() {
+        let before = pending.len();
+        let mut k = 0;
+        while k < pending.len() {
+            let (var, ab) = pending[k];
+            let uses = pool.free_syms(ab);
+            if uses
+                .iter()
+                .any(|u| pair_vars.contains(u) && !placed.contains(u))
+            {
+                k += 1;
+                continue;
+            }
+            let at = c
+                .defs
+                .iter()
+                .rposition(|d| uses.contains(&Sym::Var(d.0)))
+                .map_or(0, |i| i + 1);
+            c.defs.insert(at, (var, ab));
+            let original = pool.subs(ab, &originals);
+            originals.insert(Sym::Var(var), original);
+            placed.insert(Sym::Var(var));
+            pending.remove(k);
+        }
+        assert!(
+            pending.len() < before,
+            "pair definitions cannot depend on each other in a cycle"
+        );
     }
     renumber(pool, c, &originals, first_var)
 }

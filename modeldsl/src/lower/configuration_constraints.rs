@@ -6,8 +6,9 @@
 use super::Lowerer;
 use super::resolve::{Ctx, Sym};
 use super::speed_constraints::{Degree, degree};
-use crate::ast::{File, ImplicitConstraintAst, Stmt};
+use crate::ast::{File, Ident, ImplicitConstraintAst, Stmt};
 use crate::diag::Diagnostic;
+use crate::diag::Span;
 use crate::ir::{self, Expr};
 
 /// Where a configuration constraint's expression may draw from.
@@ -68,8 +69,27 @@ fn lower_one(
         );
         return None;
     }
+    let dependent = dependent_coordinate(lw, c.dependent.as_ref(), &expr, c.span, speeds, taken)?;
+    Some(ir::ConfigurationConstraint {
+        expr,
+        coordinate: dependent.0,
+        dependent: dependent.1,
+    })
+}
+
+/// The coordinate a configuration constraint `expr` (written at `span`) determines, with
+/// its speed: `named`, or else the last free coordinate `expr` names whose speed is not
+/// `taken` already; `None` after reporting.
+pub(super) fn dependent_coordinate(
+    lw: &mut Lowerer,
+    named: Option<&Ident>,
+    expr: &Expr,
+    span: Span,
+    speeds: &[ir::Speed],
+    taken: &[usize],
+) -> Option<(usize, usize)> {
     let speed_of = |j: usize| speeds.iter().position(|s| s.coord == j);
-    let dependent = match &c.dependent {
+    match named {
         Some(q) => {
             let Some(Sym::Coord(j)) = lw.syms.get(&q.name).copied() else {
                 lw.errs.push(
@@ -86,22 +106,22 @@ fn lower_one(
                             .label("another constraint determines it")
                             .help("each constraint determines a coordinate of its own"),
                     );
-                    return None;
+                    None
                 }
-                Some(i) => (j, i),
+                Some(i) => Some((j, i)),
                 None => {
                     lw.errs.push(
                         Diagnostic::new(format!("`{}` is not a free coordinate", q.name), q.span)
                             .label("driven or constrained")
                             .help("`dependent` names a free coordinate, which the constraint then determines"),
                     );
-                    return None;
+                    None
                 }
             }
         }
         None => {
             let mut named = Vec::new();
-            coordinates_named(&expr, &mut named);
+            coordinates_named(expr, &mut named);
             let mut free: Vec<(usize, usize)> = named
                 .into_iter()
                 .filter_map(|j| speed_of(j).map(|i| (j, i)))
@@ -109,21 +129,16 @@ fn lower_one(
                 .collect();
             free.sort_by_key(|&(_, i)| i);
             match free.last() {
-                Some(&pair) => pair,
+                Some(&pair) => Some(pair),
                 None => {
                     lw.errs.push(
-                        Diagnostic::new("which coordinate does this constraint determine?", c.span)
+                        Diagnostic::new("which coordinate does this constraint determine?", span)
                             .label("it names no free coordinate that is still independent")
                             .help("add `dependent COORD` to name it"),
                     );
-                    return None;
+                    None
                 }
             }
         }
-    };
-    Some(ir::ConfigurationConstraint {
-        expr,
-        coordinate: dependent.0,
-        dependent: dependent.1,
-    })
+    }
 }

@@ -307,6 +307,7 @@ pub fn assign_speeds(lw: &mut Lowerer, coords: &mut [CoordInfo]) -> Vec<ir::Spee
                 name: name.clone(),
                 coord: i,
                 init: 0.0,
+                init_expr: None,
             });
         } else if let Some(s) = span {
             let why = if c.state == CoordState::Driven {
@@ -355,6 +356,7 @@ pub fn lower_coords(
             body: c.body,
             kind,
             init: 0.0,
+            init_expr: None,
         });
     }
     out

@@ -2,12 +2,13 @@
 //! top level or inside a body block.
 
 use super::coords::{CoordInfo, CoordState};
-use super::resolve::Sym;
+use super::resolve::{Ctx, Sym};
 use super::suggest::suggest_or;
 use super::tree::Tree;
 use super::{Lowerer, statements};
 use crate::ast::{File, Ident, InitAst, Stmt};
 use crate::diag::{Diagnostic, Span};
+use crate::eval::{is_constant, scale};
 use crate::ir;
 use std::collections::HashMap;
 
@@ -17,6 +18,8 @@ pub struct CoordInit {
     pub coord: usize,
     /// Its initial value (SI).
     pub value: f64,
+    /// The expression of that value (SI) when it uses parameters.
+    pub expr: Option<ir::Expr>,
 }
 
 /// Checks every `init` (the top-level ones first, then those in body blocks), sets the
@@ -66,12 +69,18 @@ fn init_one(
     let target = lw.syms.get(&n.name).copied();
     let f = lw.unit(&init.value.unit).unwrap_or(1.0);
     let v = lw.number(&init.value.expr, "an initial value")?;
+    // An expression of parameters is kept, so that the value follows them at run time.
+    let expr = lw
+        .expr(&init.value.expr, Ctx::params("an initial value"))
+        .filter(|e| !is_constant(e))
+        .map(|e| scale(e, f));
     match target {
         Some(Sym::Coord(i)) => match coords[i].state {
             CoordState::Free => {
                 return Some(CoordInit {
                     coord: i,
                     value: v * f,
+                    expr,
                 });
             }
             _ => lw.errs.push(
@@ -88,7 +97,10 @@ fn init_one(
                 .label("eliminated by a speed constraint")
                 .help("its initial value follows from the constraint at the initial state; remove this `init`"),
         ),
-        Some(Sym::Speed(i)) => speeds[i].init = v * f,
+        Some(Sym::Speed(i)) => {
+            speeds[i].init = v * f;
+            speeds[i].init_expr = expr;
+        }
         Some(Sym::NoSpeed) => lw.errs.push(
             Diagnostic::new(format!("`{}` is the speed of a coordinate that is not free", n.name), n.span)
                 .label("this speed does not exist")

@@ -7,9 +7,9 @@
 //! This module holds the shared state of a run ([`Lowerer`]) and drives the passes, one
 //! per file: [`header`] (the `model` line and gravity), [`params`] (parameters and
 //! inputs), [`signals`], [`tree`] (the body tree), [`coords`] (joint coordinates and
-//! speeds), [`constraints`], [`bodies`], [`configuration_constraints`], [`speed_constraints`],
-//! [`inits`], [`forces`] and
-//! [`outputs`];
+//! speeds), [`constraints`], [`bodies`], [`rolling`] (rolling wheels, their contact
+//! points and constraints), [`configuration_constraints`], [`speed_constraints`],
+//! [`inits`], [`forces`] and [`outputs`];
 //! [`resolve`] resolves the names of an expression in its context, and [`suggest`] finds
 //! the "did you mean" of a misspelt name.
 
@@ -23,6 +23,7 @@ mod inits;
 mod outputs;
 mod params;
 mod resolve;
+mod rolling;
 mod signals;
 mod speed_constraints;
 mod suggest;
@@ -69,6 +70,8 @@ pub struct Lowerer {
     pub points: Vec<Vec<String>>,
     /// The index of each named point in [`Lowerer::points`], per IR body.
     pub point_index: Vec<HashMap<String, usize>>,
+    /// The rolling wheels: IR body index to index into [`Model::wheels`].
+    pub wheels: HashMap<usize, usize>,
     /// Parameter values (IR order), for evaluating at default parameters.
     pub values: Vec<f64>,
     /// Set when parameters form a cycle (their values are then meaningless).
@@ -134,6 +137,7 @@ impl Lowerer {
             bodies: &self.bodies,
             points: &self.points,
             point_index: &self.point_index,
+            wheels: &self.wheels,
         }
     }
 
@@ -223,17 +227,25 @@ impl Lowerer {
         let gravity = header::gravity(self, file);
         let bodies = bodies::lower_bodies(self, &tree, &coords);
         let mut ir_coords = coords::lower_coords(self, &mut coords, &constraints);
-        let configuration_constraints =
+        let (wheels, rolling) = rolling::declare(self, file, gravity.value);
+        let mut configuration_constraints =
             configuration_constraints::lower_configuration_constraints(self, file, &speeds);
         let mut dependent: Vec<usize> = configuration_constraints
             .iter()
             .map(|c| c.dependent)
             .collect();
-        let speed_constraints =
-            speed_constraints::lower_speed_constraints(self, file, &speeds, &dependent);
+        let heights = rolling::height_constraints(self, &wheels, &rolling, &speeds, &dependent);
+        dependent.extend(heights.iter().map(|c| c.dependent));
+        configuration_constraints.extend(heights);
+        let mut speed_constraints =
+            rolling::slip_constraints(self, &wheels, &rolling, &speeds, &dependent);
         dependent.extend(speed_constraints.iter().map(|c| c.dependent));
+        let explicit = speed_constraints::lower_speed_constraints(self, file, &speeds, &dependent);
+        dependent.extend(explicit.iter().map(|c| c.dependent));
+        speed_constraints.extend(explicit);
         for init in inits::inits(self, file, &tree, &coords, &mut speeds, &dependent) {
             ir_coords[init.coord].init = init.value;
+            ir_coords[init.coord].init_expr = init.expr;
         }
         let forces = forces::lower_forces(self, file);
         let outputs = outputs::lower_outputs(self, file);
@@ -252,6 +264,7 @@ impl Lowerer {
             outputs,
             speed_constraints,
             configuration_constraints,
+            wheels,
         })
     }
 }

@@ -148,6 +148,8 @@ pub struct Scope<'a> {
     pub points: &'a [Vec<String>],
     /// The index of each named point in `points`, per body.
     pub point_index: &'a [HashMap<String, usize>],
+    /// The rolling wheels: body index to wheel index (their `contact` points).
+    pub wheels: &'a HashMap<usize, usize>,
 }
 
 impl Scope<'_> {
@@ -199,6 +201,10 @@ impl Scope<'_> {
             Some(i) => Ok(PointRef {
                 frame,
                 which: PointKind::Named(i),
+            }),
+            None if name.name == "contact" && self.wheels.contains_key(&b) => Ok(PointRef {
+                frame,
+                which: PointKind::Contact(self.wheels[&b]),
             }),
             None => {
                 let known: Vec<&str> = self.points[b].iter().map(String::as_str).collect();

@@ -4,8 +4,9 @@
 
 use super::Lowerer;
 use super::resolve::{Ctx, Sym};
-use crate::ast::{File, ImplicitConstraintAst, Stmt};
+use crate::ast::{File, Ident, ImplicitConstraintAst, Stmt};
 use crate::diag::Diagnostic;
+use crate::diag::Span;
 use crate::ir::{self, Expr, Func, Quantity};
 
 /// Where a speed constraint's expression may draw from.
@@ -152,7 +153,21 @@ fn lower_one(
             return None;
         }
     }
-    let dependent = match &c.dependent {
+    let dependent = dependent_speed(lw, c.dependent.as_ref(), &expr, c.span, speeds, taken)?;
+    Some(ir::SpeedConstraint { expr, dependent })
+}
+
+/// The speed a speed constraint `expr` (written at `span`) eliminates: `named`, or else
+/// the last speed `expr` names that is not `taken` already; `None` after reporting.
+pub(super) fn dependent_speed(
+    lw: &mut Lowerer,
+    named: Option<&Ident>,
+    expr: &Expr,
+    span: Span,
+    speeds: &[ir::Speed],
+    taken: &[usize],
+) -> Option<usize> {
+    match named {
         Some(u) => match lw.syms.get(&u.name) {
             Some(Sym::Speed(i)) if taken.contains(i) => {
                 lw.errs.push(
@@ -160,9 +175,9 @@ fn lower_one(
                         .label("another constraint eliminates it")
                         .help("each constraint eliminates a speed of its own"),
                 );
-                return None;
+                None
             }
-            Some(Sym::Speed(i)) => *i,
+            Some(Sym::Speed(i)) => Some(*i),
             _ => {
                 lw.errs.push(
                     Diagnostic::new(format!("`{}` is not a generalized speed", u.name), u.span)
@@ -172,27 +187,26 @@ fn lower_one(
                             speed_list(speeds)
                         )),
                 );
-                return None;
+                None
             }
         },
         None => {
             let mut named = Vec::new();
-            speeds_named(&expr, &mut named);
+            speeds_named(expr, &mut named);
             named.sort_unstable();
             match named.into_iter().rev().find(|i| !taken.contains(i)) {
-                Some(i) => i,
+                Some(i) => Some(i),
                 None => {
                     lw.errs.push(
-                        Diagnostic::new("which speed does this constraint eliminate?", c.span)
+                        Diagnostic::new("which speed does this constraint eliminate?", span)
                             .label("it names no speed that is still independent")
                             .help("add `dependent SPEED` to name it"),
                     );
-                    return None;
+                    None
                 }
             }
         }
-    };
-    Some(ir::SpeedConstraint { expr, dependent })
+    }
 }
 
 fn speed_list(speeds: &[ir::Speed]) -> String {

@@ -84,11 +84,12 @@ impl Parser<'_> {
         })
     }
 
-    /// An expression followed by an optional unit such as `mm`, `N*m/rad` or `kg*m^2`.
+    /// An expression followed by an optional unit such as `mm`, `N*m/rad` or `kg*m^2`
+    /// (a keyword that may follow a quantity, `along`, `free` or `axle`, is not a unit).
     pub(super) fn quantity(&mut self) -> PResult<Quantity> {
         let expr = self.expr()?;
         let unit = match &self.peek().tok {
-            Tok::Ident(s) if s != "along" && s != "free" => Some(self.unit()?),
+            Tok::Ident(s) if !matches!(s.as_str(), "along" | "free" | "axle") => Some(self.unit()?),
             _ => None,
         };
         Ok(Quantity { expr, unit })

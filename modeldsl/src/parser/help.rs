@@ -17,6 +17,9 @@ fn syntax_of(keyword: &str) -> Option<&'static str> {
         "constraint" => {
             "the syntax is `constraint COORD = EXPR`, `constraint EXPR = EXPR [dependent COORD]` or `constraint speed EXPR = EXPR [dependent SPEED]`"
         }
+        "rolling" => {
+            "the syntax is `rolling WHEEL radius R [UNIT] axle AXIS dependent SPEED, SPEED [height COORD]`"
+        }
         "init" => "the syntax is `init NAME = VALUE [UNIT]`",
         "force" => {
             "the syntax is `force NAME between P1 P2 [spring K] [damper C] [length L]` or `force NAME on P vector (X, Y, Z) [in FRAME] [react BODY]`"

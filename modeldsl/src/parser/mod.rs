@@ -15,7 +15,7 @@ use help::{GENERIC_HELP, with_syntax};
 
 /// Statement keywords, for the help of "unknown statement".
 const STATEMENTS: &str =
-    "model, gravity, param, input, signal, body, constraint, init, force, moment, output";
+    "model, gravity, param, input, signal, body, constraint, rolling, init, force, moment, output";
 /// Body property keywords, for the help of "unknown body property".
 const PROPERTIES: &str =
     "parent, at, orient, joint, mass, cm, inertia, spring, damper, point, speed, init";
@@ -273,6 +273,7 @@ impl<'a> Parser<'a> {
                     Stmt::Constraint(name, self.expr()?)
                 }
             }
+            "rolling" => Stmt::Rolling(Box::new(self.rolling(kw.span)?)),
             "init" => Stmt::Init(self.init()?),
             "force" => Stmt::Force(Box::new(self.force()?)),
             "moment" => Stmt::Force(Box::new(self.moment()?)),
@@ -312,6 +313,33 @@ impl<'a> Parser<'a> {
             lhs,
             rhs,
             dependent,
+        })
+    }
+
+    /// `WHEEL radius R axle AXIS dependent U1, U2 [height Q]` after `rolling`.
+    fn rolling(&mut self, start: Span) -> PResult<RollingAst> {
+        let wheel = self.ident()?;
+        self.expect_kw("radius")?;
+        let radius = self.quantity()?;
+        self.expect_kw("axle")?;
+        let axle = self.axis()?;
+        self.expect_kw("dependent")?;
+        let first = self.ident()?;
+        self.expect(Tok::Comma, "`,`")?;
+        let second = self.ident()?;
+        let height = if self.eat_kw("height").is_some() {
+            Some(self.ident()?)
+        } else {
+            None
+        };
+        let end = height.as_ref().map_or(second.span, |h| h.span);
+        Ok(RollingAst {
+            wheel,
+            radius,
+            axle,
+            dependent: [first, second],
+            height,
+            span: start.to(end),
         })
     }
 

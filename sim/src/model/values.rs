@@ -14,6 +14,9 @@ pub struct Values {
     pub initial: Vec<f64>,
     /// Parameters set explicitly (so a derived one is not recomputed over the user's value).
     explicit: Vec<bool>,
+    /// Entries of `initial` set explicitly (so one whose `init` uses parameters is not
+    /// recomputed over the user's value).
+    explicit_initial: Vec<bool>,
 }
 
 impl Values {
@@ -24,6 +27,7 @@ impl Values {
         Values {
             params: m.params.iter().map(|p| p.value).collect(),
             inputs: m.inputs.iter().map(|p| p.value).collect(),
+            explicit_initial: vec![false; initial.len()],
             initial,
             explicit: vec![false; m.params.len()],
         }
@@ -48,8 +52,8 @@ impl Values {
     }
 
     /// Sets a parameter, input, or the initial value of a free coordinate or speed by
-    /// name (SI units). Derived parameters that depend on a changed one are recomputed
-    /// unless they were set themselves.
+    /// name (SI units). Derived parameters and initial values whose `init` uses a changed
+    /// parameter are recomputed unless they were set themselves.
     pub fn set(&mut self, m: &Model, name: &str, value: f64) -> Result<(), SetError> {
         if !value.is_finite() {
             return Err(SetError::NotFinite { name: name.into() });
@@ -72,12 +76,14 @@ impl Values {
                 return Err(SetError::DependentSpeed { name: name.into() });
             }
             self.initial[n + i] = value;
+            self.explicit_initial[n + i] = true;
             return Ok(());
         }
         if let Some(j) = m.coord_index(name) {
             return match m.coords[j].kind {
                 CoordKind::Free { speed } => {
                     self.initial[speed] = value;
+                    self.explicit_initial[speed] = true;
                     Ok(())
                 }
                 _ => Err(SetError::NotFree { name: name.into() }),
@@ -114,6 +120,16 @@ impl Values {
             let derived = p.expr.as_ref().filter(|_| !self.explicit[i]);
             if let Some(v) = derived.and_then(|e| modeldsl::eval_expr(e, &self.params)) {
                 self.params[i] = v;
+            }
+        }
+        let n = m.speeds.len();
+        for (k, s) in m.speeds.iter().enumerate() {
+            let exprs = [(k, &m.coords[s.coord].init_expr), (n + k, &s.init_expr)];
+            for (slot, expr) in exprs {
+                let follows = expr.as_ref().filter(|_| !self.explicit_initial[slot]);
+                if let Some(v) = follows.and_then(|e| modeldsl::eval_expr(e, &self.params)) {
+                    self.initial[slot] = v;
+                }
             }
         }
     }
