@@ -2,20 +2,31 @@
 //! against the benchmark's closed-form linear lean–steer model (Meijaard et al. 2007,
 //! Appendix A), written independently in [`crate::bicycle_benchmark`].
 
+use sim::linear::minimal::linearize_minimal;
 use sim::model::{EngineChoice, Model, project_initial};
+use sim::study::bicycle::{BicycleConfig, run_study};
 
 use crate::bicycle_benchmark::BENCHMARK;
 use crate::support::open;
 
-/// The non-zero eigenvalues of the derived model linearised about upright straight
-/// running at `v`, sorted by real then imaginary part.
+/// The non-zero eigenvalues of the derived model's minimal linear model about upright
+/// straight running at `v`, sorted by real then imaginary part.
 fn derived_eigenvalues(model: &mut dyn Model, v: f64) -> Vec<(f64, f64)> {
     let ir = model.ir().clone();
     // The rear wheel's `init u_R = -v/rR` follows `v`.
     model.values_mut().set_str(&ir, &format!("v={v}")).unwrap();
     project_initial(model).unwrap();
-    let lin = sim::linear::linearize(model, 0.0).unwrap();
+    let (lin, left_out) = linearize_minimal(model, 0.0).unwrap();
+    // Seven coordinates (the pitch is determined) and three speeds (lean, rear wheel,
+    // steer) are independent.
+    assert_eq!(lin.states.len(), 10, "{:?}", lin.states);
+    assert_eq!(lin.coordinates, 7);
+    assert_eq!(left_out, ["u_x", "u_y", "u_F", "u_psi", "u_theta", "theta"]);
     let eig = sim::linear::eigen(&lin.a).unwrap();
+    // The rest are zeros: the contact's position x, y, the heading, the wheels' angles
+    // and the forward speed are neutral.
+    let zeros = eig.values.iter().filter(|z| z.norm() <= 1e-6).count();
+    assert_eq!(zeros, 6, "v = {v}: {:?}", eig.values);
     let mut out: Vec<(f64, f64)> = eig
         .values
         .iter()
@@ -48,4 +59,106 @@ fn the_derived_bicycle_has_the_benchmarks_eigenvalues_from_0_to_10_mps() {
         }
     }
     eprintln!("largest eigenvalue difference {worst:e}");
+}
+
+/// The study's weave and capsize speeds for the benchmark: the paper's 4.292382536341 and
+/// 6.024262015388 m/s, to 1e-9; its eigenvalues at every speed of the grid are the
+/// reference's.
+#[test]
+fn the_study_finds_the_benchmarks_weave_and_capsize_speeds() {
+    let config = BicycleConfig::new(&crate::support::model_path("whipple_bicycle"));
+    let study = run_study(&config).unwrap();
+    let weave = study.weave.expect("a self-stable range");
+    let capsize = study.capsize.expect("it ends");
+    assert!(weave.oscillatory && !capsize.oscillatory);
+    assert!((weave.speed - 4.292382536341).abs() < 1e-9, "{weave:?}");
+    assert!((capsize.speed - 6.024262015388).abs() < 1e-9, "{capsize:?}");
+    let reference = BENCHMARK.lean_steer();
+    for p in &study.points {
+        let want = sorted(reference.eigenvalues(p.speed));
+        assert_eq!(p.eigenvalues.len(), 4, "v = {}", p.speed);
+        for (g, w) in p.eigenvalues.iter().zip(&want) {
+            assert!((g.re - w.0).hypot(g.im - w.1) <= 1e-10, "v = {}", p.speed);
+        }
+    }
+}
+
+/// A second bicycle, every Table 1 parameter the linear model depends on changed with
+/// `--set`'s mechanism: the study against the reference with the same values.
+#[test]
+fn a_second_bicycle_set_with_set_matches_the_reference_with_its_parameters() {
+    let changes: [(&str, f64); 18] = [
+        ("w", 1.1),
+        ("c", 0.06),
+        ("lam", 0.3),
+        ("rR", 0.33),
+        ("mR", 2.5),
+        ("IRxx", 0.07),
+        ("IRyy", 0.14),
+        ("xB", 0.35),
+        ("zB", -0.95),
+        ("mB", 75.0),
+        ("IBxz", 2.0),
+        ("xH", 0.92),
+        ("zH", -0.72),
+        ("mH", 5.0),
+        ("IHxz", -0.01),
+        ("rF", 0.33),
+        ("IFxx", 0.12),
+        ("IFyy", 0.24),
+    ];
+    let mut bike = BENCHMARK;
+    for (name, value) in changes {
+        let slot = match name {
+            "w" => &mut bike.w,
+            "c" => &mut bike.c,
+            "lam" => &mut bike.lam,
+            "rR" => &mut bike.r_r,
+            "mR" => &mut bike.m_r,
+            "IRxx" => &mut bike.i_rxx,
+            "IRyy" => &mut bike.i_ryy,
+            "xB" => &mut bike.x_b,
+            "zB" => &mut bike.z_b,
+            "mB" => &mut bike.m_b,
+            "IBxz" => &mut bike.i_bxz,
+            "xH" => &mut bike.x_h,
+            "zH" => &mut bike.z_h,
+            "mH" => &mut bike.m_h,
+            "IHxz" => &mut bike.i_hxz,
+            "rF" => &mut bike.r_f,
+            "IFxx" => &mut bike.i_fxx,
+            "IFyy" => &mut bike.i_fyy,
+            _ => unreachable!(),
+        };
+        *slot = value;
+    }
+    let mut config = BicycleConfig::new(&crate::support::model_path("whipple_bicycle"));
+    config.sets = changes.iter().map(|(n, v)| (n.to_string(), *v)).collect();
+    let study = run_study(&config).unwrap();
+    let reference = bike.lean_steer();
+    let mut worst = 0.0f64;
+    for p in &study.points {
+        let want = sorted(reference.eigenvalues(p.speed));
+        assert_eq!(p.eigenvalues.len(), want.len(), "v = {}", p.speed);
+        for (g, w) in p.eigenvalues.iter().zip(&want) {
+            worst = worst.max((g.re - w.0).hypot(g.im - w.1));
+        }
+    }
+    assert!(worst <= 1e-10, "largest eigenvalue difference {worst:e}");
+    let weave = study.weave.expect("this bicycle is self-stable somewhere");
+    let want = reference.weave_speed(weave.speed - 0.05, weave.speed + 0.05);
+    assert!(
+        (weave.speed - want).abs() < 1e-9,
+        "{} vs {want}",
+        weave.speed
+    );
+    let capsize = study.capsize.expect("and capsizes above");
+    let want = reference.capsize_speed();
+    assert!(
+        (capsize.speed - want).abs() < 1e-9,
+        "{} vs {want}",
+        capsize.speed
+    );
+    // The changes move the speeds: the test would not pass on the benchmark's values.
+    assert!((weave.speed - 4.292382536341).abs() > 1e-3, "{weave:?}");
 }

@@ -12,40 +12,40 @@ use nalgebra::{Matrix2, Matrix4};
 /// The benchmark's parameters (Table 1), SI units, the paper's axes (z down).
 #[derive(Clone, Copy, Debug)]
 pub struct Bicycle {
-    w: f64,
-    c: f64,
-    lam: f64,
-    g: f64,
-    r_r: f64,
-    m_r: f64,
-    i_rxx: f64,
-    i_ryy: f64,
-    x_b: f64,
-    z_b: f64,
-    m_b: f64,
-    i_bxx: f64,
+    pub w: f64,
+    pub c: f64,
+    pub lam: f64,
+    pub g: f64,
+    pub r_r: f64,
+    pub m_r: f64,
+    pub i_rxx: f64,
+    pub i_ryy: f64,
+    pub x_b: f64,
+    pub z_b: f64,
+    pub m_b: f64,
+    pub i_bxx: f64,
     #[expect(
         dead_code,
         reason = "Table 1 has it; the linear lean–steer model does not depend on it"
     )]
-    i_byy: f64,
-    i_bzz: f64,
-    i_bxz: f64,
-    x_h: f64,
-    z_h: f64,
-    m_h: f64,
-    i_hxx: f64,
+    pub i_byy: f64,
+    pub i_bzz: f64,
+    pub i_bxz: f64,
+    pub x_h: f64,
+    pub z_h: f64,
+    pub m_h: f64,
+    pub i_hxx: f64,
     #[expect(
         dead_code,
         reason = "Table 1 has it; the linear lean–steer model does not depend on it"
     )]
-    i_hyy: f64,
-    i_hzz: f64,
-    i_hxz: f64,
-    r_f: f64,
-    m_f: f64,
-    i_fxx: f64,
-    i_fyy: f64,
+    pub i_hyy: f64,
+    pub i_hzz: f64,
+    pub i_hxz: f64,
+    pub r_f: f64,
+    pub m_f: f64,
+    pub i_fxx: f64,
+    pub i_fyy: f64,
 }
 
 /// Table 1 of the paper.
@@ -196,7 +196,7 @@ impl LeanSteer {
     /// The capsize speed: where the real capsize eigenvalue passes through zero, i.e.
     /// `det(g K0 + v² K2) = 0`, a quadratic in `v²` (its root between the weave speed and
     /// the castering root is the one with the stable range above it: the larger positive).
-    fn capsize_speed(&self) -> f64 {
+    pub fn capsize_speed(&self) -> f64 {
         let (a, b) = (self.k0 * self.g, self.k2);
         // det(a + s b) = det(b) s² + (a00 b11 + a11 b00 − a01 b10 − a10 b01) s + det(a)
         let q2 = b.determinant();
@@ -215,7 +215,7 @@ impl LeanSteer {
 
     /// The weave speed: where the real part of the oscillatory (weave) pair passes through
     /// zero, by bisection on `[lo, hi]` (it must bracket one crossing).
-    fn weave_speed(&self, lo: f64, hi: f64) -> f64 {
+    pub fn weave_speed(&self, lo: f64, hi: f64) -> f64 {
         let weave_re = |v: f64| {
             self.eigenvalues(v)
                 .into_iter()

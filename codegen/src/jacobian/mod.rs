@@ -74,6 +74,10 @@ pub struct Jacobians {
     pub out_w: Vec<Vec<Id>>,
     /// `∂Y/∂u'` (outputs × n).
     pub out_ud: Vec<Vec<Id>>,
+    /// `∂g/∂x` of the constraints' residuals `g` (the speed constraints', then the
+    /// configuration constraints', as [`Equations::constraint_residuals`]; constraints × 2n):
+    /// the directions a constrained model's linearisation leaves out.
+    pub constraints_x: Vec<Vec<Id>>,
 }
 
 impl Jacobians {
@@ -159,6 +163,7 @@ pub fn jacobians(eq: &Equations) -> Result<Jacobians, JacobianError> {
     roots.extend_from_slice(&eq.outputs);
     let coord_roots: Vec<Id> = eq.coord_values.iter().map(|&(_, e)| e).collect();
     let coord_subst = substitute_coords(&mut pool, eq, &coord_roots)?;
+    let constraint_residuals = substitute_coords(&mut pool, eq, &eq.constraint_residuals())?;
     let all = substitute_coords(&mut pool, eq, &roots)?;
     let (qdot, rest) = all.split_at(n);
     let (mass_flat, rest) = rest.split_at(n * n);
@@ -198,6 +203,7 @@ pub fn jacobians(eq: &Equations) -> Result<Jacobians, JacobianError> {
     let out_x = jac(&mut pool, outputs, &state);
     let out_w = jac(&mut pool, outputs, &inputs);
     let out_ud = jac(&mut pool, outputs, &speed_dots);
+    let constraints_x = jac(&mut pool, &constraint_residuals, &state);
     Ok(Jacobians {
         model: m.clone(),
         coord_values: eq
@@ -218,6 +224,7 @@ pub fn jacobians(eq: &Equations) -> Result<Jacobians, JacobianError> {
         out_x,
         out_w,
         out_ud,
+        constraints_x,
         pool,
     })
 }

@@ -10,6 +10,7 @@ use serde_json::{Value, json};
 use super::operating::{AtArgs, apply_at};
 use super::{ModelArgs, open_model, write_output};
 use crate::cli::CliError;
+use crate::linear::minimal::linearize_minimal;
 use crate::linear::{LinearModel, linearize, linearizer_for};
 
 /// Output formats of `kanesim linearize`.
@@ -42,6 +43,10 @@ pub struct LinearizeArgs {
     /// Write to this file (atomically) instead of stdout (`-`: stdout).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// For a model with constraints: the JSON model of the full state (every coordinate
+    /// and speed) instead of the minimal one in the independent states.
+    #[arg(long)]
+    pub full_state: bool,
 }
 
 /// A matrix as a JSON array of rows.
@@ -79,8 +84,16 @@ pub fn run(args: &LinearizeArgs) -> Result<(), CliError> {
     let source = args.model.model.display().to_string();
     let text = match args.format {
         LinearFormat::Json => {
-            let lin = linearize(&*model, args.time)?;
-            let mut s = serde_json::to_string_pretty(&linear_json(&lin))?;
+            let (lin, left_out) = if args.full_state {
+                (linearize(&*model, args.time)?, Vec::new())
+            } else {
+                linearize_minimal(&*model, args.time)?
+            };
+            let mut doc = linear_json(&lin);
+            if !left_out.is_empty() {
+                doc["dependent_states"] = json!(left_out);
+            }
+            let mut s = serde_json::to_string_pretty(&doc)?;
             s.push('\n');
             s
         }

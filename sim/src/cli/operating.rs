@@ -88,8 +88,43 @@ pub fn apply_at(model: &mut dyn Model, at: &At, t: f64) -> Result<Residual, CliE
     }
     let x = model.values().initial.clone();
     let r = residual_at(model, t, &x, None)?;
-    warn_if_not_equilibrium(&r, at);
+    match steady_motion(model, t, &x)? {
+        Some(moving) if r.value > EQUILIBRIUM_TOL => crate::note!(
+            "kanesim: the state linearised about is a steady motion: only {} move, and the \
+             equations do not depend on them",
+            moving.join(", ")
+        ),
+        _ => warn_if_not_equilibrium(&r, at),
+    }
     Ok(r)
+}
+
+/// The coordinates that move at `(t, x)` when only coordinates move and the equations do
+/// not depend on them (cyclic coordinates: a wheel's angle, a contact's position): a
+/// steady motion, about which a linear model is as valid as about an equilibrium. `None`
+/// otherwise, and for an equilibrium.
+fn steady_motion(
+    model: &mut dyn Model,
+    t: f64,
+    x: &[f64],
+) -> Result<Option<Vec<String>>, CliError> {
+    let mut dx = vec![0.0; x.len()];
+    model
+        .rhs(t, x, &mut dx)
+        .map_err(crate::linear::LinearError::AtOperatingPoint)?;
+    let n = model.n_speeds();
+    let moving: Vec<usize> = (0..x.len())
+        .filter(|&i| dx[i].abs() > EQUILIBRIUM_TOL)
+        .collect();
+    if moving.is_empty() || moving.iter().any(|&i| i >= n) {
+        return Ok(None);
+    }
+    let lin = crate::linear::linearize(model, t)?;
+    let scale = lin.a.amax().max(1.0);
+    let cyclic = moving
+        .iter()
+        .all(|&j| lin.a.column(j).amax() <= 1e-12 * scale);
+    Ok(cyclic.then(|| moving.iter().map(|&j| lin.states[j].clone()).collect()))
 }
 
 /// The warning printed when the state linearised about is not an equilibrium.

@@ -9,6 +9,7 @@ use crate::cli::CliError;
 use crate::model::SetError;
 use crate::plot::ImageFormat;
 use crate::spectrum::Window;
+use crate::study::bicycle::{self, BicycleConfig};
 use crate::study::helicopter::runs::Start;
 use crate::study::isolation::platform::PlatformSource;
 use crate::study::isolation::{self, IsolationConfig, TableSource};
@@ -33,6 +34,36 @@ pub enum StudyCommand {
     /// Every study with its defaults: results/vibration, results/stability and
     /// results/isolation.
     All(AllArgs),
+    /// The benchmark bicycle (Meijaard et al. 2007): the eigenvalues of its lean and steer
+    /// against forward speed (the paper's Fig. 3) and the weave and capsize speeds that
+    /// bound its self-stable range; writes report.md, summary.json, eigenvalues.csv and
+    /// an SVG (or PNG) plot. Not part of `study all`.
+    Bicycle(BicycleArgs),
+}
+
+/// Arguments of `kanesim study bicycle`.
+#[derive(Debug, Parser)]
+pub struct BicycleArgs {
+    /// The bicycle model, with a forward-speed parameter `v` its initial state follows
+    /// (default: models/whipple_bicycle.mdl as compiled in, when there is no such file).
+    #[arg(long, default_value = bicycle::BICYCLE_FILE)]
+    pub model: PathBuf,
+    /// Override a parameter (any of Table 1's but `v`, which the study sweeps):
+    /// NAME=VALUE (SI units); repeatable.
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
+    /// Output folder.
+    #[arg(long, default_value = "results/bicycle")]
+    pub out: PathBuf,
+    /// The highest forward speed (m/s), from 0.1 to 100; the sweep starts at 0.
+    #[arg(long, default_value_t = 10.0, allow_negative_numbers = true)]
+    pub max_speed: f64,
+    /// Speeds in the sweep, from 11 to 10001.
+    #[arg(long, default_value_t = 201)]
+    pub points: usize,
+    /// The format of the pictures: svg or png.
+    #[arg(long, value_enum, default_value = "svg")]
+    pub plots: ImageFormat,
 }
 
 /// Arguments of `kanesim study isolation`.
@@ -167,6 +198,7 @@ pub fn run(cmd: &StudyCommand) -> Result<(), CliError> {
         StudyCommand::Vibration(a) => run_vibration(&prepare_vibration(a)?),
         StudyCommand::Isolation(a) => run_isolation(&prepare_isolation(a)?),
         StudyCommand::Stability(a) => run_stability(&prepare_stability(a)?),
+        StudyCommand::Bicycle(a) => run_bicycle(&prepare_bicycle(a)?),
         StudyCommand::All(a) => {
             let threads: Vec<String> = a
                 .threads
@@ -375,6 +407,53 @@ fn run_stability(p: &Prepared<stability::StabilityConfig>) -> Result<(), CliErro
         started.elapsed().as_secs_f64()
     );
     // The report is written; a closed or full stdout loses only this line.
+    let _ = super::print_stdout(&format!("report: {}\n", report.display()));
+    Ok(())
+}
+
+/// Checks the bicycle study's options and every file it writes.
+fn prepare_bicycle(a: &BicycleArgs) -> Result<Prepared<BicycleConfig>, CliError> {
+    if !(a.max_speed.is_finite() && (0.1..=100.0).contains(&a.max_speed)) {
+        return Err(CliError::out_of_range(
+            "--max-speed",
+            "from 0.1 to 100 m/s",
+            a.max_speed,
+        ));
+    }
+    if !(11..=10001).contains(&a.points) {
+        return Err(CliError::out_of_range(
+            "--points",
+            "from 11 to 10001",
+            a.points,
+        ));
+    }
+    super::common::check_out_dir(&a.out)?;
+    let mut config = BicycleConfig::new(&a.model);
+    config.sets = study_sets(&a.model, &a.set)?;
+    if let Some((name, _)) = config.sets.iter().find(|(n, _)| n == bicycle::SPEED) {
+        return Err(CliError::Failed(format!(
+            "--set {name}=…: the study sweeps the forward speed `{name}` itself (see --max-speed)"
+        )));
+    }
+    config.max_speed = a.max_speed;
+    config.points = a.points;
+    bicycle::output_files(&a.out, a.plots).check(&[a.model.as_path()])?;
+    Ok(Prepared {
+        config,
+        out: a.out.clone(),
+        plots: a.plots,
+    })
+}
+
+/// Runs a prepared bicycle study and writes its files.
+fn run_bicycle(p: &Prepared<BicycleConfig>) -> Result<(), CliError> {
+    let started = std::time::Instant::now();
+    let study = bicycle::run_study(&p.config)?;
+    let report = bicycle::write_outputs(&study, &p.out, p.plots)?;
+    crate::note!(
+        "kanesim: bicycle study done in {:.1} s",
+        started.elapsed().as_secs_f64()
+    );
     let _ = super::print_stdout(&format!("report: {}\n", report.display()));
     Ok(())
 }

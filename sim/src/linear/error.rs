@@ -29,6 +29,17 @@ pub enum LinearError {
         /// The time.
         t: f64,
     },
+    /// The constraints cannot be solved for their dependent states at the operating
+    /// point (their Jacobian's columns of those states are singular there).
+    #[error(
+        "the constraints cannot be solved for their dependent states {} at this operating \
+         point; linearise elsewhere, or choose other dependent speeds and coordinates",
+        states.join(", ")
+    )]
+    ConstraintsSingular {
+        /// The dependent states.
+        states: Vec<String>,
+    },
     /// A lock was poisoned by a panic in another thread.
     #[error("linearizer cache poisoned")]
     CachePoisoned,

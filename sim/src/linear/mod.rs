@@ -10,6 +10,7 @@ mod error;
 mod floquet;
 #[cfg(test)]
 mod floquet_tests;
+pub mod minimal;
 mod modes;
 pub mod periodic;
 #[cfg(test)]
@@ -42,6 +43,8 @@ pub use modes::{DOMINANT_MIN, Mode, mac, modes};
 pub struct LinearModel {
     /// State names: free coordinates (speed order), then speeds.
     pub states: Vec<String>,
+    /// How many of the states are coordinates (the first ones); the rest are speeds.
+    pub coordinates: usize,
     /// Input names.
     pub inputs: Vec<String>,
     /// Output names.
@@ -66,6 +69,8 @@ pub struct Linearizer {
     mass_forcing: Tape,
     /// Every block of [`Jacobians::blocks`], flattened.
     blocks: Tape,
+    /// [`Jacobians::constraints_x`], flattened.
+    constraints: Tape,
 }
 
 /// Numbers of one evaluation: `M` and the Jacobian blocks (in [`Jacobians::blocks`] order).
@@ -105,11 +110,14 @@ impl Linearizer {
             .flat_map(|b| b.iter().flatten().copied())
             .collect();
         let blocks = Tape::compile(&jac.pool, &roots, &slot)?;
+        let constraint_roots: Vec<_> = jac.constraints_x.iter().flatten().copied().collect();
+        let constraints = Tape::compile(&jac.pool, &constraint_roots, &slot)?;
         Ok(Linearizer {
             jac,
             layout,
             mass_forcing,
             blocks,
+            constraints,
         })
     }
 
@@ -118,7 +126,14 @@ impl Linearizer {
         &self.jac
     }
 
-    fn raw(&self, t: f64, x: &[f64], params: &[f64], inputs: &[f64]) -> Result<Raw, LinearError> {
+    /// The tapes' input slots at `(t, x)`, with the parameters and inputs.
+    fn slots(
+        &self,
+        t: f64,
+        x: &[f64],
+        params: &[f64],
+        inputs: &[f64],
+    ) -> Result<Vec<f64>, LinearError> {
         let l = &self.layout;
         let n = l.n_speeds;
         if x.len() != 2 * n || params.len() != l.n_params || inputs.len() != l.n_inputs {
@@ -132,6 +147,13 @@ impl Linearizer {
             let slot = l.slot_of(*s).ok_or(LinearError::NoSlot)?;
             slots[slot] = x[k];
         }
+        Ok(slots)
+    }
+
+    fn raw(&self, t: f64, x: &[f64], params: &[f64], inputs: &[f64]) -> Result<Raw, LinearError> {
+        let l = &self.layout;
+        let n = l.n_speeds;
+        let mut slots = self.slots(t, x, params, inputs)?;
         let mut out = vec![0.0; n * (n + 1) / 2 + n];
         let scratch_len = self
             .mass_forcing
@@ -186,6 +208,23 @@ impl Linearizer {
         }
     }
 
+    /// `∂g/∂x` of the constraints' residuals at `(t, x)` (constraints × states; see
+    /// [`Jacobians::constraints_x`]).
+    pub fn constraint_jacobian(
+        &self,
+        t: f64,
+        x: &[f64],
+        params: &[f64],
+        inputs: &[f64],
+    ) -> Result<DMatrix<f64>, LinearError> {
+        let slots = self.slots(t, x, params, inputs)?;
+        let rows = self.jac.constraints_x.len();
+        let mut flat = vec![0.0; rows * x.len()];
+        let mut scratch = vec![0.0; self.constraints.scratch_len()];
+        self.constraints.eval(&slots, &mut scratch, &mut flat);
+        Ok(DMatrix::from_row_slice(rows, x.len(), &flat))
+    }
+
     /// `A` only, at `(t, x)` (what an equilibrium's Newton steps need).
     pub fn a_matrix(
         &self,
@@ -226,6 +265,7 @@ impl Linearizer {
         let d = &raw.blocks[5] + &raw.blocks[6] * &b_u;
         let m = &self.jac.model;
         Ok(LinearModel {
+            coordinates: n,
             states: self.jac.state_names(),
             inputs: m.inputs.iter().map(|i| i.name.clone()).collect(),
             outputs: m.outputs.iter().map(|o| o.name.clone()).collect(),

@@ -32,6 +32,10 @@ pub struct Mode {
     pub damping_ratio: f64,
     /// A zero eigenvalue: a rigid-body motion or a neighbouring steady motion.
     pub rigid: bool,
+    /// A rigid mode that moves one coordinate alone, on which the equations do not depend
+    /// (its column of `A` is zero): an ignorable (cyclic) coordinate, such as a wheel's
+    /// angle or a contact point's position.
+    pub ignorable: bool,
     /// The dominant coordinates and their relative amplitudes (largest = 1).
     pub dominant: Vec<(String, f64)>,
 }
@@ -56,7 +60,7 @@ pub(crate) struct ModeShape {
 /// The modes with their shapes, sorted by frequency then by `|λ|`.
 pub(crate) fn mode_shapes(lin: &LinearModel) -> Result<Vec<ModeShape>, super::LinearError> {
     let e = eigen(&lin.a)?;
-    let n = lin.a.nrows() / 2;
+    let n = lin.coordinates;
     let lmax = e.values.iter().fold(1.0f64, |m, l| m.max(l.norm()));
     let rigid_tol = 1e-6 * lmax;
     let mut out = Vec::new();
@@ -114,6 +118,12 @@ fn shape_mode(
         .map(|(i, &a)| (lin.states[i].clone(), a / big))
         .collect();
     dominant.sort_by(|a, b| b.1.total_cmp(&a.1));
+    // A null vector along one coordinate alone (to rounding) is that coordinate's column
+    // of A being zero.
+    let tiny = 1e-9 * v.norm();
+    let alone = amp.iter().filter(|&&a| a > tiny).count() == 1
+        && v.rows(n, v.len() - n).iter().all(|c| c.norm() <= tiny);
+    let ignorable = rigid && alone;
     let (re, im) = match (rigid, l.im.abs() <= im_tol) {
         (true, _) => (0.0, 0.0),
         (false, true) => (l.re, 0.0),
@@ -127,6 +137,7 @@ fn shape_mode(
             frequency_hz: im / (2.0 * std::f64::consts::PI),
             damping_ratio: if norm > 0.0 { 0.0 - re / norm } else { 0.0 },
             rigid,
+            ignorable,
             dominant,
         },
         shape,

@@ -1,6 +1,7 @@
 //! Studies: complete analyses that simulate a model, analyse the results and write a
 //! report with its tables, data and pictures.
 
+pub mod bicycle;
 pub mod builtin;
 pub mod configuration;
 mod error;
