@@ -149,6 +149,12 @@ fn calibre3_source() -> String {
     std::fs::read_to_string(path).expect("models/calibre3.mdl is readable")
 }
 
+/// `models/whipple_bicycle.mdl`: the benchmark bicycle, with its rolling constraints.
+fn bicycle_source() -> String {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/whipple_bicycle.mdl");
+    std::fs::read_to_string(path).expect("models/whipple_bicycle.mdl is readable")
+}
+
 /// A plain name for each symbol, one sympy can parse.
 fn plain_name(s: Sym) -> String {
     match s {
@@ -230,6 +236,9 @@ fn print_counts() {
     let eq = derive(&compile(&calibre3_source(), "calibre3.mdl")).expect("derives");
     row("calibre3", &eq);
     dump_cse("calibre3", &eq);
+    let eq = derive(&compile(&bicycle_source(), "whipple_bicycle.mdl")).expect("derives");
+    row("whipple_bicycle", &eq);
+    dump_cse("whipple_bicycle", &eq);
     println!(
         "fitted exponent of the op count in n (n = 4..32): dag {:.2}, cse {:.2}",
         fitted_exponent(&dag_pts),
@@ -333,6 +342,8 @@ fn print_passes() {
     }
     let model = compile(&calibre3_source(), "calibre3.mdl");
     row("calibre3", median_passes(&model, 5));
+    let model = compile(&bicycle_source(), "whipple_bicycle.mdl");
+    row("whipple_bicycle", median_passes(&model, 5));
 }
 
 fn bench_derive(c: &mut Criterion) {
@@ -349,6 +360,10 @@ fn bench_derive(c: &mut Criterion) {
     g.bench_function("calibre3", |b| {
         b.iter(|| derive(black_box(&model)).expect("derives"))
     });
+    let bicycle = compile(&bicycle_source(), "whipple_bicycle.mdl");
+    g.bench_function("whipple_bicycle", |b| {
+        b.iter(|| derive(black_box(&bicycle)).expect("derives"))
+    });
     g.finish();
 
     let mut g = c.benchmark_group("derive_cse");
@@ -364,6 +379,7 @@ fn bench_derive(c: &mut Criterion) {
         });
     }
     g.bench_function("calibre3", |b| b.iter(|| run(black_box(&model))));
+    g.bench_function("whipple_bicycle", |b| b.iter(|| run(black_box(&bicycle))));
     g.finish();
 }
 

@@ -141,19 +141,47 @@ fn operating_point(
     Ok(x)
 }
 
+/// Which states a constrained model's linear model has.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StateChoice {
+    /// The independent coordinates and speeds (the default, as the command line's).
+    Minimal,
+    /// Every coordinate and speed (`full_state=True`).
+    Full,
+}
+
+impl StateChoice {
+    /// The choice of a `full_state` argument.
+    pub fn of(full_state: bool) -> StateChoice {
+        if full_state {
+            StateChoice::Full
+        } else {
+            StateChoice::Minimal
+        }
+    }
+}
+
 /// The linear model at `at` (the model's values are left as they were).
 fn linear_model(
     m: &mut PyModel,
     py: Python<'_>,
     at: Option<&Bound<'_, PyAny>>,
     time: f64,
+    state: StateChoice,
 ) -> PyResult<(LinearModel, Vec<f64>)> {
     let time = finite("time", time)?;
     let x = operating_point(m, py, at, time)?;
     let saved = m.model().values().initial.clone();
     m.engine.model_mut().values_mut().initial = x.clone();
     let engine = &m.engine;
-    let lin = py.detach(|| catch(|| sim::linear::linearize(engine.model(), time)));
+    let lin = py.detach(|| {
+        catch(|| match state {
+            StateChoice::Full => sim::linear::linearize(engine.model(), time),
+            StateChoice::Minimal => {
+                sim::linear::minimal::linearize_minimal(engine.model(), time).map(|(l, _)| l)
+            }
+        })
+    });
     m.engine.model_mut().values_mut().initial = saved;
     Ok((lin.map_err(internal)?.map_err(numeric)?, x))
 }
@@ -164,8 +192,9 @@ pub fn linearize(
     py: Python<'_>,
     at: Option<&Bound<'_, PyAny>>,
     time: f64,
+    state: StateChoice,
 ) -> PyResult<PyLinearModel> {
-    let (lin, x) = linear_model(m, py, at, time)?;
+    let (lin, x) = linear_model(m, py, at, time, state)?;
     Ok(PyLinearModel { lin, x, time })
 }
 
@@ -175,8 +204,9 @@ pub fn modes(
     py: Python<'_>,
     at: Option<&Bound<'_, PyAny>>,
     time: f64,
+    state: StateChoice,
 ) -> PyResult<Vec<PyMode>> {
-    let (lin, _) = linear_model(m, py, at, time)?;
+    let (lin, _) = linear_model(m, py, at, time, state)?;
     let ms = sim::linear::modes(&lin);
     if ms.is_empty() && lin.a.nrows() > 0 {
         return Err(EvaluationError::new_err(
@@ -391,6 +421,12 @@ impl PyMode {
     #[getter]
     fn rigid(&self) -> bool {
         self.mode.rigid
+    }
+
+    /// A rigid mode of one coordinate the equations do not depend on (a cyclic one).
+    #[getter]
+    fn ignorable(&self) -> bool {
+        self.mode.ignorable
     }
 
     /// The dominant states and their relative amplitudes (largest 1).

@@ -420,28 +420,37 @@ impl PyModel {
         guard(|| self.with_sets(py, set, |m| crate::linear::equilibrium(m, py, &opts)))
     }
 
-    /// The linear model `A, B, C, D` about `at`: `"initial"`, `"equilibrium"` or a state.
-    #[pyo3(signature = (at=None, time=0.0, set=None))]
+    /// The linear model `A, B, C, D` about `at`: `"initial"`, `"equilibrium"` or a state;
+    /// a constrained model's minimal one unless `full_state`.
+    #[pyo3(signature = (at=None, time=0.0, set=None, full_state=false))]
     fn linearize(
         &mut self,
         py: Python<'_>,
         at: Option<&Bound<'_, PyAny>>,
         time: f64,
         set: Option<&Bound<'_, PyAny>>,
+        full_state: bool,
     ) -> PyResult<crate::linear::PyLinearModel> {
-        guard(|| self.with_sets(py, set, |m| crate::linear::linearize(m, py, at, time)))
+        let state = crate::linear::StateChoice::of(full_state);
+        guard(|| {
+            self.with_sets(py, set, |m| {
+                crate::linear::linearize(m, py, at, time, state)
+            })
+        })
     }
 
     /// The modes (eigen-analysis of `A`) about `at`, as `linearize` takes it.
-    #[pyo3(signature = (at=None, time=0.0, set=None))]
+    #[pyo3(signature = (at=None, time=0.0, set=None, full_state=false))]
     fn modes(
         &mut self,
         py: Python<'_>,
         at: Option<&Bound<'_, PyAny>>,
         time: f64,
         set: Option<&Bound<'_, PyAny>>,
+        full_state: bool,
     ) -> PyResult<Vec<crate::linear::PyMode>> {
-        guard(|| self.with_sets(py, set, |m| crate::linear::modes(m, py, at, time)))
+        let state = crate::linear::StateChoice::of(full_state);
+        guard(|| self.with_sets(py, set, |m| crate::linear::modes(m, py, at, time, state)))
     }
 
     /// The derived equations: `format="markdown"` (LaTeX) or `"rust"` (the generated module).

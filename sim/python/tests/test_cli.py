@@ -69,6 +69,7 @@ def test_simulate_interpreted_equals_the_cli(cli, tmp_path):
         ("pendulum_cart.mdl", {}, "equilibrium"),
         ("double_pendulum.mdl", {"theta1": 0.3}, "equilibrium"),
         ("vision_platform.mdl", {}, "initial"),
+        ("whipple_bicycle.mdl", {"v": 5.0}, "initial"),
     ],
 )
 def test_linearize_equals_the_cli_json(cli, model, sets, at):
