@@ -71,8 +71,23 @@ pub fn run(args: &FmuArgs) -> Result<(), CliError> {
     Ok(())
 }
 
+/// The initial state of a model with constraints put on them, as every command starts
+/// from it (the dependent speeds, and the coordinates configuration constraints
+/// determine, solved for from the other values).
+fn projected(args: &FmuArgs, values: &Values) -> Result<Vec<f64>, CliError> {
+    let mut model = crate::model::load(&args.model, EngineChoice::Interpreted)?;
+    *model.values_mut() = values.clone();
+    crate::model::project_initial(model.as_mut()).map_err(|source| {
+        crate::model::LoadError::Constraints {
+            file: args.model.display().to_string(),
+            source,
+        }
+    })?;
+    Ok(model.values().initial.clone())
+}
+
 /// The model file's start values with the `--set` overrides, checked as every command
-/// checks them.
+/// checks them; a constrained model's initial state is put on its constraints.
 fn start_values(
     args: &FmuArgs,
     ir: &modeldsl::Model,
@@ -87,6 +102,9 @@ fn start_values(
         engine: EngineChoice::Auto,
     };
     check_overrides(&model_args, ir)?;
+    if !(ir.speed_constraints.is_empty() && ir.configuration_constraints.is_empty()) {
+        values.initial = projected(args, &values)?;
+    }
     let calculated = ir
         .params
         .iter()
@@ -99,4 +117,32 @@ fn start_values(
         inputs: values.inputs,
         states: values.initial,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_constrained_models_start_state_is_on_its_constraints() {
+        let model = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../models/rolling_disc.mdl");
+        let args = FmuArgs {
+            model: model.clone(),
+            set: vec!["u_phi=3".into(), "psi=0.5".into()],
+            out: PathBuf::from("rolling_disc.fmu"),
+        };
+        let ir = modeldsl::compile(
+            &std::fs::read_to_string(&model).unwrap(),
+            "rolling_disc.mdl",
+        )
+        .unwrap();
+        let starts = start_values(&args, &ir).unwrap();
+        // x, y, psi, theta, phi, then u_x, u_y, u_psi, u_theta, u_phi: the contact moves
+        // at r u_phi along the heading.
+        let r = ir.params[ir.param_index("r").unwrap()].value;
+        let s = &starts.states;
+        assert_eq!(s[9], 3.0);
+        assert!((s[5] - r * 3.0 * 0.5f64.cos()).abs() < 1e-14, "{s:?}");
+        assert!((s[6] - r * 3.0 * 0.5f64.sin()).abs() < 1e-14, "{s:?}");
+    }
 }
