@@ -139,6 +139,8 @@ pub enum JointKindAst {
     Lag,
     /// `free` (6 dof)
     Free,
+    /// `spherical` (3 rotational dof)
+    Spherical,
     /// `fixed`
     Fixed,
 }
@@ -154,9 +156,11 @@ pub struct JointAst {
     pub coord: Option<Ident>,
     /// `speed U` for one-coordinate joints.
     pub speed: Option<Ident>,
-    /// `coords (a,b,c,d,e,f)` for free joints, with the span of the list.
+    /// `coords (a,b,c,d,e,f)` for free joints (`(a,b,c)` for spherical ones), with the
+    /// span of the list.
     pub coords: Option<(Vec<Ident>, Span)>,
-    /// `speeds (a,b,c,d,e,f)` for free joints, with the span of the list.
+    /// `speeds (a,b,c,d,e,f)` for free joints (`(a,b,c)` for spherical ones), with the
+    /// span of the list.
     pub speeds: Option<(Vec<Ident>, Span)>,
     /// `driven EXPR`.
     pub driven: Option<Expr>,

@@ -254,6 +254,14 @@ pub enum Joint {
         /// Indices of x, y, z, yaw, pitch, roll.
         coords: [usize; 6],
     },
+    /// Three rotational degrees of freedom about the joint origin: the free joint's
+    /// yaw-pitch-roll (3-2-1: z, y, x) Euler angles without its translation. The speeds
+    /// are the body's angular velocity relative to the parent in body components (wx, wy,
+    /// wz); the angles' rates are singular at pitch ±90°.
+    Spherical {
+        /// Indices of yaw, pitch, roll.
+        coords: [usize; 3],
+    },
     /// No relative motion.
     Fixed,
 }

@@ -134,15 +134,17 @@ fn axis_name(a: [f64; 3]) -> String {
 fn speed_meaning(model: &Model, sp: &crate::ir::Speed) -> String {
     let c = &model.coords[sp.coord];
     let body = &model.bodies[c.body];
-    if let Joint::Free { coords } = &body.joint
-        && let Some(k) = coords.iter().position(|&i| i == sp.coord)
-        && k >= 3
-    {
+    let rotation = match &body.joint {
+        Joint::Free { coords } => coords[3..].iter().position(|&i| i == sp.coord),
+        Joint::Spherical { coords } => coords.iter().position(|&i| i == sp.coord),
+        _ => None,
+    };
+    if let Some(k) = rotation {
         return format!(
             "angular velocity of {} relative to {} about the body's {} axis (not the rate of {})",
             body.name,
             model.frame_name(body.parent),
-            ["x", "y", "z"][k - 3],
+            ["x", "y", "z"][k],
             c.name
         );
     }
@@ -223,6 +225,13 @@ fn joint_text(model: &Model, joint: &Joint) -> String {
                 .map(|&c| model.coords[c].name.as_str())
                 .collect();
             format!("free ({})", n.join(", "))
+        }
+        Joint::Spherical { coords } => {
+            let n: Vec<&str> = coords
+                .iter()
+                .map(|&c| model.coords[c].name.as_str())
+                .collect();
+            format!("spherical ({})", n.join(", "))
         }
         Joint::Fixed => "fixed".to_string(),
     }

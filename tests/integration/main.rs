@@ -15,4 +15,5 @@ mod reference;
 mod rolling;
 mod signals;
 mod snapshots;
+mod spherical;
 mod support;

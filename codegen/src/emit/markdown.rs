@@ -429,6 +429,9 @@ fn joint_text(m: &Model, j: &Joint) -> String {
             format!("prismatic along {}, `{}`", axis(a), c(*coord))
         }
         Joint::Free { coords } => format!("free, `{}`", coords.map(c).join("`, `")),
+        Joint::Spherical { coords } => {
+            format!("spherical, `{}`", coords.map(c).join("`, `"))
+        }
         Joint::Fixed => "fixed".into(),
     }
 }

@@ -67,8 +67,12 @@ impl JointMotion {
             Joint::Revolute { axis, coord } => m.revolute(p, rates, *axis, *coord),
             Joint::Prismatic { axis, coord } => m.prismatic(p, rates, *axis, *coord),
             Joint::Free { coords } => {
-                let speeds = free_joint_speeds(model, body, coords)?;
+                let speeds = joint_speeds(model, body, coords)?;
                 m.free(p, coords, &speeds);
+            }
+            Joint::Spherical { coords } => {
+                let speeds = joint_speeds(model, body, coords)?;
+                m.spherical(p, coords, &speeds);
             }
         }
         Ok(m)
@@ -113,18 +117,36 @@ impl JointMotion {
             .map(|&s| p.sym(Sym::Speed(s as u32)))
             .collect();
         self.translation_rate = V3([u[0], u[1], u[2]]);
-        self.angular_velocity = V3([u[3], u[4], u[5]]);
         for k in 0..3 {
             let mut e = [0.0; 3];
             e[k] = 1.0;
             self.translation_rate_partials[speeds[k]] = Some(V3::num(p, e));
-            self.angular_velocity_partials[speeds[k + 3]] = Some(V3::num(p, e));
+        }
+        self.rotate_321(p, [q[3], q[4], q[5]], [speeds[3], speeds[4], speeds[5]]);
+    }
+
+    /// Three coordinates `(yaw, pitch, roll)`: the free joint's rotation alone, about the
+    /// joint origin; the speeds are the body-axis angular velocity.
+    fn spherical(&mut self, p: &mut Pool, coords: &[usize; 3], speeds: &[usize; 3]) {
+        let q = coords.map(|c| p.sym(Sym::Coord(c as u32)));
+        self.rotate_321(p, q, *speeds);
+    }
+
+    /// The 3-2-1 rotation `O ← body = Rz(yaw) Ry(pitch) Rx(roll)` of the angles `q`, with
+    /// the body-axis angular velocity the speeds `speeds`.
+    fn rotate_321(&mut self, p: &mut Pool, q: [Id; 3], speeds: [usize; 3]) {
+        let u = speeds.map(|s| p.sym(Sym::Speed(s as u32)));
+        self.angular_velocity = V3(u);
+        for (k, &speed) in speeds.iter().enumerate() {
+            let mut e = [0.0; 3];
+            e[k] = 1.0;
+            self.angular_velocity_partials[speed] = Some(V3::num(p, e));
         }
         let mut r = M3::identity(p);
         for (k, ax) in [
-            (3, [0.0, 0.0, 1.0]),
-            (4, [0.0, 1.0, 0.0]),
-            (5, [1.0, 0.0, 0.0]),
+            (0, [0.0, 0.0, 1.0]),
+            (1, [0.0, 1.0, 0.0]),
+            (2, [1.0, 0.0, 0.0]),
         ] {
             let (c, s) = cos_sin(p, q[k]);
             let rk = rotation(p, ax, c, s);
@@ -134,15 +156,15 @@ impl JointMotion {
     }
 }
 
-/// The speeds of a free joint's six coordinates. The language already refuses to drive
-/// or constrain a free-joint coordinate (with the file position); this is the one place
+/// The speeds of a free (or spherical) joint's coordinates. The language already refuses
+/// to drive or constrain such a coordinate (with the file position); this is the one place
 /// the derivation relies on it, so a model built otherwise gets an error, not a panic.
-pub fn free_joint_speeds(
+pub fn joint_speeds<const N: usize>(
     model: &Model,
     body: &Body,
-    coords: &[usize; 6],
-) -> Result<[usize; 6], DeriveError> {
-    let mut speeds = [0usize; 6];
+    coords: &[usize; N],
+) -> Result<[usize; N], DeriveError> {
+    let mut speeds = [0usize; N];
     for (k, &c) in coords.iter().enumerate() {
         match &model.coords[c].kind {
             CoordKind::Free { speed } => speeds[k] = *speed,

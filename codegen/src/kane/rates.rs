@@ -13,7 +13,7 @@ use std::collections::HashMap;
 
 use modeldsl::{CoordKind, Joint, Model};
 
-use super::joint::free_joint_speeds;
+use super::joint::joint_speeds;
 use super::lower::lower_plain;
 use super::{DeriveError, DrivenSignal};
 use crate::sym::{Id, Pool, Sym};
@@ -100,7 +100,7 @@ fn free_rates(p: &mut Pool, model: &Model, w: &mut Work) -> Result<(), DeriveErr
                 }
             }
             Joint::Free { coords } => {
-                let speeds = free_joint_speeds(model, body, coords)?;
+                let speeds = joint_speeds(model, body, coords)?;
                 let mut u = [zero; 6];
                 for (k, &speed) in speeds.iter().enumerate() {
                     u[k] = p.sym(Sym::Speed(speed as u32));
@@ -108,24 +108,13 @@ fn free_rates(p: &mut Pool, model: &Model, w: &mut Work) -> Result<(), DeriveErr
                 for k in 0..3 {
                     rate[coords[k]] = Some(u[k]);
                 }
-                let pitch = p.sym(Sym::Coord(coords[4] as u32));
-                let roll = p.sym(Sym::Coord(coords[5] as u32));
-                let (sr, cr) = (p.sin(roll), p.cos(roll));
-                let cp = p.cos(pitch);
-                let tp = p.call(modeldsl::Func::Tan, &[pitch]);
-                // a = wy sin(roll) + wz cos(roll)
-                let a1 = p.mul(u[4], sr);
-                let a2 = p.mul(u[5], cr);
-                let a = p.add(a1, a2);
-                let yaw_rate = p.div(a, cp);
-                let b1 = p.mul(u[4], cr);
-                let b2 = p.mul(u[5], sr);
-                let pitch_rate = p.sub(b1, b2);
-                let at = p.mul(a, tp);
-                let roll_rate = p.add(u[3], at);
-                rate[coords[3]] = Some(yaw_rate);
-                rate[coords[4]] = Some(pitch_rate);
-                rate[coords[5]] = Some(roll_rate);
+                let angles = [coords[3], coords[4], coords[5]];
+                euler_321_rates(p, angles, [u[3], u[4], u[5]], rate);
+            }
+            Joint::Spherical { coords } => {
+                let speeds = joint_speeds(model, body, coords)?;
+                let u = speeds.map(|s| p.sym(Sym::Speed(s as u32)));
+                euler_321_rates(p, *coords, u, rate);
             }
             Joint::Fixed => {}
         }
@@ -147,6 +136,30 @@ fn free_rates(p: &mut Pool, model: &Model, w: &mut Work) -> Result<(), DeriveErr
     }
 
     Ok(())
+}
+
+/// The rates of 3-2-1 angles `(yaw, pitch, roll)` (coordinate indices) from the
+/// body-axis angular velocity `w`:
+/// `yaw' = a / cos(pitch)`, `pitch' = wy cos(roll) − wz sin(roll)`, `roll' = wx + a tan(pitch)`
+/// with `a = wy sin(roll) + wz cos(roll)`.
+fn euler_321_rates(p: &mut Pool, angles: [usize; 3], w: [Id; 3], rate: &mut [Option<Id>]) {
+    let pitch = p.sym(Sym::Coord(angles[1] as u32));
+    let roll = p.sym(Sym::Coord(angles[2] as u32));
+    let (sr, cr) = (p.sin(roll), p.cos(roll));
+    let cp = p.cos(pitch);
+    let tp = p.call(modeldsl::Func::Tan, &[pitch]);
+    let a1 = p.mul(w[1], sr);
+    let a2 = p.mul(w[2], cr);
+    let a = p.add(a1, a2);
+    let yaw_rate = p.div(a, cp);
+    let b1 = p.mul(w[1], cr);
+    let b2 = p.mul(w[2], sr);
+    let pitch_rate = p.sub(b1, b2);
+    let at = p.mul(a, tp);
+    let roll_rate = p.add(w[0], at);
+    rate[angles[0]] = Some(yaw_rate);
+    rate[angles[1]] = Some(pitch_rate);
+    rate[angles[2]] = Some(roll_rate);
 }
 
 /// Driven coordinates: known functions of time and of the signals' slots.

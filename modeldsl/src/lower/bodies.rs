@@ -137,6 +137,13 @@ fn joint(lw: &mut Lowerer, b: &BodyInfo, mine: &[usize]) -> ir::Joint {
             }
             ir::Joint::Free { coords: c }
         }
+        Some(JointKindAst::Spherical) => {
+            let mut c = [0; 3];
+            for (k, slot) in c.iter_mut().enumerate() {
+                *slot = mine.get(k).copied().unwrap_or(0);
+            }
+            ir::Joint::Spherical { coords: c }
+        }
         Some(JointKindAst::Revolute(a)) => revolute(axis(lw, a).unwrap_or([0.0, 0.0, 1.0])),
         Some(JointKindAst::Prismatic(a)) => ir::Joint::Prismatic {
             axis: axis(lw, a).unwrap_or([0.0, 0.0, 1.0]),

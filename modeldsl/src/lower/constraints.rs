@@ -73,10 +73,10 @@ fn mark_one(lw: &mut Lowerer, coords: &mut [CoordInfo], ci: usize, lhs: &Ident) 
         )),
         CoordState::Free if c.free_joint => lw.errs.push(err(
             format!(
-                "`{}` belongs to a free joint and cannot be constrained",
+                "`{}` belongs to a free or spherical joint and cannot be constrained",
                 lhs.name
             ),
-            "a free-joint coordinate",
+            "a coordinate of a multi-axis joint",
             "constraints apply to the coordinates of one-coordinate joints",
         )),
         CoordState::Free => {

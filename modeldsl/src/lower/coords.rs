@@ -55,6 +55,21 @@ pub struct CoordInfo<'a> {
 const FREE_SUFFIX: [&str; 6] = ["x", "y", "z", "yaw", "pitch", "roll"];
 /// The suffixes of a free joint's default speed names, `BODY_vx` … `BODY_wz`.
 const FREE_SPEEDS: [&str; 6] = ["vx", "vy", "vz", "wx", "wy", "wz"];
+/// The suffixes of a spherical joint's default coordinate names, `BODY_yaw` … `BODY_roll`.
+const SPHERICAL_SUFFIX: [&str; 3] = ["yaw", "pitch", "roll"];
+/// The suffixes of a spherical joint's default speed names, `BODY_wx` … `BODY_wz`.
+const SPHERICAL_SPEEDS: [&str; 3] = ["wx", "wy", "wz"];
+
+/// The coordinates' and speeds' default suffixes of a joint with several coordinates.
+fn multi_dof_suffixes(
+    kind: &JointKindAst,
+) -> Option<(&'static [&'static str], &'static [&'static str])> {
+    match kind {
+        JointKindAst::Free => Some((&FREE_SUFFIX, &FREE_SPEEDS)),
+        JointKindAst::Spherical => Some((&SPHERICAL_SUFFIX, &SPHERICAL_SPEEDS)),
+        _ => None,
+    }
+}
 
 /// Reports a clause (`coord`, `speeds`, `driven`, …) that the joint does not take.
 fn clause_error(lw: &mut Lowerer, span: Span, msg: String, help: &str) {
@@ -83,7 +98,9 @@ pub fn coordinates<'a>(lw: &mut Lowerer, tree: &Tree<'a>) -> Vec<CoordInfo<'a>> 
         check_clauses(lw, b, j);
         match j.kind {
             JointKindAst::Fixed => {}
-            JointKindAst::Free => out.extend(free_joint_coords(lw, bi, b, j)),
+            JointKindAst::Free | JointKindAst::Spherical => {
+                out.extend(multi_dof_coords(lw, bi, b, j))
+            }
             _ => out.push(one_dof_coord(lw, bi, b, j)),
         }
     }
@@ -94,14 +111,17 @@ pub fn coordinates<'a>(lw: &mut Lowerer, tree: &Tree<'a>) -> Vec<CoordInfo<'a>> 
 /// Reports the clauses of a joint that its kind does not take: `coords`/`speeds` on any
 /// but a free joint, `coord`, `speed` and `driven` on a free or fixed joint.
 fn check_clauses(lw: &mut Lowerer, b: &BodyInfo, j: &JointAst) {
-    let one_dof = !matches!(j.kind, JointKindAst::Free | JointKindAst::Fixed);
-    if !matches!(j.kind, JointKindAst::Free) {
+    let one_dof = !matches!(
+        j.kind,
+        JointKindAst::Free | JointKindAst::Spherical | JointKindAst::Fixed
+    );
+    if multi_dof_suffixes(&j.kind).is_none() {
         for (what, list) in [("coords", &j.coords), ("speeds", &j.speeds)] {
             if let Some((_, span)) = list {
                 clause_error(
                     lw,
                     *span,
-                    format!("`{what}` is only for `free` joints"),
+                    format!("`{what}` is only for `free` and `spherical` joints"),
                     "a one-coordinate joint takes `coord NAME` and `speed NAME`",
                 );
             }
@@ -122,19 +142,19 @@ fn check_clauses(lw: &mut Lowerer, b: &BodyInfo, j: &JointAst) {
     }
 }
 
-/// Reports `coord`, `speed` and `driven` on a free or fixed joint.
+/// Reports `coord`, `speed` and `driven` on a free, spherical or fixed joint.
 fn check_multi_dof_clauses(lw: &mut Lowerer, b: &BodyInfo, j: &JointAst) {
-    let kind = if matches!(j.kind, JointKindAst::Free) {
-        "free"
-    } else {
-        "fixed"
+    let kind = match j.kind {
+        JointKindAst::Free => "free",
+        JointKindAst::Spherical => "spherical",
+        _ => "fixed",
     };
     if let Some(c) = &j.coord {
         clause_error(
             lw,
             c.span,
             format!("`coord` on a `{kind}` joint"),
-            "a free joint names its six coordinates with `coords (x, y, z, yaw, pitch, roll)`; a fixed joint has none",
+            "a free joint names its six coordinates with `coords (x, y, z, yaw, pitch, roll)`, a spherical joint its three with `coords (yaw, pitch, roll)`; a fixed joint has none",
         );
     }
     if let Some(s) = j.speed.as_ref().or(b.speed) {
@@ -142,7 +162,7 @@ fn check_multi_dof_clauses(lw: &mut Lowerer, b: &BodyInfo, j: &JointAst) {
             lw,
             s.span,
             format!("`speed` on a `{kind}` joint"),
-            "a free joint names its six speeds with `speeds (vx, vy, vz, wx, wy, wz)`; a fixed joint has none",
+            "a free joint names its six speeds with `speeds (vx, vy, vz, wx, wy, wz)`, a spherical joint its three with `speeds (wx, wy, wz)`; a fixed joint has none",
         );
     }
     if let Some(d) = &j.driven {
@@ -202,16 +222,25 @@ fn one_dof_coord<'a>(
     }
 }
 
-/// The six coordinates of a free joint of body `bi`, with their speeds.
-fn free_joint_coords<'a>(
+/// The coordinates of a free (six) or spherical (three) joint of body `bi`, with their
+/// speeds.
+fn multi_dof_coords<'a>(
     lw: &mut Lowerer,
     bi: usize,
     b: &BodyInfo<'a>,
     j: &JointAst,
 ) -> Vec<CoordInfo<'a>> {
     let bname = &b.ast.name.name;
-    let names = six(lw, &j.coords, "coords", bname, &FREE_SUFFIX);
-    let speeds = six(lw, &j.speeds, "speeds", bname, &FREE_SPEEDS);
+    let Some((coords, rates)) = multi_dof_suffixes(&j.kind) else {
+        return Vec::new();
+    };
+    let kind = if coords.len() == 6 {
+        "free"
+    } else {
+        "spherical"
+    };
+    let names = listed(lw, &j.coords, ("coords", kind), bname, coords);
+    let speeds = listed(lw, &j.speeds, ("speeds", kind), bname, rates);
     names
         .into_iter()
         .zip(speeds)
@@ -244,13 +273,14 @@ fn declare(lw: &mut Lowerer, coords: &mut [CoordInfo]) {
     }
 }
 
-/// Six names from a `coords (..)`/`speeds (..)` list, or the defaults `BODY_suffix`.
-fn six(
+/// The names of a `coords (..)`/`speeds (..)` list (`what`, of a `kind` joint), as many
+/// as `suffix` has, or the defaults `BODY_suffix`.
+fn listed(
     lw: &mut Lowerer,
     list: &Option<(Vec<Ident>, Span)>,
-    what: &str,
+    (what, kind): (&str, &str),
     body: &str,
-    suffix: &[&str; 6],
+    suffix: &[&str],
 ) -> Vec<NameAt> {
     let defaults = || {
         suffix
@@ -262,7 +292,7 @@ fn six(
             .collect()
     };
     match list {
-        Some((names, _)) if names.len() == 6 => names
+        Some((names, _)) if names.len() == suffix.len() => names
             .iter()
             .map(|n| NameAt {
                 name: n.name.clone(),
@@ -272,11 +302,19 @@ fn six(
         Some((names, span)) => {
             lw.errs.push(
                 Diagnostic::new(
-                    format!("a free joint needs 6 {what}, found {}", names.len()),
+                    format!(
+                        "a {kind} joint needs {} {what}, found {}",
+                        suffix.len(),
+                        names.len()
+                    ),
                     *span,
                 )
                 .label("wrong number of names")
-                .help(format!("list six names: {}", suffix.join(", "))),
+                .help(format!(
+                    "list {} names: {}",
+                    suffix.len(),
+                    suffix.join(", ")
+                )),
             );
             defaults()
         }

@@ -119,8 +119,9 @@ impl Parser<'_> {
     /// A `joint` line's kind and clauses; `start` is the keyword.
     fn joint(&mut self, start: Span) -> PResult<JointAst> {
         let k = self.ident().map_err(|_| {
-            self.expected("a joint kind")
-                .help("joint kinds: revolute, prismatic, feather, flap, lag, free, fixed")
+            self.expected("a joint kind").help(
+                "joint kinds: revolute, prismatic, feather, flap, lag, free, spherical, fixed",
+            )
         })?;
         let kind = match k.name.as_str() {
             "revolute" => JointKindAst::Revolute(self.axis()?),
@@ -129,12 +130,13 @@ impl Parser<'_> {
             "flap" => JointKindAst::Flap,
             "lag" => JointKindAst::Lag,
             "free" => JointKindAst::Free,
+            "spherical" => JointKindAst::Spherical,
             "fixed" => JointKindAst::Fixed,
             other => {
                 return Err(
                     Diagnostic::new(format!("unknown joint kind `{other}`"), k.span)
                         .label("not a joint kind")
-                        .help("joint kinds: revolute, prismatic, feather, flap, lag, free, fixed"),
+                        .help("joint kinds: revolute, prismatic, feather, flap, lag, free, spherical, fixed"),
                 );
             }
         };

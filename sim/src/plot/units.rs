@@ -82,6 +82,7 @@ pub fn coordinate_unit(model: &Model, c: usize) -> Option<&'static str> {
             .iter()
             .position(|&k| k == c)
             .map(|i| if i < 3 { "m" } else { "rad" }),
+        Joint::Spherical { coords } => coords.contains(&c).then_some("rad"),
         _ => None,
     })
 }

@@ -88,7 +88,7 @@ const LENGTH: StateUnits = StateUnits {
 };
 
 /// The units of the free coordinate with index `coord` and of its speed, known from the
-/// joint that owns it: a revolute joint's angle and a free joint's three Euler angles are
+/// joint that owns it: a revolute joint's angle and a free (or spherical) joint's three Euler angles are
 /// in rad (their speeds, the joint rate and the body's angular velocity components, in
 /// rad/s); a prismatic joint's and a free joint's translations are in m (m/s). `None`
 /// for a coordinate no joint names.
@@ -101,6 +101,7 @@ pub fn state_units(model: &modeldsl::Model, coord: usize) -> Option<StateUnits> 
             0..=2 => Some(LENGTH),
             _ => Some(ANGLE),
         },
+        modeldsl::Joint::Spherical { coords } => coords.contains(&coord).then_some(ANGLE),
         _ => None,
     }
 }
