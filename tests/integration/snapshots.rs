@@ -30,6 +30,8 @@ document_snapshots! {
     calibre3_markdown: "calibre3", markdown;
     nonminimal_pendulum_markdown: "nonminimal_pendulum", markdown;
     four_bar_markdown: "four_bar", markdown;
+    rolling_disc_markdown: "rolling_disc", markdown;
+    spherical_pendulum_markdown: "spherical_pendulum", markdown;
     pendulum_rust: "pendulum", rust;
     rotor_lag_rust: "rotor_lag", rust;
     vision_platform_rust: "vision_platform", rust;

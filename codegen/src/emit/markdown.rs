@@ -236,6 +236,35 @@ The right-hand side changes branch only where one of \
         }
     }
 
+    /// Where the rolling wheels' constraints come from, when the model has wheels.
+    fn wheels(&mut self) {
+        let m = &self.eq.model;
+        if m.wheels.is_empty() {
+            return;
+        }
+        let names: Vec<String> = m
+            .wheels
+            .iter()
+            .map(|w| format!("`{}`", m.bodies[w.body].name))
+            .collect();
+        let _ = writeln!(
+            self.out,
+            "{} without slipping on the ground, the plane through the \
+             origin of $N$ normal to gravity. A wheel of radius $R$ and axle $a$ touches it \
+             at $r_c = R\\,w / |w|$ from its centre, $w = n - (n \\cdot a)\\,a$ with $n$ the \
+             direction of gravity (in the wheel's axes); the speed constraints of a wheel \
+             are the two ground-plane components of the velocity of its material point \
+             there, $v_{{\\mathrm{{centre}}}} + \\omega \\times r_c$, and a wheel with a \
+             height coordinate has the contact's depth below the ground among the \
+             configuration constraints.\n",
+            if names.len() == 1 {
+                format!("The wheel {} rolls", names[0])
+            } else {
+                format!("The wheels {} roll", names.join(", "))
+            }
+        );
+    }
+
     /// The speed constraints, when the model has some, and what they do to the
     /// equations.
     fn speed_constraints(&mut self) {
@@ -264,6 +293,7 @@ The right-hand side changes branch only where one of \
              (rows and columns in speed order).\n",
             dependent.join(", ")
         );
+        self.wheels();
         let configuration = &self.eq.configuration_constraints;
         if !configuration.is_empty() {
             let determined: Vec<String> = configuration
