@@ -162,3 +162,60 @@ fn a_second_bicycle_set_with_set_matches_the_reference_with_its_parameters() {
     // The changes move the speeds: the test would not pass on the benchmark's values.
     assert!((weave.speed - 4.292382536341).abs() > 1e-3, "{weave:?}");
 }
+
+/// The nonlinear bicycle released with a small lean: inside the self-stable range it
+/// rights itself, below the weave speed the lean grows, as the linear model's
+/// eigenvalues say; it stays on its rolling constraints throughout.
+#[test]
+fn released_leaning_the_bicycle_rights_itself_at_5_mps_and_not_at_3_mps() {
+    use sim::model::constraint_residual;
+    use sim::simulate::{SimOptions, simulate};
+    let mut model = open("whipple_bicycle", EngineChoice::Generated);
+    let ir = model.ir().clone();
+    let mut final_lean = Vec::new();
+    for (v, t_end) in [(5.0, 8.0), (3.0, 2.0)] {
+        model.values_mut().set_str(&ir, &format!("v={v}")).unwrap();
+        model.values_mut().set_str(&ir, "u_phi=0.02").unwrap();
+        project_initial(model.as_mut()).unwrap();
+        let opts = SimOptions {
+            t0: 0.0,
+            t_end,
+            dt_out: 0.05,
+            integrator: sim::integrate::Options {
+                rtol: 1e-10,
+                atol: 1e-12,
+                ..sim::integrate::Options::default()
+            },
+            progress: false,
+            signals: Vec::new(),
+            input_series: Vec::new(),
+        };
+        let traj = simulate(model.as_mut(), &opts).unwrap();
+        for (k, row) in traj.rows.iter().enumerate() {
+            let residual = constraint_residual(model.as_mut(), traj.t[k], &row[..16]).unwrap();
+            assert!(
+                residual <= 1e-9,
+                "v = {v}: residual {residual:e} at t = {}",
+                traj.t[k]
+            );
+        }
+        let lean = traj.series("lean").unwrap();
+        let peak = lean.iter().fold(0.0f64, |a, l| a.max(l.abs()));
+        let last = lean.last().unwrap().abs();
+        final_lean.push((v, peak, last));
+    }
+    let (_, peak5, last5) = final_lean[0];
+    let (_, peak3, last3) = final_lean[1];
+    // At 5 m/s the slowest mode decays as e^(-0.32 t): after 8 s the lean is a tenth of
+    // its peak or less. At 3 m/s the weave grows as e^(1.7 t): after 2 s the same push
+    // has leaned the bicycle ten times further than it ever leaned at 5 m/s.
+    assert!(last5 < 0.1 * peak5, "5 m/s: peak {peak5}, last {last5}");
+    assert!(
+        last3 > 10.0 * peak5,
+        "3 m/s: last {last3}, 5 m/s peak {peak5}"
+    );
+    assert!(
+        last3 >= 0.9 * peak3,
+        "3 m/s: the lean is still growing: peak {peak3}, last {last3}"
+    );
+}
