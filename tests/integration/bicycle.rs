@@ -169,7 +169,7 @@ fn a_second_bicycle_set_with_set_matches_the_reference_with_its_parameters() {
 #[test]
 fn released_leaning_the_bicycle_rights_itself_at_5_mps_and_not_at_3_mps() {
     use sim::model::constraint_residual;
-    use sim::simulate::{SimOptions, simulate};
+    use sim::simulate::simulate;
     let mut model = open("whipple_bicycle", EngineChoice::Generated);
     let ir = model.ir().clone();
     let mut final_lean = Vec::new();
@@ -177,19 +177,7 @@ fn released_leaning_the_bicycle_rights_itself_at_5_mps_and_not_at_3_mps() {
         model.values_mut().set_str(&ir, &format!("v={v}")).unwrap();
         model.values_mut().set_str(&ir, "u_phi=0.02").unwrap();
         project_initial(model.as_mut()).unwrap();
-        let opts = SimOptions {
-            t0: 0.0,
-            t_end,
-            dt_out: 0.05,
-            integrator: sim::integrate::Options {
-                rtol: 1e-10,
-                atol: 1e-12,
-                ..sim::integrate::Options::default()
-            },
-            progress: false,
-            signals: Vec::new(),
-            input_series: Vec::new(),
-        };
+        let opts = crate::support::tight_run(t_end, 1e-10);
         let traj = simulate(model.as_mut(), &opts).unwrap();
         for (k, row) in traj.rows.iter().enumerate() {
             let residual = constraint_residual(model.as_mut(), traj.t[k], &row[..16]).unwrap();

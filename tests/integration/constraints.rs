@@ -9,7 +9,6 @@
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use sim::integrate::Options;
 use sim::model::{EngineChoice, constraint_residual, load_source};
 use sim::simulate::{SimOptions, simulate};
 
@@ -44,19 +43,7 @@ fn assert_speed_dots(what: &str, got: &[f64], want: &[f64], scale: f64, x: &[f64
 
 /// A run from the initial state to `t_end` at tight tolerances.
 fn tight(t_end: f64) -> SimOptions {
-    SimOptions {
-        t0: 0.0,
-        t_end,
-        dt_out: 0.05,
-        integrator: Options {
-            rtol: 1e-10,
-            atol: 1e-12,
-            ..Options::default()
-        },
-        progress: false,
-        signals: Vec::new(),
-        input_series: Vec::new(),
-    }
+    crate::support::tight_run(t_end, 1e-10)
 }
 
 #[test]

@@ -2,7 +2,6 @@
 //! conical motion, its energy along a tumbling run, and the same pendulum hung from three
 //! revolute joints (z, y, x) whose speeds are the angles' rates.
 
-use sim::integrate::Options;
 use sim::model::{EngineChoice, load_source};
 use sim::simulate::{SimOptions, simulate};
 
@@ -56,19 +55,7 @@ fn the_pendulum_turns_steadily_at_the_conical_closed_form_rate_and_not_off_it() 
 }
 
 fn tight(t_end: f64) -> SimOptions {
-    SimOptions {
-        t0: 0.0,
-        t_end,
-        dt_out: 0.05,
-        integrator: Options {
-            rtol: 1e-11,
-            atol: 1e-12,
-            ..Options::default()
-        },
-        progress: false,
-        signals: Vec::new(),
-        input_series: Vec::new(),
-    }
+    crate::support::tight_run(t_end, 1e-11)
 }
 
 #[test]

@@ -51,3 +51,21 @@ pub fn all_models() -> Vec<String> {
     v.sort();
     v
 }
+
+/// A run from the initial state to `t_end` at tight tolerances (`rtol`; `atol` 1e-12),
+/// sampled every 0.05 s.
+pub fn tight_run(t_end: f64, rtol: f64) -> sim::simulate::SimOptions {
+    sim::simulate::SimOptions {
+        t0: 0.0,
+        t_end,
+        dt_out: 0.05,
+        integrator: sim::integrate::Options {
+            rtol,
+            atol: 1e-12,
+            ..sim::integrate::Options::default()
+        },
+        progress: false,
+        signals: Vec::new(),
+        input_series: Vec::new(),
+    }
+}

@@ -10,22 +10,21 @@ fn json(o: &std::process::Output) -> serde_json::Value {
     serde_json::from_slice(&o.stdout).expect("JSON on stdout")
 }
 
+/// Runs `study bicycle --out OUT` with `extra` options, which must succeed, and reads
+/// back the summary it wrote.
+fn study(out: &std::path::Path, extra: &[&str]) -> serde_json::Value {
+    let mut args = vec!["study", "bicycle", "--out", out.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    let o = kanesim_in(&workspace(), &args);
+    assert!(o.status.success(), "{}", support::stderr(&o));
+    serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap()
+}
+
 #[test]
 fn the_bicycle_study_writes_its_figure_and_the_weave_and_capsize_speeds() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("bicycle");
-    let o = kanesim_in(
-        &workspace(),
-        &[
-            "study",
-            "bicycle",
-            "--out",
-            out.to_str().unwrap(),
-            "--points",
-            "41",
-        ],
-    );
-    assert!(o.status.success(), "{}", support::stderr(&o));
+    let summary = study(&out, &["--points", "41"]);
     for f in [
         "eigenvalues.csv",
         "eigenvalues.svg",
@@ -34,8 +33,6 @@ fn the_bicycle_study_writes_its_figure_and_the_weave_and_capsize_speeds() {
     ] {
         assert!(out.join(f).is_file(), "{f}");
     }
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     let weave = summary["weave_speed_mps"].as_f64().unwrap();
     let capsize = summary["capsize_speed_mps"].as_f64().unwrap();
     assert!((weave - 4.292382536341).abs() < 1e-9, "{weave}");
@@ -79,22 +76,7 @@ fn a_set_changes_the_bicycle_and_the_forward_speed_is_the_studys_own() {
     );
     assert_refused_at_once(&o, &["--max-speed", "0.1 to 100"]);
     assert!(!out.exists(), "nothing written on a refusal");
-    let o = kanesim_in(
-        &workspace(),
-        &[
-            "study",
-            "bicycle",
-            "--out",
-            out.to_str().unwrap(),
-            "--points",
-            "21",
-            "--set",
-            "mB=70",
-        ],
-    );
-    assert!(o.status.success(), "{}", support::stderr(&o));
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let summary = study(&out, &["--points", "21", "--set", "mB=70"]);
     assert_eq!(summary["sets"]["mB"], 70.0);
     let weave = summary["weave_speed_mps"].as_f64().unwrap();
     assert!(
@@ -103,18 +85,17 @@ fn a_set_changes_the_bicycle_and_the_forward_speed_is_the_studys_own() {
     );
 }
 
+/// `kanesim modes` of the bicycle at 5 m/s as JSON, with `extra` options.
+fn bicycle_modes_at_5_mps(extra: &[&str]) -> std::process::Output {
+    let path = model("whipple_bicycle.mdl");
+    let mut args = vec!["modes", path.as_str(), "--set", "v=5", "--json"];
+    args.extend_from_slice(extra);
+    kanesim_in(&workspace(), &args)
+}
+
 #[test]
 fn modes_of_the_bicycle_at_a_speed_are_its_lean_and_steer_and_labelled_zeros() {
-    let o = kanesim_in(
-        &workspace(),
-        &[
-            "modes",
-            &model("whipple_bicycle.mdl"),
-            "--set",
-            "v=5",
-            "--json",
-        ],
-    );
+    let o = bicycle_modes_at_5_mps(&[]);
     let e = support::stderr(&o);
     assert!(
         e.contains("steady motion: only x, theta_R, theta_F move"),
@@ -158,16 +139,6 @@ fn modes_of_the_bicycle_at_a_speed_are_its_lean_and_steer_and_labelled_zeros() {
         .collect();
     assert_eq!(ignorable, ["x", "y", "theta_R", "theta_F"]);
     // The full state keeps every coordinate and speed.
-    let o = kanesim_in(
-        &workspace(),
-        &[
-            "modes",
-            &model("whipple_bicycle.mdl"),
-            "--set",
-            "v=5",
-            "--json",
-            "--full-state",
-        ],
-    );
+    let o = bicycle_modes_at_5_mps(&["--full-state"]);
     assert_eq!(json(&o)["states"].as_array().unwrap().len(), 16);
 }
