@@ -230,3 +230,38 @@ pub fn slip_constraints(
     }
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::ground_directions;
+
+    fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+        a.iter().zip(&b).map(|(x, y)| x * y).sum()
+    }
+
+    #[test]
+    fn the_ground_directions_are_orthonormal_and_normal_to_gravity() {
+        let tilted = {
+            let v = [0.3, -0.2, -0.9f64];
+            let n = dot(v, v).sqrt();
+            v.map(|x| x / n)
+        };
+        for down in [[0.0, 0.0, -1.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0], tilted] {
+            let [t1, t2] = ground_directions(down);
+            for (a, b, want) in [
+                (t1, t1, 1.0),
+                (t2, t2, 1.0),
+                (t1, t2, 0.0),
+                (t1, down, 0.0),
+                (t2, down, 0.0),
+            ] {
+                assert!((dot(a, b) - want).abs() < 1e-15, "{down:?}: {t1:?} {t2:?}");
+            }
+        }
+        // Gravity along an axis of N: the other two axes, as written.
+        assert_eq!(
+            ground_directions([0.0, 0.0, 1.0]),
+            [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]
+        );
+    }
+}

@@ -125,3 +125,45 @@ pub fn linearize_minimal(
     let left_out = dependent.iter().map(|&d| full.states[d].clone()).collect();
     Ok((minimal, left_out))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A point on a line `y = k x` in the plane, both coordinates states, the constraint
+    /// `u_y − k u_x = 0` (and its configuration form, `y − k x = 0`, whose time derivative
+    /// it is). The full model moves each coordinate at its speed, and both speeds decay
+    /// as `−c u`; restricted to the line, one coordinate and one speed remain.
+    #[test]
+    fn the_restriction_keeps_the_motion_along_the_constraints() {
+        let (k, c) = (2.0, 0.5);
+        let names = ["x", "y", "u_x", "u_y"].map(String::from).to_vec();
+        let mut a = DMatrix::zeros(4, 4);
+        a[(0, 2)] = 1.0;
+        a[(1, 3)] = 1.0;
+        a[(2, 2)] = -c;
+        a[(3, 3)] = -c;
+        let full = LinearModel {
+            states: names,
+            coordinates: 2,
+            inputs: Vec::new(),
+            outputs: vec!["y".into()],
+            a,
+            b: DMatrix::zeros(4, 0),
+            c: DMatrix::from_row_slice(1, 4, &[0.0, 1.0, 0.0, 0.0]),
+            d: DMatrix::zeros(1, 0),
+        };
+        // Rows: the speed constraint, then the configuration one; dependent: u_y, y.
+        let r = DMatrix::from_row_slice(2, 4, &[0.0, 0.0, -k, 1.0, -k, 1.0, 0.0, 0.0]);
+        let min = restrict(&full, &r, &[3, 1]).unwrap();
+        assert_eq!(min.states, ["x", "u_x"]);
+        assert_eq!(min.coordinates, 1);
+        assert_eq!(min.a, DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 0.0, -c]));
+        // The output y = k x along the line.
+        assert_eq!(min.c, DMatrix::from_row_slice(1, 2, &[k, 0.0]));
+        // Constraints whose dependent columns are singular are refused, naming them.
+        let singular = DMatrix::from_row_slice(2, 4, &[0.0, 0.0, -k, 0.0, -k, 0.0, 0.0, 0.0]);
+        let err = restrict(&full, &singular, &[3, 1]).unwrap_err();
+        assert!(err.to_string().contains("u_y, y"), "{err}");
+    }
+}

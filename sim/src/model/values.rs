@@ -179,3 +179,33 @@ pub enum SetError {
         value: String,
     },
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn model() -> Model {
+        let text = "model m\n\
+            param v = 5\n\
+            param r = 0.5\n\
+            body wheel {\n  parent N\n  joint revolute y coord phi speed w\n  mass 1\n  inertia (1, 1, 1)\n}\n\
+            init w = -v/r\n\
+            init phi = 2*r\n";
+        modeldsl::compile(text, "m.mdl").unwrap()
+    }
+
+    #[test]
+    fn an_initial_value_written_with_parameters_follows_them_unless_set_itself() {
+        let m = model();
+        let mut v = Values::defaults(&m);
+        assert_eq!(v.initial, vec![1.0, -10.0]);
+        v.set(&m, "v", 8.0).unwrap();
+        assert_eq!(v.initial, vec![1.0, -16.0]);
+        v.set(&m, "r", 1.0).unwrap();
+        assert_eq!(v.initial, vec![2.0, -8.0]);
+        // Set itself, a value has the last word over its expression.
+        v.set(&m, "w", 3.0).unwrap();
+        v.set(&m, "v", 2.0).unwrap();
+        assert_eq!(v.initial, vec![2.0, 3.0]);
+    }
+}
