@@ -64,6 +64,10 @@ impl PyModel {
             Err(OpenError::Other(m)) => return Err(model_error_plain(py, &file, &m)),
         };
         let n = engine.model().n_states();
+        let mut engine = engine;
+        // As the command line loads a model: its initial state put on its constraints.
+        sim::model::project_initial(engine.model_mut())
+            .map_err(|e| model_error_plain(py, &file, &format!("{file}: {e}")))?;
         let mut model = PyModel {
             engine,
             source: text,

@@ -86,6 +86,14 @@ pub fn apply(
             .set(&ir, &a.name, a.value)
             .map_err(|e| bad_arg(format!("set {}={}: {e}", a.name, a.value)))?;
     }
+    // As the command line's `--set`: the initial state put back on the constraints.
+    sim::model::project_initial(model).map_err(|e| {
+        let shown: Vec<String> = sets
+            .iter()
+            .map(|a| format!("{}={}", a.name, a.value))
+            .collect();
+        bad_arg(format!("set {}: {e}", shown.join(" ")))
+    })?;
     let params: Vec<(String, f64)> = sets
         .iter()
         .filter(|a| ir.param_index(&a.name).is_some())

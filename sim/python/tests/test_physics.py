@@ -121,3 +121,18 @@ def test_constant_force_accelerates_the_centre_of_mass():
     r = m.simulate(1.0, dt_out=0.1, rtol=1e-12, atol=1e-14)
     # p_x(t) = F t from rest
     assert np.allclose(r["p_x"], 2.0 * r.t, rtol=0, atol=1e-10)
+
+
+def test_a_constrained_model_starts_on_its_constraints_and_set_keeps_it_there():
+    """The rolling disc's contact moves at r u_phi along its heading (u_x, u_y are
+    dependent): the initial state is put on the constraints at load and after `set`, as
+    the command line's is."""
+    m = kanesim.load(MODELS / "rolling_disc.mdl", set={"psi": 0.5, "u_phi": 3.0})
+    x = m.initial_state
+    r = 0.3
+    assert x[5] == pytest.approx(r * 3.0 * math.cos(0.5), abs=1e-14)
+    assert x[6] == pytest.approx(r * 3.0 * math.sin(0.5), abs=1e-14)
+    b = kanesim.load(MODELS / "whipple_bicycle.mdl", set={"v": 4.0})
+    names = b.states
+    assert b.initial_state[names.index("u_x")] == pytest.approx(4.0, abs=1e-12)
+    assert b.initial_state[names.index("u_F")] == pytest.approx(-4.0 / 0.35, abs=1e-12)
