@@ -9,7 +9,8 @@
 //! inputs), [`signals`], [`tree`] (the body tree), [`coords`] (joint coordinates and
 //! speeds), [`constraints`], [`bodies`], [`rolling`] (rolling wheels, their contact
 //! points and constraints), [`configuration_constraints`], [`speed_constraints`],
-//! [`inits`], [`forces`] and [`outputs`];
+//! [`inits`], [`forces`] and [`outputs`] (and [`joint_loads`], which refuses a joint
+//! load a constraint's force would falsify);
 //! [`resolve`] resolves the names of an expression in its context, and [`suggest`] finds
 //! the "did you mean" of a misspelt name.
 
@@ -20,6 +21,7 @@ mod coords;
 mod forces;
 mod header;
 mod inits;
+mod joint_loads;
 mod outputs;
 mod params;
 mod resolve;
@@ -249,6 +251,12 @@ impl Lowerer {
         }
         let forces = forces::lower_forces(self, file);
         let outputs = outputs::lower_outputs(self, file);
+        let acting = joint_loads::Constraints {
+            bodies: &bodies,
+            speed: &speed_constraints,
+            configuration: &configuration_constraints,
+        };
+        joint_loads::check(self, file, &outputs, &acting);
         Some(Model {
             name: header.name,
             title: header.title,
