@@ -207,3 +207,77 @@ fn released_leaning_the_bicycle_rights_itself_at_5_mps_and_not_at_3_mps() {
         "3 m/s: the lean is still growing: peak {peak3}, last {last3}"
     );
 }
+
+/// Leaned, steered and turning, off the linearisation: the derived bicycle's speed
+/// derivatives against sympy's KanesMethod on the same bicycle, built independently in
+/// `bench/sympy_bicycle.py` (its dependent speeds, the velocity constraints and the
+/// front contact's height as a configuration constraint), at three states on the
+/// constraints, to 1e-11.
+#[test]
+#[cfg_attr(
+    kanesim_missing_sympy,
+    ignore = "needs Python with sympy (set KANESIM_SYMPY_PYTHON or run .ci/run)"
+)]
+fn the_bicycle_agrees_with_sympys_kanes_method_away_from_upright_running() {
+    let python = crate::support::sympy_python();
+    let dir = tempfile::tempdir().unwrap();
+    let mut model = open("whipple_bicycle", EngineChoice::Generated);
+    let ir = model.ir().clone();
+    let states = [
+        [
+            "phi=0.1",
+            "delta=0.2",
+            "u_phi=0.3",
+            "u_delta=-0.2",
+            "v=4",
+            "psi=0.3",
+        ],
+        [
+            "phi=-0.4",
+            "delta=-0.6",
+            "u_phi=-1.0",
+            "u_delta=0.8",
+            "v=2",
+            "theta_R=1",
+        ],
+        [
+            "phi=0.25",
+            "delta=0.05",
+            "u_phi=0.1",
+            "u_delta=2.0",
+            "v=7",
+            "theta_F=2",
+        ],
+    ];
+    let mut files = Vec::new();
+    for (k, sets) in states.iter().enumerate() {
+        let mut values = sim::model::Values::defaults(&ir);
+        for s in sets {
+            values.set_str(&ir, s).unwrap();
+        }
+        *model.values_mut() = values;
+        project_initial(model.as_mut()).unwrap();
+        let x = model.values().initial.clone();
+        let mut dx = vec![0.0; 16];
+        model.rhs(0.0, &x, &mut dx).unwrap();
+        let doc = serde_json::json!({"q": &x[..8], "u": &x[8..], "udot": &dx[8..]});
+        let path = dir.path().join(format!("state{k}.json"));
+        std::fs::write(&path, doc.to_string()).unwrap();
+        files.push(path);
+    }
+    let script = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../bench/sympy_bicycle.py");
+    let out = std::process::Command::new(&python)
+        .arg(&script)
+        .arg("--check")
+        .args(&files)
+        .output()
+        .expect("python runs");
+    assert!(
+        out.status.success(),
+        "sympy failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let line: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON line");
+    let worst = line["udot_max_difference"].as_f64().unwrap();
+    assert!(worst <= 1e-11, "largest difference from sympy {worst:e}");
+}

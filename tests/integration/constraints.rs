@@ -12,7 +12,7 @@ use rand_chacha::ChaCha8Rng;
 use sim::model::{EngineChoice, constraint_residual, load_source};
 use sim::simulate::{SimOptions, simulate};
 
-use crate::support::{model_path, open, params};
+use crate::support::{model_path, open, params, sympy_python};
 
 /// The acceleration of a particle kept at distance `|r|` from the origin by a massless
 /// rod under gravity `g` along +x: `a = g − (|v|² + g·r) r / |r|²`.
@@ -63,16 +63,6 @@ fn the_cartesian_pendulum_accelerates_as_a_particle_held_on_a_circle_in_both_eng
             assert!(constraint_residual(model.as_mut(), 0.0, &x).unwrap() <= 1e-15 * scale);
         }
     }
-}
-
-/// The Python with sympy; fails the test, saying why, when there is none (the test is
-/// ignored when the build script found none outside CI).
-fn sympy_python() -> std::path::PathBuf {
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-    if let Some(why) = kanesim_test_tools::missing(kanesim_test_tools::Tool::Sympy, &root) {
-        panic!("the sympy check cannot run: {why}");
-    }
-    kanesim_test_tools::sympy_python(&root)
 }
 
 #[test]

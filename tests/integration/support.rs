@@ -69,3 +69,13 @@ pub fn tight_run(t_end: f64, rtol: f64) -> sim::simulate::SimOptions {
         input_series: Vec::new(),
     }
 }
+
+/// The Python with sympy; fails the test, saying why, when there is none (the tests that
+/// call it are ignored when the build script found none outside CI).
+pub fn sympy_python() -> PathBuf {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    if let Some(why) = kanesim_test_tools::missing(kanesim_test_tools::Tool::Sympy, &root) {
+        panic!("the sympy check cannot run: {why}");
+    }
+    kanesim_test_tools::sympy_python(&root)
+}
