@@ -530,6 +530,24 @@ pub enum Expr {
 }
 
 impl Expr {
+    /// Calls `f` on this expression and then on each of its subexpressions, depth first.
+    pub fn visit(&self, f: &mut dyn FnMut(&Expr)) {
+        f(self);
+        match self {
+            Expr::Neg(a) => a.visit(f),
+            Expr::Add(a, b)
+            | Expr::Sub(a, b)
+            | Expr::Mul(a, b)
+            | Expr::Div(a, b)
+            | Expr::Pow(a, b) => {
+                a.visit(f);
+                b.visit(f);
+            }
+            Expr::Call(_, args) => args.iter().for_each(|a| a.visit(f)),
+            _ => {}
+        }
+    }
+
     /// The number zero.
     pub fn zero() -> Expr {
         Expr::Num(0.0)

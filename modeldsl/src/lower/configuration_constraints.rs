@@ -40,16 +40,13 @@ pub fn lower_configuration_constraints(
 
 /// The coordinates `e` names directly.
 fn coordinates_named(e: &Expr, out: &mut Vec<usize>) {
-    match e {
-        Expr::Coord(j) if !out.contains(j) => out.push(*j),
-        Expr::Neg(a) => coordinates_named(a, out),
-        Expr::Add(a, b) | Expr::Sub(a, b) | Expr::Mul(a, b) | Expr::Div(a, b) | Expr::Pow(a, b) => {
-            coordinates_named(a, out);
-            coordinates_named(b, out);
+    e.visit(&mut |e| {
+        if let Expr::Coord(j) = e
+            && !out.contains(j)
+        {
+            out.push(*j);
         }
-        Expr::Call(_, args) => args.iter().for_each(|a| coordinates_named(a, out)),
-        _ => {}
-    }
+    });
 }
 
 fn lower_one(

@@ -35,22 +35,15 @@ fn constrained_bodies(
 
 /// Calls `f` with the quantity and the body of every kinematic term of `e` on a body.
 fn kin_bodies(e: &Expr, f: &mut dyn FnMut(Quantity, usize)) {
-    match e {
-        Expr::Kin {
+    e.visit(&mut |e| {
+        if let Expr::Kin {
             quantity, point, ..
-        } => {
-            if let Frame::Body(b) = point.frame {
-                f(*quantity, b);
-            }
+        } = e
+            && let Frame::Body(b) = point.frame
+        {
+            f(*quantity, b);
         }
-        Expr::Neg(a) => kin_bodies(a, f),
-        Expr::Add(a, b) | Expr::Sub(a, b) | Expr::Mul(a, b) | Expr::Div(a, b) | Expr::Pow(a, b) => {
-            kin_bodies(a, f);
-            kin_bodies(b, f);
-        }
-        Expr::Call(_, args) => args.iter().for_each(|a| kin_bodies(a, f)),
-        _ => {}
-    }
+    });
 }
 
 /// Whether body `b` is `top` or one of its descendants.

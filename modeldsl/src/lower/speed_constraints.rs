@@ -87,16 +87,13 @@ pub(super) fn degree(e: &Expr) -> Degree {
 
 /// The speeds `e` names directly, in speed order.
 fn speeds_named(e: &Expr, out: &mut Vec<usize>) {
-    match e {
-        Expr::Speed(i) if !out.contains(i) => out.push(*i),
-        Expr::Neg(a) => speeds_named(a, out),
-        Expr::Add(a, b) | Expr::Sub(a, b) | Expr::Mul(a, b) | Expr::Div(a, b) | Expr::Pow(a, b) => {
-            speeds_named(a, out);
-            speeds_named(b, out);
+    e.visit(&mut |e| {
+        if let Expr::Speed(i) = e
+            && !out.contains(i)
+        {
+            out.push(*i);
         }
-        Expr::Call(_, args) => args.iter().for_each(|a| speeds_named(a, out)),
-        _ => {}
-    }
+    });
 }
 
 /// The IR speed constraints of `file`, in file order; `taken` are the speeds other

@@ -10,7 +10,7 @@ use super::common::check_overrides;
 use super::{ModelArgs, check_out};
 use crate::cli::CliError;
 use crate::fmu::{Platform, Runtime, build_library, package};
-use crate::model::{EngineChoice, Values};
+use crate::model::{EngineChoice, Model, Values};
 
 /// Arguments of `kanesim fmu`.
 #[derive(Debug, Args)]
@@ -44,7 +44,7 @@ pub fn run(args: &FmuArgs) -> Result<(), CliError> {
     })?;
     let shown = args.model.display().to_string();
     let generated = codegen::generate(&text, &shown)?;
-    let starts = start_values(args, &generated.equations.model)?;
+    let starts = start_values(args, &generated.equations)?;
     let tool = format!("kanesim {}", env!("CARGO_PKG_VERSION"));
     let files = codegen::emit::emit_fmu(&generated, &starts, &runtime.crate_dir, &tool)?;
     crate::note!(
@@ -74,10 +74,15 @@ pub fn run(args: &FmuArgs) -> Result<(), CliError> {
 /// The initial state of a model with constraints put on them, as every command starts
 /// from it (the dependent speeds, and the coordinates configuration constraints
 /// determine, solved for from the other values).
-fn projected(args: &FmuArgs, values: &Values) -> Result<Vec<f64>, CliError> {
-    let mut model = crate::model::load(&args.model, EngineChoice::Interpreted)?;
+/// `equations` are the model's, already derived for the FMU's code.
+fn projected(
+    args: &FmuArgs,
+    equations: &codegen::Equations,
+    values: &Values,
+) -> Result<Vec<f64>, CliError> {
+    let mut model = crate::model::InterpretedModel::new(equations.clone())?;
     *model.values_mut() = values.clone();
-    crate::model::project_initial(model.as_mut()).map_err(|source| {
+    crate::model::project_initial(&mut model).map_err(|source| {
         crate::model::LoadError::Constraints {
             file: args.model.display().to_string(),
             source,
@@ -90,8 +95,9 @@ fn projected(args: &FmuArgs, values: &Values) -> Result<Vec<f64>, CliError> {
 /// checks them; a constrained model's initial state is put on its constraints.
 fn start_values(
     args: &FmuArgs,
-    ir: &modeldsl::Model,
+    equations: &codegen::Equations,
 ) -> Result<codegen::emit::FmuStarts, CliError> {
+    let ir = &equations.model;
     let mut values = Values::defaults(ir);
     for s in &args.set {
         values.set_str(ir, s)?;
@@ -103,7 +109,7 @@ fn start_values(
     };
     check_overrides(&model_args, ir)?;
     if !(ir.speed_constraints.is_empty() && ir.configuration_constraints.is_empty()) {
-        values.initial = projected(args, &values)?;
+        values.initial = projected(args, equations, &values)?;
     }
     let calculated = ir
         .params
@@ -136,7 +142,8 @@ mod tests {
             "rolling_disc.mdl",
         )
         .unwrap();
-        let starts = start_values(&args, &ir).unwrap();
+        let equations = codegen::derive(&ir).unwrap();
+        let starts = start_values(&args, &equations).unwrap();
         // x, y, psi, theta, phi, then u_x, u_y, u_psi, u_theta, u_phi: the contact moves
         // at r u_phi along the heading.
         let r = ir.params[ir.param_index("r").unwrap()].value;

@@ -67,10 +67,10 @@ pub fn restrict(
     let independent: Vec<usize> = (0..states).filter(|s| !dependent.contains(s)).collect();
     let r_d = jacobian.select_columns(dependent);
     let r_i = jacobian.select_columns(&independent);
-    let lu = r_d.lu();
-    let solved = lu
+    let solved = r_d
+        .lu()
         .solve(&r_i)
-        .filter(|_| lu.determinant().is_finite() && lu.determinant() != 0.0)
+        .filter(|s| s.iter().all(|x| x.is_finite()))
         .ok_or_else(|| LinearError::ConstraintsSingular {
             states: dependent.iter().map(|&d| full.states[d].clone()).collect(),
         })?;
