@@ -309,6 +309,8 @@ pub enum Stmt {
     ConfigurationConstraint(Box<ImplicitConstraintAst>),
     /// `rolling WHEEL radius R axle AXIS dependent U1, U2 [height Q]`
     Rolling(Box<RollingAst>),
+    /// `speed NAME = EXPR`: the definition of a chosen generalized speed
+    SpeedDefinition(Ident, Expr),
     /// `init NAME = VALUE`
     Init(InitAst),
     /// `force ...` or `moment ...`

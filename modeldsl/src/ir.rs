@@ -311,6 +311,12 @@ pub struct Speed {
     /// them when they are set at run time; `None` for a number.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub init_expr: Option<Expr>,
+    /// A chosen speed's definition (`speed NAME = EXPR`): linear in the motion (its `vel`
+    /// and `angvel` terms), with coefficients in the coordinates, parameters and time.
+    /// `None`: the joint's own speed (the rate of a one-coordinate joint's coordinate, a
+    /// free or spherical joint's velocity component).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub definition: Option<Expr>,
 }
 
 /// A point of the model: a body's joint origin, mass centre, or named point, or the

@@ -129,9 +129,13 @@ fn axis_name(a: [f64; 3]) -> String {
     format!("({:.4}, {:.4}, {:.4})", a[0], a[1], a[2])
 }
 
-/// What a speed is: the rate of its coordinate, or (a free joint's rotation speeds) the
-/// component of the body's angular velocity about one of its own axes.
+/// What a speed is: its definition when the model chooses it, else the rate of its
+/// coordinate, or (a free joint's rotation speeds) the component of the body's angular
+/// velocity about one of its own axes.
 fn speed_meaning(model: &Model, sp: &crate::ir::Speed) -> String {
+    if let Some(d) = &sp.definition {
+        return format!("defined as {}", expr_to_string(model, d));
+    }
     let c = &model.coords[sp.coord];
     let body = &model.bodies[c.body];
     let rotation = match &body.joint {

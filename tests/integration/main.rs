@@ -15,5 +15,6 @@ mod reference;
 mod rolling;
 mod signals;
 mod snapshots;
+mod speeds;
 mod spherical;
 mod support;

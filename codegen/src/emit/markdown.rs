@@ -119,6 +119,7 @@ impl Doc<'_> {
             self.out,
             "## Coordinates and speeds\n\n| $r$ | speed $u_r$ | free coordinate |\n|---|---|---|\n{rows}"
         );
+        self.speed_definitions();
         if self.eq.coord_values.is_empty() {
             return;
         }
@@ -137,6 +138,34 @@ impl Doc<'_> {
             let rhs = latex(&self.eq.pool, e, &|s: Sym| tex_sym(m, s));
             math(&mut self.out, &tex_name(&m.coords[j].name), &rhs);
         }
+    }
+
+    /// The model's chosen speeds (`speed NAME = EXPR`), when it chooses any.
+    fn speed_definitions(&mut self) {
+        let m = &self.eq.model;
+        let defined: Vec<String> = m
+            .speeds
+            .iter()
+            .filter_map(|s| {
+                let d = s.definition.as_ref()?;
+                Some(format!(
+                    "- `{}` = `{}`\n",
+                    s.name,
+                    modeldsl::expr_to_string(m, d)
+                ))
+            })
+            .collect();
+        if defined.is_empty() {
+            return;
+        }
+        let _ = writeln!(
+            self.out,
+            "### Chosen speeds\n\nThe model defines these speeds; every other speed is its \
+             joint's own (the rate of its coordinate, or a free or spherical joint's velocity \
+             component). The kinematical equations below solve the definitions for the \
+             coordinates' rates.\n\n{}",
+            defined.concat()
+        );
     }
 
     fn kinematical_equations(&mut self) {

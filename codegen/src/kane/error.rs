@@ -56,6 +56,27 @@ pub enum DeriveError {
         /// The dependent speeds.
         speeds: Vec<String>,
     },
+    /// Chosen speeds whose definitions cannot be solved for the joints' speeds.
+    #[error(
+        "the speed definitions of {} cannot be solved for the joints' speeds: together with \
+         the other speeds they do not determine the motion (identically); define speeds \
+         that are independent",
+        speeds.join(", ")
+    )]
+    SpeedDefinitionsSingular {
+        /// The defined speeds.
+        speeds: Vec<String>,
+    },
+    /// Chosen speeds whose definitions do not determine the motion at the initial state.
+    #[error(
+        "the speed definitions of {} do not determine the joints' speeds at the initial \
+         state (solving them divides by zero there); start elsewhere or define other speeds",
+        speeds.join(", ")
+    )]
+    SpeedDefinitionsSingularAtStart {
+        /// The defined speeds.
+        speeds: Vec<String>,
+    },
     /// A wheel without `height` whose body chain does not hold it on the ground.
     #[error(
         "wheel `{wheel}` does not stay on the ground: its contact point leaves the ground \

@@ -68,11 +68,11 @@ impl JointMotion {
             Joint::Prismatic { axis, coord } => m.prismatic(p, rates, *axis, *coord),
             Joint::Free { coords } => {
                 let speeds = joint_speeds(model, body, coords)?;
-                m.free(p, coords, &speeds);
+                m.free(p, rates, coords, &speeds);
             }
             Joint::Spherical { coords } => {
                 let speeds = joint_speeds(model, body, coords)?;
-                m.spherical(p, coords, &speeds);
+                m.spherical(p, rates, coords, &speeds);
             }
         }
         Ok(m)
@@ -104,44 +104,41 @@ impl JointMotion {
     }
 
     /// Six coordinates `(x, y, z, yaw, pitch, roll)`: a translation in `O` and the 3-2-1
-    /// rotation `O ← body = Rz(yaw) Ry(pitch) Rx(roll)`; the speeds are the translation
-    /// rates (`O` components) and the body-axis angular velocity.
-    fn free(&mut self, p: &mut Pool, coords: &[usize; 6], speeds: &[usize; 6]) {
+    /// rotation `O ← body = Rz(yaw) Ry(pitch) Rx(roll)`; the joint speeds are the
+    /// translation rates (`O` components) and the body-axis angular velocity.
+    fn free(&mut self, p: &mut Pool, rates: &Rates, coords: &[usize; 6], speeds: &[usize; 6]) {
         let q: Vec<Id> = coords
             .iter()
             .map(|&c| p.sym(Sym::Coord(c as u32)))
             .collect();
         self.translation = V3([q[0], q[1], q[2]]);
-        let u: Vec<Id> = speeds
-            .iter()
-            .map(|&s| p.sym(Sym::Speed(s as u32)))
-            .collect();
-        self.translation_rate = V3([u[0], u[1], u[2]]);
-        for k in 0..3 {
-            let mut e = [0.0; 3];
-            e[k] = 1.0;
-            self.translation_rate_partials[speeds[k]] = Some(V3::num(p, e));
-        }
-        self.rotate_321(p, [q[3], q[4], q[5]], [speeds[3], speeds[4], speeds[5]]);
+        let translational = [speeds[0], speeds[1], speeds[2]];
+        let motion = JointSpeedVector::of(p, rates, translational);
+        self.translation_rate = motion.value;
+        self.translation_rate_partials = motion.partials;
+        self.translation_acc_rem = motion.acc_rem;
+        self.rotate_321(
+            p,
+            rates,
+            [q[3], q[4], q[5]],
+            [speeds[3], speeds[4], speeds[5]],
+        );
     }
 
     /// Three coordinates `(yaw, pitch, roll)`: the free joint's rotation alone, about the
-    /// joint origin; the speeds are the body-axis angular velocity.
-    fn spherical(&mut self, p: &mut Pool, coords: &[usize; 3], speeds: &[usize; 3]) {
+    /// joint origin; the joint speeds are the body-axis angular velocity.
+    fn spherical(&mut self, p: &mut Pool, rates: &Rates, coords: &[usize; 3], speeds: &[usize; 3]) {
         let q = coords.map(|c| p.sym(Sym::Coord(c as u32)));
-        self.rotate_321(p, q, *speeds);
+        self.rotate_321(p, rates, q, *speeds);
     }
 
     /// The 3-2-1 rotation `O ← body = Rz(yaw) Ry(pitch) Rx(roll)` of the angles `q`, with
-    /// the body-axis angular velocity the speeds `speeds`.
-    fn rotate_321(&mut self, p: &mut Pool, q: [Id; 3], speeds: [usize; 3]) {
-        let u = speeds.map(|s| p.sym(Sym::Speed(s as u32)));
-        self.angular_velocity = V3(u);
-        for (k, &speed) in speeds.iter().enumerate() {
-            let mut e = [0.0; 3];
-            e[k] = 1.0;
-            self.angular_velocity_partials[speed] = Some(V3::num(p, e));
-        }
+    /// the body-axis angular velocity the joint speeds `speeds`.
+    fn rotate_321(&mut self, p: &mut Pool, rates: &Rates, q: [Id; 3], speeds: [usize; 3]) {
+        let motion = JointSpeedVector::of(p, rates, speeds);
+        self.angular_velocity = motion.value;
+        self.angular_velocity_partials = motion.partials;
+        self.angular_acc_rem = motion.acc_rem;
         let mut r = M3::identity(p);
         for (k, ax) in [
             (0, [0.0, 0.0, 1.0]),
@@ -177,4 +174,46 @@ pub fn joint_speeds<const N: usize>(
         }
     }
     Ok(speeds)
+}
+
+/// Three joint speeds as the components of one vector (a free joint's translation rate,
+/// a free or spherical joint's angular velocity), with its partials with respect to the
+/// generalized speeds and its derivative's remainder.
+struct JointSpeedVector {
+    value: V3,
+    partials: Partials,
+    acc_rem: V3,
+}
+
+impl JointSpeedVector {
+    /// The joint speeds `speeds` of `rates`: unit partials where they are generalized
+    /// speeds themselves, and otherwise the derivatives of their definitions' solution.
+    fn of(p: &mut Pool, rates: &Rates, speeds: [usize; 3]) -> JointSpeedVector {
+        let ns = rates.joint_speed.len();
+        let value = V3(speeds.map(|s| rates.joint_speed[s]));
+        let acc_rem = V3(speeds.map(|s| rates.joint_speed_rem[s]));
+        let mut partials: Partials = vec![None; ns];
+        let plain = speeds
+            .iter()
+            .all(|&s| rates.joint_speed[s] == p.sym(Sym::Speed(s as u32)));
+        if plain {
+            for (k, &speed) in speeds.iter().enumerate() {
+                let mut e = [0.0; 3];
+                e[k] = 1.0;
+                partials[speed] = Some(V3::num(p, e));
+            }
+        } else {
+            for (i, slot) in partials.iter_mut().enumerate() {
+                let d = value.0.map(|c| p.diff(c, Sym::Speed(i as u32)));
+                if d.iter().any(|&c| !p.is_zero(c)) {
+                    *slot = Some(V3(d));
+                }
+            }
+        }
+        JointSpeedVector {
+            value,
+            partials,
+            acc_rem,
+        }
+    }
 }

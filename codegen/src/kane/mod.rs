@@ -7,8 +7,10 @@
 //! mass matrix (`M_rs = Σ m v_r·v_s + ω_r·I·ω_s`, symmetric by construction) and the
 //! forcing vector (everything that does not multiply a speed derivative).
 
+mod chosen_speeds;
 mod error;
 mod forces;
+mod gauss;
 mod inertia;
 mod joint;
 mod kinematics;
@@ -219,6 +221,15 @@ pub struct TimedEquations {
     pub stages: DeriveStages,
 }
 
+/// Gravity in `N` components: symbolic when the model writes it with parameters (so that
+/// `--set g=…` acts).
+fn gravity_in_n(p: &mut Pool, model: &Model) -> V3 {
+    match &model.gravity_expr {
+        Some(g) => V3(std::array::from_fn(|i| lower_plain(p, &g[i]))),
+        None => V3::num(p, model.gravity),
+    }
+}
+
 /// Derives the equations of motion of `model` with Kane's method.
 pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
     derive_timed(model).map(|t| t.equations)
@@ -234,17 +245,19 @@ pub fn derive_timed(model: &Model) -> Result<TimedEquations, DeriveError> {
         clock = now;
     };
     let mut p = Pool::new();
-    let rates = Rates::build(&mut p, model)?;
-    let kin = Kinematics::build(&mut p, model, &rates)?;
+    let mut rates = Rates::build(&mut p, model)?;
+    let mut kin = Kinematics::build(&mut p, model, &rates)?;
+    if model.speeds.iter().any(|s| s.definition.is_some()) {
+        let gravity = gravity_in_n(&mut p, model);
+        let js = chosen_speeds::joint_speeds(&mut p, model, &rates, &kin, gravity)?;
+        rates = Rates::build_with(&mut p, model, js)?;
+        kin = Kinematics::build(&mut p, model, &rates)?;
+    }
     rolling::check_on_ground(&mut p, model, &kin)?;
     within_budget(&p, "the kinematics")?;
     lap(&mut stages.kinematics);
     let n = model.speeds.len();
-    // Gravity in N: symbolic when the model writes it with parameters (so `--set g=…` acts).
-    let gravity = match &model.gravity_expr {
-        Some(g) => V3(std::array::from_fn(|i| lower_plain(&mut p, &g[i]))),
-        None => V3::num(&mut p, model.gravity),
-    };
+    let gravity = gravity_in_n(&mut p, model);
 
     // Generalized inertia and active forces, accumulated as lists of terms, summed once.
     let mut m_terms: Vec<Vec<Vec<Id>>> = vec![vec![Vec::new(); n]; n];

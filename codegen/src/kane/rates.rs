@@ -30,6 +30,14 @@ pub struct Rates {
     /// For a driven or dependent coordinate, its value in terms of the free coordinates,
     /// time, parameters and inputs (other dependent coordinates substituted).
     pub value: Vec<Option<Id>>,
+    /// The joints' own speeds (the rate of a one-coordinate joint's coordinate, a free or
+    /// spherical joint's velocity components), by speed index, in terms of the
+    /// generalized speeds: the speed itself unless the model chooses its speeds
+    /// (`speed NAME = EXPR`), when it solves the definitions.
+    pub joint_speed: Vec<Id>,
+    /// The time derivative of each joint speed with the speed derivatives set to zero
+    /// (zero where it is the generalized speed itself).
+    pub joint_speed_rem: Vec<Id>,
 }
 
 impl Rates {
@@ -47,8 +55,22 @@ impl Rates {
         })
     }
 
-    /// Builds the rates of every coordinate of `model`.
+    /// Builds the rates of every coordinate of `model`, its joints' speeds the generalized
+    /// speeds themselves.
     pub fn build(p: &mut Pool, model: &Model) -> Result<Rates, DeriveError> {
+        let plain = (0..model.speeds.len())
+            .map(|i| p.sym(Sym::Speed(i as u32)))
+            .collect();
+        Rates::build_with(p, model, plain)
+    }
+
+    /// Builds the rates of every coordinate of `model`, with `joint_speed[i]` the joint
+    /// speed of index `i` in terms of the generalized speeds.
+    pub fn build_with(
+        p: &mut Pool,
+        model: &Model,
+        joint_speed: Vec<Id>,
+    ) -> Result<Rates, DeriveError> {
         let nc = model.coords.len();
         let zero = p.zero();
         let mut w = Work {
@@ -57,7 +79,7 @@ impl Rates {
             accel_rem: vec![zero; nc],
             value: vec![None; nc],
         };
-        free_rates(p, model, &mut w)?;
+        free_rates(p, model, &joint_speed, &mut w)?;
         driven_rates(p, model, &mut w)?;
         dependent_rates(p, model, &mut w)?;
         free_remainders(p, model, &mut w)?;
@@ -67,11 +89,28 @@ impl Rates {
             accel_rem,
             value,
         } = w;
+        let rate: Vec<Id> = rate.into_iter().map(|r| r.unwrap_or(zero)).collect();
+        let mut joint_speed_rem = Vec::with_capacity(joint_speed.len());
+        for (i, &js) in joint_speed.iter().enumerate() {
+            let rem = if js == p.sym(Sym::Speed(i as u32)) {
+                zero
+            } else {
+                dt_with(p, model, &rate, js, false).map_err(|s| {
+                    DeriveError::FreeRateUsesSignal {
+                        coord: model.speeds[i].name.clone(),
+                        signal: model.signals[s].name.clone(),
+                    }
+                })?
+            };
+            joint_speed_rem.push(rem);
+        }
         Ok(Rates {
-            rate: rate.into_iter().map(|r| r.unwrap_or(zero)).collect(),
+            rate,
             partials,
             accel_rem,
             value,
+            joint_speed,
+            joint_speed_rem,
         })
     }
 }
@@ -84,9 +123,14 @@ struct Work {
     value: Vec<Option<Id>>,
 }
 
-/// Free coordinates: q' = u for one-coordinate joints; free joints follow the 3-2-1
-/// angle rates of the body-axis angular velocity.
-fn free_rates(p: &mut Pool, model: &Model, w: &mut Work) -> Result<(), DeriveError> {
+/// Free coordinates: q' = s for one-coordinate joints (`s` the joint speed); free joints
+/// follow the 3-2-1 angle rates of the body-axis angular velocity.
+fn free_rates(
+    p: &mut Pool,
+    model: &Model,
+    joint_speed: &[Id],
+    w: &mut Work,
+) -> Result<(), DeriveError> {
     let nc = model.coords.len();
     let zero = p.zero();
     let Work { rate, partials, .. } = w;
@@ -94,16 +138,18 @@ fn free_rates(p: &mut Pool, model: &Model, w: &mut Work) -> Result<(), DeriveErr
         match &body.joint {
             Joint::Revolute { coord, .. } | Joint::Prismatic { coord, .. } => {
                 if let CoordKind::Free { speed } = model.coords[*coord].kind {
-                    rate[*coord] = Some(p.sym(Sym::Speed(speed as u32)));
-                    let one = p.one();
-                    partials[*coord] = vec![(speed, one)];
+                    rate[*coord] = Some(joint_speed[speed]);
+                    if joint_speed[speed] == p.sym(Sym::Speed(speed as u32)) {
+                        let one = p.one();
+                        partials[*coord] = vec![(speed, one)];
+                    }
                 }
             }
             Joint::Free { coords } => {
                 let speeds = joint_speeds(model, body, coords)?;
                 let mut u = [zero; 6];
                 for (k, &speed) in speeds.iter().enumerate() {
-                    u[k] = p.sym(Sym::Speed(speed as u32));
+                    u[k] = joint_speed[speed];
                 }
                 for k in 0..3 {
                     rate[coords[k]] = Some(u[k]);
@@ -113,7 +159,7 @@ fn free_rates(p: &mut Pool, model: &Model, w: &mut Work) -> Result<(), DeriveErr
             }
             Joint::Spherical { coords } => {
                 let speeds = joint_speeds(model, body, coords)?;
-                let u = speeds.map(|s| p.sym(Sym::Speed(s as u32)));
+                let u = speeds.map(|s| joint_speed[s]);
                 euler_321_rates(p, *coords, u, rate);
             }
             Joint::Fixed => {}

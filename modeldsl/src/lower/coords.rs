@@ -346,6 +346,7 @@ pub fn assign_speeds(lw: &mut Lowerer, coords: &mut [CoordInfo]) -> Vec<ir::Spee
                 coord: i,
                 init: 0.0,
                 init_expr: None,
+                definition: None,
             });
         } else if let Some(s) = span {
             let why = if c.state == CoordState::Driven {

@@ -9,7 +9,7 @@
 //! inputs), [`signals`], [`tree`] (the body tree), [`coords`] (joint coordinates and
 //! speeds), [`constraints`], [`bodies`], [`rolling`] (rolling wheels, their contact
 //! points and constraints), [`configuration_constraints`], [`speed_constraints`],
-//! [`inits`], [`forces`] and [`outputs`] (and [`joint_loads`], which refuses a joint
+//! [`speed_definitions`] (chosen generalized speeds), [`inits`], [`forces`] and [`outputs`] (and [`joint_loads`], which refuses a joint
 //! load a constraint's force would falsify);
 //! [`resolve`] resolves the names of an expression in its context, and [`suggest`] finds
 //! the "did you mean" of a misspelt name.
@@ -28,6 +28,7 @@ mod resolve;
 mod rolling;
 mod signals;
 mod speed_constraints;
+mod speed_definitions;
 mod suggest;
 mod tree;
 
@@ -245,6 +246,7 @@ impl Lowerer {
         let explicit = speed_constraints::lower_speed_constraints(self, file, &speeds, &dependent);
         dependent.extend(explicit.iter().map(|c| c.dependent));
         speed_constraints.extend(explicit);
+        speed_definitions::lower_speed_definitions(self, file, &mut speeds);
         for init in inits::inits(self, file, &tree, &coords, &mut speeds, &dependent) {
             ir_coords[init.coord].init = init.value;
             ir_coords[init.coord].init_expr = init.expr;

@@ -36,7 +36,9 @@ fn syntax_of(keyword: &str) -> Option<&'static str> {
         "spring" => "the syntax is `spring K [UNIT] [free Q0 [UNIT]]`",
         "damper" => "the syntax is `damper C [UNIT]`",
         "point" => "the syntax is `point NAME (X, Y, Z)`",
-        "speed" => "the syntax is `speed NAME`",
+        "speed" => {
+            "the syntax is `speed NAME` (a body property: the joint's speed) or `speed NAME = EXPR` (a statement: that speed's definition)"
+        }
         _ => return None,
     })
 }

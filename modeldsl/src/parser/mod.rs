@@ -14,8 +14,7 @@ mod help;
 use help::{GENERIC_HELP, with_syntax};
 
 /// Statement keywords, for the help of "unknown statement".
-const STATEMENTS: &str =
-    "model, gravity, param, input, signal, body, constraint, rolling, init, force, moment, output";
+const STATEMENTS: &str = "model, gravity, param, input, signal, body, constraint, rolling, speed, init, force, moment, output";
 /// Body property keywords, for the help of "unknown body property".
 const PROPERTIES: &str =
     "parent, at, orient, joint, mass, cm, inertia, spring, damper, point, speed, init";
@@ -274,6 +273,11 @@ impl<'a> Parser<'a> {
                 }
             }
             "rolling" => Stmt::Rolling(Box::new(self.rolling(kw.span)?)),
+            "speed" => {
+                let name = self.ident()?;
+                self.expect(Tok::Eq, "`=`")?;
+                Stmt::SpeedDefinition(name, self.expr()?)
+            }
             "init" => Stmt::Init(self.init()?),
             "force" => Stmt::Force(Box::new(self.force()?)),
             "moment" => Stmt::Force(Box::new(self.moment()?)),
