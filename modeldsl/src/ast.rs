@@ -141,6 +141,9 @@ pub enum JointKindAst {
     Free,
     /// `spherical` (3 rotational dof)
     Spherical,
+    /// `free quaternion` (6 dof, the rotation a quaternion: 7 coordinates and 7 speeds,
+    /// the last held at zero)
+    FreeQuaternion,
     /// `fixed`
     Fixed,
 }

@@ -262,6 +262,16 @@ pub enum Joint {
         /// Indices of yaw, pitch, roll.
         coords: [usize; 3],
     },
+    /// Six degrees of freedom without the Euler angles' singularity: translations x, y, z
+    /// as for [`Joint::Free`], then the rotation as a quaternion `(e0, e1, e2, e3)` (`e0`
+    /// its scalar part), any non-zero one: the rotation is that of `e / |e|`. The speeds
+    /// are the free joint's six, then the quaternion's norm rate `ė·e / |e|²`, which a
+    /// speed constraint holds at zero (so the state keeps as many speeds as coordinates):
+    /// `ė = ½ e ⊗ (0, ω) + e·enorm`, with `ω` the body-axis angular velocity.
+    FreeQuaternion {
+        /// Indices of x, y, z, e0, e1, e2, e3.
+        coords: [usize; 7],
+    },
     /// No relative motion.
     Fixed,
 }

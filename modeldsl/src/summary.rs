@@ -141,6 +141,10 @@ fn speed_meaning(model: &Model, sp: &crate::ir::Speed) -> String {
     let rotation = match &body.joint {
         Joint::Free { coords } => coords[3..].iter().position(|&i| i == sp.coord),
         Joint::Spherical { coords } => coords.iter().position(|&i| i == sp.coord),
+        Joint::FreeQuaternion { coords } if coords[6] == sp.coord => {
+            return format!("the norm rate of {}'s quaternion, held at zero", body.name);
+        }
+        Joint::FreeQuaternion { coords } => coords[3..6].iter().position(|&i| i == sp.coord),
         _ => None,
     };
     if let Some(k) = rotation {
@@ -236,6 +240,13 @@ fn joint_text(model: &Model, joint: &Joint) -> String {
                 .map(|&c| model.coords[c].name.as_str())
                 .collect();
             format!("spherical ({})", n.join(", "))
+        }
+        Joint::FreeQuaternion { coords } => {
+            let n: Vec<&str> = coords
+                .iter()
+                .map(|&c| model.coords[c].name.as_str())
+                .collect();
+            format!("free quaternion ({})", n.join(", "))
         }
         Joint::Fixed => "fixed".to_string(),
     }

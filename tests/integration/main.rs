@@ -10,6 +10,7 @@ mod engines;
 mod hand;
 mod invariance;
 mod linear;
+mod quaternion;
 mod reactions;
 mod reference;
 mod rolling;

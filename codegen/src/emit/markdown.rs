@@ -491,6 +491,9 @@ fn joint_text(m: &Model, j: &Joint) -> String {
         Joint::Spherical { coords } => {
             format!("spherical, `{}`", coords.map(c).join("`, `"))
         }
+        Joint::FreeQuaternion { coords } => {
+            format!("free quaternion, `{}`", coords.map(c).join("`, `"))
+        }
         Joint::Fixed => "fixed".into(),
     }
 }

@@ -74,6 +74,10 @@ impl JointMotion {
                 let speeds = joint_speeds(model, body, coords)?;
                 m.spherical(p, rates, coords, &speeds);
             }
+            Joint::FreeQuaternion { coords } => {
+                let speeds = joint_speeds(model, body, coords)?;
+                m.free_quaternion(p, rates, coords, &speeds);
+            }
         }
         Ok(m)
     }
@@ -123,6 +127,30 @@ impl JointMotion {
             [q[3], q[4], q[5]],
             [speeds[3], speeds[4], speeds[5]],
         );
+    }
+
+    /// Seven coordinates `(x, y, z, e0, e1, e2, e3)`: a translation in `O` and the rotation
+    /// of the quaternion `e / |e|`; the joint speeds are the translation rates (`O`
+    /// components), the body-axis angular velocity and the quaternion's norm rate, which
+    /// moves nothing.
+    fn free_quaternion(
+        &mut self,
+        p: &mut Pool,
+        rates: &Rates,
+        coords: &[usize; 7],
+        speeds: &[usize; 7],
+    ) {
+        let q = coords.map(|c| p.sym(Sym::Coord(c as u32)));
+        self.translation = V3([q[0], q[1], q[2]]);
+        let motion = JointSpeedVector::of(p, rates, [speeds[0], speeds[1], speeds[2]]);
+        self.translation_rate = motion.value;
+        self.translation_rate_partials = motion.partials;
+        self.translation_acc_rem = motion.acc_rem;
+        let turning = JointSpeedVector::of(p, rates, [speeds[3], speeds[4], speeds[5]]);
+        self.angular_velocity = turning.value;
+        self.angular_velocity_partials = turning.partials;
+        self.angular_acc_rem = turning.acc_rem;
+        self.rotation = quaternion_rotation(p, [q[3], q[4], q[5], q[6]]);
     }
 
     /// Three coordinates `(yaw, pitch, roll)`: the free joint's rotation alone, about the
@@ -216,4 +244,53 @@ impl JointSpeedVector {
             acc_rem,
         }
     }
+}
+
+/// The rotation `O ← body` of the quaternion `e = (e0, e1, e2, e3)` (`e0` the scalar part),
+/// normalised: `R = [(e0² − e_v·e_v) I + 2 e_v e_vᵀ + 2 e0 [e_v×]] / |e|²`.
+fn quaternion_rotation(p: &mut Pool, e: [Id; 4]) -> M3 {
+    let sq = e.map(|x| p.powi(x, 2));
+    let norm = p.sum(&sq);
+    let inv = p.powi(norm, -1);
+    let two = p.int(2);
+    let pair = |p: &mut Pool, a: usize, b: usize, sign: i64| {
+        let s = p.int(sign);
+        p.product(&[two, s, e[a], e[b]])
+    };
+    let diag = |p: &mut Pool, k: usize| {
+        let terms: Vec<Id> = (0..4)
+            .map(|j| {
+                if j == 0 || j == k {
+                    sq[j]
+                } else {
+                    p.neg(sq[j])
+                }
+            })
+            .collect();
+        p.sum(&terms)
+    };
+    let mut r = [[p.zero(); 3]; 3];
+    for (i, row) in r.iter_mut().enumerate() {
+        row[i] = diag(p, i + 1);
+    }
+    // Off the diagonal: 2 (e_i e_j ∓ e0 e_k), the sign that of the cross product's.
+    let off = [
+        (0, 1, 3, -1),
+        (0, 2, 2, 1),
+        (1, 0, 3, 1),
+        (1, 2, 1, -1),
+        (2, 0, 2, -1),
+        (2, 1, 1, 1),
+    ];
+    for (i, j, k, sign) in off {
+        let a = pair(p, i + 1, j + 1, 1);
+        let b = pair(p, 0, k, sign);
+        r[i][j] = p.add(a, b);
+    }
+    for row in &mut r {
+        for x in row.iter_mut() {
+            *x = p.mul(*x, inv);
+        }
+    }
+    M3(r)
 }

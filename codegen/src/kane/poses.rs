@@ -129,7 +129,10 @@ pub fn poses(model: &Model) -> Result<Poses, DeriveError> {
                 Frame::N => None,
                 Frame::Body(i) => Some(i),
             },
-            free_joint: matches!(body.joint, Joint::Free { .. }),
+            free_joint: matches!(
+                body.joint,
+                Joint::Free { .. } | Joint::FreeQuaternion { .. }
+            ),
             origin: V3([r[0], r[1], r[2]]),
             rotation: M3([[r[3], r[4], r[5]], [r[6], r[7], r[8]], [r[9], r[10], r[11]]]),
             cm,

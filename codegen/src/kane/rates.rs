@@ -162,6 +162,15 @@ fn free_rates(
                 let u = speeds.map(|s| joint_speed[s]);
                 euler_321_rates(p, *coords, u, rate);
             }
+            Joint::FreeQuaternion { coords } => {
+                let speeds = joint_speeds(model, body, coords)?;
+                let u = speeds.map(|s| joint_speed[s]);
+                for k in 0..3 {
+                    rate[coords[k]] = Some(u[k]);
+                }
+                let e = [coords[3], coords[4], coords[5], coords[6]];
+                quaternion_rates(p, e, [u[3], u[4], u[5]], u[6], rate);
+            }
             Joint::Fixed => {}
         }
     }
@@ -206,6 +215,34 @@ fn euler_321_rates(p: &mut Pool, angles: [usize; 3], w: [Id; 3], rate: &mut [Opt
     rate[angles[0]] = Some(yaw_rate);
     rate[angles[1]] = Some(pitch_rate);
     rate[angles[2]] = Some(roll_rate);
+}
+
+/// The rates of a quaternion `e = (e0, e1, e2, e3)` (coordinate indices, `e0` the scalar
+/// part) turning at the body-axis angular velocity `w` with the norm rate `norm`:
+/// `ė = ½ e ⊗ (0, w) + e·norm`, that is `ė0 = −½ e_v·w + e0 norm` and
+/// `ė_v = ½ (e0 w + e_v × w) + e_v norm`.
+fn quaternion_rates(p: &mut Pool, e: [usize; 4], w: [Id; 3], norm: Id, rate: &mut [Option<Id>]) {
+    let q = e.map(|c| p.sym(Sym::Coord(c as u32)));
+    let half = p.rational(1, 2);
+    // The coefficients of (wx, wy, wz) in 2 ė_k: rows of the quaternion's matrix.
+    let rows: [[(usize, i64); 3]; 4] = [
+        [(1, -1), (2, -1), (3, -1)],
+        [(0, 1), (3, -1), (2, 1)],
+        [(3, 1), (0, 1), (1, -1)],
+        [(2, -1), (1, 1), (0, 1)],
+    ];
+    for (k, row) in rows.iter().enumerate() {
+        let mut terms: Vec<Id> = row
+            .iter()
+            .zip(w)
+            .map(|(&(c, sign), wk)| {
+                let s = p.int(sign);
+                p.product(&[half, s, q[c], wk])
+            })
+            .collect();
+        terms.push(p.mul(q[k], norm));
+        rate[e[k]] = Some(p.sum(&terms));
+    }
 }
 
 /// Driven coordinates: known functions of time and of the signals' slots.

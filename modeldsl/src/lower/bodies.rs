@@ -137,6 +137,13 @@ fn joint(lw: &mut Lowerer, b: &BodyInfo, mine: &[usize]) -> ir::Joint {
             }
             ir::Joint::Free { coords: c }
         }
+        Some(JointKindAst::FreeQuaternion) => {
+            let mut c = [0; 7];
+            for (k, slot) in c.iter_mut().enumerate() {
+                *slot = mine.get(k).copied().unwrap_or(0);
+            }
+            ir::Joint::FreeQuaternion { coords: c }
+        }
         Some(JointKindAst::Spherical) => {
             let mut c = [0; 3];
             for (k, slot) in c.iter_mut().enumerate() {

@@ -60,6 +60,13 @@ const SPHERICAL_SUFFIX: [&str; 3] = ["yaw", "pitch", "roll"];
 /// The suffixes of a spherical joint's default speed names, `BODY_wx` … `BODY_wz`.
 const SPHERICAL_SPEEDS: [&str; 3] = ["wx", "wy", "wz"];
 
+/// The suffixes of a quaternion free joint's default coordinate names, `BODY_x` … `BODY_e3`
+/// (`e0` the quaternion's scalar part).
+const QUATERNION_SUFFIX: [&str; 7] = ["x", "y", "z", "e0", "e1", "e2", "e3"];
+/// The suffixes of a quaternion free joint's default speed names, `BODY_vx` … `BODY_wz`,
+/// then `BODY_enorm`, the quaternion's norm rate (held at zero).
+const QUATERNION_SPEEDS: [&str; 7] = ["vx", "vy", "vz", "wx", "wy", "wz", "enorm"];
+
 /// The coordinates' and speeds' default suffixes of a joint with several coordinates.
 fn multi_dof_suffixes(
     kind: &JointKindAst,
@@ -67,6 +74,7 @@ fn multi_dof_suffixes(
     match kind {
         JointKindAst::Free => Some((&FREE_SUFFIX, &FREE_SPEEDS)),
         JointKindAst::Spherical => Some((&SPHERICAL_SUFFIX, &SPHERICAL_SPEEDS)),
+        JointKindAst::FreeQuaternion => Some((&QUATERNION_SUFFIX, &QUATERNION_SPEEDS)),
         _ => None,
     }
 }
@@ -98,7 +106,7 @@ pub fn coordinates<'a>(lw: &mut Lowerer, tree: &Tree<'a>) -> Vec<CoordInfo<'a>> 
         check_clauses(lw, b, j);
         match j.kind {
             JointKindAst::Fixed => {}
-            JointKindAst::Free | JointKindAst::Spherical => {
+            JointKindAst::Free | JointKindAst::Spherical | JointKindAst::FreeQuaternion => {
                 out.extend(multi_dof_coords(lw, bi, b, j))
             }
             _ => out.push(one_dof_coord(lw, bi, b, j)),
@@ -113,7 +121,10 @@ pub fn coordinates<'a>(lw: &mut Lowerer, tree: &Tree<'a>) -> Vec<CoordInfo<'a>> 
 fn check_clauses(lw: &mut Lowerer, b: &BodyInfo, j: &JointAst) {
     let one_dof = !matches!(
         j.kind,
-        JointKindAst::Free | JointKindAst::Spherical | JointKindAst::Fixed
+        JointKindAst::Free
+            | JointKindAst::Spherical
+            | JointKindAst::FreeQuaternion
+            | JointKindAst::Fixed
     );
     if multi_dof_suffixes(&j.kind).is_none() {
         for (what, list) in [("coords", &j.coords), ("speeds", &j.speeds)] {
@@ -147,6 +158,7 @@ fn check_multi_dof_clauses(lw: &mut Lowerer, b: &BodyInfo, j: &JointAst) {
     let kind = match j.kind {
         JointKindAst::Free => "free",
         JointKindAst::Spherical => "spherical",
+        JointKindAst::FreeQuaternion => "free quaternion",
         _ => "fixed",
     };
     if let Some(c) = &j.coord {
@@ -234,10 +246,10 @@ fn multi_dof_coords<'a>(
     let Some((coords, rates)) = multi_dof_suffixes(&j.kind) else {
         return Vec::new();
     };
-    let kind = if coords.len() == 6 {
-        "free"
-    } else {
-        "spherical"
+    let kind = match j.kind {
+        JointKindAst::Free => "free",
+        JointKindAst::FreeQuaternion => "free quaternion",
+        _ => "spherical",
     };
     let names = listed(lw, &j.coords, ("coords", kind), bname, coords);
     let speeds = listed(lw, &j.speeds, ("speeds", kind), bname, rates);

@@ -240,9 +240,11 @@ impl Lowerer {
         let heights = rolling::height_constraints(self, &wheels, &rolling, &speeds, &dependent);
         dependent.extend(heights.iter().map(|c| c.dependent));
         configuration_constraints.extend(heights);
-        let mut speed_constraints =
-            rolling::slip_constraints(self, &wheels, &rolling, &speeds, &dependent);
+        let mut speed_constraints = speed_constraints::quaternion_norms(&bodies, &mut ir_coords);
         dependent.extend(speed_constraints.iter().map(|c| c.dependent));
+        let slip = rolling::slip_constraints(self, &wheels, &rolling, &speeds, &dependent);
+        dependent.extend(slip.iter().map(|c| c.dependent));
+        speed_constraints.extend(slip);
         let explicit = speed_constraints::lower_speed_constraints(self, file, &speeds, &dependent);
         dependent.extend(explicit.iter().map(|c| c.dependent));
         speed_constraints.extend(explicit);

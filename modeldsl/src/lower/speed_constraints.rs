@@ -85,6 +85,26 @@ pub(super) fn degree(e: &Expr) -> Degree {
     }
 }
 
+/// The speed constraints of the quaternion free joints among `bodies`: each holds its
+/// quaternion's norm rate at zero, making it dependent. Each quaternion's scalar part
+/// starts at 1 (the identity rotation) unless an `init` says otherwise.
+pub fn quaternion_norms(bodies: &[ir::Body], coords: &mut [ir::Coord]) -> Vec<ir::SpeedConstraint> {
+    let mut out = Vec::new();
+    for b in bodies {
+        let ir::Joint::FreeQuaternion { coords: c } = b.joint else {
+            continue;
+        };
+        coords[c[3]].init = 1.0;
+        if let ir::CoordKind::Free { speed } = coords[c[6]].kind {
+            out.push(ir::SpeedConstraint {
+                expr: Expr::Speed(speed),
+                dependent: speed,
+            });
+        }
+    }
+    out
+}
+
 /// The speeds `e` names directly, in speed order.
 fn speeds_named(e: &Expr, out: &mut Vec<usize>) {
     e.visit(&mut |e| {

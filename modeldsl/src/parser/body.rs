@@ -120,7 +120,7 @@ impl Parser<'_> {
     fn joint(&mut self, start: Span) -> PResult<JointAst> {
         let k = self.ident().map_err(|_| {
             self.expected("a joint kind").help(
-                "joint kinds: revolute, prismatic, feather, flap, lag, free, spherical, fixed",
+                "joint kinds: revolute, prismatic, feather, flap, lag, free, free quaternion, spherical, fixed",
             )
         })?;
         let kind = match k.name.as_str() {
@@ -129,6 +129,10 @@ impl Parser<'_> {
             "feather" => JointKindAst::Feather,
             "flap" => JointKindAst::Flap,
             "lag" => JointKindAst::Lag,
+            "free" if matches!(&self.peek().tok, Tok::Ident(w) if w == "quaternion") => {
+                self.bump();
+                JointKindAst::FreeQuaternion
+            }
             "free" => JointKindAst::Free,
             "spherical" => JointKindAst::Spherical,
             "fixed" => JointKindAst::Fixed,
@@ -136,7 +140,7 @@ impl Parser<'_> {
                 return Err(
                     Diagnostic::new(format!("unknown joint kind `{other}`"), k.span)
                         .label("not a joint kind")
-                        .help("joint kinds: revolute, prismatic, feather, flap, lag, free, spherical, fixed"),
+                        .help("joint kinds: revolute, prismatic, feather, flap, lag, free, free quaternion, spherical, fixed"),
                 );
             }
         };

@@ -83,6 +83,7 @@ pub fn coordinate_unit(model: &Model, c: usize) -> Option<&'static str> {
             .position(|&k| k == c)
             .map(|i| if i < 3 { "m" } else { "rad" }),
         Joint::Spherical { coords } => coords.contains(&c).then_some("rad"),
+        Joint::FreeQuaternion { coords } => coords[..3].contains(&c).then_some("m"),
         _ => None,
     })
 }

@@ -102,6 +102,11 @@ pub fn state_units(model: &modeldsl::Model, coord: usize) -> Option<StateUnits> 
             _ => Some(ANGLE),
         },
         modeldsl::Joint::Spherical { coords } => coords.contains(&coord).then_some(ANGLE),
+        // A quaternion's parts are numbers, and their state pairs them with the angular
+        // velocity and the norm rate: no one unit pair fits.
+        modeldsl::Joint::FreeQuaternion { coords } => {
+            (coords[..3].contains(&coord)).then_some(LENGTH)
+        }
         _ => None,
     }
 }
