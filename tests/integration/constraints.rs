@@ -292,6 +292,15 @@ fn a_wobbling_disc_keeps_its_energy_and_stays_on_its_contact_constraints() {
     // Spinning fast (12 rad/s, above the threshold) it wobbles and does not fall.
     let most = theta.iter().fold(0.0f64, |a, t| a.max(t.abs()));
     assert!(most < 0.6, "the lean reached {most}");
+    // The ground pushes throughout: the run is one a rolling contact can make.
+    let [m, g] = params(model.as_ref(), ["m", "g"]);
+    let normal = traj.series("normal_force").unwrap();
+    let least = normal.iter().fold(f64::INFINITY, |a, &n| a.min(n));
+    eprintln!(
+        "wobbling disc: least normal force {:.4} m g",
+        least / (m * g)
+    );
+    assert!(least > 0.0, "the contact would pull: {least}");
 }
 
 #[test]

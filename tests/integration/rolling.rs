@@ -1,6 +1,6 @@
 //! The `rolling` construct: the rolling disc written with it against the same disc with
-//! its contact constraints written out by hand, its steady turning against the closed
-//! form, and a wheel the body chain does not hold on the ground refused.
+//! its contact constraints written out by hand, its steady turning and that turning's
+//! stability against their closed forms, and a wheel the body chain does not hold on the ground refused.
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -86,6 +86,13 @@ fn steady_spin(m: f64, r: f64, g: f64, theta: f64, omega: f64) -> f64 {
     w2 - omega * s
 }
 
+/// The rolling disc's state leaning by `theta`, at heading 0 and heading rate `omega`,
+/// spinning at `spin`: the contact moves along x at `r ω2`, `ω2 = spin + Ω sin θ`.
+fn turning_state(r: f64, theta: f64, omega: f64, spin: f64) -> [f64; 10] {
+    let forward = r * (spin + omega * theta.sin());
+    [0.0, 0.0, 0.0, theta, 0.0, forward, 0.0, omega, 0.0, spin]
+}
+
 #[test]
 fn a_disc_leaning_at_the_closed_form_spin_turns_steadily_and_not_off_it() {
     for engine in [EngineChoice::Interpreted, EngineChoice::Generated] {
@@ -93,25 +100,25 @@ fn a_disc_leaning_at_the_closed_form_spin_turns_steadily_and_not_off_it() {
         let [m, r, g] = params(model.as_ref(), ["m", "r", "g"]);
         for (theta, omega) in [(0.3f64, 2.0), (-0.5, 4.0), (0.1, -6.0), (0.8, 9.0)] {
             let accelerations = |spin: f64, model: &mut dyn sim::model::Model| {
-                // Heading 0: the contact moves along x at r ω2.
-                let x = [
-                    0.0,
-                    0.0,
-                    0.0,
-                    theta,
-                    0.0,
-                    r * (spin + omega * theta.sin()),
-                    0.0,
-                    omega,
-                    0.0,
-                    spin,
-                ];
+                let x = turning_state(r, theta, omega, spin);
                 let mut dx = [0.0; 10];
                 model.rhs(0.0, &x, &mut dx).unwrap();
                 [dx[7], dx[8], dx[9]]
             };
             let spin = steady_spin(m, r, g, theta, omega);
             let steady = accelerations(spin, model.as_mut());
+            // The centre keeps its height, so the ground carries the weight exactly.
+            let x = turning_state(r, theta, omega, spin);
+            let outputs = model.outputs_at(0.0, &x).unwrap();
+            let k = model
+                .output_names()
+                .iter()
+                .position(|n| n == "normal_force")
+                .unwrap();
+            assert!(
+                (outputs[k] - m * g).abs() <= 1e-12 * m * g,
+                "{engine:?}: {outputs:?}"
+            );
             let scale = g / r + omega * omega;
             for a in steady {
                 assert!(
@@ -141,5 +148,82 @@ fn a_wheel_its_chain_lifts_off_the_ground_is_refused_naming_it() {
         message.contains("lifted.mdl")
             && message.contains("wheel `disc` does not stay on the ground"),
         "{message}"
+    );
+}
+
+/// The square of the non-zero eigenvalues of a thin disc's steady turning, leaning by
+/// `θ` at heading rate `Ω` with the axle component of its angular velocity `ω3`.
+///
+/// In the frame that leans and turns with the disc but does not spin (`a1` along the
+/// rim's tangent at the contact, `a2` from the contact to the centre, `a3` the axle), the
+/// disc's angular velocity is `(ω1, ω2, ω3)` with `θ' = −ω1` and `ω2 = Ω cos θ`. Newton's
+/// law gives the contact force, and Euler's about the centre then the reduced equations
+///
+/// `(I1 + m r²) ω1' = −(I3 + m r²) ω2 ω3 + I1 ω2² tan θ − m g r sin θ`,
+/// `I1 ω2' = ω1 (I3 ω3 − I1 ω2 tan θ)`, `(I3 + m r²) ω3' = m r² ω2 ω1`.
+///
+/// About a steady turning (`ω1 = 0`), `θ'' = −ω1'` and `ω1'' = (−a + b d + c e) ω1`, with
+/// `a`, `b`, `c` the partials of `ω1'` in `θ`, `ω2`, `ω3` and `d`, `e` those of `ω2'`,
+/// `ω3'` in `ω1`: the eigenvalues other than two zeros are `λ² = −a + b d + c e`.
+fn steady_turning_eigenvalue_squared(m: f64, r: f64, g: f64, theta: f64, omega: f64) -> f64 {
+    let (i1, i3) = (m * r * r / 4.0, m * r * r / 2.0);
+    let (a1, a3) = (i1 + m * r * r, i3 + m * r * r);
+    let w2 = omega * theta.cos();
+    let w3 = steady_spin(m, r, g, theta, omega) + omega * theta.sin();
+    let (tan, sec2) = (theta.tan(), 1.0 / theta.cos().powi(2));
+    let a = (i1 * w2 * w2 * sec2 - m * g * r * theta.cos()) / a1;
+    let b = (-a3 * w3 + 2.0 * i1 * w2 * tan) / a1;
+    let c = -a3 * w2 / a1;
+    let d = (i3 * w3 - i1 * w2 * tan) / i1;
+    let e = m * r * r * w2 / a3;
+    -a + b * d + c * e
+}
+
+#[test]
+fn steady_turning_is_stable_or_not_as_the_closed_form_says() {
+    let (mut signs, mut worst) = ([false; 2], 0.0f64);
+    for engine in [EngineChoice::Interpreted, EngineChoice::Generated] {
+        let mut model = open("rolling_disc", engine);
+        let [m, r, g] = params(model.as_ref(), ["m", "r", "g"]);
+        let ir = model.ir().clone();
+        for (theta, omega) in [
+            (0.3f64, 2.0),
+            (-0.5, 4.0),
+            (0.1, -6.0),
+            (0.8, 9.0),
+            (0.2, 2.0),
+            (0.05, 1.0),
+        ] {
+            let spin = steady_spin(m, r, g, theta, omega);
+            for set in [
+                format!("theta={theta}"),
+                format!("u_psi={omega}"),
+                format!("u_phi={spin}"),
+            ] {
+                model.values_mut().set_str(&ir, &set).unwrap();
+            }
+            sim::model::project_initial(model.as_mut()).unwrap();
+            let (lin, _) = sim::linear::minimal::linearize_minimal(model.as_mut(), 0.0).unwrap();
+            let eig = sim::linear::eigen(&lin.a).unwrap();
+            let moving: Vec<_> = eig.values.iter().filter(|z| z.norm() > 1e-6).collect();
+            assert_eq!(moving.len(), 2, "{engine:?}: {:?}", eig.values);
+            let want = steady_turning_eigenvalue_squared(m, r, g, theta, omega);
+            for z in moving {
+                let got = z * z;
+                worst = worst.max((got.re - want).abs().max(got.im.abs()) / want.abs());
+                assert!(
+                    (got.re - want).abs() <= 1e-8 * want.abs() && got.im.abs() <= 1e-8 * want.abs(),
+                    "{engine:?}, θ = {theta}, Ω = {omega}: λ² = {got} against {want}"
+                );
+            }
+            eprintln!("steady turning θ = {theta}, Ω = {omega}: λ² = {want:.6}");
+            signs[usize::from(want > 0.0)] = true;
+        }
+    }
+    eprintln!("steady turning: largest relative difference of λ² {worst:.1e}");
+    assert_eq!(
+        signs,
+        [true, true],
+        "stable and unstable turns among the cases"
     );
 }

@@ -5,8 +5,10 @@
 //! first. So: the matrix is balanced (Parlett & Reinsch, *Numer. Math.* 13, 1969: a
 //! diagonal similarity by powers of two that evens out row and column norms, which leaves
 //! the eigenvalues unchanged and makes them far less sensitive to rounding in matrices
-//! whose entries span many decades, as a rotor model's do), the eigenvalues come from the
-//! Schur form of the balanced matrix, and each eigenvector from inverse iteration on
+//! whose entries span many decades, as a rotor model's do), the eigenvalues that single
+//! rows and columns isolate are read off the diagonal (the permutation step of LAPACK's
+//! balancing: an ignorable coordinate's zero), the others come from the Schur form of the
+//! rest of the balanced matrix, and each eigenvector from inverse iteration on
 //! `(A − σ I)` in complex arithmetic with `σ` a hair away from the eigenvalue (Wilkinson,
 //! *The Algebraic Eigenvalue Problem*, §9.48).
 
@@ -83,15 +85,7 @@ pub fn eigen(a: &DMatrix<f64>) -> Result<Eigen, super::LinearError> {
     }
     let mut bal = a.clone();
     let d = balance(&mut bal);
-    // nalgebra's QR iteration can stall at a subdiagonal a few ulps above its threshold
-    // (matrices with many equal eigenvalues, like a monodromy matrix full of 1s); retry
-    // with a looser one, which still locates the eigenvalues to far better than 1e-8
-    // (1e-10 relative: a central-difference monodromy of a free vehicle needs it).
-    let schur = [f64::EPSILON, 1e-14, 1e-12, 1e-10]
-        .iter()
-        .find_map(|&eps| Schur::try_new(bal.clone(), eps, 20_000))
-        .ok_or(super::LinearError::NoSchur)?;
-    let values: Vec<Complex<f64>> = schur.complex_eigenvalues().iter().copied().collect();
+    let values = eigenvalues(&bal).ok_or(super::LinearError::NoSchur)?;
     let scale = bal
         .iter()
         .fold(0.0f64, |m, v| m.max(v.abs()))
@@ -127,6 +121,62 @@ pub fn eigen(a: &DMatrix<f64>) -> Result<Eigen, super::LinearError> {
         vectors.push(w);
     }
     Ok(Eigen { values, vectors })
+}
+
+/// The eigenvalues of the balanced matrix `bal`: those that rows and columns with no
+/// other entry isolate, then those of the Schur form of the rest; `None` when the QR
+/// iteration does not converge.
+fn eigenvalues(bal: &DMatrix<f64>) -> Option<Vec<Complex<f64>>> {
+    let scale = bal.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    // Exact zeros first; then entries at rounding level of the largest, the residue of a
+    // cancellation (a steady motion's coupling of an ignorable coordinate) that can stall
+    // the iteration on a defective zero eigenvalue.
+    [0.0, 8.0 * f64::EPSILON * scale]
+        .iter()
+        .find_map(|&negligible| {
+            let (mut values, core) = isolate(bal, negligible);
+            let sub = DMatrix::from_fn(core.len(), core.len(), |i, j| bal[(core[i], core[j])]);
+            values.extend(schur_eigenvalues(&sub)?);
+            Some(values)
+        })
+}
+
+/// The eigenvalues the permutation step of balancing isolates (LAPACK's `gebal`): a
+/// row, or a column, whose entries off the diagonal among the states still in play are
+/// negligible (at most `negligible` in size) makes its diagonal entry an eigenvalue and
+/// leaves the play. Returns them and the states left, whose submatrix has the others.
+fn isolate(a: &DMatrix<f64>, negligible: f64) -> (Vec<Complex<f64>>, Vec<usize>) {
+    let mut active: Vec<usize> = (0..a.nrows()).collect();
+    let mut values = Vec::new();
+    loop {
+        let alone = |i: usize, entry: &dyn Fn(usize) -> f64| {
+            active
+                .iter()
+                .all(|&j| j == i || entry(j).abs() <= negligible)
+        };
+        let found = active
+            .iter()
+            .position(|&i| alone(i, &|j| a[(i, j)]) || alone(i, &|j| a[(j, i)]));
+        let Some(k) = found else { break };
+        let i = active.remove(k);
+        values.push(Complex::new(a[(i, i)], 0.0));
+    }
+    (values, active)
+}
+
+/// The eigenvalues of `a` from its real Schur form. nalgebra's QR iteration can stall at
+/// a subdiagonal a few ulps above its threshold (matrices with many equal eigenvalues,
+/// like a monodromy matrix full of 1s); it is retried with a looser one, which still
+/// locates the eigenvalues to far better than 1e-8 (1e-10 relative: a central-difference
+/// monodromy of a free vehicle needs it).
+fn schur_eigenvalues(a: &DMatrix<f64>) -> Option<Vec<Complex<f64>>> {
+    if a.nrows() == 0 {
+        return Some(Vec::new());
+    }
+    let schur = [f64::EPSILON, 1e-14, 1e-12, 1e-10]
+        .iter()
+        .find_map(|&eps| Schur::try_new(a.clone(), eps, 20_000))?;
+    Some(schur.complex_eigenvalues().iter().copied().collect())
 }
 
 /// A basis of the null space of `a` (singular values up to `rel_tol` times the largest),
@@ -190,6 +240,42 @@ pub fn null_space(a: &DMatrix<f64>, rel_tol: f64) -> Vec<DVector<f64>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_steady_turnings_matrix_with_rounding_level_couplings_has_its_eigenvalues() {
+        // The minimal linear model of the rolling disc turning steadily (lean 0.3 rad,
+        // heading rate 2 rad/s): three zero columns (x, y, the spin angle) and the
+        // heading's column zero but for rounding. The QR iteration alone stalled on it.
+        let mut a = DMatrix::zeros(8, 8);
+        for (i, j, v) in [
+            (0, 3, -5.551115123125783e-17),
+            (0, 7, 0.3),
+            (1, 2, -1.1592896395541377),
+            (2, 5, 1.0),
+            (3, 6, 1.0),
+            (4, 7, 1.0),
+            (5, 2, 7.9886274063179705e-16),
+            (5, 6, 8.089921912332024),
+            (6, 3, 31.033693126055674),
+            (6, 5, -3.300761829735286),
+            (6, 7, 2.292807573901454),
+            (7, 2, -6.472737950296848e-16),
+            (7, 6, -5.575190359158478),
+        ] {
+            a[(i, j)] = v;
+        }
+        let e = eigen(&a).unwrap();
+        let moving: Vec<_> = e.values.iter().filter(|z| z.norm() > 1e-6).collect();
+        assert_eq!(moving.len(), 2, "{:?}", e.values);
+        // λ² = a(6,3) + a(6,5) a(5,6) + a(6,7) a(7,6): the lean's oscillation.
+        let want = 31.033693126055674
+            - 3.300761829735286 * 8.089921912332024
+            - 2.292807573901454 * 5.575190359158478;
+        for z in moving {
+            let sq = z * z;
+            assert!((sq.re - want).abs() <= 1e-12 * want.abs() && sq.im.abs() <= 1e-12);
+        }
+    }
 
     #[test]
     fn eigenpairs_of_a_badly_scaled_matrix() {
