@@ -201,6 +201,19 @@ impl RustNames {
         &self.speed_dots[i]
     }
 
+    /// The identifier of a symbol in an emitted expression.
+    pub fn sym_ident(&self, s: Sym) -> Ident {
+        match s {
+            Sym::Time => Ident::new("t", Span::call_site()),
+            Sym::Param(i) => self.params[i as usize].clone(),
+            Sym::Input(i) => self.inputs[i as usize].clone(),
+            Sym::Coord(i) => self.coords[i as usize].clone(),
+            Sym::Speed(i) => self.speeds[i as usize].clone(),
+            Sym::SpeedDot(i) => self.speed_dots[i as usize].clone(),
+            Sym::Var(k) => intermediate(k),
+        }
+    }
+
     /// The tokens of a symbol in an emitted expression.
     pub fn sym(&self, s: Sym) -> TokenStream {
         match s {

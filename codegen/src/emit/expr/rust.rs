@@ -2,62 +2,15 @@
 //! numbers as f64 literals, parenthesised by precedence. The branch functions print as
 //! `x.abs()`, `a.min(b)`, `a.max(b)` (a number last: `x.max(0.0)`), `sign(x)` (the
 //! generated module's own `sign`, 0 at 0, since `f64::signum(0.0)` is 1, see
-//! [`SIGN_FN`]) and `if l < r { a } else { b }`, parenthesised inside operators.
+//! [`SIGN_FN`]) and `if l < r { a } else { b }`, parenthesised inside operators. The
+//! expressions are built as `syn` trees ([`super::syn_rust`]) and written as their tokens.
 
-use super::ir::print_ir;
-use super::print::{Exp, Item, Prec, Style, print};
+use super::syn_rust::{rust_syn, rust_syn_ir};
 use crate::emit::EmitError;
-use crate::sym::{Id, Node, Num, Pool, Sym};
-use modeldsl::{Cmp, Func};
-use proc_macro2::{Ident, Literal, Span, TokenStream};
-use quote::quote;
-
-struct Rust<'a> {
-    name: &'a dyn Fn(Sym) -> TokenStream,
-}
-
-/// An f64 literal with a decimal point or exponent (`suffix` adds `_f64`, needed when the
-/// literal receives a method call).
-fn lit(x: f64, suffix: bool) -> TokenStream {
-    if x.is_nan() {
-        return quote!(f64::NAN);
-    }
-    if x.is_infinite() {
-        return if x > 0.0 {
-            quote!(f64::INFINITY)
-        } else {
-            quote!(f64::NEG_INFINITY)
-        };
-    }
-    let mut s = format!("{:?}", x.abs());
-    if !s.contains(['.', 'e']) {
-        s.push_str(".0");
-    }
-    if suffix {
-        s.push_str("_f64");
-    }
-    let l: Literal = s
-        .parse()
-        .unwrap_or_else(|_| Literal::f64_unsuffixed(x.abs()));
-    if x < 0.0 { quote!(-#l) } else { quote!(#l) }
-}
-
-fn par(i: Item<TokenStream>, below: Prec) -> TokenStream {
-    let o = i.out;
-    if i.prec < below { quote!((#o)) } else { o }
-}
-
-/// A method-call receiver: literals get a type suffix, non-atoms parentheses.
-fn receiver(i: Item<TokenStream>) -> TokenStream {
-    match i.num {
-        Some(n) if n.is_negative() => {
-            let l = lit(n.to_f64(), true);
-            quote!((#l))
-        }
-        Some(n) => lit(n.to_f64(), true),
-        None => par(i, Prec::Atom),
-    }
-}
+use crate::sym::{Id, Node, Pool, Sym};
+use modeldsl::Func;
+use proc_macro2::{Ident, Span, TokenStream};
+use quote::{ToTokens, quote};
 
 /// The `sign` function of a generated module that uses `sign` (see [`uses_sign`]).
 pub const SIGN_FN: &str = "sign";
@@ -88,126 +41,10 @@ pub fn uses_sign(pool: &Pool, roots: &[Id]) -> bool {
         .any(|n| matches!(pool.node(n), Node::Call(Func::Sign, _)))
 }
 
-fn method(f: Func) -> &'static str {
-    match f {
-        Func::Ln => "ln",
-        f => f.name(),
-    }
-}
-
-impl Style for Rust<'_> {
-    type Out = TokenStream;
-    fn number(&self, x: Num) -> Item<TokenStream> {
-        let (out, prec) = match x {
-            Num::Rat(n, d) if d != 1 => {
-                let (a, b) = (lit(n as f64, false), lit(d as f64, false));
-                (quote!(#a / #b), Prec::Prod)
-            }
-            x => (lit(x.to_f64(), false), Prec::Atom),
-        };
-        Item {
-            out,
-            prec,
-            num: Some(x),
-        }
-    }
-    fn reading_order(&self) -> bool {
-        false
-    }
-    fn symbol(&self, s: Sym) -> Item<TokenStream> {
-        Item::new((self.name)(s), Prec::Atom)
-    }
-    fn neg(&self, x: Item<TokenStream>) -> Item<TokenStream> {
-        let o = par(x, Prec::Prod);
-        Item::new(quote!(-#o), Prec::Neg)
-    }
-    fn sum(
-        &self,
-        first: Item<TokenStream>,
-        rest: Vec<(bool, Item<TokenStream>)>,
-    ) -> Item<TokenStream> {
-        // extend in place: re-quoting the accumulated stream would be quadratic
-        let mut s = par(first, Prec::Sum);
-        for (minus, t) in rest {
-            s.extend(if minus { quote!(-) } else { quote!(+) });
-            s.extend(par(t, Prec::Prod));
-        }
-        Item::new(s, Prec::Sum)
-    }
-    fn product(&self, factors: Vec<Item<TokenStream>>) -> Item<TokenStream> {
-        let mut v = factors.into_iter().map(|f| par(f, Prec::Pow));
-        let mut s = v.next().unwrap_or_else(|| quote!(1.0));
-        for f in v {
-            s.extend(quote!(*));
-            s.extend(f);
-        }
-        Item::new(s, Prec::Prod)
-    }
-    fn div(&self, num: Item<TokenStream>, den: Item<TokenStream>) -> Item<TokenStream> {
-        let (n, d) = (par(num, Prec::Prod), par(den, Prec::Pow));
-        Item::new(quote!(#n / #d), Prec::Prod)
-    }
-    fn pow(&self, base: Item<TokenStream>, exp: Exp<TokenStream>) -> Item<TokenStream> {
-        let b = receiver(base);
-        let out = match exp {
-            Exp::Num(Num::Rat(n, 1)) if i32::try_from(n).is_ok() => {
-                let n = Literal::i32_unsuffixed(n as i32);
-                quote!(#b.powi(#n))
-            }
-            Exp::Num(x) => {
-                let e = lit(x.to_f64(), false);
-                quote!(#b.powf(#e))
-            }
-            Exp::Expr(i) => {
-                let e = i.out;
-                quote!(#b.powf(#e))
-            }
-        };
-        Item::new(out, Prec::Atom)
-    }
-    fn sqrt(&self, x: Item<TokenStream>) -> Item<TokenStream> {
-        let b = receiver(x);
-        Item::new(quote!(#b.sqrt()), Prec::Atom)
-    }
-    fn call(&self, f: Func, mut args: Vec<Item<TokenStream>>) -> Item<TokenStream> {
-        match f {
-            Func::Sign => {
-                let (s, x) = (Ident::new(SIGN_FN, Span::call_site()), args.remove(0).out);
-                return Item::new(quote!(#s(#x)), Prec::Atom);
-            }
-            Func::If(c) => return conditional(c, args),
-            // `x.max(0.0)` reads better than `0.0_f64.max(x)`; both give the same value
-            Func::Min | Func::Max if args[0].num.is_some() && args[1].num.is_none() => {
-                args.swap(0, 1);
-            }
-            _ => {}
-        }
-        let m = Ident::new(method(f), Span::call_site());
-        let rest: Vec<TokenStream> = args.drain(1..).map(|a| a.out).collect();
-        let b = receiver(args.remove(0));
-        Item::new(quote!(#b.#m(#(#rest),*)), Prec::Atom)
-    }
-}
-
-/// `if l OP r { a } else { b }` from the items `[l, r, a, b]`.
-fn conditional(c: Cmp, args: Vec<Item<TokenStream>>) -> Item<TokenStream> {
-    let [l, r, a, b]: [Item<TokenStream>; 4] = match args.try_into() {
-        Ok(v) => v,
-        Err(_) => unreachable!("a conditional has four arguments"),
-    };
-    let (l, r, a, b) = (par(l, Prec::Sum), par(r, Prec::Sum), a.out, b.out);
-    let op: TokenStream = match c {
-        Cmp::Lt => quote!(<),
-        Cmp::Le => quote!(<=),
-        Cmp::Gt => quote!(>),
-        Cmp::Ge => quote!(>=),
-    };
-    Item::new(quote!(if #l #op #r { #a } else { #b }), Prec::Cond)
-}
-
-/// Rust f64 expression tokens for `e`; `name` gives each symbol's tokens.
+/// Rust f64 expression tokens for `e`; `name` gives each symbol's tokens. The tokens of
+/// the `syn` tree [`rust_syn`] builds.
 pub fn rust_tokens(pool: &Pool, e: Id, name: &dyn Fn(Sym) -> TokenStream) -> TokenStream {
-    print(pool, e, &Rust { name })
+    rust_syn(pool, e, &|s| syn::Expr::Verbatim(name(s))).to_token_stream()
 }
 
 /// Rust f64 expression tokens for `e`, a model file's expression of numbers, `pi` and
@@ -219,7 +56,7 @@ pub fn rust_tokens_ir(
     e: &modeldsl::Expr,
     name: &dyn Fn(Sym) -> TokenStream,
 ) -> Result<TokenStream, EmitError> {
-    Ok(print_ir(e, &Rust { name })?.out)
+    Ok(rust_syn_ir(e, &|s| syn::Expr::Verbatim(name(s)))?.to_token_stream())
 }
 
 /// True if the model file's expression `e` calls `sign`.

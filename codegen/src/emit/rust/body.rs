@@ -8,7 +8,7 @@ use quote::quote;
 
 use super::super::Definition;
 use super::super::EmitError;
-use super::super::expr::{rust_tokens, sign_fn_item, text, uses_sign};
+use super::super::expr::{path, sign_fn_item, text, uses_sign};
 use super::super::names::intermediate;
 use super::{Module, index};
 use crate::sym::walk::postorder;
@@ -18,26 +18,21 @@ impl Module<'_> {
     /// Rust tokens for a dynamics expression of the intermediates' pool.
     pub(super) fn expr(&self, e: Id) -> TokenStream {
         let namer = self.z.dynamics_namer();
-        rust_tokens(&self.z.pool, e, &|s| self.names.sym(namer(s)))
+        self.rust(&self.z.pool, e, &|s| path(self.names.sym_ident(namer(s))))
     }
 
     /// Rust tokens for an output expression (its intermediates shown after the
     /// dynamics').
     fn output_expr(&self, e: Id) -> TokenStream {
         let namer = self.z.output_namer();
-        rust_tokens(&self.z.pool, e, &|s| self.names.sym(namer(s)))
+        self.rust(&self.z.pool, e, &|s| path(self.names.sym_ident(namer(s))))
     }
 
-    /// `let z<k> = …;` for each of the dynamics' definitions.
-    pub(super) fn dynamics_lets(&self) -> Vec<TokenStream> {
-        self.z
-            .dynamics_defs()
-            .iter()
-            .map(|d| {
-                let (z, rhs) = (intermediate(d.shown), self.expr(d.expr));
-                quote!(let #z = #rhs;)
-            })
-            .collect()
+    /// `let z<k> = …;` for the dynamics' definition `i`.
+    pub(super) fn dynamics_let(&self, i: usize) -> TokenStream {
+        let d = &self.z.dynamics_defs()[i];
+        let (z, rhs) = (intermediate(d.shown), self.expr(d.expr));
+        quote!(let #z = #rhs;)
     }
 
     /// `let z<k> = …;` for each of the outputs' definitions, by their shown numbers.
@@ -183,7 +178,7 @@ pub(super) fn unpack(module: &Module, used: &Used) -> TokenStream {
         .filter(|&&(j, _)| used.has(Sym::Coord(j as u32)))
         .map(|&(j, e)| {
             let q = names.coord(j);
-            let rhs = rust_tokens(&module.eq.pool, e, &|s| names.sym(s));
+            let rhs = module.rust(&module.eq.pool, e, &|s| path(names.sym_ident(s)));
             quote!(let #q = #rhs;)
         });
     quote! {
@@ -316,14 +311,19 @@ fn state_function<N: Fn(Sym) -> Sym>(module: &Module, f: StateFunction<N>) -> To
     let [t, x, p, inputs] = used.args();
     let unpack = unpack(module, &used);
     let name = |s| module.names.sym(namer(s));
-    let lets = f.defs.iter().map(|d| {
-        let (v, rhs) = (intermediate(d.shown), rust_tokens(&z.pool, d.expr, &name));
-        quote!(let #v = #rhs;)
-    });
+    let built = |s| path(module.names.sym_ident(namer(s)));
+    let lets: Vec<TokenStream> = f
+        .defs
+        .iter()
+        .map(|d| {
+            let (v, rhs) = (intermediate(d.shown), module.rust(&z.pool, d.expr, &built));
+            quote!(let #v = #rhs;)
+        })
+        .collect();
     let values: Vec<TokenStream> = f
         .short
         .iter()
-        .map(|&g| rust_tokens(&z.pool, g, &name))
+        .map(|&g| module.rust(&z.pool, g, &built))
         .collect();
     let mut doc: Vec<String> = f.about.iter().map(|l| format!(" {l}")).collect();
     doc.push(String::new());

@@ -12,11 +12,11 @@
 
 use std::collections::HashMap;
 
-use proc_macro2::TokenStream;
+use proc_macro2::{Ident, Span, TokenStream};
 use quote::quote;
 
 use super::super::EmitError;
-use super::super::expr::rust_tokens;
+use super::super::expr::path;
 use super::super::names::intermediate;
 use super::body::{Used, unpack};
 use super::{Module, index};
@@ -145,16 +145,22 @@ impl Part {
     /// `shared.<name>`.
     fn expr(&self, module: &Module, e: Id) -> TokenStream {
         let namer = module.z.dynamics_namer();
+        let shared = Ident::new("shared", Span::call_site());
         let name = |s: Sym| {
             let s = namer(s);
-            let n = module.names.sym(s);
+            let n = module.names.sym_ident(s);
             if self.shared.contains(&s) {
-                quote!(shared.#n)
+                syn::Expr::Field(syn::ExprField {
+                    attrs: Vec::new(),
+                    base: Box::new(path(shared.clone())),
+                    dot_token: Default::default(),
+                    member: syn::Member::Named(n),
+                })
             } else {
-                n
+                path(n)
             }
         };
-        rust_tokens(&module.z.pool, e, &name)
+        module.rust(&module.z.pool, e, &name)
     }
 
     /// The helper's first lines: what it unpacks from its arguments, its definitions.
@@ -279,8 +285,10 @@ pub(super) fn terms(module: &mut Module) -> Result<TokenStream, EmitError> {
     }
     let [t, x, p, inputs] = reads.args();
     let unpack = unpack(module, &used);
-    let lets = module.dynamics_lets();
-    let top_lets = (0..top.len()).filter(|&i| top[i]).map(|i| &lets[i]);
+    let top_lets: Vec<TokenStream> = (0..top.len())
+        .filter(|&i| top[i])
+        .map(|i| module.dynamics_let(i))
+        .collect();
     let qdot: Vec<TokenStream> = z.qdot().iter().map(|&e| module.expr(e)).collect();
     let fields: Vec<TokenStream> = shared.iter().map(|&s| module.names.sym(s)).collect();
     let (shared_struct, shared_let) = if fields.is_empty() {
