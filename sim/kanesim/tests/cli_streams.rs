@@ -74,6 +74,24 @@ fn training_with_its_messages_cut_short_still_writes_the_system() {
 }
 
 #[test]
+fn a_stdout_its_caller_opened_on_the_null_device_is_open() {
+    // Python's `subprocess.DEVNULL` opens /dev/null for reading and writing, as Rust's
+    // runtime does in place of a closed stdout: the output is discarded on purpose.
+    let null = std::fs::OpenOptions::new()
+        .read(true)
+        .write(true)
+        .open("/dev/null")
+        .unwrap();
+    let model = workspace().join("models/pendulum.mdl");
+    let o = Command::new(env!("CARGO_BIN_EXE_kanesim"))
+        .args(["eval", model.to_str().unwrap()])
+        .stdout(null)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+#[test]
 fn a_closed_or_full_stdout_is_an_error_not_a_silent_success() {
     let dir = tempfile::tempdir().unwrap();
     for (script, reason) in [

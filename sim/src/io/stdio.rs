@@ -5,10 +5,13 @@
 //!   a closed pipe) is ignored, never a panic, so the command's result is still written.
 //! - A command started with stdout closed (`>&-`) finds it open on `/dev/null`: Rust's
 //!   runtime reopens a closed standard descriptor there, read-write, before `main`, so the
-//!   output would vanish with exit status 0. [`guard`] (called first thing by the command
-//!   line) recognises that descriptor (the null device, open for reading and writing,
-//!   which no shell redirection `>/dev/null` gives), and writing the command's output to
-//!   it is then an error ([`stdout_closed`]), not a silent loss.
+//!   output would vanish with exit status 0. The binary asks the kernel whether stdout is
+//!   open before that runtime starts ([`record_stdout_at_start`], from a constructor of
+//!   its own), and writing the command's output to a stdout closed at the start is then
+//!   an error ([`stdout_closed`]), not a silent loss. A stdout its caller opened on the
+//!   null device, read-write or not (Python's `subprocess.DEVNULL`), is an open one.
+//!   Where no constructor ran, [`guard`] falls back to recognising the runtime's
+//!   descriptor: the null device open read-write.
 
 use std::io::{self, Write};
 use std::os::fd::AsFd;
@@ -16,6 +19,21 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Whether stdout was closed when the program started.
 static STDOUT_CLOSED: AtomicBool = AtomicBool::new(false);
+
+/// Whether [`record_stdout_at_start`] ran, and what it found.
+static RECORDED: AtomicBool = AtomicBool::new(false);
+static CLOSED_AT_START: AtomicBool = AtomicBool::new(false);
+
+/// Records whether file descriptor 1 is open. Meant to run before Rust's runtime starts
+/// (which reopens a closed one on `/dev/null`): the `kanesim` binary calls it from an
+/// `.init_array` constructor. It makes one system call and touches two atomics.
+pub extern "C" fn record_stdout_at_start() {
+    // Only the descriptor is read from the handle (no buffer, no I/O): safe before the
+    // runtime starts.
+    let closed = rustix::io::fcntl_getfd(io::stdout().as_fd()).is_err();
+    CLOSED_AT_START.store(closed, Ordering::Relaxed);
+    RECORDED.store(true, Ordering::Relaxed);
+}
 
 /// True when `fd` is what Rust's runtime puts in place of a closed standard descriptor:
 /// the null device, open read-write.
@@ -35,7 +53,12 @@ fn reopened_on_null(fd: std::os::fd::BorrowedFd<'_>) -> bool {
 
 /// Records whether stdout was closed when the program started (see the module's notes).
 pub fn guard() {
-    STDOUT_CLOSED.store(reopened_on_null(io::stdout().as_fd()), Ordering::Relaxed);
+    let closed = if RECORDED.load(Ordering::Relaxed) {
+        CLOSED_AT_START.load(Ordering::Relaxed)
+    } else {
+        reopened_on_null(io::stdout().as_fd())
+    };
+    STDOUT_CLOSED.store(closed, Ordering::Relaxed);
 }
 
 /// True when the program was started with stdout closed (see [`guard`]).
