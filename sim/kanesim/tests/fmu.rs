@@ -354,6 +354,27 @@ fn calibre3_in_fmpy_matches_kanesim_simulate() {
     }
 }
 
+#[test]
+#[cfg_attr(
+    kanesim_missing_fmpy,
+    ignore = "needs FMPy (set KANESIM_FMPY_PYTHON or run .ci/run)"
+)]
+fn the_quaternion_brick_in_fmpy_matches_kanesim_simulate() {
+    // A quaternion free joint: seven coordinates, seven speeds, the norm rate held at
+    // zero by the speed constraint the joint adds; started away from the identity.
+    let py = python();
+    let path = fmu("tumbling_brick");
+    let model = "models/tumbling_brick.mdl";
+    let set = ["brick_e0=0.6", "brick_e2=0.8", "brick_wz=1.5"];
+    let cli: Vec<&str> = set.iter().flat_map(|s| ["--set", *s]).collect();
+    let fmi: Vec<&str> = set.iter().flat_map(|s| ["--start", *s]).collect();
+    let changed = reference(model, &cli);
+    for kind in ["ModelExchange", "CoSimulation"] {
+        let what = format!("tumbling_brick {kind}, rotated through FMI");
+        assert_matches(&what, &fmpy(&py, &path, kind, &fmi), &changed);
+    }
+}
+
 /// Writes the samples `(t, F)` as a CSV with columns `t,F`.
 fn series(name: &str, samples: &[(f64, f64)]) -> PathBuf {
     let path = scratch().join(name);
