@@ -227,29 +227,22 @@ fn joint_text(model: &Model, joint: &Joint) -> String {
                 model.coords[*coord].name
             )
         }
-        Joint::Free { coords } => {
-            let n: Vec<&str> = coords
-                .iter()
-                .map(|&c| model.coords[c].name.as_str())
-                .collect();
-            format!("free ({})", n.join(", "))
-        }
-        Joint::Spherical { coords } => {
-            let n: Vec<&str> = coords
-                .iter()
-                .map(|&c| model.coords[c].name.as_str())
-                .collect();
-            format!("spherical ({})", n.join(", "))
-        }
+        Joint::Free { coords } => format!("free ({})", coordinate_list(model, coords)),
+        Joint::Spherical { coords } => format!("spherical ({})", coordinate_list(model, coords)),
         Joint::FreeQuaternion { coords } => {
-            let n: Vec<&str> = coords
-                .iter()
-                .map(|&c| model.coords[c].name.as_str())
-                .collect();
-            format!("free quaternion ({})", n.join(", "))
+            format!("free quaternion ({})", coordinate_list(model, coords))
         }
         Joint::Fixed => "fixed".to_string(),
     }
+}
+
+/// The names of the coordinates `coords`, comma-separated.
+fn coordinate_list(model: &Model, coords: &[usize]) -> String {
+    let names: Vec<&str> = coords
+        .iter()
+        .map(|&c| model.coords[c].name.as_str())
+        .collect();
+    names.join(", ")
 }
 
 /// The degrees of freedom (free coordinates) and what each speed is.
